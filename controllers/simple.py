@@ -1,0 +1,35 @@
+"""Trivial controllers: useful as opponents, in tests and as examples."""
+
+from __future__ import annotations
+
+from soccer_sim.observation import Command, Observation
+
+
+class Idle:
+    """Stands still."""
+
+    name = "idle"
+
+    def reset(self, observation: Observation, *, seed: int = 0) -> None:
+        """Nothing to prepare."""
+
+    def act(self, observation: Observation) -> Command:
+        """Always (0, 0)."""
+        return Command(0.0, 0.0)
+
+
+class Constant:
+    """Drives a constant (v, ω): a straight line or a circle."""
+
+    name = "constant"
+
+    def __init__(self, v: float = 0.5, omega: float = 0.0) -> None:
+        self.v = v  # m/s
+        self.omega = omega  # rad/s
+
+    def reset(self, observation: Observation, *, seed: int = 0) -> None:
+        """Nothing to prepare."""
+
+    def act(self, observation: Observation) -> Command:
+        """Always the same command."""
+        return Command(self.v, self.omega)

@@ -1,0 +1,25 @@
+# RoboCup Small Size League, division B: 9 x 6 m, 18 cm round robots with kickers.
+name: ssl
+description: RoboCup SSL division B field, 9 x 6 m
+length: 9.0
+width: 6.0
+wall: {restitution: 0.5, friction: 0.3}
+goal: {width: 1.0, depth: 0.18}
+markings: {center_circle_radius: 0.5, goal_area: [1.0, 2.0]}
+ball:
+  radius: 0.0215         # 43 mm golf ball
+  mass: 0.046
+  rolling_friction: 0.04
+  restitution: 0.8
+  friction: 0.3
+  max_speed: 8.0
+robot:
+  shape: circle
+  size: 0.18
+  mass: 2.5
+  max_speed: 3.5
+  max_turn_rate: 10.0
+  max_accel: 3.0
+  max_angular_accel: 40.0
+  wheel_grip: 0.8
+  kicker: {max_speed: 6.5, reach: 0.02}

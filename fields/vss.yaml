@@ -1,0 +1,25 @@
+# IEEE Very Small Size Soccer (VSS): 3 v 3, 7.5 cm cube robots, a golf ball.
+name: vss
+description: IEEE Very Small Size Soccer field, 1.50 x 1.30 m
+length: 1.50
+width: 1.30
+corner_cut: 0.07
+wall: {restitution: 0.6, friction: 0.3}
+goal: {width: 0.40, depth: 0.10}
+markings: {center_circle_radius: 0.20, goal_area: [0.15, 0.70]}
+ball:
+  radius: 0.02135        # 42.7 mm golf ball
+  mass: 0.046
+  rolling_friction: 0.05
+  restitution: 0.8
+  friction: 0.3
+  max_speed: 6.0
+robot:
+  shape: box
+  size: 0.075
+  mass: 0.5
+  max_speed: 1.5
+  max_turn_rate: 20.0
+  max_accel: 6.0
+  max_angular_accel: 150.0
+  wheel_grip: 1.0

@@ -1,0 +1,18 @@
+"""soccer_sim: a 2D robot-soccer simulator built on pymunk.
+
+The core (fields, world, observations) never imports pygame; the renderer
+lives in :mod:`soccer_sim.render` and is imported only when drawing.
+"""
+
+from .errors import ConfigError, SimulationError, SoccerSimError
+from .field import FieldSpec, RobotSpec, load_field
+from .observation import BallState, Command, Observation, PointTarget, RobotState
+from .world import Event, World, WorldState
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "BallState", "Command", "ConfigError", "Event", "FieldSpec", "Observation",
+    "PointTarget", "RobotSpec", "RobotState", "SimulationError", "SoccerSimError",
+    "World", "WorldState", "__version__", "load_field",
+]

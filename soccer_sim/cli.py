@@ -1,0 +1,62 @@
+"""The ``soccer-sim`` command. Each subcommand lives in ``soccer_sim/commands/``."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from .errors import ConfigError, SimulationError
+
+# One module per subcommand; each defines ``register(subparsers)`` which adds its
+# parser and sets ``handler`` (a function ``args -> exit status``).
+COMMAND_MODULES = (
+    "soccer_sim.commands.field",
+    "soccer_sim.commands.demo",
+)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line on stderr and exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full argument parser (all subcommands)."""
+    parser = _Parser(prog="soccer-sim",
+                     description="A 2D robot-soccer simulator (pymunk + pygame).")
+    from . import __version__
+    parser.add_argument("--version", action="version", version=f"soccer-sim {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name in COMMAND_MODULES:
+        importlib.import_module(name).register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "handler", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.handler(args) or 0)
+    except ConfigError as exc:
+        print(exc, file=sys.stderr)
+        return 2
+    except KeyError as exc:  # unknown controller names
+        from controllers import UnknownController
+        if isinstance(exc, UnknownController):
+            print(f"soccer-sim: error: {exc}", file=sys.stderr)
+            return 2
+        raise
+    except SimulationError as exc:
+        print(f"soccer-sim: simulation error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("soccer-sim: interrupted", file=sys.stderr)
+        return 130

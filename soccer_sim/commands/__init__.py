@@ -1,0 +1,1 @@
+"""Subcommands of ``soccer-sim`` (one module each, listed in ``soccer_sim.cli``)."""

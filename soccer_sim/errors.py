@@ -1,0 +1,41 @@
+"""Errors that reach the user as one clear line."""
+
+from __future__ import annotations
+
+
+class SoccerSimError(Exception):
+    """Base class for every error soccer_sim reports to users."""
+
+
+class ConfigError(SoccerSimError):
+    """Bad user input, located as ``file:line:col: key.path: message``.
+
+    The CLI prints ``str(error)`` alone on stderr and exits with status 2.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        file: str = "<input>",
+        line: int | None = None,
+        column: int | None = None,
+        key_path: str = "",
+    ) -> None:
+        self.message = message
+        self.file = file
+        self.line = line
+        self.column = column
+        self.key_path = key_path
+        super().__init__(self.format())
+
+    def format(self) -> str:
+        where = self.file
+        if self.line is not None:
+            where += f":{self.line}:{self.column or 1}"
+        key = self.key_path or "<root>"
+        return f"{where}: {key}: {self.message}"
+
+
+class SimulationError(SoccerSimError):
+    """The simulation reached a state it cannot continue from (NaN, inf, bad command)."""

@@ -1,0 +1,167 @@
+"""Field geometry and the physical constants of its ball and robots.
+
+Every quantity is SI: metres, kilograms, seconds, radians. A field is loaded
+from YAML (``fields/*.yaml``) and validated into frozen objects; the keys are
+documented with their units in ``fields/README.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cached_property
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from .config import Spec, load_spec
+from .resources import resolve
+
+Vec2 = tuple[float, float]
+
+GRAVITY = 9.81  # m/s², for Coulomb rolling resistance and wheel grip
+
+
+class WallSpec(Spec):
+    """The boundary walls (and goal walls, corner triangles)."""
+
+    restitution: float = Field(0.6, ge=0.0, le=1.0)  # [-], multiplied by the ball's
+    friction: float = Field(0.3, ge=0.0)  # [-], multiplied by the other shape's
+
+
+class GoalSpec(Spec):
+    """A goal at each end of the x axis, centred on the field's y centre."""
+
+    width: float = Field(gt=0.0)  # m, inner width of the mouth
+    depth: float = Field(gt=0.0)  # m, from the goal line to the back wall
+
+
+class BallSpec(Spec):
+    """The ball: a rolling disc with Coulomb rolling resistance."""
+
+    radius: float = Field(gt=0.0)  # m
+    mass: float = Field(gt=0.0)  # kg
+    rolling_friction: float = Field(0.05, ge=0.0)  # [-], μ: deceleration μ·g
+    restitution: float = Field(0.8, ge=0.0, le=1.0)  # [-]
+    friction: float = Field(0.3, ge=0.0)  # [-], surface friction in contacts
+    max_speed: float = Field(gt=0.0)  # m/s, the ball is clamped to this
+
+
+class KickerSpec(Spec):
+    """A kicker at a robot's front: sets the ball's speed when it is within reach."""
+
+    max_speed: float = Field(gt=0.0)  # m/s, ball speed of a full kick
+    reach: float = Field(0.02, ge=0.0)  # m, gap between robot front and ball allowed
+
+
+class RobotSpec(Spec):
+    """A unicycle (differential-drive) robot and its limits."""
+
+    shape: Literal["box", "circle"] = "box"
+    size: float = Field(gt=0.0)  # m, side of a box or diameter of a circle
+    mass: float = Field(gt=0.0)  # kg
+    max_speed: float = Field(gt=0.0)  # m/s
+    max_turn_rate: float = Field(gt=0.0)  # rad/s
+    max_accel: float = Field(gt=0.0)  # m/s², ramp of the commanded speed
+    max_angular_accel: float = Field(gt=0.0)  # rad/s², ramp of the commanded turn rate
+    wheel_grip: float = Field(1.0, gt=0.0)  # [-], μ between wheels and floor
+    motor_force: float | None = Field(None, gt=0.0)  # N, drive force; default: grip-limited
+    motor_torque: float | None = Field(None, gt=0.0)  # N·m, turning torque; default from force
+    restitution: float = Field(0.3, ge=0.0, le=1.0)  # [-]
+    friction: float = Field(0.5, ge=0.0)  # [-], body surface friction
+    kicker: KickerSpec | None = None
+
+    @property
+    def radius(self) -> float:
+        """Radius of the enclosing circle (m): what the robot sweeps when it turns."""
+        half = self.size / 2.0
+        return half * math.sqrt(2.0) if self.shape == "box" else half
+
+    @property
+    def drive_force(self) -> float:
+        """Force the wheels can apply (N): the motor's, never above the grip."""
+        grip = self.wheel_grip * self.mass * GRAVITY
+        return min(self.motor_force, grip) if self.motor_force else grip
+
+    @property
+    def drive_torque(self) -> float:
+        """Torque that turns the robot (N·m)."""
+        if self.motor_torque:
+            return self.motor_torque
+        return self.drive_force * self.size / 2.0
+
+    @property
+    def moment(self) -> float:
+        """Moment of inertia about the centre (kg·m²)."""
+        if self.shape == "box":
+            return self.mass * self.size**2 / 6.0
+        return self.mass * (self.size / 2.0) ** 2 / 2.0
+
+
+class ObstacleSpec(Spec):
+    """A static circular obstacle."""
+
+    center: Vec2  # m
+    radius: float = Field(gt=0.0)  # m
+
+
+class MarkingsSpec(Spec):
+    """Lines that are drawn but have no physics."""
+
+    center_circle_radius: float = Field(0.0, ge=0.0)  # m, 0 for none
+    goal_area: Vec2 | None = None  # m, (depth, width) of the box in front of each goal
+
+
+class FieldSpec(Spec):
+    """A playing field: a walled rectangle with optional goals and obstacles."""
+
+    name: str
+    description: str = ""
+    length: float = Field(gt=0.0)  # m, along x, goal line to goal line
+    width: float = Field(gt=0.0)  # m, along y
+    center: Vec2 = (0.0, 0.0)  # m, world coordinates of the field centre
+    corner_cut: float = Field(0.0, ge=0.0)  # m, legs of the 45° corner triangles
+    wall: WallSpec = WallSpec()
+    goal: GoalSpec | None = None
+    ball: BallSpec
+    robot: RobotSpec
+    obstacles: tuple[ObstacleSpec, ...] = ()
+    markings: MarkingsSpec = MarkingsSpec()
+
+    @model_validator(mode="after")
+    def _check_geometry(self) -> FieldSpec:
+        if self.goal is not None and self.goal.width >= self.width - 2 * self.corner_cut:
+            raise ValueError("goal.width must leave wall between the goal and the corners")
+        if 2 * self.corner_cut >= min(self.length, self.width):
+            raise ValueError("corner_cut is too large for the field")
+        for obstacle in self.obstacles:
+            if not self.contains(obstacle.center):
+                raise ValueError(f"obstacle at {obstacle.center} is outside the field")
+        return self
+
+    @cached_property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """(x_min, y_min, x_max, y_max) of the playing area, goals excluded (m)."""
+        cx, cy = self.center
+        return (cx - self.length / 2, cy - self.width / 2,
+                cx + self.length / 2, cy + self.width / 2)
+
+    def contains(self, point: Vec2, margin: float = 0.0) -> bool:
+        """True when ``point`` lies inside the playing rectangle shrunk by ``margin``."""
+        x0, y0, x1, y1 = self.bounds
+        return x0 + margin <= point[0] <= x1 - margin and y0 + margin <= point[1] <= y1 - margin
+
+    def goal_mouth(self, side: Literal["left", "right"]) -> tuple[Vec2, Vec2]:
+        """The two posts of one goal, (x, y_low) and (x, y_high), in metres."""
+        if self.goal is None:
+            raise ValueError(f"field {self.name!r} has no goals")
+        x0, _, x1, _ = self.bounds
+        cy = self.center[1]
+        x = x0 if side == "left" else x1
+        half = self.goal.width / 2
+        return (x, cy - half), (x, cy + half)
+
+
+def load_field(name_or_path: str | Path) -> FieldSpec:
+    """Load a bundled field by name (``"vss"``) or a field YAML file by path."""
+    return load_spec(FieldSpec, resolve("fields", name_or_path))

@@ -1,0 +1,543 @@
+"""The pymunk world: walls, goals, obstacles, unicycle robots and a rolling ball.
+
+Physics steps at a fixed rate (``physics_dt``, 1/240 s by default); commands
+are applied at the control rate (``control_dt``). Between two control ticks a
+robot's command is constant, so its path is an exact circle arc (or a line):
+each robot's kinematic control body is placed at that circle's centre and
+spun at ω, and the robot is pinned to it by velocity-only joints. pymunk then
+drives every robot along its arc without any Python work per physics step,
+and a robot that hits something is stopped by the joints' force limits
+instead of being driven through it.
+"""
+
+from __future__ import annotations
+
+import array
+import hashlib
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import pymunk
+import pymunk.batch as batch
+
+from .errors import SimulationError
+from .field import GRAVITY, FieldSpec, RobotSpec
+from .observation import BallState, Command, Observation, PointTarget, RobotState
+
+Pose = tuple[float, float, float]
+Side = Literal["left", "right"]
+
+# Collision types.
+WALL, OBSTACLE, ROBOT, BALL, GOAL_SENSOR = 1, 2, 3, 4, 5
+
+_WALL_THICKNESS = 1.0  # m; thick walls keep a fast ball from tunnelling through them
+_COLLISION_SLOP = 0.001  # m; pymunk's default 0.1 assumes pixels
+_STRAIGHT_OMEGA = 1e-6  # rad/s; below this an arc is driven as a straight line
+_FIELDS = (batch.BodyFields.POSITION | batch.BodyFields.ANGLE
+           | batch.BodyFields.VELOCITY | batch.BodyFields.ANGULAR_VELOCITY)
+_LAYOUT = batch.get_body_layout(_FIELDS)
+_STRIDE = _LAYOUT.float_stride
+_ANGLE = _LAYOUT[batch.BodyFields.ANGLE][0]
+_POS = _LAYOUT[batch.BodyFields.POSITION][0]
+_VEL = _LAYOUT[batch.BodyFields.VELOCITY][0]
+_ANGVEL = _LAYOUT[batch.BodyFields.ANGULAR_VELOCITY][0]
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    """Something the world noticed during a physics step."""
+
+    time: float  # s
+    kind: str  # "goal" (the ball fully crossed a goal line) or "kick"
+    side: Side | None = None  # for "goal": which goal the ball went into
+    robot: int | None = None  # for "kick": who kicked
+
+
+@dataclass(frozen=True)
+class WorldState:
+    """A snapshot of every body, as numpy arrays (copies, safe to keep)."""
+
+    time: float  # s
+    robots: np.ndarray  # (N, 6) rows of x, y, θ, vx, vy, ω (m, rad, m/s, rad/s)
+    ball: np.ndarray  # (4,) x, y, vx, vy (m, m/s)
+
+    def digest(self) -> str:
+        """SHA-256 of the exact bits of the state: equal digests, equal runs."""
+        h = hashlib.sha256()
+        h.update(np.float64(self.time).tobytes())
+        h.update(np.ascontiguousarray(self.robots, dtype=np.float64).tobytes())
+        h.update(np.ascontiguousarray(self.ball, dtype=np.float64).tobytes())
+        return h.hexdigest()
+
+
+class _Robot:
+    """A robot's bodies, joints and drive state (internal to World)."""
+
+    __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
+                 "v", "omega", "target", "kick_request", "limits")
+
+    def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
+                 control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
+        self.id = robot_id
+        self.team = team
+        self.spec = spec
+        self.body = body
+        self.control = control
+        self.pivot = pivot
+        self.gear = gear
+        self.v = 0.0  # m/s, speed being driven (after the acceleration ramp)
+        self.omega = 0.0  # rad/s
+        self.target = Command()
+        self.kick_request = 0.0
+        # (max speed, max turn rate) and the per-tick ramp steps, set by World
+        self.limits = (spec.max_speed, spec.max_turn_rate, 0.0, 0.0)
+
+
+class World:
+    """One episode of simulation on one field.
+
+    Build a new World for each episode: bodies are added in a fixed order and
+    nothing carries over, which is what makes runs repeat bit for bit.
+
+    Example::
+
+        world = World(load_field("vss"))
+        me = world.add_robot("blue", (-0.3, 0.0, 0.0))
+        world.place_ball((0.0, 0.0), velocity=(1.0, 0.5))
+        world.step({me: Command(v=1.0, omega=0.5)})
+        print(world.state().robots)
+    """
+
+    def __init__(self, field: FieldSpec, *, physics_dt: float = 1 / 240,
+                 control_dt: float = 1 / 60, seed: int = 0) -> None:
+        if not (physics_dt > 0 and control_dt > 0):
+            raise ValueError("physics_dt and control_dt must be positive")
+        substeps = control_dt / physics_dt
+        if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
+            raise ValueError("control_dt must be a whole multiple of physics_dt")
+        self.field = field
+        self.physics_dt = physics_dt
+        self.control_dt = control_dt
+        self.substeps = int(round(substeps))
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+        self.time = 0.0
+        self.tick = 0
+        self.events: list[Event] = []
+        self._robots: list[_Robot] = []
+        self._step_index = 0
+        self._ball_speed_max = field.ball.max_speed
+
+        space = pymunk.Space(threaded=False)
+        space.gravity = (0.0, 0.0)
+        space.collision_slop = _COLLISION_SLOP
+        space.sleep_time_threshold = math.inf
+        self.space = space
+        self._build_walls()
+        self._build_obstacles()
+        self._build_goals()
+        self.ball_body, self.ball_shape = self._build_ball()
+        space.on_collision(BALL, GOAL_SENSOR, begin=self._on_goal_sensor)
+
+        self._read = batch.Buffer()
+        self._write = batch.Buffer()
+        self._index_bodies()
+        self._snapshot = self._read_bodies()
+
+    # ------------------------------------------------------------------ build
+    def _static_poly(self, vertices: list[tuple[float, float]], kind: int) -> pymunk.Poly:
+        shape = pymunk.Poly(self.space.static_body, vertices)
+        shape.elasticity = self.field.wall.restitution
+        shape.friction = self.field.wall.friction
+        shape.collision_type = kind
+        self.space.add(shape)
+        return shape
+
+    def _box(self, x0: float, y0: float, x1: float, y1: float) -> None:
+        self._static_poly([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], WALL)
+
+    def _build_walls(self) -> None:
+        f = self.field
+        t = _WALL_THICKNESS
+        x0, y0, x1, y1 = f.bounds
+        self._box(x0 - t, y1, x1 + t, y1 + t)  # top
+        self._box(x0 - t, y0 - t, x1 + t, y0)  # bottom
+        for x_in, x_out in ((x0, x0 - t), (x1, x1 + t)):
+            lo, hi = min(x_in, x_out), max(x_in, x_out)
+            if f.goal is None:
+                self._box(lo, y0 - t, hi, y1 + t)
+                continue
+            gy0 = f.center[1] - f.goal.width / 2
+            gy1 = f.center[1] + f.goal.width / 2
+            self._box(lo, y0 - t, hi, gy0)
+            self._box(lo, gy1, hi, y1 + t)
+            # the goal itself: back wall and two side walls behind the line
+            back = x_in - f.goal.depth if x_in == x0 else x_in + f.goal.depth
+            bx0, bx1 = (back - t, back) if x_in == x0 else (back, back + t)
+            self._box(bx0, gy0 - t, bx1, gy1 + t)
+            sx0, sx1 = (back, x_in) if x_in == x0 else (x_in, back)
+            self._box(sx0, gy0 - t, sx1, gy0)
+            self._box(sx0, gy1, sx1, gy1 + t)
+        c = f.corner_cut
+        if c > 0:
+            # Convex pentagons that fill each corner out into the wall, so they are
+            # as thick as the walls behind them.
+            for sx, sy, cx, cy in ((1, 1, x0, y0), (-1, 1, x1, y0),
+                                   (1, -1, x0, y1), (-1, -1, x1, y1)):
+                pts = [(cx + sx * c, cy), (cx, cy + sy * c), (cx - sx * t, cy + sy * c),
+                       (cx - sx * t, cy - sy * t), (cx + sx * c, cy - sy * t)]
+                self._static_poly(pts, WALL)
+
+    def _build_obstacles(self) -> None:
+        for obstacle in self.field.obstacles:
+            shape = pymunk.Circle(self.space.static_body, obstacle.radius, obstacle.center)
+            shape.elasticity = self.field.wall.restitution
+            shape.friction = self.field.wall.friction
+            shape.collision_type = OBSTACLE
+            self.space.add(shape)
+
+    def _build_goals(self) -> None:
+        f = self.field
+        if f.goal is None:
+            return
+        x0, _, x1, _ = f.bounds
+        gy0 = f.center[1] - f.goal.width / 2
+        gy1 = f.center[1] + f.goal.width / 2
+        # The sensor starts one ball diameter behind the line: touching it means the
+        # ball's centre is a radius past the line, i.e. the whole ball has crossed.
+        d = 2 * f.ball.radius
+        for side, (sx0, sx1) in (("left", (x0 - f.goal.depth, x0 - d)),
+                                 ("right", (x1 + d, x1 + f.goal.depth))):
+            shape = pymunk.Poly(self.space.static_body,
+                                [(sx0, gy0), (sx1, gy0), (sx1, gy1), (sx0, gy1)])
+            shape.sensor = True
+            shape.collision_type = GOAL_SENSOR
+            shape.goal_side = side  # type: ignore[attr-defined]
+            self.space.add(shape)
+
+    def _build_ball(self) -> tuple[pymunk.Body, pymunk.Circle]:
+        spec = self.field.ball
+        body = pymunk.Body(spec.mass, 0.5 * spec.mass * spec.radius**2)
+        body.position = self.field.center
+        shape = pymunk.Circle(body, spec.radius)
+        shape.elasticity = spec.restitution
+        shape.friction = spec.friction
+        shape.collision_type = BALL
+        # Coulomb rolling resistance: a velocity-only pin to the floor whose force
+        # is capped at μ·m·g decelerates the ball at exactly μ·g until it stops.
+        roll = pymunk.PivotJoint(self.space.static_body, body, (0, 0), (0, 0))
+        roll.max_bias = 0.0
+        roll.max_force = spec.rolling_friction * spec.mass * GRAVITY
+        spin = pymunk.GearJoint(self.space.static_body, body, 0.0, 1.0)
+        spin.max_bias = 0.0
+        spin.max_force = spec.rolling_friction * spec.mass * GRAVITY * spec.radius
+        self.space.add(body, shape, roll, spin)
+        return body, shape
+
+    def add_robot(self, team: str, pose: Pose, *, speed: float = 0.0, turn_rate: float = 0.0,
+                  spec: RobotSpec | None = None) -> int:
+        """Add a robot at ``pose`` (x m, y m, heading rad); returns its id.
+
+        ``speed`` (m/s) and ``turn_rate`` (rad/s) start it already moving, as the
+        paper's robot does; its command starts as the same (v, ω).
+        """
+        spec = spec or self.field.robot
+        x, y, theta = (float(p) for p in pose)
+        if not all(math.isfinite(p) for p in (x, y, theta, speed, turn_rate)):
+            raise SimulationError(f"robot pose/speed must be finite, got {pose}, {speed}")
+        body = pymunk.Body(spec.mass, spec.moment)
+        body.position = (x, y)
+        body.angle = theta
+        body.velocity = (speed * math.cos(theta), speed * math.sin(theta))
+        body.angular_velocity = turn_rate
+        if spec.shape == "box":
+            shape: pymunk.Shape = pymunk.Poly.create_box(body, (spec.size, spec.size))
+        else:
+            shape = pymunk.Circle(body, spec.size / 2)
+        shape.elasticity = spec.restitution
+        shape.friction = spec.friction
+        shape.collision_type = ROBOT
+        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        control.position = (x, y)
+        pivot = pymunk.PivotJoint(control, body, (0, 0), (0, 0))
+        pivot.max_bias = 0.0  # velocity-only: no spring pulling the robot to a point
+        pivot.max_force = spec.drive_force
+        gear = pymunk.GearJoint(control, body, 0.0, 1.0)
+        gear.max_bias = 0.0
+        gear.max_force = spec.drive_torque
+        self.space.add(body, shape, control, pivot, gear)
+        robot = _Robot(len(self._robots), team, spec, body, control, pivot, gear)
+        robot.limits = (spec.max_speed, spec.max_turn_rate,
+                        spec.max_accel * self.control_dt, spec.max_angular_accel * self.control_dt)
+        robot.v, robot.omega = self._clamp(spec, speed, turn_rate)
+        robot.target = Command(robot.v, robot.omega)
+        self._robots.append(robot)
+        self._index_bodies()
+        self._snapshot = self._read_bodies()
+        return robot.id
+
+    def _index_bodies(self) -> None:
+        """Map our bodies to rows of pymunk's native body order (used by batch I/O)."""
+        ids = batch.Buffer()
+        batch.get_space_bodies(self.space, batch.BodyFields.BODY_ID, ids)
+        order = list(memoryview(ids.int_buf()).cast("P"))
+        row_of = {body_id: row for row, body_id in enumerate(order)}
+        # Offsets of each body's record in the flat snapshot list.
+        self._at_ball = row_of[self.ball_body.id] * _STRIDE
+        self._at_robot = [row_of[r.body.id] * _STRIDE for r in self._robots]
+        self._at_control = [row_of[r.control.id] * _STRIDE for r in self._robots]
+
+    # ------------------------------------------------------------------ state
+    def _read_bodies(self) -> list[float]:
+        """Every body's record, flat, in pymunk's native order (one C call)."""
+        self._read.clear()
+        batch.get_space_bodies(self.space, _FIELDS, self._read)
+        return memoryview(self._read.float_buf()).cast("d").tolist()
+
+    def _check_finite(self, flat: list[float]) -> None:
+        # NaN and inf survive a sum, so one sum checks every number at once.
+        if math.isfinite(sum(flat)):
+            return
+        bad = next(i for i, value in enumerate(flat) if not math.isfinite(value))
+        at = bad - bad % _STRIDE
+        if at == self._at_ball:
+            name = "the ball"
+        else:
+            hits = [r.id for r in self._robots
+                    if at in (self._at_robot[r.id], self._at_control[r.id])]
+            name = f"robot {hits[0]}" if hits else f"body record {at // _STRIDE}"
+        raise SimulationError(f"non-finite state of {name} at t={self.time:.6f} s")
+
+    @property
+    def robot_ids(self) -> list[int]:
+        """Ids of every robot, in the order they were added."""
+        return [r.id for r in self._robots]
+
+    def robot_team(self, robot_id: int) -> str:
+        """The team a robot was added to."""
+        return self._robots[robot_id].team
+
+    def robot_spec(self, robot_id: int) -> RobotSpec:
+        """The limits a robot was built with."""
+        return self._robots[robot_id].spec
+
+    def driven(self, robot_id: int) -> tuple[float, float]:
+        """The (v m/s, ω rad/s) a robot is being driven at after limits and ramps."""
+        robot = self._robots[robot_id]
+        return robot.v, robot.omega
+
+    def state(self) -> WorldState:
+        """A copy of every body's state now."""
+        f = self._snapshot
+        robots = np.array([(f[a + _POS], f[a + _POS + 1], f[a + _ANGLE], f[a + _VEL],
+                            f[a + _VEL + 1], f[a + _ANGVEL]) for a in self._at_robot],
+                          dtype=np.float64).reshape(-1, 6)
+        a = self._at_ball
+        ball = np.array([f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1]])
+        return WorldState(self.time, robots, ball)
+
+    def state_hash(self) -> str:
+        """Digest of the current state (see :meth:`WorldState.digest`)."""
+        return self.state().digest()
+
+    def robot_state(self, robot_id: int) -> RobotState:
+        """One robot's state now."""
+        f, a = self._snapshot, self._at_robot[robot_id]
+        return RobotState(robot_id, self._robots[robot_id].team, f[a + _POS], f[a + _POS + 1],
+                          f[a + _ANGLE], f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL])
+
+    def ball_state(self) -> BallState:
+        """The ball's state now."""
+        f, a = self._snapshot, self._at_ball
+        return BallState(f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+
+    def observe(self, robot_id: int, target: PointTarget | None = None,
+                extras: dict[str, object] | None = None) -> Observation:
+        """What robot ``robot_id`` sees now (optionally with a scripted target)."""
+        robots = tuple(self.robot_state(r.id) for r in self._robots)
+        return Observation(self.time, robots[robot_id], self.ball_state(), robots, self.field,
+                           self._robots[robot_id].spec, self.control_dt, target,
+                           extras or {})
+
+    # ------------------------------------------------------------- commands
+    @staticmethod
+    def _clamp(spec: RobotSpec, v: float, omega: float) -> tuple[float, float]:
+        v = min(max(v, -spec.max_speed), spec.max_speed)
+        omega = min(max(omega, -spec.max_turn_rate), spec.max_turn_rate)
+        return v, omega
+
+    def set_command(self, robot_id: int, command: Command) -> None:
+        """Hold ``command`` for a robot from the next control tick on."""
+        if not isinstance(command, Command):
+            raise SimulationError(f"robot {robot_id}: expected a Command, got {command!r}")
+        if not command.is_finite():
+            raise SimulationError(f"robot {robot_id}: non-finite command {command} "
+                                  f"at t={self.time:.6f} s")
+        robot = self._robots[robot_id]
+        robot.target = command
+        if command.kick > 0:
+            robot.kick_request = command.kick
+
+    def _drive(self, f: list[float]) -> None:
+        """Ramp each robot's (v, ω) toward its command and aim its control body.
+
+        ``f`` is the flat snapshot, edited in place before it is written back.
+        """
+        dt = self.control_dt
+        lead_time = 0.5 * self.physics_dt  # half a physics step: see module doc
+        cos, sin = math.cos, math.sin
+        for robot in self._robots:
+            v_goal, w_goal = robot.target.v, robot.target.omega
+            v_max, w_max, dv, dw = robot.limits
+            v_goal = v_max if v_goal > v_max else (-v_max if v_goal < -v_max else v_goal)
+            w_goal = w_max if w_goal > w_max else (-w_max if w_goal < -w_max else w_goal)
+            v, w = robot.v, robot.omega
+            v += min(max(v_goal - v, -dv), dv)
+            w += min(max(w_goal - w, -dw), dw)
+            robot.v, robot.omega = v, w
+            a = self._at_robot[robot.id]
+            x, y, theta = f[a + _POS], f[a + _POS + 1], f[a + _ANGLE]
+            c = self._at_control[robot.id]
+            f[c + _ANGLE] = 0.0
+            if -_STRAIGHT_OMEGA < w < _STRAIGHT_OMEGA:
+                f[c + _POS], f[c + _POS + 1] = x, y
+                f[c + _VEL], f[c + _VEL + 1] = v * cos(theta), v * sin(theta)
+                f[c + _ANGVEL] = 0.0
+                robot.pivot.anchor_a = (0.0, 0.0)
+                continue
+            # Spin the control body about the centre of the arc; the robot is pinned to
+            # the point of it that leads the robot by half a physics step, so that each
+            # semi-implicit step moves along the chord of the exact arc.
+            radius = v / w
+            dx, dy = radius * sin(theta), -radius * cos(theta)  # centre -> robot
+            lead = w * lead_time
+            cl, sl = cos(lead), sin(lead)
+            f[c + _POS], f[c + _POS + 1] = x - dx, y - dy
+            f[c + _VEL], f[c + _VEL + 1] = 0.0, 0.0
+            f[c + _ANGVEL] = w
+            robot.pivot.anchor_a = (dx * cl - dy * sl, dx * sl + dy * cl)
+
+    def _clamp_ball(self, f: list[float]) -> None:
+        a = self._at_ball + _VEL
+        vx, vy = f[a], f[a + 1]
+        speed_sq = vx * vx + vy * vy
+        limit = self._ball_speed_max
+        if speed_sq > limit * limit:
+            scale = limit / math.sqrt(speed_sq)
+            f[a], f[a + 1] = vx * scale, vy * scale
+
+    def _kick(self, f: list[float]) -> None:
+        for robot in self._robots:
+            if robot.kick_request > 0:
+                speed, robot.kick_request = robot.kick_request, 0.0
+                self._kick_from(robot, speed, f)
+
+    def _kick_from(self, robot: _Robot, speed: float, f: list[float]) -> bool:
+        kicker = robot.spec.kicker
+        if kicker is None:
+            return False
+        r, b = self._at_robot[robot.id], self._at_ball
+        theta = f[r + _ANGLE]
+        fx, fy = math.cos(theta), math.sin(theta)
+        dx, dy = f[b + _POS] - f[r + _POS], f[b + _POS + 1] - f[r + _POS + 1]
+        ahead = dx * fx + dy * fy
+        side = -dx * fy + dy * fx
+        half = robot.spec.size / 2
+        if not (0 < ahead <= half + self.field.ball.radius + kicker.reach
+                and abs(side) <= half):
+            return False
+        speed = min(speed, kicker.max_speed)
+        f[b + _VEL] = f[r + _VEL] + speed * fx
+        f[b + _VEL + 1] = f[r + _VEL + 1] + speed * fy
+        self.events.append(Event(self.time, "kick", robot=robot.id))
+        return True
+
+    def kick(self, robot_id: int, speed: float) -> bool:
+        """Kick now from a robot's front; True if the ball was within the kicker's reach."""
+        flat = list(self._snapshot)
+        kicked = self._kick_from(self._robots[robot_id], speed, flat)
+        if kicked:
+            self._clamp_ball(flat)
+            self._write_bodies(flat)
+        return kicked
+
+    def place_ball(self, position: tuple[float, float],
+                   velocity: tuple[float, float] = (0.0, 0.0)) -> None:
+        """Put the ball at ``position`` (m) with ``velocity`` (m/s, clamped to max speed)."""
+        values = (*position, *velocity)
+        if not all(math.isfinite(v) for v in values):
+            raise SimulationError(f"ball position/velocity must be finite, got {values}")
+        self.ball_body.position = position
+        self.ball_body.velocity = velocity
+        self.ball_body.angular_velocity = 0.0
+        self.space.reindex_shapes_for_body(self.ball_body)
+        flat = self._read_bodies()
+        self._clamp_ball(flat)
+        self._write_bodies(flat)
+
+    def kick_ball(self, velocity: tuple[float, float]) -> None:
+        """Set the ball's velocity (m/s), as a kick would; clamped to the ball's max speed."""
+        self.place_ball(tuple(self.ball_body.position), velocity)  # type: ignore[arg-type]
+
+    def place_robot(self, robot_id: int, pose: Pose, speed: float = 0.0) -> None:
+        """Teleport a robot (referee restarts); its drive restarts at ``speed``."""
+        robot = self._robots[robot_id]
+        x, y, theta = pose
+        robot.body.position = (x, y)
+        robot.body.angle = theta
+        robot.body.velocity = (speed * math.cos(theta), speed * math.sin(theta))
+        robot.body.angular_velocity = 0.0
+        self.space.reindex_shapes_for_body(robot.body)
+        robot.v, robot.omega = self._clamp(robot.spec, speed, 0.0)
+        robot.target = Command(robot.v, 0.0)
+        self._snapshot = self._read_bodies()
+
+    def _write_bodies(self, flat: list[float]) -> None:
+        # Dynamic bodies get back the exact values just read; only control bodies
+        # (and a kicked or clamped ball) change.
+        self._write.set_float_buf(array.array("d", flat))
+        batch.set_space_bodies(self.space, _FIELDS, self._write)
+        self._snapshot = flat
+
+    # ----------------------------------------------------------------- step
+    def _on_goal_sensor(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        sensor = arbiter.shapes[1] if arbiter.shapes[0].collision_type == BALL \
+            else arbiter.shapes[0]
+        t = self._tick_start + (self._substep + 1) * self.physics_dt
+        self.events.append(Event(t, "goal", side=sensor.goal_side))  # type: ignore[attr-defined]
+
+    def step(self, commands: Mapping[int, Command] | None = None) -> list[Event]:
+        """Advance one control tick (``control_dt``); returns the events of this tick.
+
+        ``commands`` maps robot ids to new commands; robots not named keep theirs.
+        """
+        if commands:
+            for robot_id, command in commands.items():
+                self.set_command(robot_id, command)
+        first_event = len(self.events)
+        flat = self._snapshot  # replaced by a fresh read after the step
+        self._kick(flat)
+        self._drive(flat)
+        self._clamp_ball(flat)
+        self._write_bodies(flat)
+        self._tick_start = self.time
+        step = self.space.step
+        dt = self.physics_dt
+        for self._substep in range(self.substeps):
+            step(dt)
+        self.tick += 1
+        self.time = self.tick * self.control_dt
+        self._snapshot = self._read_bodies()
+        self._check_finite(self._snapshot)
+        return self.events[first_event:]
+
+    def run(self, duration: float, commands: Mapping[int, Command] | None = None) -> None:
+        """Step for ``duration`` seconds holding ``commands``."""
+        if commands:
+            for robot_id, command in commands.items():
+                self.set_command(robot_id, command)
+        for _ in range(int(round(duration / self.control_dt))):
+            self.step()
