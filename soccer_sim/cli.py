@@ -13,7 +13,6 @@ from .errors import ConfigError, SimulationError
 # parser and sets ``handler`` (a function ``args -> exit status``).
 COMMAND_MODULES = (
     "soccer_sim.commands.field",
-    "soccer_sim.commands.demo",
 )
 
 
