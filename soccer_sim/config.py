@@ -19,6 +19,14 @@ Model = TypeVar("Model", bound=BaseModel)
 KeyPath = tuple[str | int, ...]
 
 
+class SpecValueError(ValueError):
+    """A cross-field check that failed, naming the key (relative to its model) at fault."""
+
+    def __init__(self, key_path: KeyPath, message: str) -> None:
+        super().__init__(message)
+        self.key_path = key_path
+
+
 class Spec(BaseModel):
     """Base for every user-facing spec: frozen, unknown keys rejected."""
 
@@ -129,6 +137,9 @@ def _first_error(exc: ValidationError, located: _Located, file: str,
     # pydantic puts union-branch and function names in loc; keep real keys only.
     loc: KeyPath = tuple(p for p in error["loc"] if isinstance(p, int)
                          or not _is_internal_loc(str(p)))
+    cause = (error.get("ctx") or {}).get("error")
+    if isinstance(cause, SpecValueError):
+        loc = (*loc, *cause.key_path)
     path = (*prefix, *loc)
     kind = error["type"]
     if kind == "extra_forbidden":
@@ -136,20 +147,20 @@ def _first_error(exc: ValidationError, located: _Located, file: str,
         position = located.key_position(path)
     elif kind == "missing":
         message = "required key is missing"
-        position = located.value_position(path[:-1])
+        position = located.key_position(path[:-1])
     else:
         message = error["msg"]
         if message.startswith("Value error, "):
             message = message[len("Value error, "):]
         position = located.value_position(path)
-    line, col = position if position else (None, None)
+    line, col = position if position else (1, 1)
     return ConfigError(message, file=file, line=line, column=col, key_path=_dotted(path))
 
 
 def _is_internal_loc(part: str) -> bool:
-    return part.startswith(("function-", "tagged-union", "list[", "tuple[", "dict["))\
-        or part in {"float", "int", "str", "bool", "none", "literal"} \
-        or "[" in part and part.endswith("]")
+    return (part.startswith(("function-", "tagged-union", "list[", "tuple[", "dict["))
+            or part in {"float", "int", "str", "bool", "none", "literal"}
+            or ("[" in part and part.endswith("]")))
 
 
 def load_spec(model: type[Model], path: str | Path) -> Model:

@@ -14,7 +14,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from .config import Spec, load_spec
+from .config import Spec, SpecValueError, load_spec
 from .resources import resolve
 
 Vec2 = tuple[float, float]
@@ -131,12 +131,13 @@ class FieldSpec(Spec):
     @model_validator(mode="after")
     def _check_geometry(self) -> FieldSpec:
         if self.goal is not None and self.goal.width >= self.width - 2 * self.corner_cut:
-            raise ValueError("goal.width must leave wall between the goal and the corners")
+            raise SpecValueError(("goal", "width"),
+                                 "must leave wall between the goal and the corners")
         if 2 * self.corner_cut >= min(self.length, self.width):
-            raise ValueError("corner_cut is too large for the field")
-        for obstacle in self.obstacles:
+            raise SpecValueError(("corner_cut",), "is too large for the field")
+        for i, obstacle in enumerate(self.obstacles):
             if not self.contains(obstacle.center):
-                raise ValueError(f"obstacle at {obstacle.center} is outside the field")
+                raise SpecValueError(("obstacles", i, "center"), "is outside the field")
         return self
 
     @cached_property

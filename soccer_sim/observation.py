@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -94,7 +95,7 @@ class Observation:
     robot_spec: RobotSpec  # this robot's limits
     control_dt: float  # s, time until the next tick
     target: PointTarget | None = None  # the drill's scripted target, if any
-    extras: dict[str, object] = field(default_factory=dict)  # referee info etc.
+    extras: dict[str, object] = dataclass_field(default_factory=dict)  # referee info etc.
 
     @property
     def teammates(self) -> tuple[RobotState, ...]:

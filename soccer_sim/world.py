@@ -17,7 +17,7 @@ import hashlib
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, cast
 
 import numpy as np
 import pymunk
@@ -77,7 +77,7 @@ class _Robot:
     """A robot's bodies, joints and drive state (internal to World)."""
 
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
-                 "v", "omega", "target", "kick_request", "limits")
+                 "v", "omega", "target", "kick_request", "limits", "rows", "anchored")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
@@ -94,6 +94,8 @@ class _Robot:
         self.kick_request = 0.0
         # (max speed, max turn rate) and the per-tick ramp steps, set by World
         self.limits = (spec.max_speed, spec.max_turn_rate, 0.0, 0.0)
+        self.rows = (0, 0)  # offsets of (robot, control body) records in the snapshot
+        self.anchored = False  # pivot anchor away from the control body's centre
 
 
 class World:
@@ -121,14 +123,15 @@ class World:
         self.field = field
         self.physics_dt = physics_dt
         self.control_dt = control_dt
-        self.substeps = int(round(substeps))
+        self.substeps = round(substeps)
         self.seed = seed
         self.rng = np.random.default_rng(seed)
         self.time = 0.0
         self.tick = 0
         self.events: list[Event] = []
         self._robots: list[_Robot] = []
-        self._step_index = 0
+        self._tick_start = 0.0  # s, time at the start of the tick being stepped
+        self._substep = 0  # physics step within that tick
         self._ball_speed_max = field.ball.max_speed
 
         space = pymunk.Space(threaded=False)
@@ -289,13 +292,17 @@ class World:
         self._at_ball = row_of[self.ball_body.id] * _STRIDE
         self._at_robot = [row_of[r.body.id] * _STRIDE for r in self._robots]
         self._at_control = [row_of[r.control.id] * _STRIDE for r in self._robots]
+        for robot, at, at_control in zip(self._robots, self._at_robot, self._at_control,
+                                         strict=True):
+            robot.rows = (at, at_control)
 
     # ------------------------------------------------------------------ state
     def _read_bodies(self) -> list[float]:
         """Every body's record, flat, in pymunk's native order (one C call)."""
         self._read.clear()
         batch.get_space_bodies(self.space, _FIELDS, self._read)
-        return memoryview(self._read.float_buf()).cast("d").tolist()
+        values = memoryview(self._read.float_buf()).cast("d").tolist()
+        return cast(list[float], values)
 
     def _check_finite(self, flat: list[float]) -> None:
         # NaN and inf survive a sum, so one sum checks every number at once.
@@ -386,27 +393,27 @@ class World:
 
         ``f`` is the flat snapshot, edited in place before it is written back.
         """
-        dt = self.control_dt
         lead_time = 0.5 * self.physics_dt  # half a physics step: see module doc
         cos, sin = math.cos, math.sin
         for robot in self._robots:
-            v_goal, w_goal = robot.target.v, robot.target.omega
+            target = robot.target
             v_max, w_max, dv, dw = robot.limits
-            v_goal = v_max if v_goal > v_max else (-v_max if v_goal < -v_max else v_goal)
-            w_goal = w_max if w_goal > w_max else (-w_max if w_goal < -w_max else w_goal)
+            v_goal = min(max(target.v, -v_max), v_max)
+            w_goal = min(max(target.omega, -w_max), w_max)
             v, w = robot.v, robot.omega
             v += min(max(v_goal - v, -dv), dv)
             w += min(max(w_goal - w, -dw), dw)
             robot.v, robot.omega = v, w
-            a = self._at_robot[robot.id]
+            a, c = robot.rows
             x, y, theta = f[a + _POS], f[a + _POS + 1], f[a + _ANGLE]
-            c = self._at_control[robot.id]
-            f[c + _ANGLE] = 0.0
             if -_STRAIGHT_OMEGA < w < _STRAIGHT_OMEGA:
+                f[c + _ANGLE] = 0.0
                 f[c + _POS], f[c + _POS + 1] = x, y
                 f[c + _VEL], f[c + _VEL + 1] = v * cos(theta), v * sin(theta)
                 f[c + _ANGVEL] = 0.0
-                robot.pivot.anchor_a = (0.0, 0.0)
+                if robot.anchored:
+                    robot.pivot.anchor_a = (0.0, 0.0)
+                    robot.anchored = False
                 continue
             # Spin the control body about the centre of the arc; the robot is pinned to
             # the point of it that leads the robot by half a physics step, so that each
@@ -415,10 +422,12 @@ class World:
             dx, dy = radius * sin(theta), -radius * cos(theta)  # centre -> robot
             lead = w * lead_time
             cl, sl = cos(lead), sin(lead)
+            f[c + _ANGLE] = 0.0
             f[c + _POS], f[c + _POS + 1] = x - dx, y - dy
             f[c + _VEL], f[c + _VEL + 1] = 0.0, 0.0
             f[c + _ANGVEL] = w
             robot.pivot.anchor_a = (dx * cl - dy * sl, dx * sl + dy * cl)
+            robot.anchored = True
 
     def _clamp_ball(self, f: list[float]) -> None:
         a = self._at_ball + _VEL
@@ -526,7 +535,8 @@ class World:
         self._tick_start = self.time
         step = self.space.step
         dt = self.physics_dt
-        for self._substep in range(self.substeps):
+        for substep in range(self.substeps):
+            self._substep = substep  # read by the goal-sensor callback to time events
             step(dt)
         self.tick += 1
         self.time = self.tick * self.control_dt
@@ -539,5 +549,5 @@ class World:
         if commands:
             for robot_id, command in commands.items():
                 self.set_command(robot_id, command)
-        for _ in range(int(round(duration / self.control_dt))):
+        for _ in range(round(duration / self.control_dt)):
             self.step()

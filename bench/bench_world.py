@@ -1,0 +1,109 @@
+"""World speed against a bare ``space.step`` loop of the same scene, measured in one run.
+
+    python bench/bench_world.py [--seconds 20] [--repeats 3]
+
+For ``vss`` 3 v 3 and ``ssl`` 6 v 6, robots get a new (v, ω) every control tick
+(60 Hz) and physics runs at 240 Hz. The bare loop steps the same Space, robots
+driving on arcs set once, with no Python work between steps: that is the floor
+this simulator is measured against.
+Prints simulated seconds per wall second for both and their cost ratio.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+from soccer_sim import Command, World, load_field
+
+
+def build(field_name: str, per_team: int) -> World:
+    field = load_field(field_name)
+    world = World(field, physics_dt=1 / 240, control_dt=1 / 60, seed=0)
+    x0, y0, x1, y1 = field.bounds
+    for team, sign in (("blue", -1.0), ("yellow", 1.0)):
+        for i in range(per_team):
+            y = y0 + (i + 1) * (y1 - y0) / (per_team + 1)
+            world.add_robot(team, (sign * 0.3 * (x1 - x0) / 2, y, 0.0 if sign < 0 else math.pi))
+    world.place_ball(field.center, (0.6 * field.ball.max_speed, 0.2 * field.ball.max_speed))
+    return world
+
+
+def commands(world: World, ticks: int) -> list[dict[int, Command]]:
+    spec = world.field.robot
+    out = []
+    for k in range(ticks):
+        out.append({i: Command(spec.max_speed * math.sin(0.01 * k + i),
+                               spec.max_turn_rate * 0.5 * math.sin(0.023 * k + 2 * i))
+                    for i in world.robot_ids})
+    return out
+
+
+def time_world(world: World, plan: list[dict[int, Command]]) -> float:
+    step = world.step
+    start = time.perf_counter()
+    for tick_commands in plan:
+        step(tick_commands)
+    return time.perf_counter() - start
+
+
+def time_bare(world: World, first: dict[int, Command], physics_steps: int) -> float:
+    # One tick sets every control body moving on its arc; after that pymunk alone
+    # keeps the robots driving, so the bare loop carries the same physics load.
+    world.step(first)
+    step, dt = world.space.step, world.physics_dt
+    start = time.perf_counter()
+    for _ in range(physics_steps):
+        step(dt)
+    return time.perf_counter() - start
+
+
+def time_physics_inside(world: World, plan: list[dict[int, Command]]) -> float:
+    """Seconds spent in ``space.step`` while the World runs ``plan``: the same scene's
+    physics, contacts and all, without the World's Python work around it."""
+    inner = world.space.step
+    spent = 0.0
+
+    def timed_step(dt: float) -> None:
+        nonlocal spent
+        start = time.perf_counter()
+        inner(dt)
+        spent += time.perf_counter() - start
+
+    world.space.step = timed_step  # type: ignore[method-assign]
+    for tick_commands in plan:
+        world.step(tick_commands)
+    return spent
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per run")
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    print("x real = simulated seconds per wall second (higher is faster); cost = world/baseline")
+    print(f"{'scene':<10}{'world':>8}{'physics':>9}{'bare':>8}{'cost/physics':>14}"
+          f"{'cost/bare':>11}{'us/tick':>9}")
+    for field_name, per_team in (("vss", 3), ("ssl", 6)):
+        ticks = int(args.seconds * 60)
+        best = {"world": math.inf, "physics": math.inf, "bare": math.inf}
+        for _ in range(args.repeats):
+            world = build(field_name, per_team)
+            plan = commands(world, ticks)
+            best["world"] = min(best["world"], time_world(world, plan))
+            best["physics"] = min(best["physics"],
+                                  time_physics_inside(build(field_name, per_team), plan))
+            bare = build(field_name, per_team)
+            best["bare"] = min(best["bare"], time_bare(bare, plan[0], ticks * bare.substeps))
+        x = {k: args.seconds / v for k, v in best.items()}
+        print(f"{field_name + f' {per_team}v{per_team}':<10}{x['world']:>8.0f}"
+              f"{x['physics']:>9.0f}{x['bare']:>8.0f}"
+              f"{best['world'] / best['physics']:>14.2f}{best['world'] / best['bare']:>11.2f}"
+              f"{best['world'] / ticks * 1e6:>9.1f}")
+    print("physics: space.step time inside the same World run (same contacts);"
+          " bare: the same scene stepped alone, robots on arcs set once")
+
+
+if __name__ == "__main__":
+    main()
