@@ -13,15 +13,23 @@ instead of being driven through it.
 from __future__ import annotations
 
 import array
+import functools
 import hashlib
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Literal, cast
 
 import numpy as np
 import pymunk
 import pymunk.batch as batch
+
+try:  # pymunk's own setter is this one C call behind Python checks; call it directly
+    from pymunk._chipmunk_cffi import lib as _chipmunk
+
+    _set_pivot_anchor_a = _chipmunk.cpPivotJointSetAnchorA
+except (ImportError, AttributeError):  # pragma: no cover - other pymunk builds
+    _set_pivot_anchor_a = None
 
 from .errors import SimulationError
 from .field import GRAVITY, FieldSpec, RobotSpec
@@ -77,7 +85,8 @@ class _Robot:
     """A robot's bodies, joints and drive state (internal to World)."""
 
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
-                 "v", "omega", "target", "kick_request", "limits", "rows", "anchored")
+                 "v", "omega", "target", "kick_request", "limits", "rows", "anchored",
+                 "set_anchor")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
@@ -96,6 +105,11 @@ class _Robot:
         self.limits = (spec.max_speed, spec.max_turn_rate, 0.0, 0.0)
         self.rows = (0, 0)  # offsets of (robot, control body) records in the snapshot
         self.anchored = False  # pivot anchor away from the control body's centre
+        self.set_anchor: Callable[[tuple[float, float]], None]
+        if _set_pivot_anchor_a is not None:
+            self.set_anchor = functools.partial(_set_pivot_anchor_a, pivot._constraint)
+        else:  # pragma: no cover
+            self.set_anchor = lambda anchor: setattr(pivot, "anchor_a", anchor)
 
 
 class World:
@@ -398,11 +412,14 @@ class World:
         for robot in self._robots:
             target = robot.target
             v_max, w_max, dv, dw = robot.limits
-            v_goal = min(max(target.v, -v_max), v_max)
-            w_goal = min(max(target.omega, -w_max), w_max)
             v, w = robot.v, robot.omega
-            v += min(max(v_goal - v, -dv), dv)
-            w += min(max(w_goal - w, -dw), dw)
+            # clamp the command to the limits, then ramp toward it (hot loop: no min/max)
+            goal = target.v
+            goal = v_max if goal > v_max else (-v_max if goal < -v_max else goal)
+            v = goal if -dv <= goal - v <= dv else (v + dv if goal > v else v - dv)
+            goal = target.omega
+            goal = w_max if goal > w_max else (-w_max if goal < -w_max else goal)
+            w = goal if -dw <= goal - w <= dw else (w + dw if goal > w else w - dw)
             robot.v, robot.omega = v, w
             a, c = robot.rows
             x, y, theta = f[a + _POS], f[a + _POS + 1], f[a + _ANGLE]
@@ -412,7 +429,7 @@ class World:
                 f[c + _VEL], f[c + _VEL + 1] = v * cos(theta), v * sin(theta)
                 f[c + _ANGVEL] = 0.0
                 if robot.anchored:
-                    robot.pivot.anchor_a = (0.0, 0.0)
+                    robot.set_anchor((0.0, 0.0))
                     robot.anchored = False
                 continue
             # Spin the control body about the centre of the arc; the robot is pinned to
@@ -426,7 +443,7 @@ class World:
             f[c + _POS], f[c + _POS + 1] = x - dx, y - dy
             f[c + _VEL], f[c + _VEL + 1] = 0.0, 0.0
             f[c + _ANGVEL] = w
-            robot.pivot.anchor_a = (dx * cl - dy * sl, dx * sl + dy * cl)
+            robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
             robot.anchored = True
 
     def _clamp_ball(self, f: list[float]) -> None:
