@@ -1,0 +1,466 @@
+"""The default match AI: a striker, a goalkeeper, defenders and support attackers.
+
+One :class:`TeamAI` drives one robot; its role comes from the robot's index in
+its team (``observation.extras["team_index"]``, set by the match) unless a
+``role`` is given: index 0 striker, 1 goalkeeper, 2 support (a second
+attacker), 3 defender, then support and defender in turn.
+
+Every role moves with the interception law of ``controllers.pursuit_law``:
+the turn rate is the line-of-sight rate λ' toward a (moving) aim point plus a
+feedback on the heading error, ω = λ' + k·wrap(λ − θ). The aim point moves
+with the ball, so λ' carries the ball's velocity. Robots drive either end
+first (VSS robots are symmetric) except when pushing with a kicker.
+
+- Striker: aims at a point behind the ball on the ball–goal line; when it gets
+  there lined up it pushes (or kicks, where robots have a kicker) through the
+  ball toward the goal. If it is on the wrong side of the ball it goes around
+  it via a point beside the ball instead of pushing it back.
+- Goalkeeper: stays on a line just in front of its goal, at the y where the
+  ball will cross (extrapolated, bounced off the side walls) or following the
+  ball's y, within the goal mouth; it clears a slow ball out of its area.
+- Defender: holds a point between the ball and its goal; clears when the ball
+  is in its half and it is nearer the ball than the striker.
+- Support: waits ahead of the ball on the far side; attacks when it is the
+  attacker nearest the ball.
+- Every role backs off for a moment when it has been blocked (commanded to
+  move but not moving), so robots do not jam forever.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from soccer_sim.observation import Command, Observation
+
+from .pursuit_law import line_of_sight, pursuit_turn_rate
+
+ROLES = ("striker", "goalkeeper", "defender", "support")
+
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
+_HALF_PI = 0.5 * math.pi
+_GAIN = 10.0  # 1/s, heading feedback k (k·dt well below 1 at 60 Hz)
+_REVERSE_HYST = 0.35  # rad, hysteresis on switching driving direction
+_BLOCKED_TIME = 0.5  # s commanding motion without moving before backing off
+_BACKOFF_TIME = 0.3  # s
+_SCRUM_TIME = 1.5  # s the ball may sit still next to a field player before it steps back
+
+
+def role_for_index(index: int) -> str:
+    """The default role of a team's robot ``index``."""
+    if index < 2:
+        return ROLES[index]
+    return "support" if index % 2 == 0 else "defender"
+
+
+def _wrap(a: float) -> float:
+    return (a + _PI) % _TWO_PI - _PI
+
+
+class TeamAI:
+    """One robot of the default AI team (see the module docstring)."""
+
+    name = "default_ai"
+
+    def __init__(self, role: str | None = None, gain: float = _GAIN) -> None:
+        if role is not None and role not in ROLES:
+            raise ValueError(f"unknown role {role!r} (known: {', '.join(ROLES)})")
+        self.fixed_role = role
+        self.role = role or "striker"
+        self.gain = gain  # 1/s, heading feedback of the pursuit law
+        self.last_telemetry: dict[str, object] = {}
+        self._rng = np.random.default_rng(0)
+
+    # ----------------------------------------------------------------- setup
+    def reset(self, observation: Observation, *, seed: int = 0) -> None:
+        """Read the team layout and field geometry for this match."""
+        ex = observation.extras
+        index = int(ex.get("team_index", 0))  # type: ignore[call-overload]
+        self.role = self.fixed_role or role_for_index(index)
+        team_ids = ex.get("team_ids", (observation.me.id,))
+        self.team_ids: tuple[int, ...] = tuple(team_ids)  # type: ignore[arg-type]
+        self.team_roles = {rid: role_for_index(k) for k, rid in enumerate(self.team_ids)}
+        f = observation.field
+        spec = observation.robot_spec
+        x0, y0, x1, y1 = f.bounds
+        self.bounds = (x0, y0, x1, y1)
+        self.cy = f.center[1]
+        self.cx = f.center[0]
+        self.length = f.length
+        attack = ex.get("attack_side", "right")
+        self.dir = 1.0 if attack == "right" else -1.0  # +x if we attack the right goal
+        self.goal_x = x1 if attack == "right" else x0  # the goal we attack
+        self.own_x = x0 if attack == "right" else x1
+        goal = f.goal
+        self.goal_w = goal.width if goal is not None else f.width / 3
+        area = f.markings.goal_area
+        self.area = area if area is not None else (0.1 * f.length, 0.5 * f.width)
+        self.half = spec.size / 2
+        self.radius = spec.radius
+        self.ball_r = f.ball.radius
+        self.v_max = spec.max_speed
+        self.w_max = spec.max_turn_rate
+        self.accel = spec.max_accel
+        self.kick_speed = spec.kicker.max_speed if spec.kicker is not None else 0.0
+        self.reverse = False
+        self._rng = np.random.default_rng(seed)
+        self._aim = self._new_aim()
+        self._aim_xy = (self.goal_x, self.cy)
+        self._aim_until = -1.0
+        self._blocked_since = -1.0
+        self._backoff_until = -1.0
+        self._backoff_v = 0.0
+        self._last_ball = observation.ball.position
+        self._ball_anchor = observation.ball.position
+        self._anchor_time = observation.time
+        self._keeper_on_line = False
+        self._clearing = False
+
+    def _new_aim(self) -> float:
+        """An aim point's y offset inside the goal mouth (seeded)."""
+        return float(self._rng.uniform(-0.25, 0.25)) * self.goal_w
+
+    # ------------------------------------------------------------ primitives
+    def _drive_to(self, me_x: float, me_y: float, me_vx: float, me_vy: float, theta: float,
+                  tx: float, ty: float, tvx: float, tvy: float, v_cap: float,
+                  reverse_ok: bool = True, stop: bool = True) -> tuple[float, float]:
+        """Pursuit-law drive toward a moving point; returns (v, ω).
+
+        With ``stop`` the speed falls off so the robot arrives at rest; otherwise
+        it drives through at ``v_cap``.
+        """
+        los = line_of_sight((me_x, me_y), (me_vx, me_vy), (tx, ty), (tvx, tvy))
+        err = _wrap(los.angle - theta)
+        if reverse_ok:
+            limit = _HALF_PI + (_REVERSE_HYST if self.reverse else -_REVERSE_HYST)
+            self.reverse = abs(err) > limit
+        else:
+            self.reverse = False
+        heading = theta
+        if self.reverse:
+            err = _wrap(err + _PI)
+            heading = theta + _PI  # the back is the front when driving backwards
+        omega, _ = pursuit_turn_rate(heading, los, self.gain, self.w_max)
+        c = math.cos(err)
+        align = c * c if c > 0 else 0.0
+        if stop:
+            # Brake so as to stop at the point: v ≤ sqrt(2·a·d), plus the point's own speed.
+            v_cap = min(v_cap, math.sqrt(2.0 * 0.6 * self.accel * los.distance)
+                        + math.hypot(tvx, tvy))
+        v = v_cap * align
+        return (-v if self.reverse else v), omega
+
+    def _avoid(self, obs: Observation, tx: float, ty: float) -> tuple[float, float]:
+        """Detour past the nearest robot that stands on the way to (tx, ty).
+
+        The robots are grown by our radius (the robot becomes a point, as in the
+        paper's obstacle section); a blocker near the straight path gives a way
+        point beside it, on the side of the path it leaves more room on.
+        """
+        me = obs.me
+        x, y = me.x, me.y
+        dx, dy = tx - x, ty - y
+        dist = math.hypot(dx, dy)
+        if dist < 1e-6:
+            return tx, ty
+        ux, uy = dx / dist, dy / dist
+        reach = min(dist, 0.3)
+        grown = 2.0 * self.radius + 0.01
+        best_t = math.inf
+        way = (tx, ty)
+        for r in obs.robots:
+            if r.id == me.id:
+                continue
+            ox, oy = r.x - x, r.y - y
+            t = ox * ux + oy * uy
+            if t <= 0.0 or t > reach or t >= best_t:
+                continue
+            side = -ox * uy + oy * ux  # the blocker's offset from the path (left > 0)
+            if abs(side) >= grown:
+                continue
+            best_t = t
+            turn = -1.0 if side > 0 else 1.0  # pass on the side away from it
+            way = (r.x - uy * turn * (grown + 0.02), r.y + ux * turn * (grown + 0.02))
+        if best_t == math.inf:
+            return tx, ty
+        return self._clamp_in(way[0], way[1], self.half + 0.005)
+
+    def _near_wall(self, x: float, y: float, gap: float) -> bool:
+        x0, y0, x1, y1 = self.bounds
+        return x - x0 < gap or x1 - x < gap or y - y0 < gap or y1 - y < gap
+
+    def _clamp_in(self, x: float, y: float, margin: float) -> tuple[float, float]:
+        x0, y0, x1, y1 = self.bounds
+        x = min(max(x, x0 + margin), x1 - margin)
+        y = min(max(y, y0 + margin), y1 - margin)
+        return x, y
+
+    def _attack(self, obs: Observation, aim_x: float, aim_y: float) -> tuple[float, float, float]:
+        """Get behind the ball on the ball–aim line and push through it: (v, ω, kick)."""
+        me, ball = obs.me, obs.ball
+        x, y, th = me.x, me.y, me.theta
+        bx, by, bvx, bvy = ball.x, ball.y, ball.vx, ball.vy
+        d_ball = math.hypot(bx - x, by - y)
+        # Lead the ball by the time it takes to get there (capped): where it will be.
+        lead = min(d_ball / self.v_max, 0.5)
+        px, py = self._clamp_in(bx + bvx * lead, by + bvy * lead, self.ball_r)
+        ux, uy = aim_x - px, aim_y - py
+        n = math.hypot(ux, uy) or 1.0
+        ux, uy = ux / n, uy / n
+        rx, ry = x - px, y - py
+        along = rx * ux + ry * uy  # < 0: robot is behind the ball (good side)
+        perp = -rx * uy + ry * ux
+        behind = self.half + self.ball_r + 0.015
+        kicker = self.kick_speed > 0
+        heading = th + _PI if (self.reverse and not kicker) else th
+        facing = math.cos(heading) * ux + math.sin(heading) * uy
+        kick = 0.0
+        if d_ball < 1.3 * self.half + self.ball_r + 0.01 and facing < 0.6 \
+                and self._near_wall(bx, by, self.ball_r + 0.08):
+            # The ball is against our side by a wall, where we cannot get behind it:
+            # spin so that our corner sweeps it toward the aim (the VSS "spin kick").
+            cx, cy = bx - x, by - y
+            turn = 1.0 if cx * uy - cy * ux > 0 else -1.0
+            self.last_telemetry = {"mode": "spin"}
+            return 0.0, turn * self.w_max, 0.0
+        if along < -0.5 * self.half and abs(perp) < 0.6 * self.half and facing > 0.85:
+            # Lined up behind the ball: push through it toward the aim.
+            tx, ty = px + ux * 0.2, py + uy * 0.2
+            v, w = self._drive_to(x, y, me.vx, me.vy, th, tx, ty, bvx, bvy, self.v_max,
+                                  reverse_ok=not kicker, stop=False)
+            if kicker and d_ball < self.half + self.ball_r + 0.03 and facing > 0.95:
+                kick = self.kick_speed
+            self.last_telemetry = {"mode": "push"}
+            return v, w, kick
+        if along < -0.3 * behind or (abs(perp) > behind + self.radius + 0.02 and along < behind):
+            tx, ty = px - ux * behind, py - uy * behind
+            mode = "behind"
+        else:
+            # On the wrong side: pass the ball on the side the robot is already on.
+            side = 1.0 if perp >= 0 else -1.0
+            clear = self.radius + self.ball_r + 0.03
+            tx = px - ux * behind * 0.7 - uy * side * clear
+            ty = py - uy * behind * 0.7 + ux * side * clear
+            mode = "around"
+        tx, ty = self._clamp_in(tx, ty, self.half + 0.005)
+        tx, ty = self._avoid(obs, tx, ty)
+        v, w = self._drive_to(x, y, me.vx, me.vy, th, tx, ty, bvx, bvy, self.v_max,
+                              reverse_ok=True, stop=False)
+        d_t = math.hypot(tx - x, ty - y)
+        if d_t < 0.12:
+            # Slow down near the waypoint so the turn onto the ball–goal line is tight.
+            v *= max(0.35, d_t / 0.12)
+        self.last_telemetry = {"mode": mode}
+        return v, w, kick
+
+    def _hold(self, obs: Observation, tx: float, ty: float) -> tuple[float, float]:
+        """Go to a point and wait there facing the ball."""
+        me = obs.me
+        d = math.hypot(tx - me.x, ty - me.y)
+        if d < 0.02:
+            want = math.atan2(obs.ball.y - me.y, obs.ball.x - me.x)
+            err = _wrap(want - me.theta)
+            if abs(err) > _HALF_PI:
+                err = _wrap(err + _PI)
+            return 0.0, max(-self.w_max, min(self.w_max, 8.0 * err))
+        tx, ty = self._avoid(obs, tx, ty)
+        return self._drive_to(me.x, me.y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0, self.v_max)
+
+    # ----------------------------------------------------------------- roles
+    def _striker(self, obs: Observation) -> tuple[float, float, float]:
+        if obs.time >= self._aim_until:
+            self._aim_xy = self._choose_aim(obs)
+            self._aim_until = obs.time + 0.1
+        return self._attack(obs, *self._aim_xy)
+
+    def _choose_aim(self, obs: Observation) -> tuple[float, float]:
+        """The aim point whose path from the ball is clearest of other robots.
+
+        Shots at a few points of the goal mouth first; if every one is blocked,
+        a dribble past the blocker toward one side of the field.
+        """
+        bx, by = obs.ball.x, obs.ball.y
+        gx = self.goal_x + self.dir * 0.05
+        w = self.goal_w
+        cy = self.cy
+        others = [(r.x, r.y) for r in obs.robots if r.id != obs.me.id]
+        free = self.radius + self.ball_r + 0.01
+        best, best_gap = (gx, cy + self._aim), -1.0
+        for ay in (cy + self._aim, cy - 0.3 * w, cy + 0.3 * w):
+            gap = self._path_gap(bx, by, gx, ay, others)
+            if gap > best_gap + 1e-6:
+                best, best_gap = (gx, ay), gap
+        if best_gap >= free:
+            return best
+        half_w = 0.5 * (self.bounds[3] - self.bounds[1])
+        ahead = bx + self.dir * 0.25 * self.length
+        for ay in (cy + 0.55 * half_w, cy - 0.55 * half_w):
+            gap = self._path_gap(bx, by, ahead, ay, others)
+            if gap > best_gap + 0.02:
+                best, best_gap = (ahead, ay), gap
+        return best
+
+    @staticmethod
+    def _path_gap(x0: float, y0: float, x1: float, y1: float,
+                  points: list[tuple[float, float]]) -> float:
+        """Smallest distance from the segment (x0, y0)-(x1, y1) to any point ahead on it."""
+        dx, dy = x1 - x0, y1 - y0
+        seg2 = dx * dx + dy * dy or 1e-12
+        gap = math.inf
+        for px, py in points:
+            t = ((px - x0) * dx + (py - y0) * dy) / seg2
+            if t <= 0.0:
+                continue  # behind the ball: not in the way
+            if t > 1.0:
+                t = 1.0
+            ex, ey = x0 + t * dx - px, y0 + t * dy - py
+            d = ex * ex + ey * ey
+            if d < gap:
+                gap = d
+        return math.sqrt(gap) if gap < math.inf else 10.0
+
+    def _goalkeeper(self, obs: Observation) -> tuple[float, float, float]:
+        me, ball = obs.me, obs.ball
+        d = self.dir
+        x_line = self.own_x + d * (self.half + 0.02)
+        bx, by, bvx, bvy = ball.x, ball.y, ball.vx, ball.vy
+        depth, width = self.area
+        in_area = ((bx - self.own_x) * d < depth + self.ball_r
+                   and abs(by - self.cy) < width / 2)
+        slow = bvx * bvx + bvy * bvy < 0.5 * 0.5
+        if in_area and (slow or self._clearing) and (bx - x_line) * d > -self.ball_r:
+            # A loose ball in the area: clear it out, away from the goal mouth.
+            self._clearing = True
+            self._keeper_on_line = False
+            side = 1.0 if by >= self.cy else -1.0
+            v, w, k = self._attack(obs, bx + d * 0.5, by + side * 0.3)
+            self.last_telemetry = {"mode": "clear"}
+            return v, w, k
+        self._clearing = False
+        y0, y1 = self.bounds[1] + self.ball_r, self.bounds[3] - self.ball_r
+        if bvx * d < -0.05 and (bx - x_line) * d > 0:
+            # Coming at us: where will it cross the keeper's line (bounced off the walls)?
+            t = (x_line - bx) / bvx
+            y_hit = by + bvy * t
+            span = y1 - y0
+            m = (y_hit - y0) % (2 * span)
+            y_t = y0 + (m if m <= span else 2 * span - m)
+        else:
+            y_t = self.cy + 0.85 * (by - self.cy)
+        lim = self.goal_w / 2 - 1.0 * self.half
+        y_t = min(max(y_t, self.cy - lim), self.cy + lim)
+        x, y, th = me.x, me.y, me.theta
+        off = abs(x - x_line)
+        self._keeper_on_line = off < (0.04 if self._keeper_on_line else 0.02)
+        if not self._keeper_on_line:
+            v, w = self._drive_to(x, y, me.vx, me.vy, th, x_line, y_t, 0.0, 0.0, self.v_max)
+            self.last_telemetry = {"mode": "to_line"}
+            return v, w, 0.0
+        # On the line: face along it (either end) and slide to y_t, steering back
+        # onto the line with a small heading offset.
+        s = 1.0 if math.sin(th) >= 0 else -1.0  # which end points to +y
+        dy = y_t - y
+        v = max(-self.v_max, min(self.v_max, 12.0 * dy)) * s
+        # heading that points the moving end a little toward the line
+        drift = max(-0.5, min(0.5, 8.0 * (x_line - x)))
+        want = s * _HALF_PI - drift * (1.0 if v * s >= 0 else -1.0) * s
+        err = _wrap(want - th)
+        w = max(-self.w_max, min(self.w_max, 10.0 * err))
+        self.last_telemetry = {"mode": "line"}
+        return v, w, 0.0
+
+    def _nearest_is_me(self, obs: Observation, roles: tuple[str, ...]) -> bool:
+        """Am I nearer the ball than every teammate playing one of ``roles``?"""
+        bx, by = obs.ball.x, obs.ball.y
+        me = obs.me
+        mine = math.hypot(me.x - bx, me.y - by)
+        for r in obs.robots:
+            if r.id != me.id and self.team_roles.get(r.id) in roles \
+                    and math.hypot(r.x - bx, r.y - by) < mine:
+                return False
+        return True
+
+    def _defender(self, obs: Observation) -> tuple[float, float, float]:
+        ball = obs.ball
+        d = self.dir
+        own_half = (ball.x - self.cx) * d < 0.1 * self.length
+        if own_half and self._nearest_is_me(obs, ("striker", "support")):
+            v, w, k = self._attack(obs, self.goal_x, self.cy)
+            self.last_telemetry = {"mode": "clear"}
+            return v, w, k
+        ox = self.own_x
+        gx, gy = ball.x - ox, ball.y - self.cy
+        dist = math.hypot(gx, gy) or 1.0
+        keep = min(max(0.4 * dist, 0.17 * self.length), 0.3 * self.length)
+        tx, ty = ox + gx / dist * keep, self.cy + gy / dist * keep
+        tx, ty = self._clamp_in(tx, ty, self.radius + 0.01)
+        v, w = self._hold(obs, tx, ty)
+        self.last_telemetry = {"mode": "guard"}
+        return v, w, 0.0
+
+    def _support(self, obs: Observation) -> tuple[float, float, float]:
+        if self._nearest_is_me(obs, ("striker", "support")):
+            return self._striker(obs)
+        ball = obs.ball
+        d = self.dir
+        side = -1.0 if ball.y >= self.cy else 1.0
+        tx = ball.x + d * 0.2 * self.length
+        ty = self.cy + side * 0.25 * (self.bounds[3] - self.bounds[1])
+        tx, ty = self._clamp_in(tx, ty, self.radius + 0.05)
+        v, w = self._hold(obs, tx, ty)
+        self.last_telemetry = {"mode": "support"}
+        return v, w, 0.0
+
+    # ------------------------------------------------------------------- act
+    def act(self, observation: Observation) -> Command:
+        """This tick's command for the robot's role."""
+        obs = observation
+        t = obs.time
+        ball = obs.ball
+        lx, ly = self._last_ball
+        if (ball.x - lx) ** 2 + (ball.y - ly) ** 2 > 0.01:
+            # The referee moved the ball (a restart): new aim, forget any blockage.
+            self._aim = self._new_aim()
+            self._aim_until = -1.0
+            self._blocked_since = -1.0
+            self._backoff_until = -1.0
+        self._last_ball = (ball.x, ball.y)
+        if t < self._backoff_until:
+            return Command(self._backoff_v, 0.0)
+        me = obs.me
+        ax, ay = self._ball_anchor
+        if (ball.x - ax) ** 2 + (ball.y - ay) ** 2 > 0.04 * 0.04:
+            self._ball_anchor = (ball.x, ball.y)
+            self._anchor_time = t
+        elif t - self._anchor_time > _SCRUM_TIME and self.role != "goalkeeper" \
+                and (me.x - ball.x) ** 2 + (me.y - ball.y) ** 2 < 0.15 * 0.15:
+            # A scrum: the ball has not moved for a while with us on it. Step back
+            # (away from the ball) and let the others or a new approach free it.
+            self._anchor_time = t
+            away = math.cos(me.theta) * (me.x - ball.x) + math.sin(me.theta) * (me.y - ball.y)
+            self._backoff_v = 0.6 * self.v_max if away > 0 else -0.6 * self.v_max
+            self._backoff_until = t + 2 * _BACKOFF_TIME
+            return Command(self._backoff_v, 0.0)
+        role = self.role
+        if role == "striker":
+            v, w, kick = self._striker(obs)
+        elif role == "goalkeeper":
+            v, w, kick = self._goalkeeper(obs)
+        elif role == "defender":
+            v, w, kick = self._defender(obs)
+        else:
+            v, w, kick = self._support(obs)
+        if abs(v) > 0.3 and me.vx * me.vx + me.vy * me.vy < 0.08 * 0.08:
+            if self._blocked_since < 0:
+                self._blocked_since = t
+            elif t - self._blocked_since > _BLOCKED_TIME:
+                # Blocked (by a robot, a wall, the ball in a corner): back off briefly.
+                self._blocked_since = -1.0
+                self._backoff_until = t + _BACKOFF_TIME
+                self._backoff_v = -0.5 * self.v_max if v > 0 else 0.5 * self.v_max
+                return Command(self._backoff_v, 0.0)
+        else:
+            self._blocked_since = -1.0
+        return Command(v, w, kick)

@@ -1,0 +1,148 @@
+"""``soccer-sim match``: watch, play or run headless a match on a field with goals."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from ..errors import ConfigError
+from ..match import DEFAULT_DURATION, Match, MatchSpec, parse_robot_ref
+
+
+def register(sub: Any) -> None:
+    """Add the ``match`` subcommand."""
+    p = sub.add_parser("match", help="play a match (window, keyboard, or headless)",
+                       description="Play a match. With a display it opens a window; "
+                       "without one (or with --headless) it runs as fast as it can and "
+                       "prints the result.")
+    p.add_argument("--field", default="vss", help="field name or YAML path (default vss)")
+    p.add_argument("--team-size", type=int, default=3, metavar="N",
+                   help="robots per team (default 3)")
+    p.add_argument("--blue", default="default_ai", metavar="CTRL",
+                   help="blue team's controller (default default_ai)")
+    p.add_argument("--yellow", default="default_ai", metavar="CTRL",
+                   help="yellow team's controller (default default_ai)")
+    p.add_argument("--duration", type=float, default=DEFAULT_DURATION, metavar="S",
+                   help=f"match length in simulated seconds (default {DEFAULT_DURATION:g})")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--human", nargs="?", const="blue:0", default=None, metavar="TEAM:N",
+                   help="drive one robot with the keyboard (default blue:0)")
+    p.add_argument("--headless", action="store_true", help="no window, even with a display")
+    p.add_argument("--speed", type=float, default=1.0, metavar="X",
+                   help="playback speed in the window (default 1)")
+    p.add_argument("--record", metavar="FILE", help="record the match to FILE (.npz)")
+    p.add_argument("--gif", metavar="FILE", help="write an animated GIF of the match")
+    p.add_argument("--gif-fps", type=float, default=15.0, metavar="FPS",
+                   help="GIF frame rate (default 15)")
+    p.add_argument("--stuck-time", type=float, default=10.0, metavar="S",
+                   help="seconds without ball progress before a free ball (default 10)")
+    p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    p.set_defaults(handler=run)
+
+
+def _spec(args: argparse.Namespace) -> MatchSpec:
+    from pydantic import ValidationError
+
+    from controllers import REGISTRY, UnknownController
+
+    for team in ("blue", "yellow"):
+        name = getattr(args, team)
+        if name not in REGISTRY:
+            raise UnknownController(name)
+    try:
+        spec = MatchSpec(field=args.field, team_size=args.team_size, blue=args.blue,
+                         yellow=args.yellow, duration=args.duration, seed=args.seed,
+                         stuck_time=args.stuck_time)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        key = ".".join(str(p) for p in err["loc"])
+        raise ConfigError(err["msg"], key_path=key) from None
+    spec.load_field()  # a bad field name fails here, as a ConfigError
+    return spec
+
+
+def _use_window(args: argparse.Namespace) -> bool:
+    if args.headless:
+        return False
+    from ..render import display_available
+    return display_available()
+
+
+def run(args: argparse.Namespace) -> int:
+    """Play the match; print its result."""
+    spec = _spec(args)
+    if args.speed <= 0:
+        raise ConfigError("--speed must be positive", key_path="speed")
+    if args.gif_fps <= 0:
+        raise ConfigError("--gif-fps must be positive", key_path="gif_fps")
+    human = parse_robot_ref(args.human, spec.team_size) if args.human else None
+    if _use_window(args):
+        result = _run_window(spec, args, human)
+    else:
+        if human is not None:
+            print("soccer-sim: no display: --human needs a window; playing AI only",
+                  file=sys.stderr)
+        result = _run_headless(spec, args)
+    if result is None:
+        return 0
+    if args.json:
+        print(json.dumps(result.to_dict()))
+    else:
+        print(result.summary())
+    return 0
+
+
+def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
+    from ..replay import Recorder
+
+    match = Match(spec)
+    recorder = Recorder(match) if args.record else None
+    if args.gif:
+        from ..render.match_window import record_gif_of_match
+        result, gif = record_gif_of_match(match, args.gif, fps=args.gif_fps)
+        if not args.json:
+            print(f"wrote {gif}", file=sys.stderr)
+    else:
+        result = match.run()
+    if recorder is not None:
+        path = recorder.save(args.record)
+        if not args.json:
+            print(f"recorded {recorder.ticks} ticks to {path}", file=sys.stderr)
+    return result
+
+
+def _run_window(spec: MatchSpec, args: argparse.Namespace,
+                human: tuple[str, int] | None) -> Any:
+    from ..render.match_window import GifWriter, MatchWindow
+    from ..replay import Recorder
+
+    recorders: list[Recorder] = []
+    gifs: list[GifWriter] = []
+
+    def record(match: Match) -> Recorder:
+        recorders.append(Recorder(match))
+        return recorders[-1]
+
+    def gif_factory(match: Match) -> GifWriter:
+        world = match.world
+        gifs.append(GifWriter(match.field, [world.robot_team(i) for i in world.robot_ids],
+                              [world.robot_spec(i) for i in world.robot_ids],
+                              fps=args.gif_fps, control_dt=world.control_dt))
+        return gifs[-1]
+
+    window = MatchWindow(lambda: Match(spec), human=human, speed=args.speed,
+                         record=record if args.record else None,
+                         gif_factory=gif_factory if args.gif else None)
+    try:
+        match = window.run()
+    finally:
+        window.close()
+    # Only the last match (after any R restarts) is kept.
+    if recorders:
+        path = recorders[-1].save(args.record)
+        print(f"recorded {recorders[-1].ticks} ticks to {path}", file=sys.stderr)
+    if gifs and gifs[-1].frames:
+        print(f"wrote {gifs[-1].save(args.gif)}", file=sys.stderr)
+    return match.result()

@@ -1,0 +1,426 @@
+"""The match window (watch or play with the keyboard), replay playback and GIFs.
+
+Built on :class:`soccer_sim.render.Renderer`. The window loops never read the
+keyboard state from pygame directly: they keep the set of held keys from
+KEYDOWN/KEYUP events, so synthetic events posted in a test drive them exactly
+like real keys, and the keyboard controller only ever sees key names.
+
+Match window keys: arrows (or WASD) drive the selected robot, Tab selects the
+next robot of the human's team, Space pauses, N steps one tick while paused,
+R restarts, + / - change speed, Esc quits. Replay window: Space pauses,
+Left/Right seek 1 s (Shift: 5 s), , / . step one tick, Home/End, + / -, Esc.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+import pygame
+
+from ..field import FieldSpec, RobotSpec
+from ..world import WorldState
+from .overlays import Circle, Hud, Overlay
+from .renderer import Renderer
+
+if TYPE_CHECKING:
+    from ..match import Match, MatchResult
+    from ..replay import Recorder, Recording
+
+DEFAULT_SIZE = (900, 700)  # px, window
+SPEEDS = (0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)  # playback speed steps
+_MAX_TICKS_PER_FRAME = 64  # a slow frame never makes the sim run away
+
+HELP_MATCH = "arrows drive  Tab robot  Space pause  N step  R restart  +/- speed  Esc quit"
+HELP_REPLAY = "Space pause  Left/Right seek  , . step  Home/End  +/- speed  Esc quit"
+
+
+def _speed_step(speed: float, up: bool) -> float:
+    """The next playback speed up or down the ladder."""
+    if up:
+        return next((s for s in SPEEDS if s > speed + 1e-9), SPEEDS[-1])
+    return next((s for s in reversed(SPEEDS) if s < speed - 1e-9), SPEEDS[0])
+
+
+def match_hud(score: dict[str, int], time: float, duration: float,
+              controllers: dict[str, str], *, selected: str | None = None,
+              speed: float = 1.0, paused: bool = False, finished: bool = False) -> list[str]:
+    """The HUD's lines: score, clock, controllers, selected robot, state."""
+    lines = [f"BLUE {score['blue']} - {score['yellow']} YELLOW",
+             f"{time:6.1f} / {duration:.0f} s   x{speed:g}",
+             f"blue: {controllers['blue']}   yellow: {controllers['yellow']}"]
+    if selected:
+        lines.append(f"you: {selected}")
+    if finished:
+        lines.append("FULL TIME  (R restart, Esc quit)")
+    elif paused:
+        lines.append("PAUSED  (N step, Space resume)")
+    return lines
+
+
+class GifWriter:
+    """Collects frames every ``1/fps`` s of match time and writes an animated GIF."""
+
+    def __init__(self, field: FieldSpec, teams: Sequence[str], specs: Sequence[RobotSpec],
+                 *, fps: float, control_dt: float, size: tuple[int, int] = (480, 400)) -> None:
+        if fps <= 0:
+            raise ValueError("GIF fps must be positive")
+        self.renderer = Renderer(field, size=size, mode="rgb_array")
+        self.teams = list(teams)
+        self.specs = list(specs)
+        self.fps = fps
+        self.every = max(1, round(1.0 / (fps * control_dt)))  # ticks between frames
+        self.frames: list[Any] = []
+
+    def add(self, state: WorldState, hud: Sequence[str] = ()) -> None:
+        """Draw one frame now."""
+        from PIL import Image
+
+        overlays: list[Overlay] = [Hud(list(hud), size=16)] if hud else []
+        self.renderer.draw(state, self.teams, specs=self.specs, overlays=overlays)
+        self.frames.append(Image.fromarray(self.renderer.rgb_array(), "RGB"))
+
+    def offer(self, tick: int, state: WorldState, hud: Sequence[str] = ()) -> None:
+        """Draw a frame if ``tick`` falls on the GIF's frame rate."""
+        if tick % self.every == 0:
+            self.add(state, hud)
+
+    def save(self, path: str | Path) -> Path:
+        """Write the GIF (one shared palette keeps it small and flicker-free)."""
+        if not self.frames:
+            raise ValueError("no frames to write")
+        from PIL import Image
+
+        out = Path(path)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        palette = self.frames[0].quantize(colors=128, method=Image.Quantize.MEDIANCUT)
+        frames = [f.quantize(palette=palette, dither=Image.Dither.NONE) for f in self.frames]
+        # The real frame interval (whole ticks per frame), in GIF's 10 ms units.
+        frame_ms = max(20, round(1000.0 / self.fps / 10) * 10)
+        frames[0].save(out, save_all=True, append_images=frames[1:], duration=frame_ms,
+                       loop=0, optimize=False, disposal=1)
+        return out
+
+
+def record_gif_of_match(match: Match, path: str | Path, fps: float = 15.0,
+                        size: tuple[int, int] = (480, 400)) -> tuple[MatchResult, Path]:
+    """Play ``match`` headless to the end, capturing a GIF; returns (result, path)."""
+    import time as _time
+
+    world = match.world
+    writer = GifWriter(match.field, [world.robot_team(i) for i in world.robot_ids],
+                       [world.robot_spec(i) for i in world.robot_ids], fps=fps,
+                       control_dt=world.control_dt, size=size)
+    names = match.result().controllers
+
+    def hud() -> list[str]:
+        return match_hud(match.score, match.time, match.spec.duration, names)[:2]
+
+    writer.add(match.state(), hud())
+    start = _time.perf_counter()
+    while not match.finished:
+        match.step()
+        writer.offer(world.tick, match.state(), hud())
+    match.wall_time += _time.perf_counter() - start
+    return match.result(), writer.save(path)
+
+
+class MatchWindow:
+    """Shows a match live and lets a human drive one robot.
+
+    ``make_match`` builds a fresh match (used at start and on R); ``human`` is
+    (team, index) of the robot the keyboard drives first, or None to watch.
+    """
+
+    def __init__(self, make_match: Callable[[], Match], *,
+                 human: tuple[str, int] | None = None, speed: float = 1.0,
+                 size: tuple[int, int] = DEFAULT_SIZE, fps: float = 60.0,
+                 record: Callable[[Match], Recorder] | None = None,
+                 gif_factory: Callable[[Match], GifWriter] | None = None) -> None:
+        from controllers.keyboard import KeyboardController
+
+        self.make_match = make_match
+        self.human = human
+        self.speed = speed
+        self.fps = fps
+        self.record = record
+        self.gif_factory = gif_factory
+        self.keyboard = KeyboardController()
+        self.held: set[str] = set()
+        self.paused = False
+        self.quit = False
+        self.frames = 0
+        pygame.display.init()  # the event queue needs it even without a window
+        self.match = self._new_match()
+        self.renderer = Renderer(self.match.field, size=size, mode="human",
+                                 title="soccer-sim match")
+
+    # ----------------------------------------------------------------- setup
+    def _new_match(self) -> Match:
+        match = self.make_match()
+        self.recorder = self.record(match) if self.record else None
+        self.gif = self.gif_factory(match) if self.gif_factory else None
+        if self.gif is not None:
+            self.gif.add(match.state(), self._hud(match)[:2])
+        self._ai = list(match.controllers)
+        self.selected: int | None = None
+        if self.human is not None:
+            team, index = self.human
+            self.selected = match.teams[team][index]
+            match.set_controller(self.selected, self.keyboard)
+        self._sim_due = match.time
+        return match
+
+    def restart(self) -> None:
+        """Start the match again from its kickoff (R)."""
+        self.match = self._new_match()
+
+    def select_next(self) -> None:
+        """Hand the keyboard to the next robot of the human's team (Tab)."""
+        if self.selected is None or self.human is None:
+            return
+        match = self.match
+        team = self.human[0]
+        ids = match.teams[team]
+        old = self.selected
+        new = ids[(ids.index(old) + 1) % len(ids)]
+        match.controllers[old] = self._ai[old]
+        self.selected = new
+        match.controllers[new] = self.keyboard
+
+    # ---------------------------------------------------------------- events
+    def handle(self, event: Any) -> None:
+        """React to one pygame event."""
+        if event.type == pygame.QUIT:
+            self.quit = True
+        elif event.type == pygame.KEYDOWN:
+            name = pygame.key.name(event.key)
+            self.held.add(name)
+            key = event.key
+            if key == pygame.K_ESCAPE:
+                self.quit = True
+            elif key == pygame.K_SPACE:
+                self.paused = not self.paused
+            elif key == pygame.K_n and self.paused:
+                self._tick()
+            elif key == pygame.K_r:
+                self.restart()
+            elif key == pygame.K_TAB:
+                self.select_next()
+            elif key in (pygame.K_PLUS, pygame.K_EQUALS, pygame.K_KP_PLUS):
+                self.speed = _speed_step(self.speed, True)
+            elif key in (pygame.K_MINUS, pygame.K_KP_MINUS):
+                self.speed = _speed_step(self.speed, False)
+        elif event.type == pygame.KEYUP:
+            self.held.discard(pygame.key.name(event.key))
+
+    # ------------------------------------------------------------------ loop
+    def _tick(self) -> None:
+        match = self.match
+        if match.finished:
+            return
+        self.keyboard.set_keys(self.held)
+        match.step()
+        if self.gif is not None:
+            self.gif.offer(match.world.tick, match.state(), self._hud(match)[:2])
+
+    def _hud(self, match: Match) -> list[str]:
+        selected = None
+        if self.human is not None and getattr(self, "selected", None) is not None:
+            team = self.human[0]
+            k = match.teams[team].index(self.selected)  # type: ignore[arg-type]
+            selected = f"{team} robot {k} (id {self.selected})"
+        return match_hud(match.score, match.time, match.spec.duration,
+                         match.result().controllers, selected=selected, speed=self.speed,
+                         paused=self.paused, finished=match.finished)
+
+    def advance(self, dt: float) -> int:
+        """Play the ticks due after ``dt`` s of real time; returns how many ran."""
+        match = self.match
+        if self.paused or match.finished:
+            self._sim_due = match.time
+            return 0
+        self._sim_due += dt * self.speed
+        ran = 0
+        while match.time + 1e-9 < self._sim_due and not match.finished \
+                and ran < _MAX_TICKS_PER_FRAME:
+            self._tick()
+            ran += 1
+        if ran == _MAX_TICKS_PER_FRAME:
+            self._sim_due = match.time  # we cannot keep up: slow down, don't queue up
+        return ran
+
+    def draw(self) -> None:
+        """Draw the current frame (and show it, in a window)."""
+        match = self.match
+        world = match.world
+        overlays: list[Overlay] = []
+        if self.selected is not None:
+            s = world.robot_state(self.selected)
+            overlays.append(Circle((s.x, s.y), world.robot_spec(self.selected).radius * 1.6,
+                                   (255, 255, 255), 2))
+        overlays.append(Hud(self._hud(match), size=20))
+        overlays.append(Hud([HELP_MATCH], corner="bottomleft", size=16))
+        self.renderer.draw(match.state(), [world.robot_team(i) for i in world.robot_ids],
+                           specs=[world.robot_spec(i) for i in world.robot_ids],
+                           overlays=overlays)
+        self.renderer.present()
+
+    def run(self, max_frames: int | None = None, realtime: bool = True) -> Match:
+        """The window loop; returns the last match. ``realtime=False`` advances
+        exactly one frame period per frame (tests), instead of the wall clock."""
+        import time as _time
+
+        clock = pygame.time.Clock()
+        period = 1.0 / self.fps
+        while not self.quit:
+            for event in pygame.event.get():
+                self.handle(event)
+            if self.quit:
+                break
+            dt = clock.tick(self.fps) / 1000.0 if realtime else period
+            match, start = self.match, _time.perf_counter()
+            self.advance(min(dt, 0.1))
+            self.draw()
+            if match is self.match:  # real time spent on this match, drawing included
+                match.wall_time += dt if realtime else _time.perf_counter() - start
+            self.frames += 1
+            if max_frames is not None and self.frames >= max_frames:
+                break
+        return self.match
+
+    def close(self) -> None:
+        """Close the window."""
+        self.renderer.close()
+
+
+class ReplayWindow:
+    """Plays a recording back from its stored states, with pause and seek."""
+
+    def __init__(self, recording: Recording, *, speed: float = 1.0,
+                 size: tuple[int, int] = DEFAULT_SIZE, fps: float = 60.0) -> None:
+        from ..field import load_field
+
+        self.rec = recording
+        self.spec = recording.spec
+        self.field = load_field(self.spec.field)
+        self.teams = recording.teams
+        self.speed = speed
+        self.fps = fps
+        self.paused = False
+        self.quit = False
+        self.frames = 0
+        self.position = 0.0  # in ticks (fractional while playing)
+        self.held_shift = False
+        dt = recording.times[1] - recording.times[0] if recording.ticks else self.spec.control_dt
+        self.control_dt = float(dt)
+        names: dict[str, list[str]] = {"blue": [], "yellow": []}
+        for r in recording.meta["robots"]:
+            names[r["team"]].append(r["controller"])
+        self.controllers = {team: ",".join(sorted(set(v))) or "?" for team, v in names.items()}
+        pygame.display.init()
+        self.renderer = Renderer(self.field, size=size, mode="human", title="soccer-sim replay")
+
+    @property
+    def tick(self) -> int:
+        """The tick shown now."""
+        return max(0, min(self.rec.ticks, math.floor(self.position + 1e-9)))
+
+    def seek(self, ticks: float) -> None:
+        """Move by ``ticks`` (negative: back), clamped to the recording."""
+        self.position = max(0.0, min(float(self.rec.ticks), self.position + ticks))
+
+    def handle(self, event: Any) -> None:
+        """React to one pygame event."""
+        if event.type == pygame.QUIT:
+            self.quit = True
+        elif event.type == pygame.KEYDOWN:
+            key = event.key
+            mods = getattr(event, "mod", 0)
+            one_s = 1.0 / self.control_dt
+            jump = 5 * one_s if mods & pygame.KMOD_SHIFT else one_s
+            if key == pygame.K_ESCAPE:
+                self.quit = True
+            elif key == pygame.K_SPACE:
+                self.paused = not self.paused
+            elif key == pygame.K_RIGHT:
+                self.seek(jump)
+            elif key == pygame.K_LEFT:
+                self.seek(-jump)
+            elif key == pygame.K_PERIOD:
+                self.paused = True
+                self.position = float(self.tick)
+                self.seek(1)
+            elif key == pygame.K_COMMA:
+                self.paused = True
+                self.position = float(self.tick)
+                self.seek(-1)
+            elif key == pygame.K_HOME:
+                self.position = 0.0
+            elif key == pygame.K_END:
+                self.position = float(self.rec.ticks)
+            elif key in (pygame.K_PLUS, pygame.K_EQUALS, pygame.K_KP_PLUS):
+                self.speed = _speed_step(self.speed, True)
+            elif key in (pygame.K_MINUS, pygame.K_KP_MINUS):
+                self.speed = _speed_step(self.speed, False)
+
+    def hud(self) -> list[str]:
+        """The HUD's lines."""
+        k = self.tick
+        lines = match_hud(self.rec.score_at(k), float(self.rec.times[k]), self.spec.duration,
+                          self.controllers, speed=self.speed, paused=self.paused)
+        lines.insert(2, f"replay tick {k} / {self.rec.ticks}")
+        return lines
+
+    def draw(self) -> None:
+        """Draw the current frame."""
+        state = self.rec.state(self.tick)
+        self.renderer.draw(state, self.teams,
+                           overlays=[Hud(self.hud(), size=20),
+                                     Hud([HELP_REPLAY], corner="bottomleft", size=16)])
+        self.renderer.present()
+
+    def run(self, max_frames: int | None = None, realtime: bool = True) -> None:
+        """The playback loop (stays open at the end until Esc)."""
+        clock = pygame.time.Clock()
+        period = 1.0 / self.fps
+        while not self.quit:
+            for event in pygame.event.get():
+                self.handle(event)
+            if self.quit:
+                break
+            dt = clock.tick(self.fps) / 1000.0 if realtime else period
+            if not self.paused:
+                self.seek(min(dt, 0.1) * self.speed / self.control_dt)
+            self.draw()
+            self.frames += 1
+            if max_frames is not None and self.frames >= max_frames:
+                break
+
+    def close(self) -> None:
+        """Close the window."""
+        self.renderer.close()
+
+
+def gif_of_recording(rec: Recording, path: str | Path, fps: float = 15.0,
+                     size: tuple[int, int] = (480, 400)) -> Path:
+    """Write a GIF of a recording from its stored states."""
+    from ..field import load_field
+
+    spec = rec.spec
+    field = load_field(spec.field)
+    dt = float(rec.times[1] - rec.times[0]) if rec.ticks else spec.control_dt
+    writer = GifWriter(field, rec.teams, [field.robot] * len(rec.teams), fps=fps,
+                       control_dt=dt, size=size)
+    names: dict[str, list[str]] = {"blue": [], "yellow": []}
+    for r in rec.meta["robots"]:
+        names[r["team"]].append(r["controller"])
+    controllers = {team: ",".join(sorted(set(v))) for team, v in names.items()}
+    for k in range(0, rec.ticks + 1, writer.every):
+        hud = match_hud(rec.score_at(k), float(rec.times[k]), spec.duration, controllers)[:2]
+        writer.add(rec.state(k), hud)
+    return writer.save(path)

@@ -1,0 +1,84 @@
+"""The default AI on real matches: it beats an idle team and plays itself."""
+
+from __future__ import annotations
+
+import math
+
+from controllers import make_controller
+from controllers.team_ai import TeamAI, role_for_index
+from soccer_sim.match import Match, MatchSpec, play
+
+
+def test_roles_by_team_index() -> None:
+    assert [role_for_index(k) for k in range(5)] == [
+        "striker", "goalkeeper", "support", "defender", "support"]
+    m = Match(MatchSpec(team_size=4))
+    roles = [c.role for c in m.controllers]
+    assert roles == ["striker", "goalkeeper", "support", "defender"] * 2
+    assert isinstance(make_controller("default_ai", role="goalkeeper"), TeamAI)
+
+
+def test_default_ai_beats_idle_over_seeds() -> None:
+    margins = []
+    for seed in range(3):
+        r = play(MatchSpec(blue="default_ai", yellow="idle", duration=30.0, seed=seed))
+        margins.append(r.score["blue"] - r.score["yellow"])
+        assert r.score["yellow"] == 0
+    # Measured: 6, 6 and 2 goals in 30 s; every seed must win by 2 or more.
+    assert min(margins) >= 2, margins
+    # The yellow side wins the same way (the AI is not tied to one end).
+    r = play(MatchSpec(blue="idle", yellow="default_ai", duration=30.0, seed=0))
+    assert r.score["yellow"] - r.score["blue"] >= 2
+
+
+def test_self_play_is_a_real_game() -> None:
+    goals = 0
+    for seed in (1, 2):
+        m = Match(MatchSpec(duration=60.0, seed=seed))
+        ball_path = 0.0
+        last = m.world.ball_state().position
+        still_since, longest_still = 0.0, 0.0
+        start = m.state().robots[:, :2].copy()
+        far = [0.0] * len(m.world.robot_ids)
+        while not m.finished:
+            m.step()
+            if m.world.tick % 60 == 0:
+                now = m.state().robots[:, :2]
+                far = [max(f, float(math.dist(a, b))) for f, a, b in zip(far, start, now,
+                                                                        strict=True)]
+            b = m.world.ball_state().position
+            step = math.hypot(b[0] - last[0], b[1] - last[1])
+            if step < 0.3:  # not a referee restart
+                ball_path += step
+            if step > 1e-4:
+                still_since = m.time
+            longest_still = max(longest_still, m.time - still_since)
+            last = b
+        goals += m.score["blue"] + m.score["yellow"]
+        # The ball travels (metres, on a 1.5 m field) and never sits dead for long.
+        assert ball_path > 10.0, ball_path
+        assert longest_still < m.spec.stuck_time + 1.0
+        # Every robot, keepers included, gets somewhere during the match.
+        assert min(far) > 0.1, far
+    assert goals >= 1
+
+
+def test_goalkeeper_blocks_shots() -> None:
+    # Only the yellow keeper plays (default AI); everyone else stands still.
+    saved = 0
+    for shot_y, vy in ((0.15, -0.05), (-0.12, 0.02), (0.0, 0.1)):
+        m = Match(MatchSpec(blue="idle", yellow="idle", duration=5.0, seed=0),
+                  controllers={4: TeamAI()})
+        assert m.teams["yellow"][1] == 4 and m.controllers[4].role == "goalkeeper"
+        x1 = m.field.bounds[2]
+        for _ in range(30):  # let it settle on its line
+            m.step()
+        m.world.place_ball((x1 - 0.6, shot_y), (1.5, vy))
+        # Unblocked, the ball would cross the line inside the mouth.
+        assert m.field.goal is not None
+        assert abs(shot_y + vy * 0.6 / 1.5) < m.field.goal.width / 2 - 0.03
+        for _ in range(90):
+            m.step()
+        saved += m.score["blue"] == 0
+        assert m.world.robot_state(4).x > x1 - 0.2  # it stayed home to do it
+    assert saved == 3
