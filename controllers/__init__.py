@@ -5,12 +5,22 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from .avoidance import PursuitAvoid
 from .base import Controller, telemetry
+from .heading import HeadingRegulation
+from .keyboard import KeyboardController
+from .pure_pursuit import PurePursuit
 from .simple import Constant, Idle
+from .team_ai import TeamAI
 
 REGISTRY: dict[str, Callable[..., Controller]] = {
     "idle": Idle,
     "constant": Constant,
+    "pure_pursuit": PurePursuit,
+    "heading_regulation": HeadingRegulation,
+    "pursuit_avoid": PursuitAvoid,
+    "default_ai": TeamAI,
+    "keyboard": KeyboardController,
 }
 
 

@@ -13,6 +13,11 @@ from .errors import ConfigError, SimulationError
 # parser and sets ``handler`` (a function ``args -> exit status``).
 COMMAND_MODULES = (
     "soccer_sim.commands.field",
+    "soccer_sim.commands.demo",
+    "soccer_sim.commands.drill",
+    "soccer_sim.commands.paper",
+    "soccer_sim.commands.match",
+    "soccer_sim.commands.replay",
 )
 
 

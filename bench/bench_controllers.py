@@ -1,0 +1,102 @@
+"""µs per ``act`` call of each pursuit controller, on observations from real drill runs.
+
+Prints, measured in the same run: the cost of building one Observation
+(``world.observe``, the baseline every controller pays), each controller's
+``act`` (targets: pure pursuit <= 10 µs, avoidance <= 100 µs) and the one-off
+cost of the avoidance grid in ``reset``.
+
+    python bench/bench_controllers.py
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any
+
+from controllers import make_controller
+from soccer_sim.drill import Drill, Trace, load_drill, run_drill
+from soccer_sim.observation import Observation, PointTarget
+from soccer_sim.world import World
+
+
+def observations(drill: Drill) -> tuple[list[Observation], float]:
+    """The observations of one run of the drill (one per tick), and µs per ``world.observe``."""
+    seen: list[Observation] = []
+    worlds: list[World] = []
+
+    def record(world: World, point: PointTarget | None, trace: Trace) -> None:
+        if not worlds:
+            worlds.append(world)
+        seen.append(world.observe(world.robot_ids[0], target=point))
+
+    run_drill(drill, on_tick=record)
+    world = worlds[0]
+    target = seen[-1].target
+    me = world.robot_ids[0]
+    per = best_of(lambda: world.observe(me, target=target), 2000)
+    return seen, per
+
+
+def best_of(fn: Callable[[], Any], n: int, repeat: int = 5) -> float:
+    """µs per call, best of ``repeat`` batches of ``n`` calls."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            fn()
+        best = min(best, (time.perf_counter() - t0) / n)
+    return best * 1e6
+
+
+def time_act(name: str, drill: Drill, obs: list[Observation], **params: Any) -> float:
+    """µs per act over the recorded observations (controller reset once, as in a drill)."""
+    ctrl = make_controller(name, speed=drill.spec.robot.speed, **params)
+    ctrl.reset(obs[0])
+    best = float("inf")
+    for _ in range(5):
+        ctrl.reset(obs[0])
+        t0 = time.perf_counter()
+        for o in obs:
+            ctrl.act(o)
+        best = min(best, (time.perf_counter() - t0) / len(obs))
+    return best * 1e6
+
+
+def main() -> None:
+    line = load_drill("paper_line")
+    obstacles = load_drill("paper_obstacles")
+    obs_line, observe_us = observations(line)
+    obs_obst, _ = observations(obstacles)
+    print(f"baseline: world.observe                 {observe_us:8.2f} µs per call")
+    rows = [
+        ("pure_pursuit", line, obs_line, {}),
+        ("heading_regulation", line, obs_line, {}),
+        ("pursuit_avoid (no obstacles)", line, obs_line, {}),
+        ("pursuit_avoid (Fig. 7 scene)", obstacles, obs_obst,
+         dict(obstacles.spec.controller_params)),
+    ]
+    for label, drill, obs, params in rows:
+        name = label.split()[0]
+        us = time_act(name, drill, obs, **params)
+        print(f"{label:<32s} act {us:8.2f} µs per call  ({us / observe_us:5.2f} x observe, "
+              f"{len(obs)} ticks)")
+    ctrl = make_controller("pursuit_avoid", **dict(obstacles.spec.controller_params))
+    t0 = time.perf_counter()
+    for _ in range(5):
+        ctrl._grid_key = None  # type: ignore[attr-defined]
+        ctrl.reset(obs_obst[0])
+    grid_us = (time.perf_counter() - t0) / 5 * 1e6
+    grid = ctrl.grid  # type: ignore[attr-defined]
+    print(f"pursuit_avoid reset (grid {grid.nx}x{grid.ny} cells) {grid_us:10.1f} µs once per drill")
+    modes: dict[str, int] = {}
+    ctrl.reset(obs_obst[0])
+    for o in obs_obst:
+        ctrl.act(o)
+        mode = ctrl.last_telemetry["mode"]  # type: ignore[attr-defined]
+        modes[mode] = modes.get(mode, 0) + 1
+    print(f"  ticks per mode in the Fig. 7 scene: {modes}")
+
+
+if __name__ == "__main__":
+    main()

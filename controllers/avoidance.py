@@ -1,0 +1,135 @@
+"""Pursuit with obstacle avoidance: the two modes of Belkhouche & Belkhouche (2004), §VI.
+
+Once per episode (``reset``) every obstacle is enclosed in its circle C_i, grown
+by the robot radius (plus ``margin``) to B_i, and the field is decomposed into
+labelled cells (:mod:`controllers.cells`). Each tick the Euler look-ahead of
+eq. 24 predicts the next position under pursuit,
+``p⁺ = p + v·h·(cos λ, sin λ)``:
+
+- **tracking mode** when p⁺ lies in an EMPTY cell (and, an extension of the
+  paper, every point of the segment p → p⁺ sampled each half cell does, so a
+  long look-ahead cannot step over a thin obstacle), or when the target itself
+  is closer than p⁺ and the straight segment to it misses every B_i: the
+  pursuit law ω = λ' + k·wrap(λ − θ);
+- **avoidance mode** otherwise: p⁺ falls in a full or mixed cell e_f, and an
+  angle λ~ is used instead of λ.
+
+How λ~ ("the closest free cell to e_f") is chosen. The robot can reach, in one
+look-ahead step, the points of the circle of radius v·h around it; e_f is the
+cell where that circle meets the pursuit direction λ. Candidates are
+λ~ = λ ± k·Δ (k = 1, 2, …, up to ±180°, Δ = ``angle_step``); the distance
+from e_f along that circle grows with k, so the closest free cell is the one of
+the first k whose p⁺(λ~) passes the same freeness test as tracking mode. If
+both λ + kΔ and λ − kΔ pass, the one nearer the robot's current heading wins
+(less turning; on an exact tie, the counter-clockwise one). Measured against
+centre-to-centre distance between cells this choice is exact up to one cell.
+The robot then steers onto λ~ in one tick: ω = wrap(λ~ − θ)/dt, clamped.
+If no candidate passes, the mode is "blocked" and the robot keeps pursuing.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from soccer_sim.observation import Command, Observation
+
+from .cells import CellGrid, segment_hits_circles
+from .pure_pursuit import drive_speed, los_of
+from .pursuit_law import pursuit_turn_rate, wrap_angle
+
+
+class PursuitAvoid:
+    """Pure pursuit with the paper's cell-decomposition obstacle-avoidance mode.
+
+    Parameters: ``gain`` (1/s) and ``speed`` (m/s, None: the robot's limit) as
+    in pure pursuit; ``cell_size`` (m); ``lookahead`` h (s) of eq. 24, the
+    look-ahead distance being v·h; ``angle_step`` Δ (rad) between candidate
+    λ~; ``margin`` (m) added to the robot radius when growing obstacles.
+    Obstacles are the field's (``observation.field.obstacles``).
+    """
+
+    name = "pursuit_avoid"
+
+    def __init__(self, gain: float = 30.0, speed: float | None = None,
+                 cell_size: float = 0.2, lookahead: float = 0.15,
+                 angle_step: float = math.radians(3.0), margin: float = 0.0) -> None:
+        if cell_size <= 0 or lookahead <= 0 or angle_step <= 0 or margin < 0 or gain < 0:
+            raise ValueError("cell_size, lookahead, angle_step must be > 0; margin, gain >= 0")
+        self.gain = gain
+        self.speed = speed
+        self.cell_size = cell_size  # m
+        self.lookahead = lookahead  # s
+        self.angle_step = angle_step  # rad
+        self.margin = margin  # m
+        self.grid: CellGrid | None = None
+        self._grid_key: tuple[Any, ...] | None = None
+        self.last_telemetry: dict[str, Any] = {}
+
+    def reset(self, observation: Observation, *, seed: int = 0) -> None:
+        """Grow the obstacles and label the cells (once per field and robot size)."""
+        field = observation.field
+        grow = observation.robot_spec.radius + self.margin
+        key = (field.bounds, field.obstacles, grow, self.cell_size)
+        if key != self._grid_key:
+            circles = [(o.center[0], o.center[1], o.radius + grow) for o in field.obstacles]
+            self.grid = CellGrid.build(field.bounds, circles, self.cell_size, wall_margin=grow)
+            self._grid_key = key
+        self.last_telemetry = {}
+
+    def _clear(self, x: float, y: float, nx: float, ny: float) -> bool:
+        assert self.grid is not None
+        return self.grid.segment_free(x, y, nx, ny)
+
+    def act(self, observation: Observation) -> Command:
+        """Tracking mode when the look-ahead step is free, avoidance mode otherwise."""
+        if self.grid is None:
+            self.reset(observation)
+        grid = self.grid
+        assert grid is not None
+        me = observation.me
+        spec = observation.robot_spec
+        v = drive_speed(self.speed, observation)
+        los = los_of(observation)
+        reach = abs(v) * self.lookahead
+        x, y = me.x, me.y
+        lam = los.angle
+        cos, sin = math.cos, math.sin
+        tracking = self._clear(x, y, x + reach * cos(lam), y + reach * sin(lam))
+        if not tracking and los.distance <= reach:
+            tx, ty = x + los.distance * cos(lam), y + los.distance * sin(lam)
+            tracking = not segment_hits_circles(x, y, tx, ty, grid.circles)
+        if tracking:
+            omega, saturated = pursuit_turn_rate(me.theta, los, self.gain, spec.max_turn_rate)
+            self.last_telemetry = {"mode": "pursuit", "los": lam, "los_rate": los.rate,
+                                   "distance": los.distance, "saturated": saturated}
+            return Command(v, omega)
+        chosen = self._avoid_angle(x, y, lam, me.theta, reach)
+        if chosen is None:
+            omega, saturated = pursuit_turn_rate(me.theta, los, self.gain, spec.max_turn_rate)
+            self.last_telemetry = {"mode": "blocked", "los": lam, "los_rate": los.rate,
+                                   "distance": los.distance, "saturated": saturated}
+            return Command(v, omega)
+        omega = wrap_angle(chosen - me.theta) / observation.control_dt
+        limit = spec.max_turn_rate
+        saturated = abs(omega) > limit
+        omega = max(-limit, min(omega, limit))
+        self.last_telemetry = {"mode": "avoid", "los": lam, "los_rate": los.rate,
+                               "distance": los.distance, "saturated": saturated,
+                               "avoid_angle": chosen}
+        return Command(v, omega)
+
+    def _avoid_angle(self, x: float, y: float, lam: float, heading: float,
+                     reach: float) -> float | None:
+        """λ~: the smallest deviation from λ whose look-ahead step is free (see module doc)."""
+        cos, sin = math.cos, math.sin
+        steps = int(math.pi / self.angle_step)
+        for k in range(1, steps + 1):
+            found = []
+            for sign in (1.0, -1.0):
+                a = lam + sign * k * self.angle_step
+                if self._clear(x, y, x + reach * cos(a), y + reach * sin(a)):
+                    found.append(a)
+            if found:
+                return min(found, key=lambda a: abs(wrap_angle(a - heading)))
+        return None

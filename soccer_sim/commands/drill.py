@@ -1,0 +1,218 @@
+"""``soccer-sim drill FILE_OR_NAME``: run a drill, print metrics, draw it."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from ..drill import Drill, DrillResult, Trace, load_drill, run_drill
+from ..observation import PointTarget
+from ..world import World
+
+_GIF_FPS = 25  # frames per second of simulated time in a GIF
+_VIEW_PX = 800  # px, the scene's longer side in a picture
+_GIF_PX = 480  # px, the same in an animation (frames are drawn one by one)
+_MAX_PPM = 400.0  # px/m, zoom limit for tiny scenes
+
+
+def register(sub: Any) -> None:
+    """Add the ``drill`` subcommand."""
+    p = sub.add_parser("drill", help="run a drill (robot vs. scripted target or ball)")
+    p.add_argument("drill", metavar="FILE_OR_NAME", help="a bundled drill name or a YAML path")
+    p.add_argument("--controller", metavar="NAME", help="override the drill's controller")
+    p.add_argument("--seed", type=int, help="seed of the first run (default: the drill's)")
+    p.add_argument("--runs", type=int, default=1, metavar="K",
+                   help="run K times with seeds seed, seed+1, …")
+    p.add_argument("--json", action="store_true", help="one JSON object per run on stdout")
+    p.add_argument("--png", metavar="OUT", help="picture of the (first run's) final frame")
+    p.add_argument("--gif", metavar="OUT", help="animated GIF of the first run")
+    p.set_defaults(handler=run)
+
+
+def summary(result: DrillResult) -> str:
+    """A readable summary of one run."""
+    def num(value: float | None, unit: str, fmt: str = ".3f") -> str:
+        return "-" if value is None else f"{value:{fmt}} {unit}"
+
+    if result.success:
+        assert result.intercept_point is not None
+        x, y = result.intercept_point
+        head = (f"intercepted at t = {result.intercept_time:.4f} s "
+                f"at ({x:.3f}, {y:.3f}) m")
+    else:
+        head = f"no interception within {result.duration:.2f} s"
+    return "\n".join([
+        f"{result.drill} [{result.controller}, seed {result.seed}]: {head}",
+        f"  path length {result.path_length:.3f} m, min distance "
+        f"{result.min_distance:.4f} m",
+        f"  peak |ω| {result.peak_omega:.3f} rad/s, ∫ω² dt {result.omega_sq_integral:.3f} "
+        f"rad²/s, saturated {result.saturated_time:.3f} s",
+        f"  heading regulation ends {num(result.heading_regulation_end, 's')}, "
+        f"avoidance mode {result.avoidance_time:.3f} s",
+    ])
+
+
+def overlays(drill: Drill, trace: Trace, upto: int | None = None) -> list[Any]:
+    """Trails (robot path coloured by mode, target path), the target and the obstacles' B_i."""
+    from ..render import Circle, Cross, Polyline
+
+    n = len(trace.time) if upto is None else upto
+    items: list[Any] = []
+    grow = drill.robot.radius
+    for o in drill.field.obstacles:
+        items.append(Circle(o.center, o.radius + grow, colour=(200, 60, 60), width=1))
+    target = [(float(p[0]), float(p[1])) for p in trace.target[:n]]
+    if len(target) >= 2:
+        items.append(Polyline(target, colour=(230, 140, 20), width=2))
+    # Robot path: one polyline per run of ticks in the same mode.
+    colours = {"avoid": (220, 30, 30), "regulate": (150, 60, 220), "blocked": (0, 0, 0)}
+    start = 0
+    for k in range(1, n + 1):
+        if k == n or trace.mode[k] != trace.mode[start]:
+            pts = [(x, y) for x, y, _ in trace.robot[start:min(k + 1, n)]]
+            if len(pts) >= 2:
+                items.append(Polyline(pts, colour=colours.get(trace.mode[start], (30, 90, 220)),
+                                      width=3))
+            start = k
+    if n and drill.spec.target.kind == "scripted":
+        items.append(Cross(trace.target[n - 1], colour=(230, 140, 20)))
+    return items
+
+
+def _place_final(world: World, result: DrillResult) -> None:
+    """Put the robot where the trace ends (the capture instant may be mid-tick)."""
+    x, y, theta = result.trace.robot[-1]
+    world.place_robot(world.robot_ids[0], (x, y, theta))
+
+
+class _View:
+    """A renderer zoomed on the drill's scene, and the crop of its frames.
+
+    The renderer draws the whole field; the paper's scenes fill a few metres of
+    the 40 m arena, so the surface is drawn at a scale where the scene is about
+    ``_VIEW_PX`` wide and the frame is cropped to the scene's box.
+    """
+
+    def __init__(self, drill: Drill, result: DrillResult, px: int = _VIEW_PX) -> None:
+        from ..render import Renderer
+
+        xs = [p[0] for p in result.trace.robot] + [p[0] for p in result.trace.target]
+        ys = [p[1] for p in result.trace.robot] + [p[1] for p in result.trace.target]
+        for o in drill.field.obstacles:
+            r = o.radius + drill.robot.radius
+            xs += [o.center[0] - r, o.center[0] + r]
+            ys += [o.center[1] - r, o.center[1] + r]
+        fx0, fy0, fx1, fy1 = drill.field.bounds
+        pad = 0.1 * max(max(xs) - min(xs), max(ys) - min(ys), 1.0)
+        self.box = (max(min(xs) - pad, fx0 - 1.0), max(min(ys) - pad, fy0 - 1.0),
+                    min(max(xs) + pad, fx1 + 1.0), min(max(ys) + pad, fy1 + 1.0))
+        span = max(self.box[2] - self.box[0], self.box[3] - self.box[1])
+        ppm = min(px / span, _MAX_PPM)
+        self.renderer = Renderer(drill.field, mode="rgb_array", pixels_per_metre=ppm,
+                                 grid=None)
+        t = self.renderer.transform
+        u0, v0 = t.to_pixel(self.box[0], self.box[3])
+        u1, v1 = t.to_pixel(self.box[2], self.box[1])
+        w, h = self.renderer.size
+        self.crop = (max(u0, 0), max(v0, 0), min(u1, w), min(v1, h))
+        self.show_ball = drill.spec.target.kind == "ball"
+
+    def frame(self, world: World, items: list[Any], lines: list[str]) -> Any:
+        """Draw and crop one frame; returns an (H, W, 3) uint8 array."""
+        from ..render import Text
+
+        label = Text("   ".join(lines), (self.box[0], self.box[3]), colour=(255, 255, 255),
+                     size=18, anchor="topleft")
+        self.renderer.draw_world(world, overlays=[*items, label], show_ball=self.show_ball)
+        u0, v0, u1, v1 = self.crop
+        return self.renderer.rgb_array()[v0:v1, u0:u1]
+
+
+def _hud(result: DrillResult) -> list[str]:
+    if result.success:
+        return [f"{result.drill}: {result.controller}",
+                f"t_f = {result.intercept_time:.3f} s"]
+    return [f"{result.drill}: {result.controller}", "no interception"]
+
+
+def run_with_pictures(drill: Drill, *, seed: int | None, controller: str | None,
+                      png: str | None, gif: str | None) -> DrillResult:
+    """One run, then its final frame and/or an animation (the run is repeated, bit
+    for bit, with a frame hook, so the view can be fitted to the whole path)."""
+    from PIL import Image
+
+    last: dict[str, World] = {}
+    def keep(world: World, point: PointTarget | None, trace: Trace) -> None:
+        last["world"] = world
+
+    result = run_drill(drill, seed=seed, controller=controller, on_tick=keep)
+    world = last.get("world")
+    if world is None:
+        return result
+    if gif:
+        view = _View(drill, result, _GIF_PX)
+        frames: list[Any] = []
+        every = max(1, round(drill.spec.control_rate / _GIF_FPS))
+
+        def on_tick(w: World, point: PointTarget | None, trace: Trace) -> None:
+            last["world"] = w
+            if (w.tick - 1) % every == 0:
+                frames.append(view.frame(w, overlays(drill, trace), [f"t = {w.time:.2f} s"]))
+
+        result = run_drill(drill, seed=seed, controller=controller, on_tick=on_tick)
+        world = last["world"]
+        _place_final(world, result)
+        final = view.frame(world, overlays(drill, result.trace), _hud(result))
+        frames += [final] * _GIF_FPS  # hold the last frame for a second
+        images = [Image.fromarray(f, "RGB") for f in frames]
+        Path(gif).parent.mkdir(parents=True, exist_ok=True)
+        images[0].save(gif, save_all=True, append_images=images[1:],
+                       duration=round(1000 / _GIF_FPS), loop=0)
+    if png:
+        view = _View(drill, result)
+        _place_final(world, result)
+        Path(png).parent.mkdir(parents=True, exist_ok=True)
+        Image.fromarray(view.frame(world, overlays(drill, result.trace), _hud(result)),
+                        "RGB").save(png, format="PNG")
+    return result
+
+
+def _clean(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the drill ``--runs`` times; exit 0 (a missed interception is a result, not an error)."""
+    drill = load_drill(args.drill)
+    if args.controller:
+        from controllers import make_controller
+        make_controller(args.controller)  # an unknown name fails before any run
+    if args.runs < 1:
+        print("soccer-sim drill: error: --runs must be >= 1", file=sys.stderr)
+        return 2
+    first = drill.spec.seed if args.seed is None else args.seed
+    seeds: Sequence[int] = range(first, first + args.runs)
+    for k, seed in enumerate(seeds):
+        draw = k == 0 and (args.png or args.gif)
+        if draw:
+            result = run_with_pictures(drill, seed=seed, controller=args.controller,
+                                       png=args.png, gif=args.gif)
+        else:
+            result = run_drill(drill, seed=seed, controller=args.controller)
+        if args.json:
+            print(json.dumps({k2: _clean(v) for k2, v in result.metrics().items()}),
+                  flush=True)
+        else:
+            print(summary(result))
+    if not args.json:
+        for out in (args.png, args.gif):
+            if out:
+                print(f"wrote {out}")
+    return 0

@@ -1,0 +1,26 @@
+"""``soccer-sim paper [--out DIR]``: reproduce the paper's figures and print a table."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+
+def register(sub: Any) -> None:
+    """Add the ``paper`` subcommand."""
+    p = sub.add_parser("paper", help="reproduce Belkhouche & Belkhouche (2004): figures, table")
+    p.add_argument("--out", metavar="DIR", default="paper_figures",
+                   help="folder for the PNGs (default: ./paper_figures)")
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the paper's scenarios, write the figures, print the comparison."""
+    from ..paper import reproduce, table, write_figures
+
+    rep = reproduce()
+    print(table(rep))
+    print()
+    for path in write_figures(rep, args.out):
+        print(f"wrote {path}")
+    return 0

@@ -1,0 +1,551 @@
+"""Drills: one robot, one target (a scripted point or the real ball), metrics.
+
+A drill is a YAML file (keys and units in ``drills/README.md``). The robot runs
+in the real pymunk :class:`~soccer_sim.world.World`; a scripted target is a
+non-physical :class:`~soccer_sim.observation.PointTarget` handed to the
+controller through ``world.observe(id, target=...)``; a ball target is the
+world's ball, kicked at ``velocity`` at t = 0.
+
+Capture is tested continuously, not only at control ticks: within each tick
+the robot's command is constant, so its path is a known circle arc (or line)
+from the pose at the tick's start, and a scripted target's path is exact. The
+first instant within the tick where the distance is at most the capture
+distance is found by sampling the tick and refining by bisection. For a ball
+(whose motion between ticks is interpolated linearly) capture means touching:
+centre distance <= robot radius + ball radius + ``capture_radius``; for a
+scripted point target it is centre distance <= ``capture_radius``.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+from pydantic import Field, ValidationError
+
+from .config import Spec, load_yaml, validate
+from .errors import ConfigError
+from .field import FieldSpec, ObstacleSpec, RobotSpec, load_field
+from .observation import Command, PointTarget
+from .resources import resolve
+from .world import World
+
+Vec2 = tuple[float, float]
+
+_SAMPLES_PER_TICK = 16  # sub-samples of each tick searched for the closest approach
+
+
+# --------------------------------------------------------------------- specs
+class ScriptedTarget(Spec):
+    """A point target that moves by script and ignores physics (the paper's)."""
+
+    kind: Literal["scripted"] = "scripted"
+    motion: Literal["line", "circle", "random"] = "line"
+    position: Vec2  # m, at t = 0
+    speed: float = Field(ge=0.0)  # m/s, constant
+    heading: float = 0.0  # rad, θ_b0 at t = 0
+    # rad/s: circle: the constant turn rate ω_b; random: the largest |ω| drawn
+    turn_rate: float = 0.0
+    change_interval: float = Field(0.5, gt=0.0)  # s, random: a new turn rate this often
+
+
+class BallTarget(Spec):
+    """The world's real ball, kicked at t = 0; it rolls with friction and bounces."""
+
+    kind: Literal["ball"]
+    position: Vec2  # m
+    velocity: Vec2 = (0.0, 0.0)  # m/s, the kick
+
+
+class DrillRobot(Spec):
+    """The robot's start and, optionally, limits that override the field's robot."""
+
+    pose: tuple[float, float, float]  # x m, y m, heading rad
+    speed: float = 0.0  # m/s, moving at this from t = 0
+    max_speed: float | None = Field(None, gt=0.0)  # m/s
+    max_turn_rate: float | None = Field(None, gt=0.0)  # rad/s
+    max_accel: float | None = Field(None, gt=0.0)  # m/s²
+    max_angular_accel: float | None = Field(None, gt=0.0)  # rad/s²
+    size: float | None = Field(None, gt=0.0)  # m
+    shape: Literal["box", "circle"] | None = None
+
+    def overrides(self) -> dict[str, Any]:
+        """The field robot keys this drill changes."""
+        keys = ("max_speed", "max_turn_rate", "max_accel", "max_angular_accel", "size", "shape")
+        return {k: getattr(self, k) for k in keys if getattr(self, k) is not None}
+
+
+class DrillSpec(Spec):
+    """A whole drill file."""
+
+    name: str = ""  # defaults to the file's stem
+    description: str = ""
+    field: str = "arena"  # bundled field name or path (relative to the drill file)
+    duration: float = Field(gt=0.0)  # s, time limit
+    capture_radius: float = Field(0.01, ge=0.0)  # m
+    control_rate: float = Field(240.0, gt=0.0)  # Hz
+    physics_rate: float = Field(960.0, gt=0.0)  # Hz, a whole multiple of control_rate
+    seed: int = 0  # default seed (random maneuvers, world rng)
+    robot: DrillRobot
+    target: ScriptedTarget | BallTarget
+    controller: str = "pure_pursuit"  # a name in controllers.REGISTRY
+    controller_params: dict[str, Any] = Field(default_factory=dict)  # keyword arguments
+    obstacles: tuple[ObstacleSpec, ...] = ()  # added to the field's (physical too)
+
+
+@dataclass(frozen=True)
+class Drill:
+    """A validated drill: its spec, the field it runs on and the robot it drives."""
+
+    spec: DrillSpec
+    name: str
+    file: str
+    field: FieldSpec  # the field with the drill's obstacles added
+    robot: RobotSpec  # the field's robot with the drill's overrides
+
+
+def _locate(located: Any, path: tuple[str | int, ...]) -> tuple[int | None, int | None]:
+    pos = located.value_position(path)
+    return (pos[0], pos[1]) if pos else (None, None)
+
+
+def load_drill(name_or_path: str | Path) -> Drill:
+    """Load and check a drill by bundled name or path; errors are located ConfigErrors."""
+    path = resolve("drills", name_or_path)
+    data, located = load_yaml(path)
+    return build_drill(data, located, str(path))
+
+
+def build_drill(data: Any, located: Any = None, file: str = "<input>") -> Drill:
+    """Check a drill given as parsed YAML (a mapping); ``file`` names it in errors.
+
+    A relative ``field`` path is looked up beside ``file`` first.
+    """
+    from .config import parse_yaml
+
+    path = Path(file)
+    if located is None:
+        located = parse_yaml("{}", file)[1]
+    if not isinstance(data, Mapping):
+        raise ConfigError("the document must be a mapping of keys", file=file, line=1, column=1)
+    data = dict(data)
+
+    def error(message: str, *key: str | int) -> ConfigError:
+        line, col = _locate(located, key)
+        return ConfigError(message, file=file, line=line, column=col,
+                           key_path=".".join(str(k) for k in key))
+
+    # The target is validated on its own so errors read target.speed, not the
+    # union branch pydantic tried.
+    raw_target = data.get("target")
+    if isinstance(raw_target, Mapping):
+        kind = raw_target.get("kind", "scripted")
+        models: dict[str, type[Spec]] = {"scripted": ScriptedTarget, "ball": BallTarget}
+        model = models.get(kind) if isinstance(kind, str) else None
+        if model is None:
+            raise error(f"unknown target kind {kind!r} (known: ball, scripted)",
+                        "target", "kind")
+        data["target"] = validate(model, raw_target, located, file, prefix=("target",))
+    spec = validate(DrillSpec, data, located, file)
+
+    field_ref = spec.field
+    beside = path.parent / field_ref
+    try:
+        base = load_field(beside if beside.suffix in {".yaml", ".yml"} and beside.is_file()
+                          else field_ref)
+    except ConfigError as exc:
+        if exc.file == field_ref:  # the name itself is bad, not the field file
+            raise error(exc.message, "field") from None
+        raise
+    field_spec = base
+    if spec.obstacles:
+        field_spec = base.model_copy(update={"obstacles": base.obstacles + spec.obstacles})
+        for k, obstacle in enumerate(spec.obstacles):
+            if not base.contains(obstacle.center):
+                raise error("obstacle centre is outside the field", "obstacles", k, "center")
+
+    try:
+        robot = RobotSpec.model_validate({**base.robot.model_dump(), **spec.robot.overrides()})
+    except ValidationError as exc:
+        first = exc.errors(include_url=False)[0]
+        where = ".".join(str(p) for p in first["loc"])
+        raise error(f"robot limits: {where}: {first['msg']}", "robot") from None
+    if abs(spec.robot.speed) > robot.max_speed:
+        raise error(f"speed {spec.robot.speed:g} m/s exceeds the robot's max_speed "
+                    f"{robot.max_speed:g} m/s", "robot", "speed")
+    x, y, _ = spec.robot.pose
+    if not field_spec.contains((x, y), robot.radius):
+        raise error("the robot must start inside the field", "robot", "pose")
+    for obstacle in field_spec.obstacles:
+        if math.hypot(x - obstacle.center[0], y - obstacle.center[1]) \
+                < obstacle.radius + robot.radius:
+            raise error(f"the robot starts overlapping the obstacle at {obstacle.center}",
+                        "robot", "pose")
+    substeps = spec.control_rate and spec.physics_rate / spec.control_rate
+    if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
+        raise error("must be a whole multiple of control_rate", "physics_rate")
+    _check_controller(spec.controller, spec.controller_params, error)
+    name = spec.name or path.stem
+    return Drill(spec, name, file, field_spec, robot)
+
+
+def _check_controller(name: str, params: Mapping[str, Any],
+                      error: Callable[..., ConfigError]) -> None:
+    from controllers import REGISTRY
+    if name not in REGISTRY:
+        raise error(f"unknown controller {name!r} (known: {', '.join(sorted(REGISTRY))})",
+                    "controller")
+    try:
+        REGISTRY[name](**params)
+    except (TypeError, ValueError) as exc:
+        raise error(f"bad parameters for {name}: {exc}", "controller_params") from None
+
+
+# ------------------------------------------------------------ scripted motion
+class ScriptedMotion:
+    """Exact position and velocity of a scripted target at any time t >= 0.
+
+    ``random``: the turn rate is piecewise constant; every ``change_interval``
+    seconds a new one is drawn uniformly from [−turn_rate, turn_rate] by
+    ``np.random.default_rng(seed)``, enough pieces being drawn up front to
+    cover ``duration``. Each piece is an exact circle arc.
+    """
+
+    def __init__(self, target: ScriptedTarget, seed: int, duration: float) -> None:
+        self.target = target
+        x, y = target.position
+        if target.motion == "line":
+            rates = [0.0]
+            interval = math.inf
+        elif target.motion == "circle":
+            rates = [target.turn_rate]
+            interval = math.inf
+        else:
+            rng = np.random.default_rng(seed)
+            interval = target.change_interval
+            count = math.ceil(duration / interval) + 2
+            rates = [float(w) for w in rng.uniform(-abs(target.turn_rate),
+                                                   abs(target.turn_rate), count)]
+        self.interval = interval
+        self.rates = rates
+        # start state (x, y, heading) of each piece
+        self.starts: list[tuple[float, float, float]] = [(x, y, target.heading)]
+        for k in range(len(rates) - 1):
+            self.starts.append(self._advance(*self.starts[k], rates[k], interval))
+
+    def _advance(self, x: float, y: float, heading: float, rate: float,
+                 s: float) -> tuple[float, float, float]:
+        v = self.target.speed
+        if abs(rate) < 1e-12:
+            return x + v * s * math.cos(heading), y + v * s * math.sin(heading), heading
+        h1 = heading + rate * s
+        return (x + v / rate * (math.sin(h1) - math.sin(heading)),
+                y - v / rate * (math.cos(h1) - math.cos(heading)), h1)
+
+    def state(self, t: float) -> tuple[float, float, float, float, float]:
+        """(x, y, heading, vx, vy) at time t."""
+        k = 0 if math.isinf(self.interval) else min(int(t / self.interval), len(self.rates) - 1)
+        t0 = 0.0 if k == 0 else k * self.interval
+        x, y, h = self._advance(*self.starts[k], self.rates[k], t - t0)
+        v = self.target.speed
+        return x, y, h, v * math.cos(h), v * math.sin(h)
+
+    def point(self, t: float) -> PointTarget:
+        """The PointTarget the controller sees at time t."""
+        x, y, _, vx, vy = self.state(t)
+        return PointTarget(x, y, vx, vy)
+
+
+# -------------------------------------------------------------------- result
+@dataclass
+class Trace:
+    """Per-tick samples of one run (tick starts, plus the capture instant)."""
+
+    time: list[float] = field(default_factory=list)  # s
+    robot: list[tuple[float, float, float]] = field(default_factory=list)  # x, y, θ
+    target: list[tuple[float, float]] = field(default_factory=list)  # m
+    omega: list[float] = field(default_factory=list)  # rad/s, driven over the next tick
+    mode: list[str] = field(default_factory=list)  # controller mode for the next tick
+    los: list[float] = field(default_factory=list)  # rad, λ at the sample
+
+
+@dataclass(frozen=True)
+class DrillResult:
+    """Metrics of one run (see :meth:`metrics`) and its trace."""
+
+    drill: str
+    controller: str
+    seed: int
+    success: bool
+    intercept_time: float | None  # s
+    intercept_point: Vec2 | None  # m, the target's position at capture
+    path_length: float  # m, robot path until capture or the time limit
+    min_distance: float  # m, smallest robot–target centre distance
+    peak_omega: float  # rad/s, largest |ω| driven
+    omega_sq_integral: float  # rad²/s, ∫ω² dt
+    heading_regulation_end: float | None  # s, end of the arc phase if there was one
+    avoidance_time: float  # s, time spent in avoidance mode
+    saturated_time: float  # s, time with ω clamped at the robot's limit
+    duration: float  # s, simulated time
+    trace: Trace
+    obstacles: tuple[tuple[float, float, float], ...]  # (x, y, r) of the field's obstacles
+
+    def metrics(self) -> dict[str, Any]:
+        """The JSON-ready metrics (no trace)."""
+        return {
+            "drill": self.drill, "controller": self.controller, "seed": self.seed,
+            "success": self.success, "intercept_time": self.intercept_time,
+            "intercept_point": list(self.intercept_point) if self.intercept_point else None,
+            "path_length": self.path_length, "min_distance": self.min_distance,
+            "peak_omega": self.peak_omega, "omega_sq_integral": self.omega_sq_integral,
+            "heading_regulation_end": self.heading_regulation_end,
+            "avoidance_time": self.avoidance_time, "saturated_time": self.saturated_time,
+            "duration": self.duration,
+        }
+
+
+def _arc(x: float, y: float, theta: float, v: float, w: float,
+         s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Positions after time s along the unicycle arc from (x, y, θ) at constant (v, ω)."""
+    if abs(w) < 1e-9:
+        return x + v * s * math.cos(theta), y + v * s * math.sin(theta)
+    h = theta + w * s
+    return (x + v / w * (np.sin(h) - math.sin(theta)),
+            y - v / w * (np.cos(h) - math.cos(theta)))
+
+
+def make_drill_controller(drill: Drill, name: str | None = None) -> Any:
+    """The drill's controller (or ``name``), given the drill's nonzero speed if it takes one."""
+    from controllers import REGISTRY, make_controller
+    name = name or drill.spec.controller
+    params = dict(drill.spec.controller_params) if name == drill.spec.controller else {}
+    factory = REGISTRY.get(name)
+    # A robot that starts at rest is not asked to stay there: the controller's own
+    # default (the robot's max speed) applies.
+    if factory is not None and "speed" not in params and drill.spec.robot.speed != 0:
+        try:
+            if "speed" in inspect.signature(factory).parameters:
+                params["speed"] = drill.spec.robot.speed
+        except (TypeError, ValueError):
+            pass
+    return make_controller(name, **params)
+
+
+FrameHook = Callable[[World, "PointTarget | None", Trace], None]
+
+
+def run_drill(drill: Drill, *, seed: int | None = None, controller: str | None = None,
+              on_tick: FrameHook | None = None) -> DrillResult:
+    """Run one episode of ``drill``; ``on_tick`` is called after every control tick."""
+    from controllers import telemetry
+    spec = drill.spec
+    seed = spec.seed if seed is None else seed
+    ctrl = make_drill_controller(drill, controller)
+    world = World(drill.field, physics_dt=1.0 / spec.physics_rate,
+                  control_dt=1.0 / spec.control_rate, seed=seed)
+    x0, y0, th0 = spec.robot.pose
+    me = world.add_robot("blue", (x0, y0, th0), speed=spec.robot.speed, spec=drill.robot)
+    motion: ScriptedMotion | None = None
+    if isinstance(spec.target, BallTarget):
+        world.place_ball(spec.target.position, spec.target.velocity)
+        reach = drill.robot.radius + drill.field.ball.radius + spec.capture_radius
+        if drill.robot.shape == "box":
+            # a box touches the ball at its faces first; its enclosing circle is too far
+            reach = drill.robot.size / 2 + drill.field.ball.radius + spec.capture_radius
+    else:
+        motion = ScriptedMotion(spec.target, seed, spec.duration)
+        reach = spec.capture_radius
+        # keep the ball out of the way of a scripted drill
+        x_lo, y_lo, _, _ = drill.field.bounds
+        world.place_ball((x_lo + 0.5, y_lo + 0.5))
+
+    def target_now(t: float) -> tuple[PointTarget | None, float, float, float, float]:
+        if motion is not None:
+            p = motion.point(t)
+            return p, p.x, p.y, p.vx, p.vy
+        b = world.ball_state()
+        return None, b.x, b.y, b.vx, b.vy
+
+    dt = world.control_dt
+    ticks = round(spec.duration / dt)
+    trace = Trace()
+    point, tx, ty, tvx, tvy = target_now(0.0)
+    ctrl.reset(world.observe(me, target=point), seed=seed)
+    path = 0.0
+    min_dist = math.inf
+    peak_w = 0.0
+    w2 = 0.0
+    avoid_t = 0.0
+    sat_t = 0.0
+    regulation_end: float | None = None
+    captured: tuple[float, Vec2, tuple[float, float, float]] | None = None
+    elapsed = 0.0
+    for _ in range(ticks):
+        t = world.time
+        r = world.robot_state(me)
+        dist = math.hypot(tx - r.x, ty - r.y)
+        min_dist = min(min_dist, dist)
+        if dist <= reach:
+            captured = (t, (tx, ty), (r.x, r.y, r.theta))
+            break
+        obs = world.observe(me, target=point)
+        command: Command = ctrl.act(obs)
+        info = telemetry(ctrl)
+        world.step({me: command})
+        v, w = world.driven(me)
+        mode = str(info.get("mode", "-"))
+        trace.time.append(t)
+        trace.robot.append((r.x, r.y, r.theta))
+        trace.target.append((tx, ty))
+        trace.omega.append(w)
+        trace.mode.append(mode)
+        trace.los.append(math.atan2(ty - r.y, tx - r.x))
+        if info.get("switch_time") is not None:
+            regulation_end = float(info["switch_time"])
+        r1 = world.robot_state(me)
+        next_point, nx, ny, nvx, nvy = target_now(world.time)
+        # Search the tick for the first instant within reach.
+        if dist - (abs(v) + math.hypot(tvx, tvy) + math.hypot(nvx, nvy)) * dt <= reach:
+            hit = _first_contact(r.x, r.y, r.theta, v, w, motion, t, (tx, ty), (nx, ny),
+                                 dt, reach)
+            if hit is not None:
+                s, (cx, cy), (px, py) = hit
+                path += abs(v) * s
+                w2 += w * w * s
+                peak_w = max(peak_w, abs(w))
+                avoid_t += s if mode == "avoid" else 0.0
+                sat_t += s if info.get("saturated") else 0.0
+                min_dist = min(min_dist, math.hypot(cx - px, cy - py))
+                captured = (t + s, (cx, cy), (px, py, r.theta + w * s))
+                elapsed = t + s
+                break
+            else:
+                min_dist = min(min_dist, _closest(r.x, r.y, r.theta, v, w, motion, t,
+                                                  (tx, ty), (nx, ny), dt))
+        path += math.hypot(r1.x - r.x, r1.y - r.y)
+        w2 += w * w * dt
+        peak_w = max(peak_w, abs(w))
+        avoid_t += dt if mode == "avoid" else 0.0
+        sat_t += dt if info.get("saturated") else 0.0
+        point, tx, ty, tvx, tvy = next_point, nx, ny, nvx, nvy
+        elapsed = world.time
+        if on_tick is not None:
+            on_tick(world, point, trace)
+    else:
+        r = world.robot_state(me)
+        min_dist = min(min_dist, math.hypot(tx - r.x, ty - r.y))
+    if captured is not None:
+        tc, (cx, cy), (px, py, pth) = captured
+        trace.time.append(tc)
+        trace.robot.append((px, py, pth))
+        trace.target.append((cx, cy))
+        trace.omega.append(0.0)
+        trace.mode.append("captured")
+        trace.los.append(math.atan2(cy - py, cx - px))
+        elapsed = tc
+    else:
+        r = world.robot_state(me)
+        trace.time.append(world.time)
+        trace.robot.append((r.x, r.y, r.theta))
+        trace.target.append((tx, ty))
+        trace.omega.append(0.0)
+        trace.mode.append("end")
+        trace.los.append(math.atan2(ty - r.y, tx - r.x))
+    obstacles = tuple((o.center[0], o.center[1], o.radius) for o in drill.field.obstacles)
+    return DrillResult(
+        drill=drill.name, controller=getattr(ctrl, "name", type(ctrl).__name__), seed=seed,
+        success=captured is not None,
+        intercept_time=captured[0] if captured else None,
+        intercept_point=captured[1] if captured else None,
+        path_length=path, min_distance=min_dist, peak_omega=peak_w, omega_sq_integral=w2,
+        heading_regulation_end=regulation_end, avoidance_time=avoid_t, saturated_time=sat_t,
+        duration=elapsed, trace=trace, obstacles=obstacles)
+
+
+def _target_path(motion: ScriptedMotion | None, t: float, start: Vec2, end: Vec2,
+                 dt: float, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    if motion is not None:
+        xs, ys = zip(*(motion.state(t + si)[:2] for si in s), strict=True)
+        return np.array(xs), np.array(ys)
+    f = s / dt
+    return start[0] + f * (end[0] - start[0]), start[1] + f * (end[1] - start[1])
+
+
+def _distances(x: float, y: float, theta: float, v: float, w: float,
+               motion: ScriptedMotion | None, t: float, start: Vec2, end: Vec2, dt: float,
+               s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                       np.ndarray, np.ndarray]:
+    rx, ry = _arc(x, y, theta, v, w, s)
+    bx, by = _target_path(motion, t, start, end, dt, s)
+    return np.hypot(bx - rx, by - ry), rx, ry, bx, by
+
+
+def _closest(x: float, y: float, theta: float, v: float, w: float,
+             motion: ScriptedMotion | None, t: float, start: Vec2, end: Vec2,
+             dt: float) -> float:
+    """Smallest robot–target distance within one tick (samples, then golden search)."""
+    s = np.linspace(0.0, dt, _SAMPLES_PER_TICK + 1)
+    d = _distances(x, y, theta, v, w, motion, t, start, end, dt, s)[0]
+    k = int(np.argmin(d))
+    lo, hi = s[max(k - 1, 0)], s[min(k + 1, len(s) - 1)]
+    g = (math.sqrt(5) - 1) / 2
+    for _ in range(40):
+        a, b = hi - g * (hi - lo), lo + g * (hi - lo)
+        da, db = _distances(x, y, theta, v, w, motion, t, start, end, dt,
+                            np.array([a, b]))[0]
+        if da < db:
+            hi = b
+        else:
+            lo = a
+    mid = np.array([(lo + hi) / 2])
+    return float(min(d.min(), _distances(x, y, theta, v, w, motion, t, start, end, dt,
+                                         mid)[0][0]))
+
+
+def _first_contact(x: float, y: float, theta: float, v: float, w: float,
+                   motion: ScriptedMotion | None, t: float, start: Vec2, end: Vec2,
+                   dt: float, reach: float) -> tuple[float, Vec2, Vec2] | None:
+    """(s, target point, robot point) of the first instant within ``reach``, or None."""
+    s = np.linspace(0.0, dt, _SAMPLES_PER_TICK + 1)
+    d = _distances(x, y, theta, v, w, motion, t, start, end, dt, s)[0]
+    inside = np.nonzero(d <= reach)[0]
+    if len(inside):
+        hi = float(s[inside[0]])
+        lo = float(s[inside[0] - 1]) if inside[0] > 0 else 0.0
+    else:
+        # The closest approach may fall between two samples.
+        k = int(np.argmin(d))
+        lo_s, hi_s = s[max(k - 1, 0)], s[min(k + 1, len(s) - 1)]
+        g = (math.sqrt(5) - 1) / 2
+        for _ in range(40):
+            a, b = hi_s - g * (hi_s - lo_s), lo_s + g * (hi_s - lo_s)
+            da, db = _distances(x, y, theta, v, w, motion, t, start, end, dt,
+                                np.array([a, b]))[0]
+            if da < db:
+                hi_s = b
+            else:
+                lo_s = a
+        best = (lo_s + hi_s) / 2
+        if _distances(x, y, theta, v, w, motion, t, start, end, dt,
+                      np.array([best]))[0][0] > reach:
+            return None
+        lo, hi = float(s[max(k - 1, 0)]), float(best)
+        if lo == hi:
+            lo = 0.0
+    if hi == 0.0:
+        lo = 0.0
+    for _ in range(50):
+        mid = (lo + hi) / 2
+        if _distances(x, y, theta, v, w, motion, t, start, end, dt,
+                      np.array([mid]))[0][0] <= reach:
+            hi = mid
+        else:
+            lo = mid
+    _, rx, ry, bx, by = _distances(x, y, theta, v, w, motion, t, start, end, dt,
+                                   np.array([hi]))
+    return hi, (float(bx[0]), float(by[0])), (float(rx[0]), float(ry[0]))
