@@ -8,6 +8,11 @@ spun at ω, and the robot is pinned to it by velocity-only joints. pymunk then
 drives every robot along its arc without any Python work per physics step,
 and a robot that hits something is stopped by the joints' force limits
 instead of being driven through it.
+
+Because pymunk moves bodies before it solves joints, a changed command would
+act one physics step late; a robot that was following its previous command
+freely is handed the new velocity at the tick (when its motors could deliver
+it within one step), so commands act at once.
 """
 
 from __future__ import annotations
@@ -44,6 +49,7 @@ WALL, OBSTACLE, ROBOT, BALL, GOAL_SENSOR = 1, 2, 3, 4, 5
 _WALL_THICKNESS = 1.0  # m; thick walls keep a fast ball from tunnelling through them
 _COLLISION_SLOP = 0.001  # m; pymunk's default 0.1 assumes pixels
 _STRAIGHT_OMEGA = 1e-6  # rad/s; below this an arc is driven as a straight line
+_FREE_TOLERANCE = 1e-6  # m/s and rad/s; a robot this close to its command moves freely
 _FIELDS = (batch.BodyFields.POSITION | batch.BodyFields.ANGLE
            | batch.BodyFields.VELOCITY | batch.BodyFields.ANGULAR_VELOCITY)
 _LAYOUT = batch.get_body_layout(_FIELDS)
@@ -86,7 +92,7 @@ class _Robot:
 
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
                  "v", "omega", "target", "kick_request", "limits", "rows", "anchored",
-                 "set_anchor")
+                 "set_anchor", "step_limits")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
@@ -103,6 +109,8 @@ class _Robot:
         self.kick_request = 0.0
         # (max speed, max turn rate) and the per-tick ramp steps, set by World
         self.limits = (spec.max_speed, spec.max_turn_rate, 0.0, 0.0)
+        # largest change of speed (m/s) and turn rate (rad/s) the motors give in one step
+        self.step_limits = (0.0, 0.0)
         self.rows = (0, 0)  # offsets of (robot, control body) records in the snapshot
         self.anchored = False  # pivot anchor away from the control body's centre
         self.set_anchor: Callable[[tuple[float, float]], None]
@@ -287,6 +295,8 @@ class World:
         gear.max_force = spec.drive_torque
         self.space.add(body, shape, control, pivot, gear)
         robot = _Robot(len(self._robots), team, spec, body, control, pivot, gear)
+        robot.step_limits = (spec.drive_force / spec.mass * self.physics_dt,
+                             spec.drive_torque / spec.moment * self.physics_dt)
         robot.limits = (spec.max_speed, spec.max_turn_rate,
                         spec.max_accel * self.control_dt, spec.max_angular_accel * self.control_dt)
         robot.v, robot.omega = self._clamp(spec, speed, turn_rate)
@@ -420,31 +430,51 @@ class World:
             goal = target.omega
             goal = w_max if goal > w_max else (-w_max if goal < -w_max else goal)
             w = goal if -dw <= goal - w <= dw else (w + dw if goal > w else w - dw)
+            v_old, w_old = robot.v, robot.omega
             robot.v, robot.omega = v, w
             a, c = robot.rows
             x, y, theta = f[a + _POS], f[a + _POS + 1], f[a + _ANGLE]
             if -_STRAIGHT_OMEGA < w < _STRAIGHT_OMEGA:
                 f[c + _ANGLE] = 0.0
                 f[c + _POS], f[c + _POS + 1] = x, y
-                f[c + _VEL], f[c + _VEL + 1] = v * cos(theta), v * sin(theta)
+                vx, vy = v * cos(theta), v * sin(theta)
+                f[c + _VEL], f[c + _VEL + 1] = vx, vy
                 f[c + _ANGVEL] = 0.0
                 if robot.anchored:
                     robot.set_anchor((0.0, 0.0))
                     robot.anchored = False
+            else:
+                # Spin the control body about the centre of the arc; the robot is pinned
+                # to the point of it that leads the robot by half a physics step, so that
+                # each semi-implicit step moves along the chord of the exact arc.
+                radius = v / w
+                dx, dy = radius * sin(theta), -radius * cos(theta)  # centre -> robot
+                lead = w * lead_time
+                cl, sl = cos(lead), sin(lead)
+                f[c + _ANGLE] = 0.0
+                f[c + _POS], f[c + _POS + 1] = x - dx, y - dy
+                f[c + _VEL], f[c + _VEL + 1] = 0.0, 0.0
+                f[c + _ANGVEL] = w
+                robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+                robot.anchored = True
+                vx, vy = v * cos(theta + lead), v * sin(theta + lead)
+            if v == v_old and w == w_old:
                 continue
-            # Spin the control body about the centre of the arc; the robot is pinned to
-            # the point of it that leads the robot by half a physics step, so that each
-            # semi-implicit step moves along the chord of the exact arc.
-            radius = v / w
-            dx, dy = radius * sin(theta), -radius * cos(theta)  # centre -> robot
-            lead = w * lead_time
-            cl, sl = cos(lead), sin(lead)
-            f[c + _ANGLE] = 0.0
-            f[c + _POS], f[c + _POS + 1] = x - dx, y - dy
-            f[c + _VEL], f[c + _VEL + 1] = 0.0, 0.0
-            f[c + _ANGVEL] = w
-            robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
-            robot.anchored = True
+            # pymunk moves bodies before it solves joints, so a changed command would
+            # act one physics step late. A robot that was following its old command
+            # freely gets the new velocity now, if its motors could give it in one step.
+            lead_old = w_old * lead_time
+            ex = f[a + _VEL] - v_old * cos(theta + lead_old)
+            ey = f[a + _VEL + 1] - v_old * sin(theta + lead_old)
+            if ex * ex + ey * ey > _FREE_TOLERANCE**2 \
+                    or abs(f[a + _ANGVEL] - w_old) > _FREE_TOLERANCE:
+                continue  # blocked or pushed: leave it to the joints and contacts
+            dv_step, dw_step = robot.step_limits
+            ex, ey = vx - f[a + _VEL], vy - f[a + _VEL + 1]
+            if ex * ex + ey * ey <= dv_step * dv_step:
+                f[a + _VEL], f[a + _VEL + 1] = vx, vy
+            if -dw_step <= w - f[a + _ANGVEL] <= dw_step:
+                f[a + _ANGVEL] = w
 
     def _clamp_ball(self, f: list[float]) -> None:
         a = self._at_ball + _VEL

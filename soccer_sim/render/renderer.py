@@ -40,7 +40,7 @@ from .overlays import (
     Trails,
 )
 from .style import RGB, Style, darken, lighten, luminance
-from .transform import Point, Transform, field_extent, surface_size, wall_thickness
+from .transform import Point, Transform, extent_size, field_extent, wall_thickness
 
 if TYPE_CHECKING:
     from ..world import World
@@ -63,6 +63,28 @@ def display_available() -> bool:
         return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
                     or driver in ("kmsdrm", "directfb"))
     return True
+
+
+def blit_hud(surface: pygame.Surface, hud: Hud, font: pygame.font.Font, style: Style) -> None:
+    """Draw ``hud``'s lines on a translucent panel in its corner of ``surface``
+    (any surface: the renderer's frame or a playback window)."""
+    if not hud.lines:
+        return
+    colour = pygame.Color(hud.colour if hud.colour is not None else style.hud_text)
+    images = [font.render(line, True, colour) for line in hud.lines]
+    pad = max(4, hud.size // 3)
+    line_h = font.get_linesize()
+    w = max(img.get_width() for img in images) + 2 * pad
+    h = line_h * len(images) + 2 * pad
+    panel = pygame.Surface((w, h), pygame.SRCALPHA)
+    panel.fill(style.hud_back)
+    for i, img in enumerate(images):
+        panel.blit(img, (pad, pad + i * line_h))
+    gap = 6
+    width, height = surface.get_size()
+    x = gap if hud.corner.endswith("left") else width - w - gap
+    y = gap if hud.corner.startswith("top") else height - h - gap
+    surface.blit(panel, (x, y))
 
 
 def _ipt(p: Point) -> tuple[int, int]:
@@ -103,7 +125,9 @@ class Renderer:
 
     Give either ``size`` (px, the field is fitted inside it) or
     ``pixels_per_metre`` (the surface is sized to the field); with neither the
-    picture's longer side is about 900 px. ``mode="human"`` shows a window when
+    picture's longer side is about 900 px. ``view`` (x_min, y_min, x_max, y_max in m)
+    draws only that window of the world instead of the whole field with its walls
+    (a zoom onto a small scene, without drawing the rest). ``mode="human"`` shows a window when
     a display exists and falls back to off-screen otherwise (``has_window``
     says which); ``"rgb_array"`` never opens one.
 
@@ -119,7 +143,8 @@ class Renderer:
                  margin: int = 16, style: Style | None = None, show_ids: bool = True,
                  grid: float | Literal["auto"] | None = "auto",
                  stripes: bool | Literal["auto"] = "auto",
-                 title: str = "soccer_sim") -> None:
+                 title: str = "soccer_sim",
+                 view: tuple[float, float, float, float] | None = None) -> None:
         if mode not in ("human", "rgb_array"):
             raise ValueError(f"mode must be 'human' or 'rgb_array', got {mode!r}")
         if size is not None and pixels_per_metre is not None:
@@ -129,14 +154,16 @@ class Renderer:
         self.style = style or Style()
         self.show_ids = show_ids
         self.margin = margin
-        extent = field_extent(field)
+        extent = field_extent(field) if view is None else view
+        if extent[2] <= extent[0] or extent[3] <= extent[1]:
+            raise ValueError(f"empty view {extent}")
         if size is None:
             if pixels_per_metre is None:
                 long_side = max(extent[2] - extent[0], extent[3] - extent[1])
                 pixels_per_metre = (_DEFAULT_LONG_SIDE - 2 * margin) / long_side
             if pixels_per_metre <= 0:
                 raise ValueError("pixels_per_metre must be positive")
-            size = surface_size(field, pixels_per_metre, margin)
+            size = extent_size(extent, pixels_per_metre, margin)
             self.transform = Transform.centred(extent, size, pixels_per_metre)
         else:
             if size[0] <= 0 or size[1] <= 0:
@@ -638,24 +665,7 @@ class Renderer:
             raise TypeError(f"not an overlay: {overlay!r}")
 
     def _draw_hud(self, hud: Hud) -> None:
-        if not hud.lines:
-            return
-        font = self.font(hud.size)
-        colour = self._colour(hud.colour, self.style.hud_text)
-        images = [font.render(line, True, colour) for line in hud.lines]
-        pad = max(4, hud.size // 3)
-        line_h = font.get_linesize()
-        w = max(img.get_width() for img in images) + 2 * pad
-        h = line_h * len(images) + 2 * pad
-        panel = pygame.Surface((w, h), pygame.SRCALPHA)
-        panel.fill(self.style.hud_back)
-        for i, img in enumerate(images):
-            panel.blit(img, (pad, pad + i * line_h))
-        gap = 6
-        width, height = self.size
-        x = gap if hud.corner.endswith("left") else width - w - gap
-        y = gap if hud.corner.startswith("top") else height - h - gap
-        self.surface.blit(panel, (x, y))
+        blit_hud(self.surface, hud, self.font(hud.size), self.style)
 
     # ---------------------------------------------------------------- output
     def rgb_array(self) -> np.ndarray:

@@ -89,6 +89,12 @@ class Transform:
 
 def surface_size(field: FieldSpec, pixels_per_metre: float, margin: float) -> tuple[int, int]:
     """Surface size (px) that holds the whole field at ``pixels_per_metre``."""
-    x0, y0, x1, y1 = field_extent(field)
+    return extent_size(field_extent(field), pixels_per_metre, margin)
+
+
+def extent_size(extent: tuple[float, float, float, float], pixels_per_metre: float,
+                margin: float) -> tuple[int, int]:
+    """Surface size (px) that holds ``extent`` (m) at ``pixels_per_metre``."""
+    x0, y0, x1, y1 = extent
     return (math.ceil((x1 - x0) * pixels_per_metre + 2 * margin - 1e-9),
             math.ceil((y1 - y0) * pixels_per_metre + 2 * margin - 1e-9))

@@ -216,3 +216,38 @@ def test_goal_sensor_reports_each_goal_once_and_only_full_crossings() -> None:
     for _ in range(30):
         events += world.step()
     assert [e.side for e in events if e.kind == "goal"] == []
+
+
+def _exact_arc(x: float, y: float, theta: float, v: float, w: float,
+               t: float) -> tuple[float, float, float]:
+    if abs(w) < 1e-12:
+        return x + v * t * math.cos(theta), y + v * t * math.sin(theta), theta
+    return (x + v / w * (math.sin(theta + w * t) - math.sin(theta)),
+            y - v / w * (math.cos(theta + w * t) - math.cos(theta)), theta + w * t)
+
+
+def test_changing_commands_follow_the_exact_unicycle_without_delay() -> None:
+    # A new (v, ω) every tick, within the arena robot's ramps: the robot must trace the
+    # exact piecewise-arc unicycle path, heading included (no one-step actuation lag).
+    world = World(load_field("arena"))
+    me = world.add_robot("blue", (0.0, 0.0, 0.4), speed=3.0)
+    rng = np.random.default_rng(5)
+    x, y, theta = 0.0, 0.0, 0.4
+    worst = 0.0
+    for _ in range(180):
+        v, w = rng.uniform(2.5, 3.5), rng.uniform(-6.0, 6.0)
+        world.step({me: Command(v, w)})
+        x, y, theta = _exact_arc(x, y, theta, v, w, world.control_dt)
+        s = world.robot_state(me)
+        worst = max(worst, math.hypot(s.x - x, s.y - y))
+        assert s.theta == pytest.approx(theta, abs=1e-9)
+    assert worst < 1e-3, worst
+
+
+def test_turning_in_place_from_rest_reaches_the_commanded_angle() -> None:
+    world = World(load_field("arena"))
+    me = world.add_robot("blue", (0.0, 0.0, 0.0))
+    world.run(0.5, {me: Command(0.0, 8.0)})
+    s = world.robot_state(me)
+    assert s.theta == pytest.approx(4.0, abs=1e-9)
+    assert math.hypot(s.x, s.y) < 1e-9
