@@ -119,6 +119,9 @@ class MatchResult:
                 lines.append(f"  {e.time:7.2f} s  kickoff {e.team}")
             elif e.kind == "end":
                 lines.append(f"  {e.time:7.2f} s  end")
+            elif e.kind == "controller_error":
+                lines.append(f"  {e.time:7.2f} s  robot {e.robot} ({e.team}) benched: "
+                             f"its controller failed ({e.detail})")
         return "\n".join(lines)
 
 
@@ -268,9 +271,7 @@ class Match:
         if commands is None:
             if self.scripted:
                 raise ValueError("a scripted match needs commands for every tick")
-            observations = self.observations()
-            commands = [ctrl.act(obs) for ctrl, obs in zip(self.controllers, observations,
-                                                            strict=True)]
+            commands = self._ask_controllers(self.observations())
         elif len(commands) != len(self.commands):
             raise ValueError(f"expected {len(self.commands)} commands, got {len(commands)}")
         self.commands = list(commands)
@@ -281,6 +282,29 @@ class Match:
             for listener in self.listeners:
                 listener(self, record)
         return events
+
+    def _ask_controllers(self, observations: list[Observation]) -> list[Command]:
+        """Every controller's command; a controller that raises or answers garbage
+        (not a Command, NaN, inf) is benched: its robot stands still for the rest of
+        the match and a ``controller_error`` event says who, when and why."""
+        commands = []
+        for robot_id, (ctrl, obs) in enumerate(zip(self.controllers, observations,
+                                                   strict=True)):
+            try:
+                command = ctrl.act(obs)
+                if not isinstance(command, Command) or not command.is_finite():
+                    raise ValueError(f"returned {command!r}")
+            except Exception as exc:  # any failure of user code is the robot's, not ours
+                detail = f"{type(exc).__name__}: {exc}"
+                team = self.world.robot_team(robot_id)
+                self.referee.events.append(MatchEvent(self.world.time, "controller_error",
+                                                      team=team, robot=robot_id,
+                                                      detail=detail[:200]))
+                from controllers.simple import Idle
+                self.controllers[robot_id] = Idle()
+                command = Command()
+            commands.append(command)
+        return commands
 
     def run(self) -> MatchResult:
         """Play to the end as fast as possible."""

@@ -53,11 +53,13 @@ class MatchEvent:
     """Something the referee decided, with the match time it happened."""
 
     time: float  # s
-    kind: str  # "kickoff", "goal", "free_ball" or "end"
+    kind: str  # "kickoff", "goal", "free_ball", "end" or "controller_error"
     team: str | None = None  # goal: the scoring team; kickoff: the kicking team
     side: Side | None = None  # goal: the goal the ball went into
     score: tuple[int, int] | None = None  # goal, end: (blue, yellow) after it
     position: tuple[float, float] | None = None  # free ball: the spot (m)
+    robot: int | None = None  # controller_error: the robot whose controller failed
+    detail: str | None = None  # controller_error: what went wrong
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict without the empty fields."""
@@ -70,6 +72,10 @@ class MatchEvent:
             out["score"] = {"blue": self.score[0], "yellow": self.score[1]}
         if self.position is not None:
             out["position"] = [round(p, 6) for p in self.position]
+        if self.robot is not None:
+            out["robot"] = self.robot
+        if self.detail is not None:
+            out["detail"] = self.detail
         return out
 
 

@@ -19,6 +19,7 @@ and compares the state hash on every tick.
 from __future__ import annotations
 
 import json
+import os
 import platform
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -118,8 +119,16 @@ class Recorder:
         """Write the recording (compressed ``.npz``); returns the path written."""
         path = Path(path)
         meta = json.dumps(self.metadata(), sort_keys=True)
-        with path.open("wb") as fh:
-            np.savez_compressed(fh, meta=np.array(meta), **self.arrays())  # type: ignore[arg-type]
+        # Write beside the target and rename: a run killed mid-write never leaves a
+        # truncated recording where a good one (or nothing) was.
+        partial = path.with_name(f".{path.name}.partial")
+        try:
+            with partial.open("wb") as fh:
+                np.savez_compressed(fh, meta=np.array(meta),  # type: ignore[arg-type]
+                                    **self.arrays())
+            os.replace(partial, path)
+        finally:
+            partial.unlink(missing_ok=True)
         return path
 
 

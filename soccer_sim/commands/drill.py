@@ -12,7 +12,7 @@ from typing import Any
 
 from ..drill import Drill, DrillResult, Trace, load_drill, run_drill
 from ..observation import PointTarget
-from ..world import World
+from ..world import World, WorldState
 
 _GIF_FPS = 25  # frames per second of simulated time in a GIF
 _VIEW_PX = 800  # px, the scene's longer side in a picture
@@ -91,15 +91,15 @@ def _place_final(world: World, result: DrillResult) -> None:
 
 
 class _View:
-    """A renderer zoomed on the drill's scene, and the crop of its frames.
+    """A renderer zoomed on the drill's scene.
 
-    The renderer draws the whole field; the paper's scenes fill a few metres of
-    the 40 m arena, so the surface is drawn at a scale where the scene is about
-    ``_VIEW_PX`` wide and the frame is cropped to the scene's box.
+    The paper's scenes fill a few metres of the 40 m arena, so the renderer
+    draws only the scene's box (the whole path and the grown obstacles, padded)
+    at a scale where it is about ``px`` wide.
     """
 
     def __init__(self, drill: Drill, result: DrillResult, px: int = _VIEW_PX) -> None:
-        from ..render import Renderer
+        from ..render import Renderer, field_extent
 
         xs = [p[0] for p in result.trace.robot] + [p[0] for p in result.trace.target]
         ys = [p[1] for p in result.trace.robot] + [p[1] for p in result.trace.target]
@@ -107,30 +107,30 @@ class _View:
             r = o.radius + drill.robot.radius
             xs += [o.center[0] - r, o.center[0] + r]
             ys += [o.center[1] - r, o.center[1] + r]
-        fx0, fy0, fx1, fy1 = drill.field.bounds
+        ex0, ey0, ex1, ey1 = field_extent(drill.field)  # floor and walls
         pad = 0.1 * max(max(xs) - min(xs), max(ys) - min(ys), 1.0)
-        self.box = (max(min(xs) - pad, fx0 - 1.0), max(min(ys) - pad, fy0 - 1.0),
-                    min(max(xs) + pad, fx1 + 1.0), min(max(ys) + pad, fy1 + 1.0))
+        self.box = (max(min(xs) - pad, ex0), max(min(ys) - pad, ey0),
+                    min(max(xs) + pad, ex1), min(max(ys) + pad, ey1))
         span = max(self.box[2] - self.box[0], self.box[3] - self.box[1])
         ppm = min(px / span, _MAX_PPM)
         self.renderer = Renderer(drill.field, mode="rgb_array", pixels_per_metre=ppm,
-                                 grid=None)
-        t = self.renderer.transform
-        u0, v0 = t.to_pixel(self.box[0], self.box[3])
-        u1, v1 = t.to_pixel(self.box[2], self.box[1])
-        w, h = self.renderer.size
-        self.crop = (max(u0, 0), max(v0, 0), min(u1, w), min(v1, h))
+                                 grid=None, margin=0, view=self.box)
         self.show_ball = drill.spec.target.kind == "ball"
+        self.teams = ["blue"]
+        self.specs = [drill.robot]
+
+    def draw(self, state: WorldState, items: list[Any], lines: list[str]) -> Any:
+        """Draw one frame of ``state`` with ``items`` and a HUD; returns the Surface."""
+        from ..render import Hud
+
+        return self.renderer.draw(state, self.teams, specs=self.specs,
+                                  overlays=[*items, Hud(lines, size=18)],
+                                  show_ball=self.show_ball)
 
     def frame(self, world: World, items: list[Any], lines: list[str]) -> Any:
-        """Draw and crop one frame; returns an (H, W, 3) uint8 array."""
-        from ..render import Text
-
-        label = Text("   ".join(lines), (self.box[0], self.box[3]), colour=(255, 255, 255),
-                     size=18, anchor="topleft")
-        self.renderer.draw_world(world, overlays=[*items, label], show_ball=self.show_ball)
-        u0, v0, u1, v1 = self.crop
-        return self.renderer.rgb_array()[v0:v1, u0:u1]
+        """Draw one frame of ``world``; returns an (H, W, 3) uint8 array."""
+        self.draw(world.state(), items, ["   ".join(lines)])
+        return self.renderer.rgb_array()
 
 
 def _hud(result: DrillResult) -> list[str]:

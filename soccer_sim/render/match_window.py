@@ -25,6 +25,8 @@ import pygame
 from ..field import FieldSpec, RobotSpec
 from ..world import WorldState
 from .overlays import Circle, Hud, Overlay
+from .playback import frame_loop
+from .playback import speed_step as _speed_step
 from .renderer import Renderer
 
 if TYPE_CHECKING:
@@ -32,18 +34,10 @@ if TYPE_CHECKING:
     from ..replay import Recorder, Recording
 
 DEFAULT_SIZE = (900, 700)  # px, window
-SPEEDS = (0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)  # playback speed steps
 _MAX_TICKS_PER_FRAME = 64  # a slow frame never makes the sim run away
 
 HELP_MATCH = "arrows drive  Tab robot  Space pause  N step  R restart  +/- speed  Esc quit"
 HELP_REPLAY = "Space pause  Left/Right seek  , . step  Home/End  +/- speed  Esc quit"
-
-
-def _speed_step(speed: float, up: bool) -> float:
-    """The next playback speed up or down the ladder."""
-    if up:
-        return next((s for s in SPEEDS if s > speed + 1e-9), SPEEDS[-1])
-    return next((s for s in reversed(SPEEDS) if s < speed - 1e-9), SPEEDS[0])
 
 
 def match_hud(score: dict[str, int], time: float, duration: float,
@@ -275,22 +269,17 @@ class MatchWindow:
         exactly one frame period per frame (tests), instead of the wall clock."""
         import time as _time
 
-        clock = pygame.time.Clock()
-        period = 1.0 / self.fps
-        while not self.quit:
-            for event in pygame.event.get():
-                self.handle(event)
-            if self.quit:
-                break
-            dt = clock.tick(self.fps) / 1000.0 if realtime else period
+        def frame(dt: float) -> None:
             match, start = self.match, _time.perf_counter()
             self.advance(min(dt, 0.1))
             self.draw()
             if match is self.match:  # real time spent on this match, drawing included
                 match.wall_time += dt if realtime else _time.perf_counter() - start
             self.frames += 1
-            if max_frames is not None and self.frames >= max_frames:
-                break
+
+        left = None if max_frames is None else max_frames - self.frames
+        frame_loop(self.handle, frame, fps=self.fps, done=lambda: self.quit,
+                   max_frames=left, realtime=realtime)
         return self.match
 
     def close(self) -> None:
@@ -386,20 +375,15 @@ class ReplayWindow:
 
     def run(self, max_frames: int | None = None, realtime: bool = True) -> None:
         """The playback loop (stays open at the end until Esc)."""
-        clock = pygame.time.Clock()
-        period = 1.0 / self.fps
-        while not self.quit:
-            for event in pygame.event.get():
-                self.handle(event)
-            if self.quit:
-                break
-            dt = clock.tick(self.fps) / 1000.0 if realtime else period
+        def frame(dt: float) -> None:
             if not self.paused:
                 self.seek(min(dt, 0.1) * self.speed / self.control_dt)
             self.draw()
             self.frames += 1
-            if max_frames is not None and self.frames >= max_frames:
-                break
+
+        left = None if max_frames is None else max_frames - self.frames
+        frame_loop(self.handle, frame, fps=self.fps, done=lambda: self.quit,
+                   max_frames=left, realtime=realtime)
 
     def close(self) -> None:
         """Close the window."""

@@ -82,3 +82,37 @@ def test_goalkeeper_blocks_shots() -> None:
         saved += m.score["blue"] == 0
         assert m.world.robot_state(4).x > x1 - 0.2  # it stayed home to do it
     assert saved == 3
+
+
+class _Crashing:
+    """Plays for a second, then raises; or answers NaN."""
+
+    name = "crashing"
+
+    def __init__(self, nan: bool = False) -> None:
+        self.nan = nan
+
+    def reset(self, observation: object, *, seed: int = 0) -> None:
+        pass
+
+    def act(self, observation: object) -> object:
+        from soccer_sim.observation import Command
+        if observation.time < 1.0:  # type: ignore[attr-defined]
+            return Command(0.3, 0.0)
+        if self.nan:
+            return Command(math.nan, 0.0)
+        raise RuntimeError("boom")
+
+
+def test_a_failing_controller_benches_its_robot_and_the_match_goes_on() -> None:
+    for nan in (False, True):
+        m = Match(MatchSpec(duration=5.0, seed=1), controllers={0: _Crashing(nan)})
+        result = m.run()
+        errors = [e for e in result.events if e.kind == "controller_error"]
+        assert len(errors) == 1
+        assert errors[0].robot == 0 and errors[0].team == "blue"
+        assert 1.0 <= errors[0].time < 1.0 + 2 * m.spec.control_dt
+        assert ("boom" in (errors[0].detail or "")) != nan
+        assert result.sim_time == 5.0  # played to the end
+        # benched: robot 0 no longer drives itself
+        assert m.world.driven(0) == (0.0, 0.0)
