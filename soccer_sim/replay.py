@@ -124,8 +124,8 @@ class Recorder:
         partial = path.with_name(f".{path.name}.partial")
         try:
             with partial.open("wb") as fh:
-                np.savez_compressed(fh, meta=np.array(meta),  # type: ignore[arg-type]
-                                    **self.arrays())
+                arrays = {"meta": np.array(meta), **self.arrays()}
+                np.savez_compressed(fh, **arrays)  # type: ignore[arg-type]
             os.replace(partial, path)
         finally:
             partial.unlink(missing_ok=True)
