@@ -1,4 +1,4 @@
-"""``soccer-sim drill FILE_OR_NAME``: run a drill, print metrics, draw it."""
+"""``soccer-sim drill FILE_OR_NAME``: run a drill, print metrics, draw it, watch it live."""
 
 from __future__ import annotations
 
@@ -18,11 +18,16 @@ _GIF_FPS = 25  # frames per second of simulated time in a GIF
 _VIEW_PX = 800  # px, the scene's longer side in a picture
 _GIF_PX = 480  # px, the same in an animation (frames are drawn one by one)
 _MAX_PPM = 400.0  # px/m, zoom limit for tiny scenes
+_LIVE_PX = 640  # px, the same in the live window (with its strip, fits a 768 px screen)
+_LIVE_FPS = 60.0  # window refreshes per second: every 4th tick of a 240 Hz drill
 
 
 def register(sub: Any) -> None:
     """Add the ``drill`` subcommand."""
-    p = sub.add_parser("drill", help="run a drill (robot vs. scripted target or ball)")
+    p = sub.add_parser("drill", help="run a drill (robot vs. scripted target or ball)",
+                       description="Run a drill and print its metrics. With a display "
+                       "the first run then plays in a window (Space pause, Esc quit); "
+                       "without one, or with --headless or --json, nothing is shown.")
     p.add_argument("drill", metavar="FILE_OR_NAME", help="a bundled drill name or a YAML path")
     p.add_argument("--controller", metavar="NAME", help="override the drill's controller")
     p.add_argument("--seed", type=int, help="seed of the first run (default: the drill's)")
@@ -31,6 +36,10 @@ def register(sub: Any) -> None:
     p.add_argument("--json", action="store_true", help="one JSON object per run on stdout")
     p.add_argument("--png", metavar="OUT", help="picture of the (first run's) final frame")
     p.add_argument("--gif", metavar="OUT", help="animated GIF of the first run")
+    p.add_argument("--headless", action="store_true",
+                   help="no window, even with a display (--json implies it)")
+    p.add_argument("--speed", type=float, default=1.0, metavar="X",
+                   help="playback speed in the window (default 1: real time)")
     p.set_defaults(handler=run)
 
 
@@ -114,13 +123,14 @@ class _View:
         span = max(self.box[2] - self.box[0], self.box[3] - self.box[1])
         ppm = min(px / span, _MAX_PPM)
         self.renderer = Renderer(drill.field, mode="rgb_array", pixels_per_metre=ppm,
-                                 grid=None, margin=0, view=self.box)
+                                 grid=None, margin=0, view=self.box, show_ids=False)
         self.show_ball = drill.spec.target.kind == "ball"
         self.teams = ["blue"]
         self.specs = [drill.robot]
 
     def draw(self, state: WorldState, items: list[Any], lines: list[str]) -> Any:
-        """Draw one frame of ``state`` with ``items`` and a HUD; returns the Surface."""
+        """Draw one frame of ``state`` with ``items`` and a HUD of ``lines`` (none if
+        empty); returns the Surface."""
         from ..render import Hud
 
         return self.renderer.draw(state, self.teams, specs=self.specs,
@@ -182,6 +192,61 @@ def run_with_pictures(drill: Drill, *, seed: int | None, controller: str | None,
     return result
 
 
+def _state_at(trace: Trace, k: int) -> WorldState:
+    """The drawable state of trace sample ``k``: the robot's pose, the target as the ball
+    (a scripted drill draws no ball; a ball drill's target is the ball)."""
+    import numpy as np
+
+    x, y, theta = trace.robot[k]
+    tx, ty = trace.target[k]
+    return WorldState(trace.time[k], np.array([[x, y, theta, 0.0, 0.0, 0.0]]),
+                      np.array([tx, ty, 0.0, 0.0]))
+
+
+def live_hud(result: DrillResult, k: int) -> list[str]:
+    """The live window's HUD at trace sample ``k``: drill, then time, mode, distance."""
+    trace = result.trace
+    (x, y, _), (tx, ty) = trace.robot[k], trace.target[k]
+    return [f"{result.drill}: {result.controller}",
+            f"t = {trace.time[k]:.3f} s   {trace.mode[k]}   d = {math.hypot(tx - x, ty - y):.3f} m"]
+
+
+def watch(drill: Drill, result: DrillResult, *, speed: float = 1.0,
+          max_frames: int | None = None, realtime: bool = True, hold: float | None = None,
+          window: bool | None = None) -> Any:
+    """Play ``result`` (a run of ``drill``) in a window at ``speed`` times real time,
+    drawn like the PNG/GIF view; returns the closed :class:`~soccer_sim.render.playback.
+    Playback` (its ``screen`` keeps the last picture). ``max_frames``, ``realtime``,
+    ``hold`` and ``window`` are passed on (tests stop it with them)."""
+    from ..render.playback import Playback
+
+    view = _View(drill, result, _LIVE_PX)
+    trace = result.trace
+
+    def draw(k: int) -> Any:
+        return view.draw(_state_at(trace, k), overlays(drill, trace, upto=k + 1), [])
+
+    # The HUD goes in the window's strip under the picture, where it hides nothing.
+    playback = Playback(trace.time, draw, size=view.renderer.size, speed=speed,
+                        fps=_LIVE_FPS, hold=hold, window=window,
+                        caption=lambda k: live_hud(result, k),
+                        title=f"soccer-sim drill {drill.name}")
+    try:
+        playback.run(max_frames=max_frames, realtime=realtime)
+    finally:
+        playback.close()
+    return playback
+
+
+def _use_window(args: argparse.Namespace) -> bool:
+    """The rule ``soccer-sim match`` uses: a window when a display exists, unless
+    --headless (or --json, whose stdout is for machines)."""
+    if args.headless or args.json:
+        return False
+    from ..render import display_available
+    return display_available()
+
+
 def _clean(value: Any) -> Any:
     if isinstance(value, float) and not math.isfinite(value):
         return None
@@ -197,6 +262,10 @@ def run(args: argparse.Namespace) -> int:
     if args.runs < 1:
         print("soccer-sim drill: error: --runs must be >= 1", file=sys.stderr)
         return 2
+    if not args.speed > 0:
+        print("soccer-sim drill: error: --speed must be positive", file=sys.stderr)
+        return 2
+    first_result: DrillResult | None = None
     first = drill.spec.seed if args.seed is None else args.seed
     seeds: Sequence[int] = range(first, first + args.runs)
     for k, seed in enumerate(seeds):
@@ -206,6 +275,8 @@ def run(args: argparse.Namespace) -> int:
                                        png=args.png, gif=args.gif)
         else:
             result = run_drill(drill, seed=seed, controller=args.controller)
+        if first_result is None:
+            first_result = result
         if args.json:
             print(json.dumps({k2: _clean(v) for k2, v in result.metrics().items()}),
                   flush=True)
@@ -215,4 +286,7 @@ def run(args: argparse.Namespace) -> int:
         for out in (args.png, args.gif):
             if out:
                 print(f"wrote {out}")
+    if first_result is not None and _use_window(args):
+        sys.stdout.flush()  # the metrics are on the terminal while the window plays
+        watch(drill, first_result, speed=args.speed)
     return 0

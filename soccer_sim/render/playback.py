@@ -34,7 +34,8 @@ _MAX_DT = 0.1  # s; a stalled frame (window dragged, machine busy) is not caught
 
 Frame = pygame.Surface | np.ndarray  # a drawn surface, or an (H, W, 3) uint8 RGB array
 
-HELP_PLAYBACK = "Space pause  Left/Right step  R again  +/- speed  Esc quit"
+HELP_PLAYBACK = ("Space pause  Left/Right step", "R again  +/- speed  Esc quit")
+_STATUS_FONT = 16  # px
 
 
 def speed_step(speed: float, up: bool) -> float:
@@ -83,16 +84,20 @@ class Playback:
     on the sequence's clock, which runs at ``speed`` times real time.
 
     ``draw(i)`` returns frame i as a Surface (copied at once, so the caller may
-    reuse it) or an (H, W, 3) RGB array; it is called only when the frame shown
-    changes, so a scene drawn at 240 Hz costs only the frames a 60 fps screen
-    shows. A window of ``size`` (px) opens when a display exists (``window``
-    forces it either way); without one the frames go to an off-screen
-    :attr:`screen` of the same size, which is what tests read.
+    reuse it) or an (H, W, 3) RGB array of ``size`` (px, width x height); it is
+    called only when the frame shown changes, so a scene sampled at 240 Hz costs
+    only the frames a 60 fps screen shows. The window is the frame with a status
+    strip below it, so text never hides the picture: ``caption(i)``'s lines about
+    frame i (if given), then the speed, paused or ended, and the keys.
+    It opens when a display exists (``window`` forces it either way); without
+    one everything goes to an off-screen :attr:`screen` of the same size, which
+    is what tests read.
     """
 
     def __init__(self, times: Sequence[float], draw: Callable[[int], Frame], *,
                  size: tuple[int, int], title: str = "soccer-sim", speed: float = 1.0,
                  fps: float = 60.0, hold: float | None = None,
+                 caption: Callable[[int], Sequence[str]] | None = None,
                  window: bool | None = None, style: Style | None = None) -> None:
         if not len(times):
             raise ValueError("nothing to play: no frames")
@@ -102,6 +107,7 @@ class Playback:
             raise ValueError("speed and fps must be positive")
         self.times = [float(t) for t in times]
         self.draw = draw
+        self.caption = caption
         self.size = (int(size[0]), int(size[1]))
         self.speed = speed
         self.fps = fps
@@ -115,13 +121,15 @@ class Playback:
         self._shown = -1  # the frame index on the canvas
         pygame.display.init()  # the event queue needs it even without a window
         pygame.font.init()
-        self._font = pygame.font.Font(None, 16)
+        self._font = pygame.font.Font(None, _STATUS_FONT)
+        bar = self._font.get_linesize() * len(self.status()) + 2 * (_STATUS_FONT // 3) + 12
+        self.window_size = (self.size[0], self.size[1] + bar)
         self._window: pygame.Surface | None = None
         if display_available() if window is None else window:
-            self._window = pygame.display.set_mode(self.size)
+            self._window = pygame.display.set_mode(self.window_size)
             pygame.display.set_caption(title)
         self.screen: pygame.Surface = (self._window if self._window is not None
-                                       else pygame.Surface(self.size))
+                                       else pygame.Surface(self.window_size))
         self._canvas = pygame.Surface(self.size)
 
     @property
@@ -188,12 +196,13 @@ class Playback:
             self.clock = min(self.clock + dt * self.speed, self.times[-1])
 
     def status(self) -> list[str]:
-        """The status line under the picture."""
+        """The lines of the strip under the picture."""
         if self.finished and not self.paused:
-            state = "END (any key closes, R again)"
+            state = "END: any key closes"
         else:
             state = "PAUSED" if self.paused else "playing"
-        return [f"x{self.speed:g}  {state}", HELP_PLAYBACK]
+        about = list(self.caption(self.index)) if self.caption is not None else []
+        return [*about, f"x{self.speed:g}  {state}", *HELP_PLAYBACK]
 
     def show(self) -> None:
         """Put the due frame and the status line on :attr:`screen` (and the window)."""
@@ -202,9 +211,10 @@ class Playback:
             self._canvas.fill((0, 0, 0))
             self._canvas.blit(_to_surface(self.draw(k)), (0, 0))
             self._shown = k
+        self.screen.fill(self.style.backdrop)
         self.screen.blit(self._canvas, (0, 0))
-        blit_hud(self.screen, Hud(self.status(), corner="bottomleft", size=16), self._font,
-                 self.style)
+        blit_hud(self.screen, Hud(self.status(), corner="bottomleft", size=_STATUS_FONT),
+                 self._font, self.style)
         if self._window is not None:
             pygame.display.flip()
 
