@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 import yaml
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import BaseModel, ConfigDict, ValidationError, ValidationInfo, field_validator
 
 from .errors import ConfigError
 
@@ -30,7 +30,25 @@ class SpecValueError(ValueError):
 class Spec(BaseModel):
     """Base for every user-facing spec: frozen, unknown keys rejected."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid", strict=False)
+    # allow_inf_nan=False: `.inf` / `.nan` (and 1.0e999) are errors, not silent garbage
+    # that aborts Chipmunk (mass) or removes the walls (length, center).
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=False, allow_inf_nan=False)
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_booleans_as_numbers(cls, value: Any, info: ValidationInfo) -> Any:
+        # pydantic's lax mode reads `true` as 1.0; only bool-typed keys may take one.
+        field = cls.model_fields.get(info.field_name or "")
+        kind = str(field.annotation) if field is not None else ""
+        if ("float" in kind or "int" in kind) and "bool" not in kind and _has_bool(value):
+            raise ValueError("expected a number, got true/false")
+        return value
+
+
+def _has_bool(value: Any) -> bool:
+    if isinstance(value, bool):
+        return True
+    return isinstance(value, (list, tuple)) and any(_has_bool(v) for v in value)
 
 
 class _Located:
@@ -56,29 +74,56 @@ def _mark(node: yaml.Node) -> tuple[int, int]:
     return node.start_mark.line + 1, node.start_mark.column + 1
 
 
+_PLAIN_TAGS = {"tag:yaml.org,2002:map", "tag:yaml.org,2002:seq"}
+
+
 def _to_python(node: yaml.Node, path: KeyPath, loader: yaml.SafeLoader,
-               located: _Located, file: str) -> Any:
+               located: _Located, file: str, active: set[int] | None = None,
+               done: dict[int, Any] | None = None) -> Any:
+    active = set() if active is None else active
+    done = {} if done is None else done
     located.values[path] = _mark(node)
+    if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
+        line, col = _mark(node)
+        if node.tag not in _PLAIN_TAGS:
+            raise ConfigError(f"unsupported tag {node.tag!r}", file=file, line=line,
+                              column=col, key_path=_dotted(path))
+        if id(node) in active:
+            raise ConfigError("recursive alias", file=file, line=line, column=col,
+                              key_path=_dotted(path))
+        if id(node) in done:  # an alias of a node already converted: share it
+            return done[id(node)]
+        active.add(id(node))
     if isinstance(node, yaml.MappingNode):
+        explicit = sum(1 for key, _ in node.value if key.tag != "tag:yaml.org,2002:merge")
         loader.flatten_mapping(node)
+        merged = len(node.value) - explicit  # `<<` pairs come first; later keys override
         result: dict[Any, Any] = {}
-        for key_node, value_node in node.value:
+        seen: set[str] = set()
+        for index, (key_node, value_node) in enumerate(node.value):
             key = loader.construct_object(key_node, deep=True)
-            if not isinstance(key, (str, int, float, bool)) or key is None:
+            if not isinstance(key, str):
                 line, col = _mark(key_node)
-                raise ConfigError("keys must be plain scalars", file=file, line=line,
+                raise ConfigError(f"keys must be strings, got {key!r}", file=file, line=line,
                                   column=col, key_path=_dotted(path))
-            if key in result:
-                line, col = _mark(key_node)
-                raise ConfigError(f"duplicate key {key!r}", file=file, line=line,
-                                  column=col, key_path=_dotted((*path, str(key))))
-            child = (*path, str(key))
+            if index >= merged:
+                if key in seen:
+                    line, col = _mark(key_node)
+                    raise ConfigError(f"duplicate key {key!r}", file=file, line=line,
+                                      column=col, key_path=_dotted((*path, key)))
+                seen.add(key)
+            child = (*path, key)
             located.keys[child] = _mark(key_node)
-            result[key] = _to_python(value_node, child, loader, located, file)
+            result[key] = _to_python(value_node, child, loader, located, file, active, done)
+        active.discard(id(node))
+        done[id(node)] = result
         return result
     if isinstance(node, yaml.SequenceNode):
-        return [_to_python(item, (*path, i), loader, located, file)
-                for i, item in enumerate(node.value)]
+        items = [_to_python(item, (*path, i), loader, located, file, active, done)
+                 for i, item in enumerate(node.value)]
+        active.discard(id(node))
+        done[id(node)] = items
+        return items
     return loader.construct_object(node, deep=True)
 
 
@@ -96,8 +141,14 @@ def load_yaml(path: str | Path) -> tuple[Any, _Located]:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError("file not found", file=file) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"cannot read: {exc}", file=file) from None
+    except UnicodeDecodeError as exc:
+        line = exc.object[:exc.start].count(b"\n") + 1
+        column = exc.start - (exc.object.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise ConfigError("not UTF-8 text", file=file, line=line, column=column) from None
+    except IsADirectoryError:
+        raise ConfigError("is a directory, not a YAML file", file=file) from None
+    except OSError as exc:
+        raise ConfigError(f"cannot read: {exc.strerror}", file=file) from None
     return parse_yaml(text, file)
 
 
@@ -118,6 +169,8 @@ def parse_yaml(text: str, file: str = "<input>") -> tuple[Any, _Located]:
                           column=col) from None
     except yaml.YAMLError as exc:
         raise ConfigError(f"YAML error: {exc}", file=file) from None
+    except RecursionError:
+        raise ConfigError("YAML nested too deeply", file=file, line=1, column=1) from None
     finally:
         loader.dispose()
 
@@ -128,15 +181,13 @@ def validate(model: type[Model], data: Any, located: _Located | None = None,
     try:
         return model.model_validate(data)
     except ValidationError as exc:
-        raise _first_error(exc, located or _Located(), file, prefix) from None
+        raise _first_error(exc, data, located or _Located(), file, prefix) from None
 
 
-def _first_error(exc: ValidationError, located: _Located, file: str,
+def _first_error(exc: ValidationError, data: Any, located: _Located, file: str,
                  prefix: KeyPath) -> ConfigError:
     error = exc.errors(include_url=False)[0]
-    # pydantic puts union-branch and function names in loc; keep real keys only.
-    loc: KeyPath = tuple(p for p in error["loc"] if isinstance(p, int)
-                         or not _is_internal_loc(str(p)))
+    loc = _real_path(data, tuple(error["loc"]), missing=error["type"] == "missing")
     cause = (error.get("ctx") or {}).get("error")
     if isinstance(cause, SpecValueError):
         loc = (*loc, *cause.key_path)
@@ -157,10 +208,22 @@ def _first_error(exc: ValidationError, located: _Located, file: str,
     return ConfigError(message, file=file, line=line, column=col, key_path=_dotted(path))
 
 
-def _is_internal_loc(part: str) -> bool:
-    return (part.startswith(("function-", "tagged-union", "list[", "tuple[", "dict["))
-            or part in {"float", "int", "str", "bool", "none", "literal"}
-            or ("[" in part and part.endswith("]")))
+def _real_path(data: Any, loc: KeyPath, *, missing: bool) -> KeyPath:
+    """The keys of ``loc`` that are in the document; pydantic adds union-branch and
+    function names (``float``, ``function-after[...]``), which a user's key may share."""
+    path: list[str | int] = []
+    for i, part in enumerate(loc):
+        if isinstance(data, Mapping) and part in data:
+            data = data[part]
+        elif (isinstance(data, list) and isinstance(part, int)
+              and not isinstance(part, bool) and 0 <= part < len(data)):
+            data = data[part]
+        elif missing and i == len(loc) - 1:
+            pass  # the missing key itself
+        else:
+            continue  # pydantic's own step
+        path.append(part)
+    return tuple(path)
 
 
 def load_spec(model: type[Model], path: str | Path) -> Model:

@@ -30,11 +30,10 @@ class ConfigError(SoccerSimError):
         super().__init__(self.format())
 
     def format(self) -> str:
-        where = self.file
-        if self.line is not None:
-            where += f":{self.line}:{self.column or 1}"
+        """``file:line:col: key.path: message``; a problem with the whole file (missing,
+        unreadable, an unknown name) is placed at 1:1 so every error parses alike."""
         key = self.key_path or "<root>"
-        return f"{where}: {key}: {self.message}"
+        return f"{self.file}:{self.line or 1}:{self.column or 1}: {key}: {self.message}"
 
 
 class SimulationError(SoccerSimError):

@@ -130,11 +130,16 @@ class FieldSpec(Spec):
 
     @model_validator(mode="after")
     def _check_geometry(self) -> FieldSpec:
+        if 2 * self.corner_cut >= min(self.length, self.width):
+            raise SpecValueError(("corner_cut",), "is too large for the field")
         if self.goal is not None and self.goal.width >= self.width - 2 * self.corner_cut:
             raise SpecValueError(("goal", "width"),
                                  "must leave wall between the goal and the corners")
-        if 2 * self.corner_cut >= min(self.length, self.width):
-            raise SpecValueError(("corner_cut",), "is too large for the field")
+        # The goal sensor starts one ball diameter behind the line (see World).
+        if self.goal is not None and self.goal.depth <= 2 * self.ball.radius:
+            raise SpecValueError(("goal", "depth"), "must be more than the ball's diameter")
+        if self.goal is not None and self.goal.width <= 2 * self.ball.radius:
+            raise SpecValueError(("goal", "width"), "must be more than the ball's diameter")
         for i, obstacle in enumerate(self.obstacles):
             if not self.contains(obstacle.center):
                 raise SpecValueError(("obstacles", i, "center"), "is outside the field")

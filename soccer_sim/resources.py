@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from .errors import ConfigError
@@ -27,15 +28,24 @@ def bundled_names(kind: str) -> list[str]:
 
 
 def resolve(kind: str, name_or_path: str | Path) -> Path:
-    """A bundled name (``vss``) or a path to a YAML file, as an existing Path."""
+    """A bundled name (``vss``) or a path to a YAML file, as an existing Path.
+
+    A bare name (no directory, no suffix) is looked up among the bundled files
+    first, so a file or folder called ``arena`` in the working directory does not
+    hide the bundled field; write ``./arena`` to mean that one.
+    """
     text = str(name_or_path)
     path = Path(text)
-    if path.suffix in {".yaml", ".yml"} or path.parent != Path(".") or path.exists():
+    if path.suffix == "" and "/" not in text and os.sep not in text and text not in ("", "."):
+        bundled = data_dir(kind) / f"{text}.yaml"
+        if bundled.is_file():
+            return bundled
         if not path.is_file():
-            raise ConfigError("file not found", file=text)
+            known = ", ".join(bundled_names(kind))
+            raise ConfigError(f"unknown {kind[:-1]} name {text!r} (known: {known})", file=text)
         return path
-    bundled = data_dir(kind) / f"{text}.yaml"
-    if bundled.is_file():
-        return bundled
-    known = ", ".join(bundled_names(kind))
-    raise ConfigError(f"unknown {kind[:-1]} name {text!r} (known: {known})", file=text)
+    if path.is_dir():
+        raise ConfigError("is a directory, not a YAML file", file=text)
+    if not path.is_file():
+        raise ConfigError("file not found", file=text)
+    return path

@@ -49,6 +49,9 @@ WALL, OBSTACLE, ROBOT, BALL, GOAL_SENSOR = 1, 2, 3, 4, 5
 _WALL_THICKNESS = 1.0  # m; thick walls keep a fast ball from tunnelling through them
 _COLLISION_SLOP = 0.001  # m; pymunk's default 0.1 assumes pixels
 _STRAIGHT_OMEGA = 1e-6  # rad/s; below this an arc is driven as a straight line
+# Share of the wheels' grip a turn may use (v·ω ≤ share·F/m); the rest is kept for
+# speeding up and slowing down, and for the sampled arc's slightly larger demand.
+_TURN_GRIP_SHARE = 0.9
 _FREE_TOLERANCE = 1e-6  # m/s and rad/s; a robot this close to its command moves freely
 _FIELDS = (batch.BodyFields.POSITION | batch.BodyFields.ANGLE
            | batch.BodyFields.VELOCITY | batch.BodyFields.ANGULAR_VELOCITY)
@@ -92,7 +95,7 @@ class _Robot:
 
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
                  "v", "omega", "target", "kick_request", "limits", "rows", "anchored",
-                 "set_anchor", "step_limits")
+                 "set_anchor", "grip_accel")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
@@ -109,8 +112,7 @@ class _Robot:
         self.kick_request = 0.0
         # (max speed, max turn rate) and the per-tick ramp steps, set by World
         self.limits = (spec.max_speed, spec.max_turn_rate, 0.0, 0.0)
-        # largest change of speed (m/s) and turn rate (rad/s) the motors give in one step
-        self.step_limits = (0.0, 0.0)
+        self.grip_accel = math.inf  # m/s², the most sideways acceleration the wheels hold
         self.rows = (0, 0)  # offsets of (robot, control body) records in the snapshot
         self.anchored = False  # pivot anchor away from the control body's centre
         self.set_anchor: Callable[[tuple[float, float]], None]
@@ -276,7 +278,9 @@ class World:
         body = pymunk.Body(spec.mass, spec.moment)
         body.position = (x, y)
         body.angle = theta
-        body.velocity = (speed * math.cos(theta), speed * math.sin(theta))
+        # along the chord of the first physics step, as _drive leads every later one
+        lead = 0.5 * turn_rate * self.physics_dt
+        body.velocity = (speed * math.cos(theta + lead), speed * math.sin(theta + lead))
         body.angular_velocity = turn_rate
         if spec.shape == "box":
             shape: pymunk.Shape = pymunk.Poly.create_box(body, (spec.size, spec.size))
@@ -295,10 +299,12 @@ class World:
         gear.max_force = spec.drive_torque
         self.space.add(body, shape, control, pivot, gear)
         robot = _Robot(len(self._robots), team, spec, body, control, pivot, gear)
-        robot.step_limits = (spec.drive_force / spec.mass * self.physics_dt,
-                             spec.drive_torque / spec.moment * self.physics_dt)
+        robot.grip_accel = spec.drive_force / spec.mass
+        # The ramps are the motors' dynamics; never faster than force and torque allow.
+        accel = min(spec.max_accel, spec.drive_force / spec.mass)
+        angular_accel = min(spec.max_angular_accel, spec.drive_torque / spec.moment)
         robot.limits = (spec.max_speed, spec.max_turn_rate,
-                        spec.max_accel * self.control_dt, spec.max_angular_accel * self.control_dt)
+                        accel * self.control_dt, angular_accel * self.control_dt)
         robot.v, robot.omega = self._clamp(spec, speed, turn_rate)
         robot.target = Command(robot.v, robot.omega)
         self._robots.append(robot)
@@ -310,6 +316,7 @@ class World:
         """Map our bodies to rows of pymunk's native body order (used by batch I/O)."""
         ids = batch.Buffer()
         batch.get_space_bodies(self.space, batch.BodyFields.BODY_ID, ids)
+        self._n_bodies = len(self.space.bodies)
         order = list(memoryview(ids.int_buf()).cast("P"))
         row_of = {body_id: row for row, body_id in enumerate(order)}
         # Offsets of each body's record in the flat snapshot list.
@@ -396,18 +403,38 @@ class World:
     # ------------------------------------------------------------- commands
     @staticmethod
     def _clamp(spec: RobotSpec, v: float, omega: float) -> tuple[float, float]:
+        """(v, ω) within the speed and turn-rate limits and the grip (|v·ω| ≤ 0.9 F/m)."""
         v = min(max(v, -spec.max_speed), spec.max_speed)
         omega = min(max(omega, -spec.max_turn_rate), spec.max_turn_rate)
+        grip = _TURN_GRIP_SHARE * spec.drive_force / spec.mass
+        if abs(v * omega) > grip:
+            omega = math.copysign(grip / abs(v), omega)
         return v, omega
+
+    def sync(self) -> None:
+        """Re-read every body after changing pymunk objects directly.
+
+        The World keeps a snapshot of all bodies between ticks and writes it back at
+        the next :meth:`step`; call this after setting ``world.space`` bodies
+        yourself (``ball_body.velocity = ...``), or the change is undone.
+        """
+        self._index_bodies()
+        self._snapshot = self._read_bodies()
+
+    def _robot(self, robot_id: int) -> _Robot:
+        if isinstance(robot_id, bool) or not 0 <= robot_id < len(self._robots):
+            raise SimulationError(f"no robot with id {robot_id!r} "
+                                  f"(ids are 0..{len(self._robots) - 1})")
+        return self._robots[robot_id]
 
     def set_command(self, robot_id: int, command: Command) -> None:
         """Hold ``command`` for a robot from the next control tick on."""
+        robot = self._robot(robot_id)
         if not isinstance(command, Command):
             raise SimulationError(f"robot {robot_id}: expected a Command, got {command!r}")
-        if not command.is_finite():
-            raise SimulationError(f"robot {robot_id}: non-finite command {command} "
-                                  f"at t={self.time:.6f} s")
-        robot = self._robots[robot_id]
+        if not command.is_finite() or command.kick < 0:
+            raise SimulationError(f"robot {robot_id}: non-finite command or negative kick "
+                                  f"{command} at t={self.time:.6f} s")
         robot.target = command
         if command.kick > 0:
             robot.kick_request = command.kick
@@ -417,64 +444,74 @@ class World:
 
         ``f`` is the flat snapshot, edited in place before it is written back.
         """
-        lead_time = 0.5 * self.physics_dt  # half a physics step: see module doc
+        dt = self.physics_dt
+        ramp_dt = self.control_dt
         cos, sin = math.cos, math.sin
         for robot in self._robots:
             target = robot.target
             v_max, w_max, dv, dw = robot.limits
-            v, w = robot.v, robot.omega
+            v_old, w_old = robot.v, robot.omega
             # clamp the command to the limits, then ramp toward it (hot loop: no min/max)
             goal = target.v
             goal = v_max if goal > v_max else (-v_max if goal < -v_max else goal)
-            v = goal if -dv <= goal - v <= dv else (v + dv if goal > v else v - dv)
+            v = goal if -dv <= goal - v_old <= dv else (v_old + dv if goal > v_old else v_old - dv)
             goal = target.omega
             goal = w_max if goal > w_max else (-w_max if goal < -w_max else goal)
-            w = goal if -dw <= goal - w <= dw else (w + dw if goal > w else w - dw)
-            v_old, w_old = robot.v, robot.omega
+            w = goal if -dw <= goal - w_old <= dw else (w_old + dw if goal > w_old else w_old - dw)
+            # The wheels' grip holds the robot on its arc and speeds it up, within one
+            # friction circle: (v·ω)² + (dv/dt)² ≤ (F/m)². Past it the robot would skid
+            # sideways, so the turn rate is capped below that instead.
+            grip = robot.grip_accel
+            if v != v_old:
+                along = (v - v_old) / ramp_dt
+                grip = math.sqrt(max(grip * grip - along * along, 0.0))
+            grip *= _TURN_GRIP_SHARE
+            if v * w > grip or v * w < -grip:
+                w = grip / abs(v) if w > 0 else -grip / abs(v)
             robot.v, robot.omega = v, w
             a, c = robot.rows
-            x, y, theta = f[a + _POS], f[a + _POS + 1], f[a + _ANGLE]
+            theta = f[a + _ANGLE]
+            if v != v_old or w != w_old:
+                # pymunk moves bodies before it solves joints, so a changed command would
+                # act one physics step late. A robot that was following its old command
+                # freely gets the new velocity now: the ramp above already keeps the
+                # change within what its motors give over a tick (see add_robot).
+                lead_old = 0.5 * w_old * dt
+                ex = f[a + _VEL] - v_old * cos(theta + lead_old)
+                ey = f[a + _VEL + 1] - v_old * sin(theta + lead_old)
+                if ex * ex + ey * ey <= _FREE_TOLERANCE**2 \
+                        and abs(f[a + _ANGVEL] - w_old) <= _FREE_TOLERANCE:
+                    lead = 0.5 * w * dt
+                    f[a + _VEL], f[a + _VEL + 1] = v * cos(theta + lead), v * sin(theta + lead)
+                    f[a + _ANGVEL] = w
+            # Build this tick's arc from the pose the robot will have after the first
+            # physics step, which runs on the body's velocities as they are now.
+            x = f[a + _POS] + f[a + _VEL] * dt
+            y = f[a + _POS + 1] + f[a + _VEL + 1] * dt
+            theta += f[a + _ANGVEL] * dt
             if -_STRAIGHT_OMEGA < w < _STRAIGHT_OMEGA:
                 f[c + _ANGLE] = 0.0
                 f[c + _POS], f[c + _POS + 1] = x, y
-                vx, vy = v * cos(theta), v * sin(theta)
-                f[c + _VEL], f[c + _VEL + 1] = vx, vy
+                f[c + _VEL], f[c + _VEL + 1] = v * cos(theta), v * sin(theta)
                 f[c + _ANGVEL] = 0.0
                 if robot.anchored:
                     robot.set_anchor((0.0, 0.0))
                     robot.anchored = False
-            else:
-                # Spin the control body about the centre of the arc; the robot is pinned
-                # to the point of it that leads the robot by half a physics step, so that
-                # each semi-implicit step moves along the chord of the exact arc.
-                radius = v / w
-                dx, dy = radius * sin(theta), -radius * cos(theta)  # centre -> robot
-                lead = w * lead_time
-                cl, sl = cos(lead), sin(lead)
-                f[c + _ANGLE] = 0.0
-                f[c + _POS], f[c + _POS + 1] = x - dx, y - dy
-                f[c + _VEL], f[c + _VEL + 1] = 0.0, 0.0
-                f[c + _ANGVEL] = w
-                robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
-                robot.anchored = True
-                vx, vy = v * cos(theta + lead), v * sin(theta + lead)
-            if v == v_old and w == w_old:
                 continue
-            # pymunk moves bodies before it solves joints, so a changed command would
-            # act one physics step late. A robot that was following its old command
-            # freely gets the new velocity now, if its motors could give it in one step.
-            lead_old = w_old * lead_time
-            ex = f[a + _VEL] - v_old * cos(theta + lead_old)
-            ey = f[a + _VEL + 1] - v_old * sin(theta + lead_old)
-            if ex * ex + ey * ey > _FREE_TOLERANCE**2 \
-                    or abs(f[a + _ANGVEL] - w_old) > _FREE_TOLERANCE:
-                continue  # blocked or pushed: leave it to the joints and contacts
-            dv_step, dw_step = robot.step_limits
-            ex, ey = vx - f[a + _VEL], vy - f[a + _VEL + 1]
-            if ex * ex + ey * ey <= dv_step * dv_step:
-                f[a + _VEL], f[a + _VEL + 1] = vx, vy
-            if -dw_step <= w - f[a + _ANGVEL] <= dw_step:
-                f[a + _ANGVEL] = w
+            # Spin the control body about the centre of the arc; the robot is pinned to
+            # the point of it that leads the robot by half a physics step once the
+            # control body has turned through the first step (hence -ω·dt/2), so each
+            # semi-implicit step moves along the chord of the exact arc.
+            radius = v / w
+            dx, dy = radius * sin(theta), -radius * cos(theta)  # centre -> robot
+            lead = -0.5 * w * dt
+            cl, sl = cos(lead), sin(lead)
+            f[c + _ANGLE] = 0.0
+            f[c + _POS], f[c + _POS + 1] = x - dx, y - dy
+            f[c + _VEL], f[c + _VEL + 1] = 0.0, 0.0
+            f[c + _ANGVEL] = w
+            robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+            robot.anchored = True
 
     def _clamp_ball(self, f: list[float]) -> None:
         a = self._at_ball + _VEL
@@ -513,8 +550,11 @@ class World:
 
     def kick(self, robot_id: int, speed: float) -> bool:
         """Kick now from a robot's front; True if the ball was within the kicker's reach."""
+        if not (math.isfinite(speed) and speed >= 0):
+            raise SimulationError(f"robot {robot_id}: kick speed must be finite and >= 0, "
+                                  f"got {speed}")
         flat = list(self._snapshot)
-        kicked = self._kick_from(self._robots[robot_id], speed, flat)
+        kicked = self._kick_from(self._robot(robot_id), speed, flat)
         if kicked:
             self._clamp_ball(flat)
             self._write_bodies(flat)
@@ -540,8 +580,11 @@ class World:
 
     def place_robot(self, robot_id: int, pose: Pose, speed: float = 0.0) -> None:
         """Teleport a robot (referee restarts); its drive restarts at ``speed``."""
-        robot = self._robots[robot_id]
-        x, y, theta = pose
+        robot = self._robot(robot_id)
+        x, y, theta = (float(p) for p in pose)
+        if not all(math.isfinite(p) for p in (x, y, theta, speed)):
+            raise SimulationError(f"robot {robot_id}: pose/speed must be finite, "
+                                  f"got {pose}, {speed}")
         robot.body.position = (x, y)
         robot.body.angle = theta
         robot.body.velocity = (speed * math.cos(theta), speed * math.sin(theta))
@@ -574,6 +617,11 @@ class World:
             for robot_id, command in commands.items():
                 self.set_command(robot_id, command)
         first_event = len(self.events)
+        if len(self.space.bodies) != self._n_bodies:
+            # bodies were added to world.space directly: re-map the records, or
+            # set_space_bodies would read past the end of the buffer
+            self._index_bodies()
+            self._snapshot = self._read_bodies()
         flat = self._snapshot  # replaced by a fresh read after the step
         self._kick(flat)
         self._drive(flat)

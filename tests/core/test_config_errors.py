@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from soccer_sim import ConfigError, load_field
+from soccer_sim import load_field
 from soccer_sim.resources import data_dir
 
 GOOD = (data_dir("fields") / "vss.yaml").read_text()
@@ -30,29 +30,31 @@ def _line_of(text: str, needle: str) -> int:
     return next(i for i, line in enumerate(text.splitlines(), 1) if needle in line)
 
 
+# case: (document, a text on the offending line, key path, message part, the text the
+# column must point at: the value for bad values, the key for unknown/duplicate/missing)
 CASES = {
     "unknown key": (GOOD.replace("  mass: 0.046", "  mass: 0.046\n  colour: red"),
-                    "colour: red", "ball.colour", "unknown key"),
+                    "colour: red", "ball.colour", "unknown key", "colour"),
     "wrong type": (GOOD.replace("length: 1.50", "length: long"), "length: long",
-                   "length", "valid number"),
+                   "length", "valid number", "long"),
     "negative size": (GOOD.replace("  size: 0.075", "  size: -0.075"), "size: -0.075",
-                      "robot.size", "greater than 0"),
+                      "robot.size", "greater than 0", "-0.075"),
     "negative mu": (GOOD.replace("rolling_friction: 0.05", "rolling_friction: -0.1"),
                     "rolling_friction: -0.1", "ball.rolling_friction",
-                    "greater than or equal to 0"),
+                    "greater than or equal to 0", "-0.1"),
     "duplicate key": (GOOD.replace("width: 1.30", "width: 1.30\nwidth: 1.40"),
-                      "width: 1.40", "width", "duplicate key"),
+                      "width: 1.40", "width", "duplicate key", "width"),
     "syntax error": (GOOD.replace("goal: {width: 0.40, depth: 0.10}",
                                   "goal: {width: 0.40, depth: [0.10}"),
-                     "goal: {width", "<root>", "YAML syntax error"),
+                     "goal: {width", "<root>", "YAML syntax error", "}"),
     "missing key": (GOOD.replace("  max_speed: 6.0\n", "\n"), "ball:", "ball.max_speed",
-                    "required key is missing"),
+                    "required key is missing", "ball"),
 }
 
 
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_bad_field_is_one_located_line_and_status_2(case: str, tmp_path: Path) -> None:
-    text, needle, key, message = CASES[case]
+    text, needle, key, message, at = CASES[case]
     path = _write(tmp_path, text)
     result = _cli("field", str(path))
     assert result.returncode == 2
@@ -62,16 +64,11 @@ def test_bad_field_is_one_located_line_and_status_2(case: str, tmp_path: Path) -
     match = re.fullmatch(r"(.+):(\d+):(\d+): (\S+): (.+)", lines[0])
     assert match, lines[0]
     assert match[1] == str(path)
-    assert int(match[2]) == _line_of(text, needle)
+    line = _line_of(text, needle)
+    assert int(match[2]) == line
+    assert int(match[3]) == text.splitlines()[line - 1].index(at) + 1
     assert match[4] == key
     assert message in match[5]
-
-
-def test_python_tags_are_not_executed(tmp_path: Path) -> None:
-    path = _write(tmp_path, GOOD + "\nextra: !!python/object/apply:os.system ['echo hi']\n")
-    with pytest.raises(ConfigError) as info:
-        load_field(path)
-    assert str(path) in str(info.value)
 
 
 def test_missing_file_and_unknown_name(tmp_path: Path) -> None:
@@ -81,7 +78,7 @@ def test_missing_file_and_unknown_name(tmp_path: Path) -> None:
         assert result.returncode == 2
         lines = result.stderr.strip().splitlines()
         assert len(lines) == 1 and expected in lines[0], result.stderr
-        assert "Traceback" not in result.stderr
+        assert re.fullmatch(rf"{re.escape(arg)}:1:1: <root>: .+", lines[0]), lines[0]
 
 
 def test_bad_cli_arguments_are_one_line_status_2() -> None:

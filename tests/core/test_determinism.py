@@ -58,6 +58,29 @@ def test_non_finite_state_names_the_body_and_time() -> None:
     world.add_robot("blue", (0.0, 0.3, 0.0))
     world.step()
     world.ball_body.velocity = (math.inf, 0.0)  # as a broken extension might
-    world._snapshot = world._read_bodies()
+    world.sync()
     with pytest.raises(SimulationError, match=r"the ball at t=0\.03"):
         world.step()
+
+
+def test_bad_ids_kicks_and_poses_are_clear_errors() -> None:
+    world = World(load_field("ssl"))
+    me = world.add_robot("blue", (0.0, 0.0, 0.0))
+    with pytest.raises(SimulationError, match="no robot with id -1"):
+        world.step({-1: Command(1.0, 0.0)})
+    with pytest.raises(SimulationError, match="no robot with id 5"):
+        world.set_command(5, Command())
+    with pytest.raises(SimulationError, match="kick speed"):
+        world.kick(me, -3.0)
+    with pytest.raises(SimulationError, match="negative kick"):
+        world.set_command(me, Command(0.0, 0.0, kick=-1.0))
+    with pytest.raises(SimulationError, match="must be finite"):
+        world.place_robot(me, (math.nan, 0.0, 0.0))
+
+
+def test_direct_changes_are_kept_after_sync() -> None:
+    world = World(load_field("vss"))
+    world.ball_body.velocity = (1.0, 0.0)
+    world.sync()
+    world.step()
+    assert world.ball_state().vx > 0.9

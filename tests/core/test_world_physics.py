@@ -60,10 +60,14 @@ def test_speed_turn_rate_and_acceleration_limits_are_enforced() -> None:
     assert w == pytest.approx(spec.max_angular_accel * world.control_dt)
     world.run(2.0)
     v, w = world.driven(me)
-    assert (v, w) == (spec.max_speed, spec.max_turn_rate)
+    # at full speed the grip, not the turn-rate limit, caps ω: |v·ω| ≤ 0.9·F/m
+    grip = 0.9 * spec.drive_force / spec.mass
+    assert v == spec.max_speed
+    assert w == pytest.approx(min(spec.max_turn_rate, grip / spec.max_speed))
+    assert w < spec.max_turn_rate  # vss: 0.9 · 9.81 / 1.5 = 5.9 rad/s < 20 rad/s
     s = world.robot_state(me)
-    assert math.hypot(s.vx, s.vy) <= spec.max_speed * (1 + 1e-6)
-    assert abs(s.omega) <= spec.max_turn_rate * (1 + 1e-6)
+    assert math.hypot(s.vx, s.vy) == pytest.approx(spec.max_speed, rel=1e-6)
+    assert s.omega == pytest.approx(w, rel=1e-6)
 
 
 def test_ball_rolls_to_the_coulomb_stopping_distance() -> None:
@@ -151,12 +155,21 @@ def test_robots_driven_into_walls_stay_inside() -> None:
         pose = (rng.uniform(x0 + 0.15, x1 - 0.15), -0.5 + 0.2 * i, rng.uniform(-math.pi, math.pi))
         ids.append(world.add_robot("blue" if i % 2 else "yellow", pose))
     commands = {i: Command(field.robot.max_speed, 0.0) for i in ids}
-    depth = field.goal.depth if field.goal else 0.0
+    assert field.goal is not None
+    depth, half_mouth = field.goal.depth, field.goal.width / 2
     for _ in range(int(3.0 / world.control_dt)):
         world.step(commands)
         for i in ids:
             s = world.robot_state(i)
-            assert x0 - depth <= s.x <= x1 + depth and y0 <= s.y <= y1, (i, s)
+            in_mouth = abs(s.y) - field.robot.size / 2 < half_mouth  # overlaps the mouth
+            x_lo, x_hi = (x0 - depth, x1 + depth) if in_mouth else (x0, x1)
+            # the centre stays at least half a side (less 2 mm of contact slop) inside
+            # every wall, and beyond a goal line only within the goal mouth
+            half = field.robot.size / 2 - 2e-3
+            assert x_lo + half <= s.x <= x_hi - half, (i, s)
+            assert y0 + half <= s.y <= y1 - half, (i, s)
+            if not in_mouth:
+                assert x0 + half <= s.x <= x1 - half, (i, s)
 
 
 def test_robot_pushes_the_ball_and_can_be_pushed() -> None:
@@ -197,25 +210,32 @@ def test_kicker_sets_ball_speed_from_the_robot_front() -> None:
 
 def test_goal_sensor_reports_each_goal_once_and_only_full_crossings() -> None:
     field = load_field("vss")
-    world = World(field)
     x0 = field.bounds[0]
+    r = field.ball.radius
+    world = World(field)
     world.place_ball((x0 + 0.3, 0.05), (-1.5, 0.0))
     goals = []
     for _ in range(120):
-        goals += [e for e in world.step() if e.kind == "goal"]
+        events = world.step()
+        goals += [e for e in events if e.kind == "goal"]
+        if events and len(goals) == 1 and events[-1].kind == "goal":
+            # the whole ball was behind the line when the event fired (the sensor is
+            # touched in the physics step the centre passes x0 - r; allow that step)
+            x_at_event = world.ball_state().x + 1.5 * (world.time - goals[0].time)
+            assert x_at_event <= x0 - r + 1.5 * world.physics_dt
     assert [g.side for g in goals] == ["left"]
-    # the ball was wholly behind the line when the event fired
-    assert goals[0].time > 0.0
-    # a ball that stops on the line is no goal
-    world = World(_with(field, rolling_friction=0.0))
-    world.place_ball((x0 + 0.5, 0.0), (-0.5, 0.0))
+    # A ball that rolls to a stop with its centre on the line (half of it in) is no goal:
+    # at μ = 0.05 it stops v²/(2μg) from where it started.
+    mu = field.ball.rolling_friction
+    world = World(field)
+    distance = 0.3
+    world.place_ball((x0 + distance, 0.0), (-math.sqrt(2 * mu * GRAVITY * distance), 0.0))
     events = []
-    for _ in range(50):
+    for _ in range(150):
         events += world.step()
-    world.place_ball((x0 - field.ball.radius * 0.5, 0.0), (0.0, 0.0))
-    for _ in range(30):
-        events += world.step()
-    assert [e.side for e in events if e.kind == "goal"] == []
+    ball = world.ball_state()
+    assert abs(ball.x - x0) < 0.01 and ball.vx == 0.0  # it did reach the line
+    assert [e for e in events if e.kind == "goal"] == []
 
 
 def _exact_arc(x: float, y: float, theta: float, v: float, w: float,
@@ -251,3 +271,31 @@ def test_turning_in_place_from_rest_reaches_the_commanded_angle() -> None:
     s = world.robot_state(me)
     assert s.theta == pytest.approx(4.0, abs=1e-9)
     assert math.hypot(s.x, s.y) < 1e-9
+
+
+@pytest.mark.parametrize("name", ["vss", "ssl", "arena"])
+def test_full_speed_full_turn_commands_do_not_skid(name: str) -> None:
+    # Commanding the speed and turn limits at once asks for more sideways force than
+    # the wheels hold on vss and ssl; the world caps ω there, so nothing slides.
+    field = load_field(name)
+    spec = field.robot
+    world = World(field)
+    x0, y0, _, _ = field.bounds
+    world.place_ball((x0 + 0.05, y0 + 0.05))  # out of the robot's way
+    me = world.add_robot("blue", (*field.center, 0.0))
+    body = world._robots[me].body
+    inner, worst = world.space.step, 0.0
+
+    def probe(dt: float) -> None:
+        nonlocal worst
+        x0, y0, t0 = body.position.x, body.position.y, body.angle
+        inner(dt)
+        mid = 0.5 * (t0 + body.angle)
+        dx, dy = body.position.x - x0, body.position.y - y0
+        worst = max(worst, abs(-dx * math.sin(mid) + dy * math.cos(mid)) / dt)
+
+    world.space.step = probe  # type: ignore[method-assign]
+    world.run(1.5, {me: Command(spec.max_speed, spec.max_turn_rate)})
+    s = world.robot_state(me)
+    assert math.hypot(s.vx, s.vy) == pytest.approx(spec.max_speed, rel=1e-6)
+    assert worst < 1e-3, worst
