@@ -1,7 +1,6 @@
 """Edge cases found in review: odd YAML, merge keys, tags, names, slip, direct bodies."""
 from __future__ import annotations
 
-import math
 import re
 import subprocess
 import sys
@@ -95,32 +94,14 @@ def test_bundled_name_is_not_hidden_by_a_folder_of_that_name(tmp_path: Path) -> 
     assert result.stdout.startswith("field arena:")
 
 
-def _sideways_per_physics_step(world: World, robot: int, ticks: int,
-                               plan: object) -> float:
-    body = world._robots[robot].body
-    inner, worst = world.space.step, 0.0
-
-    def step(dt: float) -> None:
-        nonlocal worst
-        x0, y0, t0 = body.position.x, body.position.y, body.angle
-        inner(dt)
-        mid = 0.5 * (t0 + body.angle)
-        dx, dy = body.position.x - x0, body.position.y - y0
-        worst = max(worst, abs(-dx * math.sin(mid) + dy * math.cos(mid)) / dt)
-
-    world.space.step = step  # type: ignore[method-assign]
-    for k in range(ticks):
-        world.step({robot: plan(k)})  # type: ignore[operator]
-    return worst
-
-
-def test_switching_from_a_fast_arc_to_a_line_does_not_slide_sideways() -> None:
+def test_switching_from_a_fast_arc_to_a_line_does_not_slide_sideways(slip_probe) -> None:
     world = World(load_field("arena"))
     world.place_ball((-9.9, -9.9))
     me = world.add_robot("blue", (10.0, 10.0, 0.0), speed=8.0, turn_rate=30.0)
-    worst = _sideways_per_physics_step(
-        world, me, 20, lambda k: Command(8.0, 30.0 if k < 10 else 0.0))
-    assert worst < 1e-6, worst  # HEAD: 1.45 m/s for one tick
+    worst = slip_probe(world, me)
+    for k in range(20):
+        world.step({me: Command(8.0, 30.0 if k < 10 else 0.0)})
+    assert worst() < 1e-6, worst()  # before the fix: 1.45 m/s for one tick
 
 
 def test_bodies_added_to_the_space_directly_are_stepped_not_corrupted() -> None:

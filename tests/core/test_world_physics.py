@@ -274,7 +274,7 @@ def test_turning_in_place_from_rest_reaches_the_commanded_angle() -> None:
 
 
 @pytest.mark.parametrize("name", ["vss", "ssl", "arena"])
-def test_full_speed_full_turn_commands_do_not_skid(name: str) -> None:
+def test_full_speed_full_turn_commands_do_not_skid(name: str, slip_probe) -> None:
     # Commanding the speed and turn limits at once asks for more sideways force than
     # the wheels hold on vss and ssl; the world caps ω there, so nothing slides.
     field = load_field(name)
@@ -283,19 +283,8 @@ def test_full_speed_full_turn_commands_do_not_skid(name: str) -> None:
     x0, y0, _, _ = field.bounds
     world.place_ball((x0 + 0.05, y0 + 0.05))  # out of the robot's way
     me = world.add_robot("blue", (*field.center, 0.0))
-    body = world._robots[me].body
-    inner, worst = world.space.step, 0.0
-
-    def probe(dt: float) -> None:
-        nonlocal worst
-        x0, y0, t0 = body.position.x, body.position.y, body.angle
-        inner(dt)
-        mid = 0.5 * (t0 + body.angle)
-        dx, dy = body.position.x - x0, body.position.y - y0
-        worst = max(worst, abs(-dx * math.sin(mid) + dy * math.cos(mid)) / dt)
-
-    world.space.step = probe  # type: ignore[method-assign]
+    worst = slip_probe(world, me)
     world.run(1.5, {me: Command(spec.max_speed, spec.max_turn_rate)})
     s = world.robot_state(me)
     assert math.hypot(s.vx, s.vy) == pytest.approx(spec.max_speed, rel=1e-6)
-    assert worst < 1e-3, worst
+    assert worst() < 1e-3, worst()
