@@ -23,7 +23,8 @@ the first k whose p⁺(λ~) passes the same freeness test as tracking mode. If
 both λ + kΔ and λ − kΔ pass, the one nearer the robot's current heading wins
 (less turning; on an exact tie, the counter-clockwise one). Measured against
 centre-to-centre distance between cells this choice is exact up to one cell.
-The robot then steers onto λ~ in one tick: ω = wrap(λ~ − θ)/dt, clamped.
+The robot then steers toward λ~: ω = wrap(λ~ − θ)/dt, clamped to what it can
+drive at its speed (:func:`~controllers.pure_pursuit.turn_limit`).
 If no candidate passes, the mode is "blocked" and the robot keeps pursuing.
 """
 
@@ -35,7 +36,7 @@ from typing import Any
 from soccer_sim.observation import Command, Observation
 
 from .cells import CellGrid, segment_hits_circles
-from .pure_pursuit import drive_speed, los_of
+from .pure_pursuit import check_param, drive_speed, los_of, turn_limit
 from .pursuit_law import pursuit_turn_rate, wrap_angle
 
 
@@ -54,14 +55,12 @@ class PursuitAvoid:
     def __init__(self, gain: float = 30.0, speed: float | None = None,
                  cell_size: float = 0.2, lookahead: float = 0.15,
                  angle_step: float = math.radians(3.0), margin: float = 0.0) -> None:
-        if cell_size <= 0 or lookahead <= 0 or angle_step <= 0 or margin < 0 or gain < 0:
-            raise ValueError("cell_size, lookahead, angle_step must be > 0; margin, gain >= 0")
-        self.gain = gain
-        self.speed = speed
-        self.cell_size = cell_size  # m
-        self.lookahead = lookahead  # s
-        self.angle_step = angle_step  # rad
-        self.margin = margin  # m
+        self.gain = check_param("gain", gain)  # 1/s
+        self.speed = None if speed is None else check_param("speed", speed)  # m/s or None
+        self.cell_size = check_param("cell_size", cell_size, strict=True)  # m
+        self.lookahead = check_param("lookahead", lookahead, strict=True)  # s
+        self.angle_step = check_param("angle_step", angle_step, strict=True)  # rad
+        self.margin = check_param("margin", margin)  # m
         self.grid: CellGrid | None = None
         self._grid_key: tuple[Any, ...] | None = None
         self.last_telemetry: dict[str, Any] = {}
@@ -91,6 +90,7 @@ class PursuitAvoid:
         spec = observation.robot_spec
         v = drive_speed(self.speed, observation)
         los = los_of(observation)
+        limit = turn_limit(spec, v)
         reach = abs(v) * self.lookahead
         x, y = me.x, me.y
         lam = los.angle
@@ -100,18 +100,17 @@ class PursuitAvoid:
             tx, ty = x + los.distance * cos(lam), y + los.distance * sin(lam)
             tracking = not segment_hits_circles(x, y, tx, ty, grid.circles)
         if tracking:
-            omega, saturated = pursuit_turn_rate(me.theta, los, self.gain, spec.max_turn_rate)
+            omega, saturated = pursuit_turn_rate(me.theta, los, self.gain, limit)
             self.last_telemetry = {"mode": "pursuit", "los": lam, "los_rate": los.rate,
                                    "distance": los.distance, "saturated": saturated}
             return Command(v, omega)
         chosen = self._avoid_angle(x, y, lam, me.theta, reach)
         if chosen is None:
-            omega, saturated = pursuit_turn_rate(me.theta, los, self.gain, spec.max_turn_rate)
+            omega, saturated = pursuit_turn_rate(me.theta, los, self.gain, limit)
             self.last_telemetry = {"mode": "blocked", "los": lam, "los_rate": los.rate,
                                    "distance": los.distance, "saturated": saturated}
             return Command(v, omega)
         omega = wrap_angle(chosen - me.theta) / observation.control_dt
-        limit = spec.max_turn_rate
         saturated = abs(omega) > limit
         omega = max(-limit, min(omega, limit))
         self.last_telemetry = {"mode": "avoid", "los": lam, "los_rate": los.rate,

@@ -14,7 +14,7 @@ from typing import Any
 
 from soccer_sim.observation import Command, Observation
 
-from .pure_pursuit import PurePursuit, drive_speed, los_of
+from .pure_pursuit import PurePursuit, check_param, drive_speed, los_of, turn_limit
 from .pursuit_law import wrap_angle
 
 
@@ -22,7 +22,10 @@ class HeadingRegulation:
     """Two phases: a constant-ω arc onto the line of sight, then pure pursuit.
 
     ``tolerance`` (rad): initial |θ − λ| above which the arc phase is used.
-    ``turn_rate`` (rad/s): the arc's |ω|, None for the robot's max turn rate.
+    ``turn_rate`` (rad/s): the arc's |ω|, None for the robot's max turn rate;
+    either way at most what the robot can drive at its speed (its grip caps
+    |v·ω|, see :func:`~controllers.pure_pursuit.turn_limit`), so the arc really
+    is the constant-ω circle of radius v/ω the switch is predicted on.
     ``gain`` and ``speed`` are those of :class:`PurePursuit`. The decision is
     taken once, at ``reset``: a robot already on the LOS pursues from t = 0.
     """
@@ -31,14 +34,12 @@ class HeadingRegulation:
 
     def __init__(self, tolerance: float = 0.05, turn_rate: float | None = None,
                  gain: float = 30.0, speed: float | None = None) -> None:
-        if tolerance < 0:
-            raise ValueError("tolerance must be >= 0")
-        if turn_rate is not None and turn_rate <= 0:
-            raise ValueError("turn_rate must be > 0")
-        self.tolerance = tolerance  # rad
-        self.turn_rate = turn_rate  # rad/s or None
-        self.speed = speed  # m/s or None
+        self.tolerance = check_param("tolerance", tolerance)  # rad
+        # rad/s or None
+        self.turn_rate = None if turn_rate is None else check_param("turn_rate", turn_rate,
+                                                                    strict=True)
         self.pursuit = PurePursuit(gain=gain, speed=speed)
+        self.speed = self.pursuit.speed  # m/s or None
         self.phase = "pursuit"
         self.direction = 1.0  # +1 counter-clockwise, −1 clockwise
         self.switch_time: float | None = None  # s, end of the arc phase
@@ -65,7 +66,9 @@ class HeadingRegulation:
                                    "switch_time": self.switch_time}
             return command
         spec = observation.robot_spec
-        w_arc = min(self.turn_rate or spec.max_turn_rate, spec.max_turn_rate)
+        v = drive_speed(self.speed, observation)
+        limit = turn_limit(spec, v)
+        w_arc = min(self.turn_rate or limit, limit)
         dt = observation.control_dt
         los = los_of(observation)
         # Angle still to turn in the chosen direction, in [0, 2π): near 180° the
@@ -79,7 +82,7 @@ class HeadingRegulation:
         if remaining + self.direction * los.rate * dt <= w_arc * dt:
             # Last tick of the arc: land θ on the predicted λ exactly.
             omega = self.direction * remaining / dt + los.rate
-            omega = max(-spec.max_turn_rate, min(omega, spec.max_turn_rate))
+            omega = max(-limit, min(omega, limit))
             self.phase = "pursuit"
             self.switch_time = observation.time + dt
         else:
@@ -87,7 +90,7 @@ class HeadingRegulation:
         self.last_telemetry = {"mode": "regulate", "los": los.angle, "los_rate": los.rate,
                                "distance": los.distance, "saturated": False,
                                "switch_time": self.switch_time}
-        return Command(drive_speed(self.speed, observation), omega)
+        return Command(v, omega)
 
 
 __all__ = ["HeadingRegulation"]

@@ -9,7 +9,7 @@ field: arena
 duration: 3.0
 capture_radius: 0.01
 control_rate: 240
-physics_rate: 960
+physics_rate: 240
 robot: {pose: [10.0, 10.0, 3.141592653589793], speed: 8.0}
 target:
   kind: scripted

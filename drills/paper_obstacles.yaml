@@ -7,7 +7,7 @@ field: arena
 duration: 4.0
 capture_radius: 0.01
 control_rate: 240
-physics_rate: 960
+physics_rate: 240
 robot: {pose: [1.0, 1.0, 1.5707963267948966], speed: 8.0}
 target:
   kind: scripted

@@ -51,7 +51,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.handler(args) or 0)
     except ConfigError as exc:
-        print(exc, file=sys.stderr)
+        prefix = "" if exc.file is not None else f"{parser.prog} {args.command}: error: "
+        print(f"{prefix}{exc}", file=sys.stderr)
         return 2
     except KeyError as exc:  # unknown controller names
         from controllers import UnknownController
@@ -65,6 +66,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("soccer-sim: interrupted", file=sys.stderr)
         return 130
+    except IsADirectoryError as exc:
+        print(f"soccer-sim: error: {exc.filename}: is a directory", file=sys.stderr)
+        return 2
+    except (FileExistsError, NotADirectoryError, PermissionError) as exc:
+        # an output path the user gave cannot be written
+        print(f"soccer-sim: error: cannot write {exc.filename}: {exc.strerror}",
+              file=sys.stderr)
+        return 2
     except BrokenPipeError:  # `soccer-sim ... | head`: the reader left, nothing to report
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 1

@@ -152,7 +152,7 @@ def load_yaml(path: str | Path) -> tuple[Any, _Located]:
     return parse_yaml(text, file)
 
 
-def parse_yaml(text: str, file: str = "<input>") -> tuple[Any, _Located]:
+def parse_yaml(text: str, file: str = "<text>") -> tuple[Any, _Located]:
     """Like :func:`load_yaml` for text already in memory."""
     located = _Located()
     loader = yaml.SafeLoader(text)
@@ -176,7 +176,7 @@ def parse_yaml(text: str, file: str = "<input>") -> tuple[Any, _Located]:
 
 
 def validate(model: type[Model], data: Any, located: _Located | None = None,
-             file: str = "<input>", prefix: KeyPath = ()) -> Model:
+             file: str | None = None, prefix: KeyPath = ()) -> Model:
     """Validate ``data`` into ``model``; the first problem becomes a located ConfigError."""
     try:
         return model.model_validate(data)
@@ -184,9 +184,12 @@ def validate(model: type[Model], data: Any, located: _Located | None = None,
         raise _first_error(exc, data, located or _Located(), file, prefix) from None
 
 
-def _first_error(exc: ValidationError, data: Any, located: _Located, file: str,
+def _first_error(exc: ValidationError, data: Any, located: _Located, file: str | None,
                  prefix: KeyPath) -> ConfigError:
-    error = exc.errors(include_url=False)[0]
+    errors = exc.errors(include_url=False)
+    # A misspelt key shows as an unknown key and as the right one missing: the
+    # unknown key is the one that tells the user what to fix.
+    error = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
     loc = _real_path(data, tuple(error["loc"]), missing=error["type"] == "missing")
     cause = (error.get("ctx") or {}).get("error")
     if isinstance(cause, SpecValueError):

@@ -66,17 +66,21 @@ class DrillRobot(Spec):
     """The robot's start and, optionally, limits that override the field's robot."""
 
     pose: tuple[float, float, float]  # x m, y m, heading rad
-    speed: float = 0.0  # m/s, moving at this from t = 0
+    speed: float = Field(0.0, ge=0.0)  # m/s, moving forward at this from t = 0
     max_speed: float | None = Field(None, gt=0.0)  # m/s
     max_turn_rate: float | None = Field(None, gt=0.0)  # rad/s
     max_accel: float | None = Field(None, gt=0.0)  # m/s²
     max_angular_accel: float | None = Field(None, gt=0.0)  # rad/s²
     size: float | None = Field(None, gt=0.0)  # m
     shape: Literal["box", "circle"] | None = None
+    wheel_grip: float | None = Field(None, gt=0.0)  # [-], μ: the grip caps |v·ω| and ramps
+    motor_force: float | None = Field(None, gt=0.0)  # N
+    motor_torque: float | None = Field(None, gt=0.0)  # N·m
 
     def overrides(self) -> dict[str, Any]:
         """The field robot keys this drill changes."""
-        keys = ("max_speed", "max_turn_rate", "max_accel", "max_angular_accel", "size", "shape")
+        keys = ("max_speed", "max_turn_rate", "max_accel", "max_angular_accel", "size", "shape",
+                "wheel_grip", "motor_force", "motor_torque")
         return {k: getattr(self, k) for k in keys if getattr(self, k) is not None}
 
 
@@ -89,11 +93,11 @@ class DrillSpec(Spec):
     duration: float = Field(gt=0.0)  # s, time limit
     capture_radius: float = Field(0.01, ge=0.0)  # m
     control_rate: float = Field(240.0, gt=0.0)  # Hz
-    physics_rate: float = Field(960.0, gt=0.0)  # Hz, a whole multiple of control_rate
-    seed: int = 0  # default seed (random maneuvers, world rng)
+    physics_rate: float = Field(240.0, gt=0.0)  # Hz, a whole multiple of control_rate
+    seed: int = Field(0, ge=0)  # default seed (random maneuvers, world rng)
     robot: DrillRobot
     target: ScriptedTarget | BallTarget
-    controller: str = "pure_pursuit"  # a name in controllers.REGISTRY
+    controller: str = "pure_pursuit"  # a name in controllers.REGISTRY, or module:Class
     controller_params: dict[str, Any] = Field(default_factory=dict)  # keyword arguments
     obstacles: tuple[ObstacleSpec, ...] = ()  # added to the field's (physical too)
 
@@ -138,7 +142,8 @@ def build_drill(data: Any, located: Any = None, file: str = "<input>") -> Drill:
     def error(message: str, *key: str | int) -> ConfigError:
         line, col = _locate(located, key)
         return ConfigError(message, file=file, line=line, column=col,
-                           key_path=".".join(str(k) for k in key))
+                           key_path="".join(f"[{k}]" if isinstance(k, int) else
+                                            (f".{k}" if i else k) for i, k in enumerate(key)))
 
     # The target is validated on its own so errors read target.speed, not the
     # union branch pydantic tried.
@@ -175,7 +180,7 @@ def build_drill(data: Any, located: Any = None, file: str = "<input>") -> Drill:
         first = exc.errors(include_url=False)[0]
         where = ".".join(str(p) for p in first["loc"])
         raise error(f"robot limits: {where}: {first['msg']}", "robot") from None
-    if abs(spec.robot.speed) > robot.max_speed:
+    if spec.robot.speed > robot.max_speed:
         raise error(f"speed {spec.robot.speed:g} m/s exceeds the robot's max_speed "
                     f"{robot.max_speed:g} m/s", "robot", "speed")
     x, y, _ = spec.robot.pose
@@ -186,6 +191,20 @@ def build_drill(data: Any, located: Any = None, file: str = "<input>") -> Drill:
                 < obstacle.radius + robot.radius:
             raise error(f"the robot starts overlapping the obstacle at {obstacle.center}",
                         "robot", "pose")
+    # A scripted target may leave the field later (it ignores walls), but it must
+    # start where the robot could reach it; a ball must start on the floor, clear
+    # of the obstacles.
+    ball = isinstance(spec.target, BallTarget)
+    target_margin = field_spec.ball.radius if ball else 0.0
+    if not field_spec.contains(spec.target.position, target_margin):
+        raise error("the target must start inside the field", "target", "position")
+    if ball:
+        tx, ty = spec.target.position
+        for obstacle in field_spec.obstacles:
+            if math.hypot(tx - obstacle.center[0], ty - obstacle.center[1]) \
+                    < obstacle.radius + field_spec.ball.radius:
+                raise error(f"the ball starts overlapping the obstacle at {obstacle.center}",
+                            "target", "position")
     substeps = spec.control_rate and spec.physics_rate / spec.control_rate
     if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
         raise error("must be a whole multiple of control_rate", "physics_rate")
@@ -196,14 +215,19 @@ def build_drill(data: Any, located: Any = None, file: str = "<input>") -> Drill:
 
 def _check_controller(name: str, params: Mapping[str, Any],
                       error: Callable[..., ConfigError]) -> None:
-    from controllers import REGISTRY
-    if name not in REGISTRY:
-        raise error(f"unknown controller {name!r} (known: {', '.join(sorted(REGISTRY))})",
-                    "controller")
+    from controllers import UnknownController, resolve_factory
     try:
-        REGISTRY[name](**params)
+        factory = resolve_factory(name)
+    except UnknownController as exc:
+        raise error(str(exc), "controller") from None
+    try:
+        factory(**params)
     except (TypeError, ValueError) as exc:
-        raise error(f"bad parameters for {name}: {exc}", "controller_params") from None
+        # Point at the parameter the message names, when it names one.
+        text = str(exc)
+        named = [k for k in params if text.startswith(f"{k} ") or f"'{k}'" in text]
+        where = ("controller_params", named[0]) if named else ("controller_params",)
+        raise error(f"bad parameters for {name}: {exc}", *where) from None
 
 
 # ------------------------------------------------------------ scripted motion
@@ -290,7 +314,7 @@ class DrillResult:
     omega_sq_integral: float  # rad²/s, ∫ω² dt
     heading_regulation_end: float | None  # s, end of the arc phase if there was one
     avoidance_time: float  # s, time spent in avoidance mode
-    saturated_time: float  # s, time with ω clamped at the robot's limit
+    saturated_time: float  # s, time with ω clamped (controller's clamp or world's limits)
     duration: float  # s, simulated time
     trace: Trace
     obstacles: tuple[tuple[float, float, float], ...]  # (x, y, r) of the field's obstacles
@@ -321,10 +345,13 @@ def _arc(x: float, y: float, theta: float, v: float, w: float,
 
 def make_drill_controller(drill: Drill, name: str | None = None) -> Any:
     """The drill's controller (or ``name``), given the drill's nonzero speed if it takes one."""
-    from controllers import REGISTRY, make_controller
+    from controllers import UnknownController, make_controller, resolve_factory
     name = name or drill.spec.controller
     params = dict(drill.spec.controller_params) if name == drill.spec.controller else {}
-    factory = REGISTRY.get(name)
+    try:
+        factory = resolve_factory(name)
+    except UnknownController:
+        factory = None  # make_controller below raises the error with its reason
     # A robot that starts at rest is not asked to stay there: the controller's own
     # default (the robot's max speed) applies.
     if factory is not None and "speed" not in params and drill.spec.robot.speed != 0:
@@ -399,6 +426,9 @@ def run_drill(drill: Drill, *, seed: int | None = None, controller: str | None =
         world.step({me: command})
         v, w = world.driven(me)
         mode = str(info.get("mode", "-"))
+        # Saturated: the controller clamped ω itself, or the world drove less than
+        # it asked for (turn-rate limit, grip or ramp).
+        saturated = bool(info.get("saturated")) or abs(w) < abs(command.omega) - 1e-9
         trace.time.append(t)
         trace.robot.append((r.x, r.y, r.theta))
         trace.target.append((tx, ty))
@@ -419,7 +449,7 @@ def run_drill(drill: Drill, *, seed: int | None = None, controller: str | None =
                 w2 += w * w * s
                 peak_w = max(peak_w, abs(w))
                 avoid_t += s if mode == "avoid" else 0.0
-                sat_t += s if info.get("saturated") else 0.0
+                sat_t += s if saturated else 0.0
                 min_dist = min(min_dist, math.hypot(cx - px, cy - py))
                 captured = (t + s, (cx, cy), (px, py, r.theta + w * s))
                 elapsed = t + s
@@ -431,7 +461,7 @@ def run_drill(drill: Drill, *, seed: int | None = None, controller: str | None =
         w2 += w * w * dt
         peak_w = max(peak_w, abs(w))
         avoid_t += dt if mode == "avoid" else 0.0
-        sat_t += dt if info.get("saturated") else 0.0
+        sat_t += dt if saturated else 0.0
         point, tx, ty, tvx, tvy = next_point, nx, ny, nvx, nvy
         elapsed = world.time
         if on_tick is not None:

@@ -10,14 +10,15 @@ class SoccerSimError(Exception):
 class ConfigError(SoccerSimError):
     """Bad user input, located as ``file:line:col: key.path: message``.
 
-    The CLI prints ``str(error)`` alone on stderr and exits with status 2.
+    The CLI prints ``str(error)`` alone on stderr and exits with status 2. Without
+    a file (a bad command-line value) it reads ``key: message``.
     """
 
     def __init__(
         self,
         message: str,
         *,
-        file: str = "<input>",
+        file: str | None = None,
         line: int | None = None,
         column: int | None = None,
         key_path: str = "",
@@ -33,6 +34,8 @@ class ConfigError(SoccerSimError):
         """``file:line:col: key.path: message``; a problem with the whole file (missing,
         unreadable, an unknown name) is placed at 1:1 so every error parses alike."""
         key = self.key_path or "<root>"
+        if self.file is None:  # not from a file: a command-line value or an API call
+            return f"{key}: {self.message}"
         return f"{self.file}:{self.line or 1}:{self.column or 1}: {key}: {self.message}"
 
 

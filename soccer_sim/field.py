@@ -20,6 +20,9 @@ from .resources import resolve
 Vec2 = tuple[float, float]
 
 GRAVITY = 9.81  # m/s², for Coulomb rolling resistance and wheel grip
+# Share of the wheels' grip a turn may use (v·ω ≤ share·F/m); the rest is kept for
+# speeding up and slowing down, and for the sampled arc's slightly larger demand.
+TURN_GRIP_SHARE = 0.9
 
 
 class WallSpec(Spec):
@@ -89,6 +92,18 @@ class RobotSpec(Spec):
         if self.motor_torque:
             return self.motor_torque
         return self.drive_force * self.size / 2.0
+
+    def turn_limit(self, speed: float, accel: float = 0.0) -> float:
+        """The largest |ω| (rad/s) a robot is driven at, at ``speed`` (m/s) while
+        changing speed at ``accel`` (m/s²): ``max_turn_rate``, or the wheels' grip
+        (friction circle: |v·ω| ≤ share · √((F/m)² − a²)) if that is lower."""
+        grip = self.drive_force / self.mass
+        if accel:
+            grip = math.sqrt(max(grip * grip - accel * accel, 0.0))
+        grip *= TURN_GRIP_SHARE
+        if speed == 0.0 or grip >= self.max_turn_rate * abs(speed):
+            return self.max_turn_rate
+        return grip / abs(speed)
 
     @property
     def moment(self) -> float:

@@ -44,6 +44,10 @@ def resolve(kind: str, name_or_path: str | Path) -> Path:
             known = ", ".join(bundled_names(kind))
             raise ConfigError(f"unknown {kind[:-1]} name {text!r} (known: {known})", file=text)
         return path
+    if not path.exists() and path.parent == Path(".") and path.suffix in {".yaml", ".yml"}:
+        bundled = data_dir(kind) / f"{path.stem}.yaml"  # `paper_line.yaml` for the bundled one
+        if bundled.is_file():
+            return bundled
     if path.is_dir():
         raise ConfigError("is a directory, not a YAML file", file=text)
     if not path.is_file():

@@ -37,7 +37,7 @@ except (ImportError, AttributeError):  # pragma: no cover - other pymunk builds
     _set_pivot_anchor_a = None
 
 from .errors import SimulationError
-from .field import GRAVITY, FieldSpec, RobotSpec
+from .field import GRAVITY, TURN_GRIP_SHARE, FieldSpec, RobotSpec
 from .observation import BallState, Command, Observation, PointTarget, RobotState
 
 Pose = tuple[float, float, float]
@@ -49,9 +49,6 @@ WALL, OBSTACLE, ROBOT, BALL, GOAL_SENSOR = 1, 2, 3, 4, 5
 _WALL_THICKNESS = 1.0  # m; thick walls keep a fast ball from tunnelling through them
 _COLLISION_SLOP = 0.001  # m; pymunk's default 0.1 assumes pixels
 _STRAIGHT_OMEGA = 1e-6  # rad/s; below this an arc is driven as a straight line
-# Share of the wheels' grip a turn may use (v·ω ≤ share·F/m); the rest is kept for
-# speeding up and slowing down, and for the sampled arc's slightly larger demand.
-_TURN_GRIP_SHARE = 0.9
 _FREE_TOLERANCE = 1e-6  # m/s and rad/s; a robot this close to its command moves freely
 _FIELDS = (batch.BodyFields.POSITION | batch.BodyFields.ANGLE
            | batch.BodyFields.VELOCITY | batch.BodyFields.ANGULAR_VELOCITY)
@@ -370,8 +367,7 @@ class World:
     def state(self) -> WorldState:
         """A copy of every body's state now."""
         f = self._snapshot
-        robots = np.array([(f[a + _POS], f[a + _POS + 1], f[a + _ANGLE], f[a + _VEL],
-                            f[a + _VEL + 1], f[a + _ANGVEL]) for a in self._at_robot],
+        robots = np.array([self._robot_row(a) for a in self._at_robot],
                           dtype=np.float64).reshape(-1, 6)
         a = self._at_ball
         ball = np.array([f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1]])
@@ -381,11 +377,25 @@ class World:
         """Digest of the current state (see :meth:`WorldState.digest`)."""
         return self.state().digest()
 
+    def _robot_row(self, a: int) -> tuple[float, float, float, float, float, float]:
+        """x, y, θ, vx, vy, ω of the robot record at offset ``a``.
+
+        pymunk holds the velocity of the coming physics step, which runs along the
+        chord of the arc: ω·dt/2 ahead of the heading. Turned back by that, it is the
+        unicycle's velocity now, v·(cos θ, sin θ), whatever the physics rate.
+        """
+        f = self._snapshot
+        vx, vy, w = f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL]
+        if w:
+            back = -0.5 * w * self.physics_dt
+            c, s = math.cos(back), math.sin(back)
+            vx, vy = vx * c - vy * s, vx * s + vy * c
+        return f[a + _POS], f[a + _POS + 1], f[a + _ANGLE], vx, vy, w
+
     def robot_state(self, robot_id: int) -> RobotState:
-        """One robot's state now."""
-        f, a = self._snapshot, self._at_robot[robot_id]
-        return RobotState(robot_id, self._robots[robot_id].team, f[a + _POS], f[a + _POS + 1],
-                          f[a + _ANGLE], f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL])
+        """One robot's state now (velocity as the unicycle's, see :meth:`_robot_row`)."""
+        x, y, theta, vx, vy, w = self._robot_row(self._at_robot[robot_id])
+        return RobotState(robot_id, self._robots[robot_id].team, x, y, theta, vx, vy, w)
 
     def ball_state(self) -> BallState:
         """The ball's state now."""
@@ -405,11 +415,8 @@ class World:
     def _clamp(spec: RobotSpec, v: float, omega: float) -> tuple[float, float]:
         """(v, ω) within the speed and turn-rate limits and the grip (|v·ω| ≤ 0.9 F/m)."""
         v = min(max(v, -spec.max_speed), spec.max_speed)
-        omega = min(max(omega, -spec.max_turn_rate), spec.max_turn_rate)
-        grip = _TURN_GRIP_SHARE * spec.drive_force / spec.mass
-        if abs(v * omega) > grip:
-            omega = math.copysign(grip / abs(v), omega)
-        return v, omega
+        limit = spec.turn_limit(v)
+        return v, min(max(omega, -limit), limit)
 
     def sync(self) -> None:
         """Re-read every body after changing pymunk objects directly.
@@ -465,7 +472,7 @@ class World:
             if v != v_old:
                 along = (v - v_old) / ramp_dt
                 grip = math.sqrt(max(grip * grip - along * along, 0.0))
-            grip *= _TURN_GRIP_SHARE
+            grip *= TURN_GRIP_SHARE  # as RobotSpec.turn_limit, inline: hot loop
             if v * w > grip or v * w < -grip:
                 w = grip / abs(v) if w > 0 else -grip / abs(v)
             robot.v, robot.omega = v, w

@@ -30,7 +30,7 @@ def register(sub: Any) -> None:
                        "without one, or with --headless or --json, nothing is shown.")
     p.add_argument("drill", metavar="FILE_OR_NAME", help="a bundled drill name or a YAML path")
     p.add_argument("--controller", metavar="NAME", help="override the drill's controller")
-    p.add_argument("--seed", type=int, help="seed of the first run (default: the drill's)")
+    p.add_argument("--seed", type=int, help="seed of the first run, >= 0 (default: the drill's)")
     p.add_argument("--runs", type=int, default=1, metavar="K",
                    help="run K times with seeds seed, seed+1, …")
     p.add_argument("--json", action="store_true", help="one JSON object per run on stdout")
@@ -253,6 +253,24 @@ def _clean(value: Any) -> Any:
     return value
 
 
+def _output_problem(flag: str, path: str | None) -> str | None:
+    """Why a picture cannot be written at ``path``, None if it can (checked before the
+    runs, not after them; missing parent directories are created)."""
+    if path is None:
+        return None
+    import os
+
+    target = Path(path)
+    if target.is_dir():
+        return f"--{flag} {path}: is a directory"
+    parent = target.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK):
+        return f"--{flag} {path}: cannot write in {str(parent)!r}"
+    return None
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the drill ``--runs`` times; exit 0 (a missed interception is a result, not an error)."""
     drill = load_drill(args.drill)
@@ -262,17 +280,31 @@ def run(args: argparse.Namespace) -> int:
     if args.runs < 1:
         print("soccer-sim drill: error: --runs must be >= 1", file=sys.stderr)
         return 2
+    if args.seed is not None and args.seed < 0:
+        # numpy's generators take only non-negative seeds
+        print("soccer-sim drill: error: --seed must be >= 0", file=sys.stderr)
+        return 2
     if not args.speed > 0:
         print("soccer-sim drill: error: --speed must be positive", file=sys.stderr)
         return 2
+    for flag in ("png", "gif"):
+        problem = _output_problem(flag, getattr(args, flag))
+        if problem:
+            print(f"soccer-sim drill: error: {problem}", file=sys.stderr)
+            return 2
     first_result: DrillResult | None = None
     first = drill.spec.seed if args.seed is None else args.seed
     seeds: Sequence[int] = range(first, first + args.runs)
     for k, seed in enumerate(seeds):
         draw = k == 0 and (args.png or args.gif)
         if draw:
-            result = run_with_pictures(drill, seed=seed, controller=args.controller,
-                                       png=args.png, gif=args.gif)
+            try:
+                result = run_with_pictures(drill, seed=seed, controller=args.controller,
+                                           png=args.png, gif=args.gif)
+            except OSError as exc:  # e.g. a file system that refuses the file
+                print(f"soccer-sim drill: error: cannot write a picture: {exc}",
+                      file=sys.stderr)
+                return 2
         else:
             result = run_drill(drill, seed=seed, controller=args.controller)
         if first_result is None:

@@ -59,10 +59,30 @@ def test_never_enters_a_grown_obstacle_and_intercepts(seed: int) -> None:
     circles = [(o["center"][0], o["center"][1], o["radius"] + ROBOT_RADIUS)
                for o in scene["obstacles"]]
     assert circles, "the scene must have obstacles"
-    for x, y, _ in result.trace.robot:
+    # The tick samples, and the exact arc the robot drives between them (constant
+    # v = 6 m/s and the driven ω of each tick).
+    trace, dt, v = result.trace, 1.0 / drill.spec.control_rate, 6.0
+    s = np.linspace(0.0, 1.0, 9)
+    for k in range(len(trace.time) - 1):
+        x, y, theta = trace.robot[k]
+        span = (trace.time[k + 1] - trace.time[k]) * s
+        w = trace.omega[k]
+        if abs(w) < 1e-9:
+            xs, ys = x + v * span * math.cos(theta), y + v * span * math.sin(theta)
+        else:
+            xs = x + v / w * (np.sin(theta + w * span) - math.sin(theta))
+            ys = y - v / w * (np.cos(theta + w * span) - math.cos(theta))
         for cx, cy, r in circles:
-            assert math.hypot(x - cx, y - cy) >= r
+            assert np.all(np.hypot(xs - cx, ys - cy) >= r), (k, (cx, cy, r))
+    assert math.isclose(trace.time[1] - trace.time[0], dt)
     assert result.success
+
+
+def test_random_scenes_exercise_avoidance() -> None:
+    # The obstacle fields above are not all off to the side: most force the mode.
+    used = sum(run_drill(build_drill(random_scene(seed))).avoidance_time > 0
+               for seed in range(20))
+    assert used >= 15
 
 
 def test_obstacles_on_the_pursuit_path_trigger_avoidance() -> None:

@@ -51,10 +51,37 @@ def test_pursuit_saturates_and_chases_the_ball_without_a_target() -> None:
     obs = world.observe(me)
     ctrl = PurePursuit(gain=100.0)
     command = ctrl.act(obs)
-    assert command.omega == obs.robot_spec.max_turn_rate
+    spec = obs.robot_spec
+    assert command.v == spec.max_speed  # speed=None: the robot's limit, 10 m/s
+    # At 10 m/s the wheels' grip, not the 40 rad/s limit, bounds the turn:
+    # |v·ω| <= 0.9·μ·g (fields/README.md), 0.9 · 40 · 9.81 / 10 = 35.316 rad/s.
+    assert command.omega == pytest.approx(0.9 * spec.wheel_grip * 9.81 / 10.0)
+    assert command.omega < spec.max_turn_rate
     assert ctrl.last_telemetry["saturated"] is True
-    assert command.v == obs.robot_spec.max_speed  # speed=None: the robot's limit
     assert ctrl.last_telemetry["los"] == pytest.approx(math.pi / 2)
+
+
+def test_saturation_counts_the_worlds_grip_limit() -> None:
+    # VSS robot at 1.5 m/s: the grip allows 5.9 rad/s of its 20; a hard turn is clamped.
+    d = build_drill(drill(field="vss", robot={"pose": [-0.5, -0.4, 0.0], "speed": 1.5},
+                          target={"kind": "scripted", "motion": "line",
+                                  "position": [-0.5, 0.2], "speed": 0.0},
+                          duration=2.0, capture_radius=0.01))
+    result = run_drill(d)
+    spec = d.robot
+    grip_limit = 0.9 * spec.drive_force / spec.mass / 1.5
+    assert grip_limit < spec.max_turn_rate
+    assert result.peak_omega == pytest.approx(grip_limit, rel=1e-9)
+    assert result.saturated_time > 0.1
+    assert result.success
+
+
+def test_physics_rate_does_not_change_the_pursuit() -> None:
+    # λ' uses the robot's velocity along its heading, not the body's chord velocity
+    # (which leads θ by ω·dt/2 of the physics step): the run hardly depends on it.
+    times = [run_drill(build_drill(drill(physics_rate=rate))).intercept_time
+             for rate in (240, 960)]
+    assert times[0] == pytest.approx(times[1], abs=1e-5)
 
 
 def test_pursuit_respects_a_lower_turn_limit() -> None:

@@ -288,3 +288,16 @@ def test_full_speed_full_turn_commands_do_not_skid(name: str, slip_probe) -> Non
     s = world.robot_state(me)
     assert math.hypot(s.vx, s.vy) == pytest.approx(spec.max_speed, rel=1e-6)
     assert worst() < 1e-3, worst()
+
+
+def test_reported_velocity_is_the_unicycles_whatever_the_physics_rate() -> None:
+    # pymunk's body velocity runs along the next step's chord; the World reports the
+    # unicycle's velocity v·(cos θ, sin θ), the same at 240 Hz and 960 Hz physics.
+    for physics_dt in (1 / 240, 1 / 960):
+        world = World(load_field("arena"), physics_dt=physics_dt)
+        me = world.add_robot("blue", (0.0, 0.0, 0.0), speed=8.0, turn_rate=20.0)
+        world.run(10 / 60, {me: Command(8.0, 20.0)})
+        s = world.robot_state(me)
+        assert (s.vx, s.vy) == pytest.approx((8 * math.cos(s.theta), 8 * math.sin(s.theta)),
+                                             abs=1e-9)
+        assert world.state().robots[me, 3:5] == pytest.approx([s.vx, s.vy])

@@ -19,9 +19,12 @@ def geometry(seed: int) -> dict[str, Any]:
     The closed form is for an ideal unicycle: near capture pure pursuit's λ'
     grows without bound (in near head-on chases the LOS swings by up to ~2.5 rad
     in the last 10 cm), so the arena robot's 40 rad/s would make it miss a 1 cm
-    capture radius and loop back. The drill lifts the turn limit to 400 rad/s (a
-    drill robot override) and steps physics at 960 Hz, so that pymunk's one-step
-    lag of the body angle is 1/960 s; control stays at 240 Hz.
+    capture radius and loop back. The drill lifts the turn limit to 400 rad/s and
+    the wheels' grip (which caps |v·ω| and, through the drive torque, the
+    angular ramp) 10-fold, with drill robot overrides. Control and physics run
+    at the drill default, 240 Hz. The capture radius is 5 mm: T is the time to
+    reach r = 0, and reaching r = ρ comes earlier by up to ρ/(v_r − v_b), which
+    for a 1 cm radius and the shortest chases here is already 1 % of T.
     """
     rng = np.random.default_rng(seed)
     while True:
@@ -37,10 +40,9 @@ def geometry(seed: int) -> dict[str, Any]:
         if max(abs(end[0] - 10.0), abs(end[1] - 10.0)) < 15.0:
             break
     return {
-        "field": "arena", "duration": t + 1.0, "capture_radius": 0.01,
-        "control_rate": 240, "physics_rate": 960,
+        "field": "arena", "duration": t + 1.0, "capture_radius": 0.005,
         "robot": {"pose": [*robot, los], "speed": v_r, "max_turn_rate": 400.0,
-                  "max_angular_accel": 1.0e6},
+                  "max_angular_accel": 1.0e6, "wheel_grip": 400.0},
         "target": {"kind": "scripted", "motion": "line", "position": list(target),
                    "speed": v_b, "heading": heading},
         "controller": "pure_pursuit",
@@ -59,6 +61,14 @@ def test_capture_time_matches_closed_form(seed: int) -> None:
     # ... and the point is where the target is then: within v_b · 1 % of T of the formula's
     v_b = drill.spec.target.speed  # type: ignore[union-attr]
     assert math.dist(result.intercept_point, expected[1]) <= v_b * 0.01 * expected[0] + 1e-9
+    # The same invariant gives the time to reach r = ρ exactly:
+    # t(ρ) = T − ρ (v_r + v_b cos β_ρ)/(v_r² − v_b²), β_ρ from the capture geometry.
+    # Against t(ρ) the error is the sampled simulation's alone (0.23 % of T at
+    # worst at 240 Hz, halving with each doubling of the control rate).
+    v_r, rho = drill.spec.robot.speed, drill.spec.capture_radius
+    beta = drill.spec.target.heading - result.trace.los[-1]  # type: ignore[union-attr]
+    t_rho = expected[0] - rho * (v_r + v_b * math.cos(beta)) / (v_r**2 - v_b**2)
+    assert result.intercept_time == pytest.approx(t_rho, abs=0.005 * expected[0])
 
 
 def test_closed_form_limits() -> None:
@@ -102,7 +112,8 @@ def test_los_angle_at_capture_shrinks_like_the_cube_root_of_the_radius() -> None
         spec = {**_spec("paper_line"), "capture_radius": radius, "physics_rate": 1920,
                 "control_rate": 960,
                 "robot": {"pose": [1.0, 1.0, math.pi / 2], "speed": 8.0,
-                          "max_turn_rate": 400.0, "max_angular_accel": 1.0e6}}
+                          "max_turn_rate": 400.0, "max_angular_accel": 1.0e6,
+                          "wheel_grip": 400.0}}
         result = run_drill(build_drill(spec))
         assert result.success
         lam = np.array(result.trace.los)

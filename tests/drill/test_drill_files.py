@@ -32,7 +32,35 @@ CASES = {
     "unknown controller": (GOOD.replace("controller: pure_pursuit", "controller: nope"),
                            "controller: nope", "controller", "unknown controller 'nope'"),
     "bad controller parameter": (GOOD + "controller_params: {gian: 3}\n", "controller_params",
-                                 "controller_params", "bad parameters for pure_pursuit"),
+                                 "controller_params.gian", "unexpected keyword argument 'gian'"),
+    "controller parameter not a number": (GOOD + "controller_params: {gain: fast}\n",
+                                          "controller_params", "controller_params.gain",
+                                          "gain must be a finite number"),
+    "controller parameter NaN": (GOOD + "controller_params: {gain: .nan}\n",
+                                 "controller_params", "controller_params.gain",
+                                 "gain must be a finite number"),
+    "negative controller speed": (GOOD + "controller_params: {speed: -3}\n",
+                                  "controller_params", "controller_params.speed",
+                                  "speed must be >= 0"),
+    "zero cell size": (GOOD.replace("controller: pure_pursuit", "controller: pursuit_avoid")
+                       + "controller_params: {cell_size: 0}\n", "controller_params",
+                       "controller_params.cell_size", "cell_size must be > 0"),
+    "negative seed": (GOOD + "seed: -1\n", "seed: -1", "seed", "greater than or equal to 0"),
+    "negative robot speed": (GOOD.replace("speed: 8.0}", "speed: -8.0}"), "robot:",
+                             "robot.speed", "greater than or equal to 0"),
+    "missing target position": (GOOD.replace("  position: [1.0, 10.0]\n", ""), "target:",
+                                "target.position", "required key is missing"),
+    "missing target": (GOOD.split("target:")[0] + "controller: pure_pursuit\n", None,
+                       "target", "required key is missing"),
+    "target outside": (GOOD.replace("position: [1.0, 10.0]", "position: [1.0, 99.0]"),
+                       "position: [1.0, 99.0]", "target.position", "inside the field"),
+    "ball key on a scripted target": (GOOD.replace("heading: 0.0", "heading: 0.0\n"
+                                                   "  velocity: [1, 0]"), "velocity:",
+                                      "target.velocity", "unknown key"),
+    "unknown motion": (GOOD.replace("motion: line", "motion: zigzag"), "motion: zigzag",
+                       "target.motion", "'line', 'circle' or 'random'"),
+    "zero duration": (GOOD.replace("duration: 3.0", "duration: 0"), "duration: 0",
+                      "duration", "greater than 0"),
     "unknown target kind": (GOOD.replace("kind: scripted", "kind: rocket"), "kind: rocket",
                             "target.kind", "unknown target kind"),
     "negative target speed": (GOOD.replace("speed: 2.0", "speed: -2.0"), "speed: -2.0",
@@ -45,10 +73,10 @@ CASES = {
                            "robot:", "robot.max_turn_rate", "greater than 0"),
     "unknown field": (GOOD.replace("field: arena", "field: moon"), "field: moon", "field",
                       "unknown field name 'moon'"),
-    "physics rate": (GOOD.replace("physics_rate: 960", "physics_rate: 1000"),
+    "physics rate": (GOOD.replace("physics_rate: 240", "physics_rate: 1000"),
                      "physics_rate: 1000", "physics_rate", "whole multiple"),
     "obstacle outside": (GOOD + "obstacles: [{center: [99.0, 0.0], radius: 1.0}]\n",
-                         "obstacles:", "obstacles.0.center", "outside the field"),
+                         "obstacles:", "obstacles[0].center", "outside the field"),
     "robot inside obstacle": (GOOD + "obstacles: [{center: [1.0, 1.2], radius: 0.5}]\n",
                               "robot:", "robot.pose", "overlapping the obstacle"),
     "yaml syntax": (GOOD.replace("duration: 3.0", "duration: [3.0"), None, "<root>",
@@ -220,3 +248,44 @@ def test_robot_starting_at_rest_accelerates(tmp_path: Path) -> None:
     t = np.array(result.trace.time)
     step = np.hypot(*np.diff(xs, axis=0).T) / np.diff(t)
     assert step[0] < 0.2 and step[len(step) // 2] == pytest.approx(10.0, rel=0.01)
+
+
+def _cli_json(args: list[str], cwd: Path) -> list[dict[str, object]]:
+    proc = subprocess.run([sys.executable, "-m", "soccer_sim", "drill", *args, "--json"],
+                          capture_output=True, text=True, timeout=120, cwd=cwd)
+    assert proc.returncode == 0, proc.stderr
+    return [json.loads(line) for line in proc.stdout.splitlines()]
+
+
+def test_json_schema_and_determinism_across_processes(tmp_path: Path) -> None:
+    """Same seed, same JSON in two fresh processes; a drill path relative to the cwd."""
+    path = random_drill(tmp_path)
+    elsewhere = tmp_path / "sub"
+    elsewhere.mkdir()
+    first = _cli_json([str(Path("..") / path.name), "--seed", "3", "--runs", "2"], elsewhere)
+    second = _cli_json([str(path), "--seed", "3", "--runs", "2"], Path("/"))
+    assert first == second
+    assert first[0] != first[1]  # the second run has seed 4: another random path
+    for row in first:
+        assert row["drill"] == "random" and row["controller"] == "pure_pursuit"
+        assert isinstance(row["seed"], int) and isinstance(row["success"], bool)
+        for key in ("path_length", "min_distance", "peak_omega", "omega_sq_integral",
+                    "avoidance_time", "saturated_time", "duration"):
+            assert isinstance(row[key], float), key
+        if row["success"]:
+            assert isinstance(row["intercept_time"], float)
+            point = row["intercept_point"]
+            assert isinstance(point, list) and len(point) == 2
+            assert all(isinstance(c, float) for c in point)
+
+
+@pytest.mark.parametrize("flags, message", [(["--runs", "0"], "--runs must be >= 1"),
+                                            (["--seed", "-1"], "--seed must be >= 0"),
+                                            (["--png", "."], "is a directory")])
+def test_cli_bad_run_flags_exit_2(flags: list[str], message: str,
+                                  capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["drill", "paper_line", *flags]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0]
