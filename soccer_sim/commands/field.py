@@ -6,11 +6,14 @@ import argparse
 from typing import Any
 
 from ..field import FieldSpec, load_field
+from ..resources import resolve
 
 
 def register(sub: Any) -> None:
     """Add the ``field`` subcommand."""
-    p = sub.add_parser("field", help="validate a field, print a summary, render it")
+    p = sub.add_parser("field", help="validate a field, print a summary, render it",
+                       description="Validate a field YAML (bundled name or path), print a "
+                                   "summary and where the file is, and optionally draw it.")
     p.add_argument("field", metavar="NAME_OR_FILE", help="a bundled field name or a YAML path")
     p.add_argument("--png", metavar="OUT", help="write a picture of the field")
     p.set_defaults(handler=run)
@@ -40,6 +43,7 @@ def run(args: argparse.Namespace) -> int:
     """Validate, print and optionally render."""
     field = load_field(args.field)
     print(summary(field))
+    print(f"  file: {resolve('fields', args.field)}")
     if args.png:
         from ..render import render_field_png
         render_field_png(field, args.png)
