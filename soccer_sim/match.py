@@ -44,7 +44,7 @@ class MatchSpec(Spec):
     blue: str = "default_ai"  # controller name (registry) of the blue team
     yellow: str = "default_ai"  # controller name of the yellow team
     duration: float = Field(DEFAULT_DURATION, gt=0.0)  # s of match time
-    seed: int = 0  # seeds world.rng (kickoff toss, formation jitter) and controllers
+    seed: int = Field(0, ge=0)  # seeds world.rng (kickoff toss, formation jitter) and controllers
     physics_dt: float = Field(1 / 240, gt=0.0)  # s
     control_dt: float = Field(1 / 60, gt=0.0)  # s, controllers and referee run at this rate
     stuck_time: float = Field(10.0, gt=0.0)  # s without ball progress before a free ball
@@ -75,6 +75,7 @@ class MatchResult:
     sim_time: float  # s of match time
     wall_time: float  # s of real time it took
     final_hash: str = ""  # digest of the last state
+    finished: bool = True  # False: stopped before the clock ran out (a window closed early)
 
     @property
     def winner(self) -> str | None:
@@ -94,6 +95,7 @@ class MatchResult:
             "field": self.spec.field,
             "team_size": self.spec.team_size,
             "duration": self.sim_time,
+            "finished": self.finished,
             "wall_time": round(self.wall_time, 4),
             "ticks": self.ticks,
             "x_real_time": round(self.sim_time / self.wall_time, 1) if self.wall_time > 0 else None,
@@ -107,7 +109,9 @@ class MatchResult:
                  f"yellow ({self.controllers['yellow']})   "
                  f"{self.sim_time:.1f} s in {self.wall_time:.2f} s wall "
                  f"({self.sim_time / max(self.wall_time, 1e-9):.0f}x real time), "
-                 f"seed {self.spec.seed}"]
+                 f"seed {self.spec.seed}"
+                 + ("" if self.finished else
+                    f"   (stopped at {self.sim_time:.1f} of {self.spec.duration:g} s)")]
         for e in self.events:
             if e.kind == "goal" and e.score:
                 lines.append(f"  {e.time:7.2f} s  goal {e.team:<6} ({e.side} goal)  "
@@ -189,6 +193,11 @@ class Match:
         self.scripted = scripted
         self.controllers: list[Any] = []
         self.controller_names = {"blue": spec.blue, "yellow": spec.yellow}
+        # Each robot's controller name as it was given (a benched robot keeps its name
+        # here) and when its controller was benched, by robot id.
+        self.robot_controllers = [self.controller_names[world.robot_team(i)]
+                                  for i in world.robot_ids]
+        self.benched: dict[int, float] = {}
         self._extras: list[dict[str, object]] = []
         for robot_id in world.robot_ids:
             team = world.robot_team(robot_id)
@@ -216,6 +225,7 @@ class Match:
                 team = self.world.robot_team(robot_id)
                 ctrl = make_controller(self.controller_names[team])
             self.controllers.append(ctrl)
+            self.robot_controllers[robot_id] = getattr(ctrl, "name", "?")
         observations = self.observations()
         for robot_id, ctrl in enumerate(self.controllers):
             ctrl.reset(observations[robot_id], seed=self.spec.seed * 1000 + robot_id)
@@ -224,6 +234,7 @@ class Match:
         """Replace one robot's controller (e.g. hand it to a human) mid-match."""
         controller.reset(self.observations()[robot_id], seed=self.spec.seed * 1000 + robot_id)
         self.controllers[robot_id] = controller
+        self.robot_controllers[robot_id] = getattr(controller, "name", "?")
 
     # ------------------------------------------------------------------ ticks
     @property
@@ -302,6 +313,7 @@ class Match:
                                                       detail=detail[:200]))
                 from controllers.simple import Idle
                 self.controllers[robot_id] = Idle()
+                self.benched[robot_id] = self.world.time
                 command = Command()
             commands.append(command)
         return commands
@@ -320,13 +332,20 @@ class Match:
         names = dict(self.controller_names)
         if self.controllers:
             for team in TEAMS:
-                humans = [k for k, i in enumerate(self.teams[team])
-                          if getattr(self.controllers[i], "name", "") == "keyboard"]
-                if humans:
-                    names[team] += " + human:" + ",".join(str(k) for k in humans)
+                # Robots not played by the team's controller (a human, a test's own
+                # controller) are noted by team index: "default_ai + human:0".
+                others: dict[str, list[str]] = {}
+                for k, i in enumerate(self.teams[team]):
+                    live = getattr(self.controllers[i], "name", "?")
+                    name = self.robot_controllers[i] if i in self.benched else live
+                    if name != self.controller_names[team]:
+                        label = "human" if name == "keyboard" else name
+                        others.setdefault(label, []).append(str(k))
+                for label, ks in others.items():
+                    names[team] += f" + {label}:" + ",".join(ks)
         return MatchResult(self.spec, dict(self.score), list(self.events), names,
                            self.world.tick, self.world.time, self.wall_time,
-                           self.world.state_hash())
+                           self.world.state_hash(), self.referee.finished)
 
 
 def play(spec: MatchSpec, **kwargs: Any) -> MatchResult:

@@ -18,9 +18,13 @@ and compares the state hash on every tick.
 
 from __future__ import annotations
 
+import hashlib
 import json
+import math
 import os
 import platform
+import tempfile
+import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,17 +34,40 @@ import numpy as np
 import pymunk
 
 from . import __version__
+from .field import FieldSpec
 from .match import Match, MatchSpec, TickRecord
 from .observation import Command
 from .world import WorldState
 
 FORMAT = "soccer_sim.replay/1"
+_ARRAYS = {"commands": 3, "robots": 3, "ball": 2, "times": 1, "hashes": 2}  # name -> ndim
+
+
+def _umask() -> int:
+    """The process umask (mkstemp makes 0600 files; a recording is an ordinary file)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+# The modules a re-simulation runs: a change in any of them can change the states
+# (and their hashes) even while the package version stays the same.
+_SIM_MODULES = ("world", "field", "observation", "referee", "match")
+
+
+def sim_code_digest() -> str:
+    """SHA-256 (first 16 hex digits) of the source of the simulation modules."""
+    h = hashlib.sha256()
+    package = Path(__file__).parent
+    for name in _SIM_MODULES:
+        h.update((package / f"{name}.py").read_bytes())
+    return h.hexdigest()[:16]
 
 
 def versions() -> dict[str, str]:
     """Versions that decide whether a re-simulation is bit-exact."""
     return {"soccer_sim": __version__, "pymunk": pymunk.version, "numpy": np.__version__,
-            "python": platform.python_version()}
+            "python": platform.python_version(), "sim_code": sim_code_digest()}
 
 
 class Recorder:
@@ -86,19 +113,28 @@ class Recorder:
         match = self.match
         spec = match.spec
         world = match.world
-        names = []
+        robots: list[dict[str, Any]] = []
         for robot_id in world.robot_ids:
-            if match.controllers:
-                names.append(getattr(match.controllers[robot_id], "name", "?"))
+            if robot_id in match.benched:
+                name = match.robot_controllers[robot_id]
+            elif match.controllers:
+                name = getattr(match.controllers[robot_id], "name", "?")
             else:
-                names.append(match.controller_names[world.robot_team(robot_id)])
+                name = match.controller_names[world.robot_team(robot_id)]
+            entry: dict[str, Any] = {"id": robot_id, "team": world.robot_team(robot_id),
+                                     "controller": name}
+            if robot_id in match.benched:
+                entry["benched_at"] = match.benched[robot_id]
+            robots.append(entry)
         return {
             "format": FORMAT,
             "versions": versions(),
             "spec": spec.model_dump(mode="json"),
+            # The field's full definition, so a recording verifies and plays back
+            # even where its field file is missing or has changed since.
+            "field_definition": match.field.model_dump(mode="json"),
             "config_hash": spec.config_hash(match.field),
-            "robots": [{"id": i, "team": world.robot_team(i), "controller": names[i]}
-                       for i in world.robot_ids],
+            "robots": robots,
             "score": dict(match.score),
             "events": [e.to_dict() for e in match.events],
             "ticks": self.ticks,
@@ -121,11 +157,15 @@ class Recorder:
         meta = json.dumps(self.metadata(), sort_keys=True)
         # Write beside the target and rename: a run killed mid-write never leaves a
         # truncated recording where a good one (or nothing) was.
-        partial = path.with_name(f".{path.name}.partial")
+        # The temporary name is unique, so two runs saving to one path never mix.
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial",
+                                   dir=path.parent)
+        partial = Path(tmp)
         try:
-            with partial.open("wb") as fh:
+            with os.fdopen(fd, "wb") as fh:
                 arrays = {"meta": np.array(meta), **self.arrays()}
                 np.savez_compressed(fh, **arrays)  # type: ignore[arg-type]
+            os.chmod(partial, 0o666 & ~_umask())
             os.replace(partial, path)
         finally:
             partial.unlink(missing_ok=True)
@@ -148,6 +188,20 @@ class Recording:
     def spec(self) -> MatchSpec:
         """The match spec it was recorded with."""
         return MatchSpec.model_validate(self.meta["spec"])
+
+    @property
+    def field_spec(self) -> FieldSpec:
+        """The field it was played on: the recorded definition (older recordings
+        without one: the field as it loads here by name)."""
+        definition = self.meta.get("field_definition")
+        if definition is None:
+            return self.spec.load_field()
+        return FieldSpec.model_validate(definition)
+
+    def benched(self) -> dict[int, float]:
+        """Robots whose controller failed during the match: id -> match time (s)."""
+        return {int(e["robot"]): float(e["time"]) for e in self.meta.get("events", [])
+                if e.get("kind") == "controller_error" and e.get("robot") is not None}
 
     @property
     def ticks(self) -> int:
@@ -180,16 +234,31 @@ class Recording:
         for key in ("soccer_sim", "pymunk"):
             if recorded.get(key) != here[key]:
                 notes.append(f"recorded with {key} {recorded.get(key)}, this is {here[key]}")
+        if recorded.get("sim_code") != here["sim_code"]:
+            notes.append("recorded with other simulation code (soccer_sim's "
+                         f"{', '.join(m + '.py' for m in _SIM_MODULES)} differ from this "
+                         "install's), so the re-simulation may not match")
+        spec = self.spec
         try:
-            spec = self.spec
-            now = spec.config_hash()
-        except Exception as exc:  # a field file that no longer loads
-            notes.append(f"the recorded config cannot be rebuilt here: {exc}")
+            field_here = spec.load_field()
+        except Exception as exc:  # a field file that is gone or no longer loads
+            if "field_definition" in self.meta:
+                notes.append(f"field {spec.field!r} does not load here ({exc}); "
+                             "using the definition stored in the recording")
+            else:
+                notes.append(f"the recorded config cannot be rebuilt here: {exc}")
             return notes
-        if now != self.meta.get("config_hash"):
-            notes.append(f"config differs: the match spec or field {spec.field!r} changed "
-                         "since recording (config hash "
-                         f"{str(self.meta.get('config_hash'))[:12]} recorded, {now[:12]} here)")
+        recorded_hash = self.meta.get("config_hash")
+        if spec.config_hash(field_here) != recorded_hash:
+            if "field_definition" in self.meta \
+                    and spec.config_hash(self.field_spec) == recorded_hash:
+                notes.append(f"field {spec.field!r} here differs from the one recorded; "
+                             "using the definition stored in the recording")
+            else:
+                notes.append(f"config differs: the match spec or field {spec.field!r} "
+                             "does not match the recorded config hash "
+                             f"({str(recorded_hash)[:12]} recorded, "
+                             f"{spec.config_hash(field_here)[:12]} here)")
         return notes
 
 
@@ -198,18 +267,75 @@ class ReplayFormatError(ValueError):
 
 
 def load(path: str | Path) -> Recording:
-    """Read a recording (``allow_pickle=False``: a file cannot run code)."""
+    """Read a recording (``allow_pickle=False``: a file cannot run code).
+
+    Anything that is not a complete, well-formed recording (not a zip, truncated,
+    object arrays, missing or misshapen arrays, bad metadata) raises
+    :class:`ReplayFormatError` with the reason.
+    """
     path = Path(path)
+
+    def bad(why: str) -> ReplayFormatError:
+        return ReplayFormatError(f"{path}: not a soccer_sim recording: {why}")
+
+    if not path.is_file():
+        raise bad("no such file" if not path.exists() else "not a regular file")
+    if not zipfile.is_zipfile(path):
+        raise bad("not an .npz (zip) archive, or a truncated one")
     try:
         with np.load(path, allow_pickle=False) as data:
-            meta = json.loads(str(data["meta"]))
-            arrays = {k: np.array(data[k]) for k in ("commands", "robots", "ball", "times",
-                                                      "hashes")}
-    except (OSError, ValueError, KeyError) as exc:
-        raise ReplayFormatError(f"{path}: not a soccer_sim recording ({exc})") from None
+            missing = [k for k in ("meta", *_ARRAYS) if k not in data.files]
+            if missing:
+                raise bad(f"missing {', '.join(missing)}")
+            meta_arr = data["meta"]
+            arrays = {k: np.array(data[k]) for k in _ARRAYS}
+    except ReplayFormatError:
+        raise
+    except ValueError as exc:
+        if "allow_pickle" in str(exc) or "Object arrays" in str(exc):
+            raise bad("it holds pickled (object) data, which is never loaded") from None
+        raise bad(str(exc)) from None
+    except (OSError, EOFError, zipfile.BadZipFile, KeyError) as exc:
+        raise bad(f"unreadable ({type(exc).__name__}: {exc})") from None
+    if meta_arr.dtype.kind != "U" or meta_arr.shape != ():
+        raise bad("meta is not a JSON string")
+    try:
+        meta = json.loads(str(meta_arr))
+    except ValueError as exc:
+        raise bad(f"meta is not valid JSON ({exc})") from None
+    if not isinstance(meta, dict):
+        raise bad("meta is not a JSON object")
     if meta.get("format") != FORMAT:
-        raise ReplayFormatError(f"{path}: unknown recording format {meta.get('format')!r}")
-    return Recording(meta, path=path, **arrays)
+        raise ReplayFormatError(f"{path}: unknown recording format {meta.get('format')!r} "
+                                f"(this soccer_sim reads {FORMAT!r})")
+    for k, ndim in _ARRAYS.items():
+        a = arrays[k]
+        want = np.uint8 if k == "hashes" else np.float64
+        if a.ndim != ndim or a.dtype != want:
+            raise bad(f"{k} is {a.dtype} with {a.ndim} dimensions, "
+                      f"expected {np.dtype(want)} with {ndim}")
+    if arrays["hashes"].shape[1] != 32 or arrays["commands"].shape[2] != 3 \
+            or arrays["robots"].shape[2] != 6 or arrays["ball"].shape[1] != 4:
+        raise bad("arrays have the wrong widths")
+    try:
+        rec = Recording(meta, path=path, **arrays)
+        spec = rec.spec
+        robots = meta.get("robots", [])
+        if len(robots) != 2 * spec.team_size \
+                or any(r.get("team") not in ("blue", "yellow") for r in robots):
+            raise bad("robot list does not match the team size and teams")
+        rec.field_spec  # noqa: B018 - validates the stored field definition
+    except ReplayFormatError:
+        raise
+    except (ValueError, KeyError, TypeError) as exc:
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if isinstance(exc, KeyError):
+            first = f"missing key {exc}"
+        if hasattr(exc, "errors"):  # pydantic: name the key and the problem
+            err = exc.errors()[0]
+            first = f"{'.'.join(str(p) for p in err['loc'])}: {err['msg']}"
+        raise bad(f"bad metadata ({first})") from None
+    return rec
 
 
 @dataclass
@@ -239,8 +365,21 @@ def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> Ver
         if bytes.fromhex(rec.state(k).digest()) != hashes[k]:
             return VerifyResult(False, k, k, f"recorded state {k} does not match its hash",
                                 notes)
+    if not np.isfinite(rec.commands).all():
+        k = int(np.argwhere(~np.isfinite(rec.commands))[0][0])
+        return VerifyResult(False, k + 1, k + 1, f"recorded commands of tick {k + 1} "
+                            "are not finite", notes)
+    # A benched robot's commands are all zero from the tick its controller failed.
+    dt = float(rec.spec.control_dt)
+    for robot_id, t in rec.benched().items():
+        first = round(t / dt)
+        if not 0 <= robot_id < rec.commands.shape[1] \
+                or np.any(rec.commands[first:, robot_id] != 0.0):
+            return VerifyResult(False, first + 1, first + 1,
+                                f"robot {robot_id} was benched at t={t:.4f} s but has "
+                                "commands after that", notes)
     try:
-        match = Match(rec.spec, scripted=True)
+        match = Match(rec.spec, scripted=True, field_spec=rec.field_spec)
     except Exception as exc:
         return VerifyResult(False, 0, 0, f"cannot rebuild the match: {exc}", notes)
     if len(match.world.robot_ids) != rec.commands.shape[1]:
@@ -259,4 +398,15 @@ def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> Ver
             progress(k + 1)
     if rec.meta.get("score") is not None and match.score != rec.meta["score"]:
         return VerifyResult(False, n_ticks, n_ticks, "final score differs", notes)
+    # The referee's calls must come out the same too (controller errors are not the
+    # referee's: they were checked against the commands above).
+    recorded = [e for e in rec.meta.get("events", []) if e.get("kind") != "controller_error"]
+    replayed = [e.to_dict() for e in match.events]
+    if recorded != replayed:
+        k = next((i for i, (a, b) in enumerate(zip(recorded, replayed, strict=False))
+                  if a != b), min(len(recorded), len(replayed)))
+        t = (recorded[k] if k < len(recorded) else replayed[k])["time"]
+        tick = math.ceil(t / dt - 1e-6)  # the tick during which it happened
+        return VerifyResult(False, tick, tick, f"the referee's events differ from the "
+                            f"recorded ones from event {k} (t={t:.4f} s) on", notes)
     return VerifyResult(True, n_ticks + 1, None, "", notes)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
 import sys
 from typing import Any
 
@@ -45,12 +47,15 @@ def register(sub: Any) -> None:
 def _spec(args: argparse.Namespace) -> MatchSpec:
     from pydantic import ValidationError
 
-    from controllers import REGISTRY, UnknownController
+    from controllers import resolve_factory
 
     for team in ("blue", "yellow"):
         name = getattr(args, team)
-        if name not in REGISTRY:
-            raise UnknownController(name)
+        resolve_factory(name)  # an unknown name or unimportable module:Class fails here
+        if name == "keyboard":
+            # Nobody could drive a whole team of keyboard robots: they would stand still.
+            raise ConfigError(f"--{team} keyboard: use --human {team}:N to drive one robot "
+                              "with the keyboard", key_path=team)
     try:
         spec = MatchSpec(field=args.field, team_size=args.team_size, blue=args.blue,
                          yellow=args.yellow, duration=args.duration, seed=args.seed,
@@ -63,6 +68,26 @@ def _spec(args: argparse.Namespace) -> MatchSpec:
     return spec
 
 
+def check_output(flag: str, path: str | None) -> None:
+    """Fail before the match, not after it, when its output cannot be written."""
+    if path is None:
+        return
+    from pathlib import Path
+
+    target = Path(path)
+    parent = target.parent if str(target.parent) else Path(".")
+    if flag == "gif" and target.suffix.lower() != ".gif":
+        raise ConfigError(f"--gif {path}: the file name must end in .gif", key_path=flag)
+    if target.is_dir():
+        raise ConfigError(f"--{flag} {path}: is a directory", key_path=flag)
+    if not parent.is_dir():
+        raise ConfigError(f"--{flag} {path}: directory {str(parent)!r} does not exist",
+                          key_path=flag)
+    if not os.access(parent, os.W_OK):
+        raise ConfigError(f"--{flag} {path}: directory {str(parent)!r} is not writable",
+                          key_path=flag)
+
+
 def _use_window(args: argparse.Namespace) -> bool:
     if args.headless:
         return False
@@ -73,11 +98,13 @@ def _use_window(args: argparse.Namespace) -> bool:
 def run(args: argparse.Namespace) -> int:
     """Play the match; print its result."""
     spec = _spec(args)
-    if args.speed <= 0:
-        raise ConfigError("--speed must be positive", key_path="speed")
-    if args.gif_fps <= 0:
-        raise ConfigError("--gif-fps must be positive", key_path="gif_fps")
+    if not 0 < args.speed < math.inf:  # NaN fails too
+        raise ConfigError("--speed must be a positive number", key_path="speed")
+    if not 0 < args.gif_fps < math.inf:
+        raise ConfigError("--gif-fps must be a positive number", key_path="gif_fps")
     human = parse_robot_ref(args.human, spec.team_size) if args.human else None
+    for flag, path in (("record", args.record), ("gif", args.gif)):
+        check_output(flag, path)
     if _use_window(args):
         result = _run_window(spec, args, human)
     else:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from typing import Any
 
@@ -31,11 +32,13 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     """Verify, export and/or play back."""
     from ..replay import ReplayFormatError, load, verify
+    from .match import check_output
 
+    check_output("gif", args.gif)  # before the work, not after it
     try:
         rec = load(args.file)
     except ReplayFormatError as exc:
-        raise ConfigError(str(exc)) from None
+        raise ConfigError(str(exc).removeprefix(f"{args.file}: "), file=args.file) from None
     spec = rec.spec
     meta = rec.meta
     score = meta.get("score", {})
@@ -43,10 +46,16 @@ def run(args: argparse.Namespace) -> int:
         print(f"{args.file}: {spec.field} {spec.team_size}v{spec.team_size}, "
               f"blue {spec.blue} {score.get('blue')} - {score.get('yellow')} "
               f"yellow {spec.yellow}, seed {spec.seed}, {rec.ticks} ticks")
+        for robot_id, t in sorted(rec.benched().items()):
+            print(f"  robot {robot_id} benched at {t:.2f} s (its controller failed)")
     notes = rec.compatibility()
     for note in notes:
         print(f"note: {note}", file=sys.stderr)
     status = 0
+    if args.gif and not 0 < args.gif_fps < math.inf:
+        raise ConfigError("--gif-fps must be a positive number", key_path="gif_fps")
+    if not 0 < args.speed < math.inf:  # NaN fails too
+        raise ConfigError("--speed must be a positive number", key_path="speed")
     if args.verify:
         result = verify(rec)
         if args.json:
@@ -62,8 +71,6 @@ def run(args: argparse.Namespace) -> int:
                       "(see the notes above); that may be why", file=sys.stderr)
         status = 0 if result.ok else 1
     if args.gif:
-        if args.gif_fps <= 0:
-            raise ConfigError("--gif-fps must be positive", key_path="gif_fps")
         from ..render.match_window import gif_of_recording
         print(f"wrote {gif_of_recording(rec, args.gif, fps=args.gif_fps)}", file=sys.stderr)
     if not args.verify and not args.gif and not args.headless:

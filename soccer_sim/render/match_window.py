@@ -28,27 +28,42 @@ from .overlays import Circle, Hud, Overlay
 from .playback import frame_loop
 from .playback import speed_step as _speed_step
 from .renderer import Renderer
+from .transform import field_extent
 
 if TYPE_CHECKING:
     from ..match import Match, MatchResult
     from ..replay import Recorder, Recording
 
-DEFAULT_SIZE = (900, 700)  # px, window
+DEFAULT_SIZE = (900, 820)  # px, window (room for the HUD above the field)
 _MAX_TICKS_PER_FRAME = 64  # a slow frame never makes the sim run away
 
 HELP_MATCH = "arrows drive  Tab robot  Space pause  N step  R restart  +/- speed  Esc quit"
 HELP_REPLAY = "Space pause  Left/Right seek  , . step  Home/End  +/- speed  Esc quit"
 
 
+def window_view(field: FieldSpec, top: float = 0.24,
+                bottom: float = 0.07) -> tuple[float, float, float, float]:
+    """The view box of a match or replay window: the field with a band above it for
+    the HUD and one below for the key help (``top``, ``bottom``: shares of the
+    field's height), so neither hides a robot or the ball."""
+    x0, y0, x1, y1 = field_extent(field)
+    h = y1 - y0
+    return (x0, y0 - bottom * h, x1, y1 + top * h)
+
+
 def match_hud(score: dict[str, int], time: float, duration: float,
               controllers: dict[str, str], *, selected: str | None = None,
-              speed: float = 1.0, paused: bool = False, finished: bool = False) -> list[str]:
-    """The HUD's lines: score, clock, controllers, selected robot, state."""
+              speed: float = 1.0, paused: bool = False, finished: bool = False,
+              benched: Sequence[str] = ()) -> list[str]:
+    """The HUD's lines: score, clock, controllers, selected robot, benched robots
+    (whose controller failed), state."""
     lines = [f"BLUE {score['blue']} - {score['yellow']} YELLOW",
              f"{time:6.1f} / {duration:.0f} s   x{speed:g}",
              f"blue: {controllers['blue']}   yellow: {controllers['yellow']}"]
     if selected:
         lines.append(f"you: {selected}")
+    if benched:
+        lines.append("benched (controller error): " + ", ".join(benched))
     if finished:
         lines.append("FULL TIME  (R restart, Esc quit)")
     elif paused:
@@ -63,7 +78,9 @@ class GifWriter:
                  *, fps: float, control_dt: float, size: tuple[int, int] = (480, 400)) -> None:
         if fps <= 0:
             raise ValueError("GIF fps must be positive")
-        self.renderer = Renderer(field, size=size, mode="rgb_array")
+        # A band above the field for the two HUD lines of a GIF.
+        self.renderer = Renderer(field, size=size, mode="rgb_array",
+                                 view=window_view(field, top=0.12, bottom=0.0))
         self.teams = list(teams)
         self.specs = list(specs)
         self.fps = fps
@@ -98,6 +115,26 @@ class GifWriter:
         frames[0].save(out, save_all=True, append_images=frames[1:], duration=frame_ms,
                        loop=0, optimize=False, disposal=1)
         return out
+
+
+def benched_labels(benched: dict[int, float], teams: dict[str, list[int]] | Sequence[str],
+                   now: float) -> list[str]:
+    """HUD labels of the robots benched by ``now``: ``"blue 0 at 1.0 s"`` (team index).
+
+    ``teams`` is either team name -> robot ids or the team of each robot id.
+    """
+    if isinstance(teams, dict):
+        ids = teams
+    else:
+        ids = {}
+        for robot_id, team in enumerate(teams):
+            ids.setdefault(team, []).append(robot_id)
+    out = []
+    for robot_id, t in sorted(benched.items()):
+        if t <= now + 1e-9:
+            team = next(name for name, members in ids.items() if robot_id in members)
+            out.append(f"{team} {ids[team].index(robot_id)} at {t:.1f} s")
+    return out
 
 
 def record_gif_of_match(match: Match, path: str | Path, fps: float = 15.0,
@@ -151,7 +188,7 @@ class MatchWindow:
         pygame.display.init()  # the event queue needs it even without a window
         self.match = self._new_match()
         self.renderer = Renderer(self.match.field, size=size, mode="human",
-                                 title="soccer-sim match")
+                                 title="soccer-sim match", view=window_view(self.match.field))
 
     # ----------------------------------------------------------------- setup
     def _new_match(self) -> Match:
@@ -181,7 +218,10 @@ class MatchWindow:
         team = self.human[0]
         ids = match.teams[team]
         old = self.selected
-        new = ids[(ids.index(old) + 1) % len(ids)]
+        # Skip robots whose controller failed: they stay benched (and a recording's
+        # verify checks that they never move again on their own).
+        free = [i for i in ids if i not in match.benched or i == old]
+        new = free[(free.index(old) + 1) % len(free)]
         match.controllers[old] = self._ai[old]
         self.selected = new
         match.controllers[new] = self.keyboard
@@ -230,7 +270,8 @@ class MatchWindow:
             selected = f"{team} robot {k} (id {self.selected})"
         return match_hud(match.score, match.time, match.spec.duration,
                          match.result().controllers, selected=selected, speed=self.speed,
-                         paused=self.paused, finished=match.finished)
+                         paused=self.paused, finished=match.finished,
+                         benched=benched_labels(match.benched, match.teams, match.time))
 
     def advance(self, dt: float) -> int:
         """Play the ticks due after ``dt`` s of real time; returns how many ran."""
@@ -292,11 +333,9 @@ class ReplayWindow:
 
     def __init__(self, recording: Recording, *, speed: float = 1.0,
                  size: tuple[int, int] = DEFAULT_SIZE, fps: float = 60.0) -> None:
-        from ..field import load_field
-
         self.rec = recording
         self.spec = recording.spec
-        self.field = load_field(self.spec.field)
+        self.field = recording.field_spec
         self.teams = recording.teams
         self.speed = speed
         self.fps = fps
@@ -312,7 +351,8 @@ class ReplayWindow:
             names[r["team"]].append(r["controller"])
         self.controllers = {team: ",".join(sorted(set(v))) or "?" for team, v in names.items()}
         pygame.display.init()
-        self.renderer = Renderer(self.field, size=size, mode="human", title="soccer-sim replay")
+        self.renderer = Renderer(self.field, size=size, mode="human", title="soccer-sim replay",
+                                 view=window_view(self.field))
 
     @property
     def tick(self) -> int:
@@ -360,10 +400,14 @@ class ReplayWindow:
     def hud(self) -> list[str]:
         """The HUD's lines."""
         k = self.tick
-        lines = match_hud(self.rec.score_at(k), float(self.rec.times[k]), self.spec.duration,
-                          self.controllers, speed=self.speed, paused=self.paused)
+        now = float(self.rec.times[k])
+        lines = match_hud(self.rec.score_at(k), now, self.spec.duration,
+                          self.controllers, speed=self.speed, paused=self.paused,
+                          benched=benched_labels(self.rec.benched(), self.teams, now))
         lines.insert(2, f"replay tick {k} / {self.rec.ticks}")
-        return lines
+        # The replay steps with , and . (N is the match window's key).
+        return [("PAUSED  (, . step, Space resume)" if line.startswith("PAUSED") else line)
+                for line in lines]
 
     def draw(self) -> None:
         """Draw the current frame."""
@@ -393,10 +437,8 @@ class ReplayWindow:
 def gif_of_recording(rec: Recording, path: str | Path, fps: float = 15.0,
                      size: tuple[int, int] = (480, 400)) -> Path:
     """Write a GIF of a recording from its stored states."""
-    from ..field import load_field
-
     spec = rec.spec
-    field = load_field(spec.field)
+    field = rec.field_spec
     dt = float(rec.times[1] - rec.times[0]) if rec.ticks else spec.control_dt
     writer = GifWriter(field, rec.teams, [field.robot] * len(rec.teams), fps=fps,
                        control_dt=dt, size=size)

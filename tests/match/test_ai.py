@@ -21,14 +21,16 @@ def test_roles_by_team_index() -> None:
 def test_default_ai_beats_idle_over_seeds() -> None:
     margins = []
     for seed in range(3):
-        r = play(MatchSpec(blue="default_ai", yellow="idle", duration=30.0, seed=seed))
+        r = play(MatchSpec(blue="default_ai", yellow="idle", duration=60.0, seed=seed))
         margins.append(r.score["blue"] - r.score["yellow"])
         assert r.score["yellow"] == 0
-    # Measured: 6, 6 and 2 goals in 30 s; every seed must win by 2 or more.
-    assert min(margins) >= 2, margins
+    # Measured: 9, 8 and 9 goals in 60 s; every seed must win by 4 or more (a goal
+    # every 15 s), and by at least 7 between them on average.
+    assert min(margins) >= 4, margins
+    assert sum(margins) >= 21, margins
     # The yellow side wins the same way (the AI is not tied to one end).
-    r = play(MatchSpec(blue="idle", yellow="default_ai", duration=30.0, seed=0))
-    assert r.score["yellow"] - r.score["blue"] >= 2
+    r = play(MatchSpec(blue="idle", yellow="default_ai", duration=60.0, seed=0))
+    assert r.score["yellow"] - r.score["blue"] >= 4
 
 
 def test_self_play_is_a_real_game() -> None:
@@ -55,9 +57,12 @@ def test_self_play_is_a_real_game() -> None:
             longest_still = max(longest_still, m.time - still_since)
             last = b
         goals += m.score["blue"] + m.score["yellow"]
-        # The ball travels (metres, on a 1.5 m field) and never sits dead for long.
+        # The ball travels (metres, on a 1.5 m field) and never sits dead for long: the
+        # AI frees it itself, before the referee's free ball would (measured: at most
+        # 6.1 s still, no free ball, on these seeds; 6.1 s over seeds 0..15).
         assert ball_path > 10.0, ball_path
-        assert longest_still < m.spec.stuck_time + 1.0
+        assert longest_still < 0.8 * m.spec.stuck_time, longest_still
+        assert not [e for e in m.events if e.kind == "free_ball"]
         # Every robot, keepers included, gets somewhere during the match.
         assert min(far) > 0.1, far
     assert goals >= 1

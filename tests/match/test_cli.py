@@ -16,7 +16,7 @@ def test_match_json(capsys: pytest.CaptureFixture[str]) -> None:
     out = json.loads(capsys.readouterr().out)
     assert out["seed"] == 4 and out["duration"] == pytest.approx(8.0)
     assert out["controllers"] == {"blue": "default_ai", "yellow": "idle"}
-    assert out["wall_time"] > 0 and out["team_size"] == 3
+    assert out["wall_time"] > 0 and out["team_size"] == 3 and out["finished"] is True
     kinds = [e["kind"] for e in out["events"]]
     assert kinds[0] == "kickoff" and kinds[-1] == "end"
     goals = [e for e in out["events"] if e["kind"] == "goal"]
@@ -47,3 +47,51 @@ def test_bad_input_exits_2(argv: list[str], needle: str,
     assert main(["match", "--headless", "--duration", "1", *argv]) == 2
     err = capsys.readouterr().err
     assert needle in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--seed", "-1"], "seed"),
+    (["--yellow", "keyboard"], "--human yellow:N"),
+    (["--duration", "-1"], "duration"),
+    (["--team-size", "50"], "team_size"),
+    (["--speed", "nan"], "--speed must be a positive number"),
+    (["--gif-fps", "nan", "--gif", "x.gif"], "--gif-fps must be a positive number"),
+])
+def test_more_bad_input_exits_2(argv: list[str], needle: str,
+                                capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["match", "--headless", "--duration", "1", *argv]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_unwritable_outputs_fail_before_the_match(tmp_path: Path,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    for flag, name in (("--record", "out.npz"), ("--gif", "out.gif")):
+        target = tmp_path / "no_such_dir" / name
+        # A 10 minute match: it must be refused up front, not after being played.
+        assert main(["match", "--headless", "--duration", "600", flag, str(target)]) == 2
+        err = capsys.readouterr().err
+        assert "does not exist" in err and len(err.strip().splitlines()) == 1
+        assert not target.parent.exists()
+    assert main(["match", "--headless", "--duration", "600", "--gif",
+                 str(tmp_path / "m.png")]) == 2
+    assert "must end in .gif" in capsys.readouterr().err
+
+
+def test_same_seed_same_match_in_other_processes() -> None:
+    import os
+    import subprocess
+    import sys
+
+    code = ("import json; from soccer_sim.match import MatchSpec, play; "
+            "r = play(MatchSpec(duration=6.0, seed=11)); "
+            "print(json.dumps([r.final_hash, r.score]))")
+    outs = []
+    for hash_seed in ("1", "2"):
+        env = {**os.environ, "PYTHONHASHSEED": hash_seed}
+        done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                              text=True, check=True)
+        outs.append(json.loads(done.stdout))
+    from soccer_sim.match import MatchSpec, play
+    here = play(MatchSpec(duration=6.0, seed=11))
+    assert outs[0] == outs[1] == [here.final_hash, here.score]

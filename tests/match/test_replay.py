@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -72,12 +73,15 @@ def test_verify_fails_on_tampered_states(recording: Path, tmp_path: Path) -> Non
 def test_other_version_or_config_is_reported(recording: Path, tmp_path: Path) -> None:
     rec = load(recording)
     meta = dict(rec.meta)
-    meta["versions"] = {**meta["versions"], "pymunk": "6.0.0"}
+    meta["versions"] = {**meta["versions"], "pymunk": "6.0.0", "sim_code": "0" * 16}
     meta["config_hash"] = "0" * 64
     other = rewrite(recording, tmp_path / "other.npz", meta=np.array(json.dumps(meta)))
     notes = load(other).compatibility()
     assert any("pymunk 6.0.0" in n for n in notes)
     assert any("config differs" in n for n in notes)
+    # Same version number, edited simulation code (world.py, ...): said too.
+    assert any("other simulation code" in n for n in notes)
+    assert not any("other simulation code" in n for n in rec.compatibility())
 
 
 def test_replay_command(recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
@@ -97,3 +101,138 @@ def test_replay_command(recording: Path, tmp_path: Path, capsys: pytest.CaptureF
     junk.write_bytes(b"not a recording")
     assert main(["replay", str(junk), "--verify"]) == 2
     assert "not a soccer_sim recording" in capsys.readouterr().err
+
+
+def _broken_files(good: Path, tmp: Path) -> dict[str, Path]:
+    """Files a user might hand to ``replay`` that are not (whole) recordings."""
+    raw = good.read_bytes()
+    with np.load(good, allow_pickle=False) as data:
+        arrays = {k: np.array(data[k]) for k in data.files}
+    meta = json.loads(str(arrays["meta"]))
+    out: dict[str, Path] = {}
+
+    def write(name: str, **changes: object) -> None:
+        path = tmp / f"{name}.npz"
+        np.savez(path, **{**arrays, **changes})  # type: ignore[arg-type]
+        out[name] = path
+
+    (tmp / "truncated.npz").write_bytes(raw[: len(raw) // 2])
+    out["truncated"] = tmp / "truncated.npz"
+    (tmp / "empty.npz").write_bytes(b"")
+    out["empty"] = tmp / "empty.npz"
+    write("pickled", commands=np.array([{"evil": 1}], dtype=object))
+    write("meta_list", meta=np.array("[1, 2]"))
+    write("bad_spec", meta=np.array(json.dumps({**meta, "spec": {**meta["spec"],
+                                                                 "team_size": 0}})))
+    write("flat_commands", commands=arrays["commands"].ravel())
+    missing = dict(arrays)
+    del missing["hashes"]
+    np.savez(tmp / "missing.npz", **missing)  # type: ignore[arg-type]
+    out["missing"] = tmp / "missing.npz"
+    return out
+
+
+def test_broken_files_are_refused_in_one_line(recording: Path, tmp_path: Path,
+                                              capsys: pytest.CaptureFixture[str]) -> None:
+    from soccer_sim.replay import ReplayFormatError
+
+    for name, path in _broken_files(recording, tmp_path).items():
+        with pytest.raises(ReplayFormatError, match="not a soccer_sim recording"):
+            load(path)
+        assert main(["replay", str(path), "--verify"]) == 2, name
+        err = capsys.readouterr().err
+        assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, (name, err)
+        assert err.startswith(f"{path}:1:1:"), err
+    with pytest.raises(ReplayFormatError, match="pickled"):
+        load(tmp_path / "pickled.npz")
+
+
+def test_a_failed_save_leaves_the_old_recording(recording: Path, tmp_path: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    import soccer_sim.replay as replay
+
+    target = tmp_path / "keep.npz"
+    target.write_bytes(recording.read_bytes())
+    match = Match(MatchSpec(duration=1.0, seed=5))
+    recorder = Recorder(match)
+    match.run()
+
+    def dies_half_way(fh: object, **arrays: object) -> None:
+        fh.write(b"PK\x03\x04 half a zip")  # type: ignore[attr-defined]
+        raise KeyboardInterrupt  # the user hit Ctrl-C while it was writing
+
+    monkeypatch.setattr(replay.np, "savez_compressed", dies_half_way)
+    with pytest.raises(KeyboardInterrupt):
+        recorder.save(target)
+    assert target.read_bytes() == recording.read_bytes()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.npz"]  # no partial left
+    monkeypatch.undo()
+    recorder.save(target)
+    assert verify(load(target)).ok and load(target).spec.seed == 5
+
+
+def test_a_recording_carries_its_field(tmp_path: Path) -> None:
+    # Record on a field file, then change it and then delete it: the recording
+    # still verifies (with its stored definition) and says what changed.
+    from soccer_sim.field import load_field
+
+    field_file = tmp_path / "myfield.yaml"
+    text = (Path(__file__).parents[2] / "fields" / "vss.yaml").read_text()
+    field_file.write_text(text)
+    match = Match(MatchSpec(field=str(field_file), duration=2.0, seed=1))
+    recorder = Recorder(match)
+    match.run()
+    path = recorder.save(tmp_path / "f.npz")
+    assert load(path).compatibility() == []
+    wider = load_field(field_file).width + 0.2
+    field_file.write_text(text.replace("width:", f"width: {wider}  #", 1))
+    assert load_field(field_file).width == pytest.approx(wider)
+    result = verify(load(path))
+    assert result.ok and any("differs from the one recorded" in n for n in result.notes)
+    field_file.unlink()
+    result = verify(load(path))
+    assert result.ok and any("does not load here" in n for n in result.notes)
+
+
+def test_a_benched_robot_verifies_and_its_commands_are_checked(tmp_path: Path) -> None:
+    from soccer_sim.observation import Command
+
+    class Fails:
+        name = "fails"
+
+        def reset(self, observation: object, *, seed: int = 0) -> None:
+            pass
+
+        def act(self, observation: object) -> Command:
+            if observation.time > 1.0:  # type: ignore[attr-defined]
+                raise RuntimeError("boom")
+            return Command(0.5, 1.0)
+
+    match = Match(MatchSpec(duration=3.0, seed=2), controllers={4: Fails()})
+    recorder = Recorder(match)
+    match.run()
+    path = recorder.save(tmp_path / "benched.npz")
+    rec = load(path)
+    assert rec.meta["robots"][4]["controller"] == "fails"
+    assert set(rec.benched()) == {4} and rec.meta["robots"][4]["benched_at"] > 1.0
+    assert match.result().controllers["yellow"] == "default_ai + fails:1"
+    assert verify(rec).ok
+    # Someone "un-benches" it afterwards: the states then cannot match either, but the
+    # benched robot's own commands are what give it away first.
+    commands = rec.commands.copy()
+    commands[-1, 4, 0] = 0.2
+    result = verify(load(rewrite(path, tmp_path / "unbenched.npz", commands=commands)))
+    assert not result.ok and "benched" in result.reason
+
+
+def test_verify_compares_the_referees_calls(recording: Path, tmp_path: Path) -> None:
+    rec = load(recording)
+    meta = dict(rec.meta)
+    goals = [e for e in meta["events"] if e["kind"] == "goal"]
+    assert goals  # the recording's AI scores against idle
+    meta["events"] = [e for e in meta["events"] if e is not goals[0]]
+    bad = rewrite(recording, tmp_path / "events.npz", meta=np.array(json.dumps(meta)))
+    result = verify(load(bad))
+    assert not result.ok and "events differ" in result.reason
+    # The tick during which the goal was scored (its time is inside that tick).
+    assert result.first_divergence == math.ceil(goals[0]["time"] * 60 - 1e-6)

@@ -182,3 +182,60 @@ def test_a_human_match_records_verifies_and_exports(tmp_path: Path) -> None:
     assert rec.commands[10, 3, 0] < 0 and rec.commands[10, 3, 1] < 0  # back and right
     assert verify(rec).ok  # re-simulated from the recorded commands, not the keyboard
     assert len(gifs[-1].frames) == 31
+
+
+def test_hud_shows_a_benched_robot_live_and_in_replay(tmp_path: Path) -> None:
+    from soccer_sim.observation import Command
+
+    class Fails:
+        name = "fails"
+
+        def reset(self, observation: object, *, seed: int = 0) -> None:
+            pass
+
+        def act(self, observation: object) -> Command:
+            if observation.time > 0.5:  # type: ignore[attr-defined]
+                return Command(float("nan"), 0.0)
+            return Command(0.3, 0.0)
+
+    recorders: list[Recorder] = []
+
+    def record(m: Match) -> Recorder:
+        recorders.append(Recorder(m))
+        return recorders[-1]
+
+    window = MatchWindow(lambda: Match(MatchSpec(duration=2.0, seed=3),
+                                       controllers={1: Fails()}),
+                         size=(320, 280), record=record)
+    try:
+        window.run(max_frames=20, realtime=False)
+        assert not any("benched" in line for line in window._hud(window.match))
+        window.run(max_frames=60, realtime=False)
+        lines = window._hud(window.match)
+        assert "benched (controller error): blue 1 at 0.5 s" in lines
+        assert "blue: default_ai + fails:1" in lines[2]
+    finally:
+        window.close()
+    # A human's Tab skips the benched robot (blue 1): 0 -> 2 -> 0.
+    tab = MatchWindow(lambda: Match(MatchSpec(duration=2.0, seed=3),
+                                    controllers={1: Fails()}),
+                      human=("blue", 0), size=(320, 280))
+    try:
+        tab.run(max_frames=60, realtime=False)
+        assert 1 in tab.match.benched
+        seen = []
+        for _ in range(3):
+            tab.select_next()
+            seen.append(tab.match.teams["blue"].index(tab.selected))  # type: ignore[arg-type]
+        assert seen == [2, 0, 2]
+    finally:
+        tab.close()
+    rec = load(recorders[-1].save(tmp_path / "b.npz"))
+    replay = ReplayWindow(rec, size=(320, 280))
+    try:
+        assert not any("benched" in line for line in replay.hud())  # tick 0
+        key(pygame.KEYDOWN, pygame.K_END)
+        replay.run(max_frames=1, realtime=False)
+        assert "benched (controller error): blue 1 at 0.5 s" in replay.hud()
+    finally:
+        replay.close()
