@@ -515,34 +515,45 @@ def _distances(x: float, y: float, theta: float, v: float, w: float,
     return np.hypot(bx - rx, by - ry), rx, ry, bx, by
 
 
-def _closest(x: float, y: float, theta: float, v: float, w: float,
-             motion: ScriptedMotion | None, t: float, start: Vec2, end: Vec2,
-             dt: float) -> float:
-    """Smallest robot–target distance within one tick (samples, then golden search)."""
-    s = np.linspace(0.0, dt, _SAMPLES_PER_TICK + 1)
-    d = _distances(x, y, theta, v, w, motion, t, start, end, dt, s)[0]
+def _golden_minimum(distance: Callable[[np.ndarray], np.ndarray], s: np.ndarray,
+                    d: np.ndarray) -> float:
+    """The instant of closest approach near the best of the samples ``s`` (distances
+    ``d``), refined by golden-section search between its neighbours."""
     k = int(np.argmin(d))
-    lo, hi = s[max(k - 1, 0)], s[min(k + 1, len(s) - 1)]
+    lo, hi = float(s[max(k - 1, 0)]), float(s[min(k + 1, len(s) - 1)])
     g = (math.sqrt(5) - 1) / 2
     for _ in range(40):
         a, b = hi - g * (hi - lo), lo + g * (hi - lo)
-        da, db = _distances(x, y, theta, v, w, motion, t, start, end, dt,
-                            np.array([a, b]))[0]
+        da, db = distance(np.array([a, b]))
         if da < db:
             hi = b
         else:
             lo = a
-    mid = np.array([(lo + hi) / 2])
-    return float(min(d.min(), _distances(x, y, theta, v, w, motion, t, start, end, dt,
-                                         mid)[0][0]))
+    return (lo + hi) / 2
+
+
+def _closest(x: float, y: float, theta: float, v: float, w: float,
+             motion: ScriptedMotion | None, t: float, start: Vec2, end: Vec2,
+             dt: float) -> float:
+    """Smallest robot–target distance within one tick (samples, then golden search)."""
+    def distance(at: np.ndarray) -> np.ndarray:
+        return _distances(x, y, theta, v, w, motion, t, start, end, dt, at)[0]
+
+    s = np.linspace(0.0, dt, _SAMPLES_PER_TICK + 1)
+    d = distance(s)
+    best = _golden_minimum(distance, s, d)
+    return float(min(d.min(), distance(np.array([best]))[0]))
 
 
 def _first_contact(x: float, y: float, theta: float, v: float, w: float,
                    motion: ScriptedMotion | None, t: float, start: Vec2, end: Vec2,
                    dt: float, reach: float) -> tuple[float, Vec2, Vec2] | None:
     """(s, target point, robot point) of the first instant within ``reach``, or None."""
+    def distance(at: np.ndarray) -> np.ndarray:
+        return _distances(x, y, theta, v, w, motion, t, start, end, dt, at)[0]
+
     s = np.linspace(0.0, dt, _SAMPLES_PER_TICK + 1)
-    d = _distances(x, y, theta, v, w, motion, t, start, end, dt, s)[0]
+    d = distance(s)
     inside = np.nonzero(d <= reach)[0]
     if len(inside):
         hi = float(s[inside[0]])
@@ -550,19 +561,8 @@ def _first_contact(x: float, y: float, theta: float, v: float, w: float,
     else:
         # The closest approach may fall between two samples.
         k = int(np.argmin(d))
-        lo_s, hi_s = s[max(k - 1, 0)], s[min(k + 1, len(s) - 1)]
-        g = (math.sqrt(5) - 1) / 2
-        for _ in range(40):
-            a, b = hi_s - g * (hi_s - lo_s), lo_s + g * (hi_s - lo_s)
-            da, db = _distances(x, y, theta, v, w, motion, t, start, end, dt,
-                                np.array([a, b]))[0]
-            if da < db:
-                hi_s = b
-            else:
-                lo_s = a
-        best = (lo_s + hi_s) / 2
-        if _distances(x, y, theta, v, w, motion, t, start, end, dt,
-                      np.array([best]))[0][0] > reach:
+        best = _golden_minimum(distance, s, d)
+        if distance(np.array([best]))[0] > reach:
             return None
         lo, hi = float(s[max(k - 1, 0)]), float(best)
         if lo == hi:
