@@ -32,7 +32,9 @@ def _seconds(text: str) -> float:
 
 def register(sub: Any) -> None:
     """Add the ``demo`` subcommand."""
-    p = sub.add_parser("demo", help="simulate a short 3 v 3 scene headless and draw it")
+    p = sub.add_parser("demo", help="simulate a short 3 v 3 scene headless and draw it",
+                       description="Place 3 v 3 robots, kick the ball, simulate a few "
+                                   "seconds headless and write a PNG of the last frame.")
     p.add_argument("--field", default="vss", metavar="NAME_OR_FILE",
                    help="a bundled field name or a YAML path (default: vss)")
     p.add_argument("--seconds", type=_seconds, default=3.0,

@@ -45,8 +45,8 @@ def register(sub: Any) -> None:
 
 def summary(result: DrillResult) -> str:
     """A readable summary of one run."""
-    def num(value: float | None, unit: str, fmt: str = ".3f") -> str:
-        return "-" if value is None else f"{value:{fmt}} {unit}"
+    def num(value: float | None, unit: str, fmt: str = ".3f", none: str = "-") -> str:
+        return none if value is None else f"{value:{fmt}} {unit}"
 
     if result.success:
         assert result.intercept_point is not None
@@ -61,9 +61,20 @@ def summary(result: DrillResult) -> str:
         f"{result.min_distance:.4f} m",
         f"  peak |ω| {result.peak_omega:.3f} rad/s, ∫ω² dt {result.omega_sq_integral:.3f} "
         f"rad²/s, saturated {result.saturated_time:.3f} s",
-        f"  heading regulation ends {num(result.heading_regulation_end, 's')}, "
+        f"  heading regulation ends {num(result.heading_regulation_end, 's', none='never')}, "
         f"avoidance mode {result.avoidance_time:.3f} s",
     ])
+
+
+def runs_summary(results: Sequence[DrillResult]) -> str:
+    """One line over several runs: success rate and the spread of intercept times."""
+    times = [r.intercept_time for r in results if r.success and r.intercept_time is not None]
+    head = f"{len(times)}/{len(results)} runs intercepted"
+    if not times:
+        return head
+    mean = sum(times) / len(times)
+    return (f"{head}; intercept time mean {mean:.4f} s, min {min(times):.4f} s, "
+            f"max {max(times):.4f} s")
 
 
 def overlays(drill: Drill, trace: Trace, upto: int | None = None) -> list[Any]:
@@ -293,6 +304,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"soccer-sim drill: error: {problem}", file=sys.stderr)
             return 2
     first_result: DrillResult | None = None
+    results: list[DrillResult] = []
     first = drill.spec.seed if args.seed is None else args.seed
     seeds: Sequence[int] = range(first, first + args.runs)
     for k, seed in enumerate(seeds):
@@ -309,11 +321,14 @@ def run(args: argparse.Namespace) -> int:
             result = run_drill(drill, seed=seed, controller=args.controller)
         if first_result is None:
             first_result = result
+        results.append(result)
         if args.json:
             print(json.dumps({k2: _clean(v) for k2, v in result.metrics().items()}),
                   flush=True)
         else:
             print(summary(result))
+    if not args.json and len(results) > 1:
+        print(runs_summary(results))
     if not args.json:
         for out in (args.png, args.gif):
             if out:

@@ -8,7 +8,10 @@ from typing import Any
 
 def register(sub: Any) -> None:
     """Add the ``paper`` subcommand."""
-    p = sub.add_parser("paper", help="reproduce Belkhouche & Belkhouche (2004): figures, table")
+    p = sub.add_parser("paper", help="reproduce Belkhouche & Belkhouche (2004): figures, table",
+                       description="Run the paper's examples in the pymunk world, write "
+                                   "Figs. 3, 4, 5 and 7 as PNGs and print a table comparing "
+                                   "the paper, the closed form and this simulator.")
     p.add_argument("--out", metavar="DIR", default="paper_figures",
                    help="folder for the PNGs (default: ./paper_figures)")
     p.set_defaults(handler=run)
