@@ -56,6 +56,13 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError("--gif-fps must be a positive number", key_path="gif_fps")
     if not 0 < args.speed < math.inf:  # NaN fails too
         raise ConfigError("--speed must be a positive number", key_path="speed")
+    if args.json and not args.verify:
+        # what the file holds, for scripts (verify adds its own object instead)
+        print(json.dumps({"file": args.file, "field": spec.field, "team_size": spec.team_size,
+                          "controllers": {"blue": spec.blue, "yellow": spec.yellow},
+                          "seed": spec.seed, "ticks": rec.ticks, "score": score,
+                          "benched": {str(k): v for k, v in sorted(rec.benched().items())},
+                          "notes": notes}))
     if args.verify:
         result = verify(rec)
         if args.json:

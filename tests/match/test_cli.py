@@ -95,3 +95,18 @@ def test_same_seed_same_match_in_other_processes() -> None:
     from soccer_sim.match import MatchSpec, play
     here = play(MatchSpec(duration=6.0, seed=11))
     assert outs[0] == outs[1] == [here.final_hash, here.score]
+
+
+def test_replay_json_without_verify_describes_the_recording(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    rec = tmp_path / "m.npz"
+    cmd = [sys.executable, "-m", "soccer_sim"]
+    subprocess.run([*cmd, "match", "--headless", "--duration", "2", "--seed", "3",
+                    "--record", str(rec)], check=True, capture_output=True, timeout=120)
+    out = subprocess.run([*cmd, "replay", str(rec), "--json", "--headless"], check=True,
+                         capture_output=True, text=True, timeout=120).stdout
+    info = json.loads(out)
+    assert info["seed"] == 3 and info["ticks"] == 120 and info["field"] == "vss"
+    assert set(info["score"]) == {"blue", "yellow"}
