@@ -198,6 +198,7 @@ class Match:
         self.robot_controllers = [self.controller_names[world.robot_team(i)]
                                   for i in world.robot_ids]
         self.benched: dict[int, float] = {}
+        self._own_team_controller: set[int] = set()  # robots playing their team's controller
         self._extras: list[dict[str, object]] = []
         for robot_id in world.robot_ids:
             team = world.robot_team(robot_id)
@@ -221,11 +222,12 @@ class Match:
         for robot_id in self.world.robot_ids:
             if robot_id in overrides:
                 ctrl = overrides[robot_id]
+                self.robot_controllers[robot_id] = getattr(ctrl, "name", "?")
             else:
                 team = self.world.robot_team(robot_id)
                 ctrl = make_controller(self.controller_names[team])
+                self._own_team_controller.add(robot_id)
             self.controllers.append(ctrl)
-            self.robot_controllers[robot_id] = getattr(ctrl, "name", "?")
         observations = self.observations()
         for robot_id, ctrl in enumerate(self.controllers):
             ctrl.reset(observations[robot_id], seed=self.spec.seed * 1000 + robot_id)
@@ -235,6 +237,7 @@ class Match:
         controller.reset(self.observations()[robot_id], seed=self.spec.seed * 1000 + robot_id)
         self.controllers[robot_id] = controller
         self.robot_controllers[robot_id] = getattr(controller, "name", "?")
+        self._own_team_controller.discard(robot_id)
 
     # ------------------------------------------------------------------ ticks
     @property
@@ -336,6 +339,8 @@ class Match:
                 # controller) are noted by team index: "default_ai + human:0".
                 others: dict[str, list[str]] = {}
                 for k, i in enumerate(self.teams[team]):
+                    if i in self._own_team_controller and i not in self.benched:
+                        continue
                     live = getattr(self.controllers[i], "name", "?")
                     name = self.robot_controllers[i] if i in self.benched else live
                     if name != self.controller_names[team]:

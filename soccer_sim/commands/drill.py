@@ -274,6 +274,8 @@ def _output_problem(flag: str, path: str | None) -> str | None:
     target = Path(path)
     if target.is_dir():
         return f"--{flag} {path}: is a directory"
+    if target.suffix.lower() != f".{flag}":
+        return f"--{flag} {path}: the file name must end in .{flag}"
     parent = target.parent
     while not parent.exists() and parent != parent.parent:
         parent = parent.parent

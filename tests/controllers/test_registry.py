@@ -65,7 +65,8 @@ def test_cli_match_with_a_users_controller_file(tmp_path: Path) -> None:
                           "--duration", "2", "--blue", f"{path}:Spinner", "--yellow", "idle"],
                          capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
-    assert "Spinner" in run.stdout or "spinner" in run.stdout
+    # the team is labelled by the name it was given, with no "+ other:0,1,2" suffix
+    assert run.stdout.startswith(f"blue ({path}:Spinner) 0 - 0 yellow (idle)"), run.stdout
     bad = subprocess.run([sys.executable, "-m", "soccer_sim", "match", "--headless",
                           "--blue", f"{path}:Nope"], capture_output=True, text=True,
                          timeout=120)
