@@ -24,7 +24,7 @@ both λ + kΔ and λ − kΔ pass, the one nearer the robot's current heading wi
 (less turning; on an exact tie, the counter-clockwise one). Measured against
 centre-to-centre distance between cells this choice is exact up to one cell.
 The robot then steers toward λ~: ω = wrap(λ~ − θ)/dt, clamped to what it can
-drive at its speed (:func:`~controllers.pure_pursuit.turn_limit`).
+drive at its speed (``RobotSpec.turn_limit``).
 If no candidate passes, the mode is "blocked" and the robot keeps pursuing.
 """
 
@@ -36,7 +36,7 @@ from typing import Any
 from soccer_sim.observation import Command, Observation
 
 from .cells import CellGrid, segment_hits_circles
-from .pure_pursuit import check_param, drive_speed, los_of, turn_limit
+from .pure_pursuit import check_param, drive_speed, los_of
 from .pursuit_law import pursuit_turn_rate, wrap_angle
 
 
@@ -90,7 +90,7 @@ class PursuitAvoid:
         spec = observation.robot_spec
         v = drive_speed(self.speed, observation)
         los = los_of(observation)
-        limit = turn_limit(spec, v)
+        limit = spec.turn_limit(v)
         reach = abs(v) * self.lookahead
         x, y = me.x, me.y
         lam = los.angle

@@ -14,7 +14,7 @@ from typing import Any
 
 from soccer_sim.observation import Command, Observation
 
-from .pure_pursuit import PurePursuit, check_param, drive_speed, los_of, turn_limit
+from .pure_pursuit import PurePursuit, check_param, drive_speed, los_of
 from .pursuit_law import wrap_angle
 
 
@@ -24,7 +24,7 @@ class HeadingRegulation:
     ``tolerance`` (rad): initial |θ − λ| above which the arc phase is used.
     ``turn_rate`` (rad/s): the arc's |ω|, None for the robot's max turn rate;
     either way at most what the robot can drive at its speed (its grip caps
-    |v·ω|, see :func:`~controllers.pure_pursuit.turn_limit`), so the arc really
+    |v·ω|, see ``RobotSpec.turn_limit``), so the arc really
     is the constant-ω circle of radius v/ω the switch is predicted on.
     ``gain`` and ``speed`` are those of :class:`PurePursuit`. The decision is
     taken once, at ``reset``: a robot already on the LOS pursues from t = 0.
@@ -67,7 +67,7 @@ class HeadingRegulation:
             return command
         spec = observation.robot_spec
         v = drive_speed(self.speed, observation)
-        limit = turn_limit(spec, v)
+        limit = spec.turn_limit(v)
         w_arc = min(self.turn_rate or limit, limit)
         dt = observation.control_dt
         los = los_of(observation)

@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from soccer_sim.field import RobotSpec
 from soccer_sim.observation import Command, Observation
 
 from .pursuit_law import LineOfSight, line_of_sight, pursuit_turn_rate
@@ -46,13 +45,6 @@ def drive_speed(speed: float | None, observation: Observation) -> float:
     return limit if speed is None else min(speed, limit)
 
 
-def turn_limit(spec: RobotSpec, v: float) -> float:
-    """The largest |ω| (rad/s) the world drives at speed ``v`` (m/s): the robot's
-    ``max_turn_rate`` or the wheels' grip (``RobotSpec.turn_limit``), so a controller
-    that clamps to this knows when it is saturated and what arc it really drives."""
-    return spec.turn_limit(v)
-
-
 def check_param(name: str, value: Any, *, minimum: float = 0.0, strict: bool = False) -> float:
     """``value`` as a finite float >= ``minimum`` (> if ``strict``), or a ValueError.
 
@@ -73,7 +65,7 @@ class PurePursuit:
     ``gain`` (1/s) is the heading-error feedback k in ω = λ' + k·wrap(λ − θ);
     ``speed`` (m/s, >= 0) is the constant forward speed, None for the robot's
     limit (a larger one is clamped to it). ω is clamped to what the robot can
-    drive at that speed (:func:`turn_limit`: its max turn rate and its grip);
+    drive at that speed (``RobotSpec.turn_limit``: its max turn rate and its grip);
     ``last_telemetry["saturated"]`` says when it was.
     """
 
@@ -93,7 +85,7 @@ class PurePursuit:
         los = los_of(observation)
         v = drive_speed(self.speed, observation)
         omega, saturated = pursuit_turn_rate(observation.me.theta, los, self.gain,
-                                             turn_limit(observation.robot_spec, v))
+                                             observation.robot_spec.turn_limit(v))
         self.last_telemetry = {"mode": "pursuit", "los": los.angle, "los_rate": los.rate,
                                "distance": los.distance, "saturated": saturated}
         return Command(v, omega)

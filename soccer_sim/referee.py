@@ -298,12 +298,7 @@ class Referee:
                                               self.defends, team):
                         x, y, theta = cand
                 placed[robot_id] = (x, y, theta)
-        for robot_id in sorted(placed):
-            world.place_robot(robot_id, placed[robot_id])
-        world.place_ball(ball)
-        self._reset_stuck(ball)
-        self.restarts += 1
-        self.events.append(MatchEvent(world.time, "kickoff", team=team))
+        self._restart(placed, ball, MatchEvent(world.time, "kickoff", team=team))
 
     def free_ball(self) -> None:
         """Restart from the free-ball spot of the ball's quarter."""
@@ -341,12 +336,17 @@ class Referee:
                 x, y = _free_spot(f, want, placed, spot, max(ball_gap, gap))
             new[i] = (x, y, theta)
             placed.append((x, y))
-        for i in sorted(new):
-            world.place_robot(i, new[i])
-        world.place_ball(spot)
-        self._reset_stuck(spot)
+        self._restart(new, spot, MatchEvent(world.time, "free_ball", position=spot))
+
+    def _restart(self, poses: dict[int, Pose], ball: tuple[float, float],
+                 event: MatchEvent) -> None:
+        """Put robots and the ball in place (by robot id, in order) and log the restart."""
+        for robot_id in sorted(poses):
+            self.world.place_robot(robot_id, poses[robot_id])
+        self.world.place_ball(ball)
+        self._reset_stuck(ball)
         self.restarts += 1
-        self.events.append(MatchEvent(world.time, "free_ball", position=spot))
+        self.events.append(event)
 
     def _reset_stuck(self, ball: tuple[float, float]) -> None:
         self._anchor = ball

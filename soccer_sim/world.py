@@ -627,8 +627,7 @@ class World:
         if len(self.space.bodies) != self._n_bodies:
             # bodies were added to world.space directly: re-map the records, or
             # set_space_bodies would read past the end of the buffer
-            self._index_bodies()
-            self._snapshot = self._read_bodies()
+            self.sync()
         flat = self._snapshot  # replaced by a fresh read after the step
         self._kick(flat)
         self._drive(flat)
