@@ -14,7 +14,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-from controllers import make_controller
+from soccer_sim.control import make_controller
 from soccer_sim.drill import Drill, Trace, load_drill, run_drill
 from soccer_sim.observation import Observation, PointTarget
 from soccer_sim.world import World

@@ -31,8 +31,9 @@ If no candidate passes, the mode is "blocked" and the robot keeps pursuing.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Annotated, Any
 
+from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
 
 from .cells import CellGrid, segment_hits_circles
@@ -41,7 +42,7 @@ from .pursuit_law import pursuit_turn_rate, wrap_angle
 
 
 class PursuitAvoid:
-    """Pure pursuit with the paper's cell-decomposition obstacle-avoidance mode.
+    """Pure pursuit with the paper's obstacle-avoidance mode on a cell decomposition.
 
     Parameters: ``gain`` (1/s) and ``speed`` (m/s, None: the robot's limit) as
     in pure pursuit; ``cell_size`` (m); ``lookahead`` h (s) of eq. 24, the
@@ -52,9 +53,21 @@ class PursuitAvoid:
 
     name = "pursuit_avoid"
 
-    def __init__(self, gain: float = 30.0, speed: float | None = None,
-                 cell_size: float = 0.2, lookahead: float = 0.15,
-                 angle_step: float = math.radians(3.0), margin: float = 0.0) -> None:
+    def __init__(self,
+                 gain: Annotated[float, Param("1/s", "pursuit heading-error feedback k",
+                                              ge=0.0, le=1e4)] = 30.0,
+                 speed: Annotated[float | None, Param(
+                     "m/s", "forward speed; null: the robot's max speed", ge=0.0)] = None,
+                 cell_size: Annotated[float, Param(
+                     "m", "side of a cell of the decomposition", ge=0.005, le=100.0)] = 0.2,
+                 lookahead: Annotated[float, Param(
+                     "s", "look-ahead step h of eq. 24", gt=0.0, le=10.0)] = 0.15,
+                 angle_step: Annotated[float, Param(
+                     "rad", "step Δ between candidate angles λ~", ge=1e-3,
+                     le=math.pi)] = math.radians(3.0),
+                 margin: Annotated[float, Param(
+                     "m", "added to the robot radius when growing obstacles", ge=0.0,
+                     le=100.0)] = 0.0) -> None:
         self.gain = check_param("gain", gain)  # 1/s
         self.speed = None if speed is None else check_param("speed", speed)  # m/s or None
         self.cell_size = check_param("cell_size", cell_size, strict=True)  # m

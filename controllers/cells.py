@@ -23,10 +23,12 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 EMPTY, MIXED, FULL = 0, 1, 2
+MAX_CELLS = 4_000_000  # cells in one grid: bounds the memory and time of a build
 LABEL_NAMES = {EMPTY: "empty", MIXED: "mixed", FULL: "full"}
 
 Circle = tuple[float, float, float]  # centre x (m), centre y (m), radius (m)
@@ -61,6 +63,10 @@ class CellGrid:
     circles: tuple[Circle, ...]  # the grown obstacles B_i
     free: bytes  # row-major flags, 1 for an EMPTY cell (fast lookups in ``act``)
 
+    EMPTY: ClassVar[int] = EMPTY  # the labels, for code that holds a grid but not this module
+    MIXED: ClassVar[int] = MIXED
+    FULL: ClassVar[int] = FULL
+
     @classmethod
     def build(cls, bounds: tuple[float, float, float, float], circles: Sequence[Circle],
               cell_size: float, wall_margin: float = 0.0) -> CellGrid:
@@ -70,6 +76,9 @@ class CellGrid:
         x0, y0, x1, y1 = bounds
         nx = max(1, math.ceil((x1 - x0) / cell_size - 1e-9))
         ny = max(1, math.ceil((y1 - y0) / cell_size - 1e-9))
+        if nx * ny > MAX_CELLS:
+            raise ValueError(f"cell_size {cell_size:g} m makes {nx} x {ny} cells on this "
+                             f"field; at most {MAX_CELLS:,} (use a larger cell_size)")
         xs = np.minimum(x0 + cell_size * np.arange(nx + 1), x1)
         ys = np.minimum(y0 + cell_size * np.arange(ny + 1), y1)
         cx0, cy0 = np.meshgrid(xs[:-1], ys[:-1])  # lower-left corners, (ny, nx)

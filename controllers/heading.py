@@ -10,8 +10,9 @@ with no heading error. The switch time is reported in the telemetry.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Annotated, Any
 
+from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
 
 from .pure_pursuit import PurePursuit, check_param, drive_speed, los_of
@@ -19,7 +20,7 @@ from .pursuit_law import wrap_angle
 
 
 class HeadingRegulation:
-    """Two phases: a constant-ω arc onto the line of sight, then pure pursuit.
+    """The paper's two phases: a constant-ω arc onto the line of sight, then pure pursuit.
 
     ``tolerance`` (rad): initial |θ − λ| above which the arc phase is used.
     ``turn_rate`` (rad/s): the arc's |ω|, None for the robot's max turn rate;
@@ -32,8 +33,17 @@ class HeadingRegulation:
 
     name = "heading_regulation"
 
-    def __init__(self, tolerance: float = 0.05, turn_rate: float | None = None,
-                 gain: float = 30.0, speed: float | None = None) -> None:
+    def __init__(self,
+                 tolerance: Annotated[float, Param(
+                     "rad", "initial |θ − λ| above which the arc is driven", ge=0.0,
+                     le=math.pi)] = 0.05,
+                 turn_rate: Annotated[float | None, Param(
+                     "rad/s", "the arc's |ω|; null: the robot's max turn rate", gt=0.0)] = None,
+                 gain: Annotated[float, Param("1/s", "pursuit heading-error feedback k",
+                                              ge=0.0, le=1e4)] = 30.0,
+                 speed: Annotated[float | None, Param(
+                     "m/s", "forward speed; null: the robot's max speed", ge=0.0)] = None,
+                 ) -> None:
         self.tolerance = check_param("tolerance", tolerance)  # rad
         # rad/s or None
         self.turn_rate = None if turn_rate is None else check_param("turn_rate", turn_rate,

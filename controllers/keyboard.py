@@ -11,7 +11,9 @@ slow, precise mode, ``k`` or ``x`` to kick (where robots have a kicker).
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import Annotated
 
+from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
 
 FORWARD = frozenset({"up", "w"})
@@ -23,11 +25,15 @@ KICK = frozenset({"k", "x"})
 
 
 class KeyboardController:
-    """Drives a robot as a unicycle from the keys held down."""
+    """A human at the keyboard: arrows or WASD drive, shift is slow, K or X kicks."""
 
     name = "keyboard"
 
-    def __init__(self, speed: float | None = None, turn_rate: float = 5.0) -> None:
+    def __init__(self,
+                 speed: Annotated[float | None, Param(
+                     "m/s", "speed at full forward; null: the robot's max", gt=0.0)] = None,
+                 turn_rate: Annotated[float, Param(
+                     "rad/s", "turn rate at full turn", gt=0.0)] = 5.0) -> None:
         self.speed = speed  # m/s at full forward; None: the robot's max speed
         self.turn_rate = turn_rate  # rad/s at full turn (a robot's max is too quick for hands)
         self.pressed: frozenset[str] = frozenset()

@@ -8,8 +8,9 @@ wrapped heading error keeps θ from drifting off λ between ticks.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Annotated, Any
 
+from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
 
 from .pursuit_law import LineOfSight, line_of_sight, pursuit_turn_rate
@@ -60,7 +61,7 @@ def check_param(name: str, value: Any, *, minimum: float = 0.0, strict: bool = F
 
 
 class PurePursuit:
-    """Head along the line of sight at constant speed.
+    """The paper's pure pursuit: ω = λ' + k·wrap(λ − θ) at constant speed (θ → λ).
 
     ``gain`` (1/s) is the heading-error feedback k in ω = λ' + k·wrap(λ − θ);
     ``speed`` (m/s, >= 0) is the constant forward speed, None for the robot's
@@ -71,7 +72,12 @@ class PurePursuit:
 
     name = "pure_pursuit"
 
-    def __init__(self, gain: float = 30.0, speed: float | None = None) -> None:
+    def __init__(self,
+                 gain: Annotated[float, Param("1/s", "heading-error feedback k",
+                                              ge=0.0, le=1e4)] = 30.0,
+                 speed: Annotated[float | None, Param(
+                     "m/s", "forward speed; null: the robot's max speed", ge=0.0)] = None,
+                 ) -> None:
         self.gain = check_param("gain", gain)  # 1/s
         self.speed = None if speed is None else check_param("speed", speed)  # m/s or None
         self.last_telemetry: dict[str, Any] = {}

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from typing import Annotated
+
+from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
 
 
@@ -23,7 +26,8 @@ class Constant:
 
     name = "constant"
 
-    def __init__(self, v: float = 0.5, omega: float = 0.0) -> None:
+    def __init__(self, v: Annotated[float, Param("m/s", "forward speed")] = 0.5,
+                 omega: Annotated[float, Param("rad/s", "turn rate")] = 0.0) -> None:
         self.v = v  # m/s
         self.omega = omega  # rad/s
 

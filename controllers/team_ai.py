@@ -1,9 +1,15 @@
 """The default match AI: a striker, a goalkeeper, defenders and support attackers.
 
-One :class:`TeamAI` drives one robot; its role comes from the robot's index in
-its team (``observation.extras["team_index"]``, set by the match) unless a
-``role`` is given: index 0 striker, 1 goalkeeper, 2 support (a second
-attacker), 3 defender, then support and defender in turn.
+:class:`DefaultAI` is a team controller: once per tick it decides who plays
+which role, then each robot's :class:`RoleAI` plays its role. The goalkeeper
+is the team's robot 1 (team index, ``observation.match.team_index``); among
+the field players the one best placed to attack the ball (the soonest behind
+it, see :func:`attack_cost`) is the striker, with a little hysteresis so that
+two robots do not swap back and forth; of the others, the one nearest its own
+goal defends when the team has three or more field players, and the rest
+support. :class:`RoleAI` on its own (``role_ai``) is one robot with a fixed
+role, or its index's role (index 0 striker, 1 goalkeeper, 2 support, 3
+defender, then support and defender in turn).
 
 Every role moves with the interception law of ``controllers.pursuit_law``:
 the turn rate is the line-of-sight rate λ' toward a (moving) aim point plus a
@@ -22,6 +28,8 @@ first (VSS robots are symmetric) except when pushing with a kicker.
   is in its half and it is nearer the ball than the striker.
 - Support: waits ahead of the ball on the far side; attacks when it is the
   attacker nearest the ball.
+- Restarts come from the referee (``observation.match.last_restart``): a new
+  kickoff or free ball resets the aim and any back-off.
 - Every role backs off for a moment when it has been blocked (commanded to
   move but not moving), so robots do not jam forever.
 """
@@ -29,14 +37,18 @@ first (VSS robots are symmetric) except when pushing with a kicker.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
+from typing import Annotated, Literal
 
 import numpy as np
 
+from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
 
 from .pursuit_law import line_of_sight, pursuit_turn_rate
 
 ROLES = ("striker", "goalkeeper", "defender", "support")
+Role = Literal["striker", "goalkeeper", "defender", "support"]
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
@@ -46,6 +58,8 @@ _REVERSE_HYST = 0.35  # rad, hysteresis on switching driving direction
 _BLOCKED_TIME = 0.5  # s commanding motion without moving before backing off
 _BACKOFF_TIME = 0.3  # s
 _SCRUM_TIME = 1.5  # s the ball may sit still next to a field player before it steps back
+_STRIKER_HYST = 0.15  # s a new striker must be sooner on the ball by to take over
+_WRONG_SIDE = 0.3  # s added to the attack cost of a robot on the far side of the ball
 
 
 def role_for_index(index: int) -> str:
@@ -59,29 +73,35 @@ def _wrap(a: float) -> float:
     return (a + _PI) % _TWO_PI - _PI
 
 
-class TeamAI:
-    """One robot of the default AI team (see the module docstring)."""
+class RoleAI:
+    """One robot of the default AI, playing a fixed role (or its team index's role)."""
 
-    name = "default_ai"
+    name = "role_ai"
 
-    def __init__(self, role: str | None = None, gain: float = _GAIN) -> None:
+    def __init__(self, role: Annotated[Role | None, Param(
+                     "", "the role to play; null: by team index")] = None,
+                 gain: Annotated[float, Param("1/s", "heading feedback k of the pursuit law",
+                                              ge=0.0, le=1000.0)] = _GAIN) -> None:
         if role is not None and role not in ROLES:
             raise ValueError(f"unknown role {role!r} (known: {', '.join(ROLES)})")
         self.fixed_role = role
-        self.role = role or "striker"
+        self.role: str = role or "striker"
         self.gain = gain  # 1/s, heading feedback of the pursuit law
         self.last_telemetry: dict[str, object] = {}
         self._rng = np.random.default_rng(0)
+        self.team_roles: dict[int, str] = {}
 
     # ----------------------------------------------------------------- setup
     def reset(self, observation: Observation, *, seed: int = 0) -> None:
         """Read the team layout and field geometry for this match."""
-        ex = observation.extras
-        index = int(ex.get("team_index", 0))  # type: ignore[call-overload]
+        info = observation.match
+        index = info.team_index if info is not None else 0
         self.role = self.fixed_role or role_for_index(index)
-        team_ids = ex.get("team_ids", (observation.me.id,))
-        self.team_ids: tuple[int, ...] = tuple(team_ids)  # type: ignore[arg-type]
+        self.team_ids: tuple[int, ...] = info.team_ids if info is not None \
+            else (observation.me.id,)
         self.team_roles = {rid: role_for_index(k) for k, rid in enumerate(self.team_ids)}
+        self._restart_time = info.last_restart.time if info is not None \
+            and info.last_restart is not None else None
         f = observation.field
         spec = observation.robot_spec
         x0, y0, x1, y1 = f.bounds
@@ -89,7 +109,7 @@ class TeamAI:
         self.cy = f.center[1]
         self.cx = f.center[0]
         self.length = f.length
-        attack = ex.get("attack_side", "right")
+        attack = info.attack_side if info is not None else "right"
         self.dir = 1.0 if attack == "right" else -1.0  # +x if we attack the right goal
         self.goal_x = x1 if attack == "right" else x0  # the goal we attack
         self.own_x = x0 if attack == "right" else x1
@@ -112,7 +132,6 @@ class TeamAI:
         self._blocked_since = -1.0
         self._backoff_until = -1.0
         self._backoff_v = 0.0
-        self._last_ball = observation.ball.position
         self._ball_anchor = observation.ball.position
         self._anchor_time = observation.time
         self._keeper_on_line = False
@@ -419,14 +438,16 @@ class TeamAI:
         obs = observation
         t = obs.time
         ball = obs.ball
-        lx, ly = self._last_ball
-        if (ball.x - lx) ** 2 + (ball.y - ly) ** 2 > 0.01:
-            # The referee moved the ball (a restart): new aim, forget any blockage.
+        info = obs.match
+        restart = info.last_restart.time if info is not None \
+            and info.last_restart is not None else None
+        if restart != self._restart_time:
+            # The referee restarted play: new aim, forget any blockage.
+            self._restart_time = restart
             self._aim = self._new_aim()
             self._aim_until = -1.0
             self._blocked_since = -1.0
             self._backoff_until = -1.0
-        self._last_ball = (ball.x, ball.y)
         if t < self._backoff_until:
             return Command(self._backoff_v, 0.0)
         me = obs.me
@@ -464,3 +485,88 @@ class TeamAI:
         else:
             self._blocked_since = -1.0
         return Command(v, w, kick)
+
+
+def attack_cost(obs: Observation, dir_x: float, v_max: float, w_max: float) -> float:
+    """Seconds, roughly, until this robot is at the ball ready to push it toward
+    ``dir_x`` (+1: the goal at x_max): the distance at full speed, the turn onto
+    the ball (either end leads: VSS robots are symmetric) and a detour when it
+    stands on the far side of the ball."""
+    me, ball = obs.me, obs.ball
+    dx, dy = ball.x - me.x, ball.y - me.y
+    dist = math.hypot(dx, dy)
+    err = abs(_wrap(math.atan2(dy, dx) - me.theta)) if dist > 1e-9 else 0.0
+    turn = min(err, _PI - err)
+    cost = dist / v_max + turn / w_max
+    if dx * dir_x < 0:  # the ball is between us and our own goal
+        cost += _WRONG_SIDE
+    return cost
+
+
+class DefaultAI:
+    """The default match team: roles assigned every tick, then each robot plays its role."""
+
+    name = "default_ai"
+    kind = "team"
+
+    def __init__(self, gain: Annotated[float, Param(
+            "1/s", "heading feedback k of the pursuit law", ge=0.0, le=1000.0)] = _GAIN) -> None:
+        self.gain = gain  # 1/s
+        self.players: dict[int, RoleAI] = {}
+        self.striker: int | None = None
+        self.last_telemetry: dict[str, object] = {}
+
+    def reset(self, observations: Sequence[Observation], *, seed: int = 0) -> None:
+        """One :class:`RoleAI` per robot, seeded apart, roles by team index to start."""
+        self.players = {}
+        for k, obs in enumerate(observations):
+            player = RoleAI(gain=self.gain)
+            player.reset(obs, seed=seed * 1000 + k)
+            self.players[obs.me.id] = player
+        self.striker = None
+        self.roles = {rid: p.role for rid, p in self.players.items()}
+
+    def assign_roles(self, observations: Sequence[Observation]) -> dict[int, str]:
+        """Robot id -> role for this tick (see the module docstring)."""
+        first = observations[0]
+        info = first.match
+        keeper = info.team_ids[1] if info is not None and len(info.team_ids) > 1 else None
+        any_player = self.players[first.me.id]
+        dir_x = any_player.dir
+        field = [o for o in observations if o.me.id != keeper]
+        roles: dict[int, str] = {} if keeper is None else {keeper: "goalkeeper"}
+        if not field:
+            return roles
+        costs = {o.me.id: attack_cost(o, dir_x, any_player.v_max, any_player.w_max)
+                 for o in field}
+        best = min(costs, key=lambda rid: (costs[rid], rid))
+        current = self.striker
+        if current in costs and costs[current] <= costs[best] + _STRIKER_HYST:
+            best = current
+        self.striker = best
+        roles[best] = "striker"
+        rest = [o for o in field if o.me.id != best]
+        if len(field) >= 3:
+            own_x = any_player.own_x
+            back = min(rest, key=lambda o: (abs(o.me.x - own_x), o.me.id))
+            roles[back.me.id] = "defender"
+        for o in rest:
+            roles.setdefault(o.me.id, "support")
+        return roles
+
+    def act(self, observations: Sequence[Observation]) -> Mapping[int, Command]:
+        """Assign roles, then ask each robot's role player."""
+        roles = self.assign_roles(observations)
+        self.roles = roles
+        commands: dict[int, Command] = {}
+        for obs in observations:
+            player = self.players[obs.me.id]
+            role = roles.get(obs.me.id, player.role)
+            if role != player.role:
+                player.role = role
+                player._aim_until = -1.0
+                player._clearing = False
+            player.team_roles = roles
+            commands[obs.me.id] = player.act(obs)
+        self.last_telemetry = {"roles": dict(roles)}
+        return commands

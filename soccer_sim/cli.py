@@ -14,6 +14,7 @@ from .errors import ConfigError, SimulationError
 # parser and sets ``handler`` (a function ``args -> exit status``).
 COMMAND_MODULES = (
     "soccer_sim.commands.field",
+    "soccer_sim.commands.controllers",
     "soccer_sim.commands.demo",
     "soccer_sim.commands.drill",
     "soccer_sim.commands.paper",
@@ -54,12 +55,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         prefix = "" if exc.file is not None else f"{parser.prog} {args.command}: error: "
         print(f"{prefix}{exc}", file=sys.stderr)
         return 2
-    except KeyError as exc:  # unknown controller names
-        from controllers import UnknownController
-        if isinstance(exc, UnknownController):
-            print(f"soccer-sim: error: {exc}", file=sys.stderr)
-            return 2
-        raise
     except SimulationError as exc:
         print(f"soccer-sim: simulation error: {exc}", file=sys.stderr)
         return 1
@@ -76,4 +71,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     except BrokenPipeError:  # `soccer-sim ... | head`: the reader left, nothing to report
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except Exception as exc:
+        if not getattr(args, "strict", False):
+            raise
+        # --strict: a controller's own exception, with its full traceback
+        from .control.failure import print_traceback
+        print_traceback(exc)
         return 1

@@ -18,7 +18,6 @@ scripted point target it is centre distance <= ``capture_radius``.
 
 from __future__ import annotations
 
-import inspect
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -29,9 +28,23 @@ import numpy as np
 from pydantic import Field, ValidationError
 
 from .config import Spec, load_yaml, validate
+from .control import (
+    BadCommand,
+    ControllerCrash,
+    ControllerNameError,
+    ControllerSpec,
+    Failure,
+    Guard,
+    build,
+    check_buildable,
+    checked_command,
+    controller_spec,
+    failure_of,
+    telemetry,
+)
 from .errors import ConfigError
 from .field import FieldSpec, ObstacleSpec, RobotSpec, load_field
-from .observation import Command, PointTarget
+from .observation import PointTarget
 from .resources import resolve
 from .world import World
 
@@ -97,8 +110,9 @@ class DrillSpec(Spec):
     seed: int = Field(0, ge=0)  # default seed (random maneuvers, world rng)
     robot: DrillRobot
     target: ScriptedTarget | BallTarget
-    controller: str = "pure_pursuit"  # a name in controllers.REGISTRY, or module:Class
-    controller_params: dict[str, Any] = Field(default_factory=dict)  # keyword arguments
+    # "NAME", "NAME[key=value,...]" or {name: ..., params: {...}} (see docs/controllers.md)
+    controller: ControllerSpec = Field(default_factory=lambda: ControllerSpec(name="pure_pursuit"))
+    controller_params: dict[str, Any] = Field(default_factory=dict)  # more keyword arguments
     obstacles: tuple[ObstacleSpec, ...] = ()  # added to the field's (physical too)
 
 
@@ -208,26 +222,47 @@ def build_drill(data: Any, located: Any = None, file: str = "<input>") -> Drill:
     substeps = spec.control_rate and spec.physics_rate / spec.control_rate
     if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
         raise error("must be a whole multiple of control_rate", "physics_rate")
-    _check_controller(spec.controller, spec.controller_params, error)
+    _check_controller(spec, error)
     name = spec.name or path.stem
     return Drill(spec, name, file, field_spec, robot)
 
 
-def _check_controller(name: str, params: Mapping[str, Any],
-                      error: Callable[..., ConfigError]) -> None:
-    from controllers import UnknownController, resolve_factory
+def _check_controller(spec: DrillSpec, error: Callable[..., ConfigError]) -> None:
+    """Build the drill's controller once: a bad name, parameter or ``__init__`` is a
+    located error before anything runs."""
+    clash = sorted(set(spec.controller.params) & set(spec.controller_params))
+    if clash:
+        raise error(f"parameter {clash[0]!r} is given in controller and in controller_params",
+                    "controller_params")
     try:
-        factory = resolve_factory(name)
-    except UnknownController as exc:
-        raise error(str(exc), "controller") from None
-    try:
-        factory(**params)
-    except (TypeError, ValueError) as exc:
-        # Point at the parameter the message names, when it names one.
-        text = str(exc)
-        named = [k for k in params if text.startswith(f"{k} ") or f"'{k}'" in text]
-        where = ("controller_params", named[0]) if named else ("controller_params",)
-        raise error(f"bad parameters for {name}: {exc}", *where) from None
+        check_buildable(drill_controller_spec(spec), defaults=_speed_default(spec))
+    except ControllerNameError as exc:
+        param = exc.param
+        if param is not None and param in spec.controller_params:
+            raise error(exc.message, "controller_params", param) from None
+        if param is not None and param in spec.controller.params:
+            raise error(exc.message, "controller", "params", param) from None
+        raise error(exc.message, "controller") from None
+
+
+def drill_controller_spec(spec: DrillSpec) -> ControllerSpec:
+    """The drill's controller with ``controller_params`` merged into its parameters."""
+    clash = sorted(set(spec.controller.params) & set(spec.controller_params))
+    if clash:
+        raise ConfigError(f"parameter {clash[0]!r} is given in controller and in "
+                          "controller_params", key_path="controller_params")
+    if not spec.controller_params:
+        return spec.controller
+    return spec.controller.with_params(**spec.controller_params)
+
+
+def _speed_default(spec: DrillSpec) -> dict[str, Any]:
+    """A robot that starts moving drives at that speed when its controller takes one.
+
+    A robot that starts at rest is not asked to stay there: the controller's own
+    default (the robot's max speed) applies.
+    """
+    return {"speed": spec.robot.speed} if spec.robot.speed != 0 else {}
 
 
 # ------------------------------------------------------------ scripted motion
@@ -318,6 +353,7 @@ class DrillResult:
     duration: float  # s, simulated time
     trace: Trace
     obstacles: tuple[tuple[float, float, float], ...]  # (x, y, r) of the field's obstacles
+    controller_error: str | None = None  # the controller failed: what and where (run failed)
 
     def metrics(self) -> dict[str, Any]:
         """The JSON-ready metrics (no trace)."""
@@ -329,7 +365,7 @@ class DrillResult:
             "peak_omega": self.peak_omega, "omega_sq_integral": self.omega_sq_integral,
             "heading_regulation_end": self.heading_regulation_end,
             "avoidance_time": self.avoidance_time, "saturated_time": self.saturated_time,
-            "duration": self.duration,
+            "duration": self.duration, "controller_error": self.controller_error,
         }
 
 
@@ -343,36 +379,51 @@ def _arc(x: float, y: float, theta: float, v: float, w: float,
             y - v / w * (np.cos(h) - math.cos(theta)))
 
 
-def make_drill_controller(drill: Drill, name: str | None = None) -> Any:
-    """The drill's controller (or ``name``), given the drill's nonzero speed if it takes one."""
-    from controllers import UnknownController, make_controller, resolve_factory
-    name = name or drill.spec.controller
-    params = dict(drill.spec.controller_params) if name == drill.spec.controller else {}
+def drill_controller(drill: Drill,
+                     controller: ControllerSpec | str | None = None) -> ControllerSpec:
+    """The controller a run uses: ``controller`` if given, else the drill's own."""
+    if controller is None:
+        return drill_controller_spec(drill.spec)
     try:
-        factory = resolve_factory(name)
-    except UnknownController:
-        factory = None  # make_controller below raises the error with its reason
-    # A robot that starts at rest is not asked to stay there: the controller's own
-    # default (the robot's max speed) applies.
-    if factory is not None and "speed" not in params and drill.spec.robot.speed != 0:
-        try:
-            if "speed" in inspect.signature(factory).parameters:
-                params["speed"] = drill.spec.robot.speed
-        except (TypeError, ValueError):
-            pass
-    return make_controller(name, **params)
+        return controller_spec(controller)
+    except ValueError as exc:
+        first = exc.errors()[0]["msg"] if hasattr(exc, "errors") else str(exc)
+        raise ControllerNameError(str(first).removeprefix("Value error, "),
+                                  key_path="controller") from None
+
+
+def make_drill_controller(drill: Drill, controller: ControllerSpec | str | None = None) -> Any:
+    """A new instance of the run's controller (see :func:`drill_controller`), given the
+    drill's nonzero start speed if it takes a ``speed``."""
+    return build(drill_controller(drill, controller), defaults=_speed_default(drill.spec))
 
 
 FrameHook = Callable[[World, "PointTarget | None", Trace], None]
 
 
-def run_drill(drill: Drill, *, seed: int | None = None, controller: str | None = None,
-              on_tick: FrameHook | None = None) -> DrillResult:
-    """Run one episode of ``drill``; ``on_tick`` is called after every control tick."""
-    from controllers import telemetry
+def run_drill(drill: Drill, *, seed: int | None = None,
+              controller: ControllerSpec | str | None = None,
+              on_tick: FrameHook | None = None, strict: bool = False) -> DrillResult:
+    """Run one episode of ``drill``; ``on_tick`` is called after every control tick.
+
+    ``controller`` replaces the drill's own (a name, ``NAME[key=value,...]`` or a
+    :class:`ControllerSpec`). A controller that fails (raises in ``__init__``,
+    ``reset`` or ``act``, or answers something that is not a finite Command)
+    ends the run as a failure whose ``controller_error`` says what and where,
+    as in a match; with ``strict`` the exception is raised instead.
+    """
     spec = drill.spec
     seed = spec.seed if seed is None else seed
-    ctrl = make_drill_controller(drill, controller)
+    ref = drill_controller(drill, controller)
+    guard = Guard(strict=strict)
+    failure: Failure | None = None
+    try:
+        ctrl: Any = build(ref, defaults=_speed_default(spec))
+    except ControllerCrash as exc:
+        if strict:
+            raise exc.__cause__ or exc from None
+        ctrl, failure = None, Failure(f"__init__ failed: {exc.failure.exception}",
+                                      exc.failure.where, exc.failure.traceback)
     world = World(drill.field, physics_dt=1.0 / spec.physics_rate,
                   control_dt=1.0 / spec.control_rate, seed=seed)
     x0, y0, th0 = spec.robot.pose
@@ -402,7 +453,11 @@ def run_drill(drill: Drill, *, seed: int | None = None, controller: str | None =
     ticks = round(spec.duration / dt)
     trace = Trace()
     point, tx, ty, tvx, tvy = target_now(0.0)
-    ctrl.reset(world.observe(me, target=point), seed=seed)
+    if ctrl is not None:
+        _, failure = guard.call(ctrl.reset, world.observe(me, target=point), seed=seed)
+        if failure is not None:
+            failure = Failure(f"reset failed: {failure.exception}", failure.where,
+                              failure.traceback)
     path = 0.0
     min_dist = math.inf
     peak_w = 0.0
@@ -420,8 +475,19 @@ def run_drill(drill: Drill, *, seed: int | None = None, controller: str | None =
         if dist <= reach:
             captured = (t, (tx, ty), (r.x, r.y, r.theta))
             break
+        if failure is not None:
+            break
         obs = world.observe(me, target=point)
-        command: Command = ctrl.act(obs)
+        answer, failure = guard.call(ctrl.act, obs)
+        if failure is not None:
+            break
+        try:
+            command = checked_command(answer)
+        except BadCommand as exc:
+            if strict:
+                raise
+            failure = Failure(failure_of(exc).exception, None)
+            break
         info = telemetry(ctrl)
         world.step({me: command})
         v, w = world.driven(me)
@@ -488,13 +554,14 @@ def run_drill(drill: Drill, *, seed: int | None = None, controller: str | None =
         trace.los.append(math.atan2(ty - r.y, tx - r.x))
     obstacles = tuple((o.center[0], o.center[1], o.radius) for o in drill.field.obstacles)
     return DrillResult(
-        drill=drill.name, controller=getattr(ctrl, "name", type(ctrl).__name__), seed=seed,
+        drill=drill.name, controller=ref.label, seed=seed,
         success=captured is not None,
         intercept_time=captured[0] if captured else None,
         intercept_point=captured[1] if captured else None,
         path_length=path, min_distance=min_dist, peak_omega=peak_w, omega_sq_integral=w2,
         heading_regulation_end=regulation_end, avoidance_time=avoid_t, saturated_time=sat_t,
-        duration=elapsed, trace=trace, obstacles=obstacles)
+        duration=elapsed, trace=trace, obstacles=obstacles,
+        controller_error=None if failure is None else str(failure))
 
 
 def _target_path(motion: ScriptedMotion | None, t: float, start: Vec2, end: Vec2,

@@ -35,7 +35,7 @@ class ConfigError(SoccerSimError):
         unreadable, an unknown name) is placed at 1:1 so every error parses alike."""
         key = self.key_path or "<root>"
         if self.file is None:  # not from a file: a command-line value or an API call
-            return f"{key}: {self.message}"
+            return f"{key}: {self.message}" if self.key_path else self.message
         return f"{self.file}:{self.line or 1}:{self.column or 1}: {key}: {self.message}"
 
 

@@ -1,17 +1,24 @@
 """Matches: two teams of unicycle robots, a referee, a clock and a result.
 
 A :class:`MatchSpec` says everything that decides a match (field, team size,
-controllers, duration, seed, rates, referee settings); :class:`Match` builds
-the world from it and steps it one control tick at a time, asking each robot's
-controller for a command (or taking recorded commands, for a replay), then
-letting the :class:`~soccer_sim.referee.Referee` apply the rules. Same spec,
-same match, bit for bit.
+controllers with their parameters, duration, seed, rates, referee settings);
+:class:`Match` builds the world from it and steps it one control tick at a
+time, asking the controllers for commands (or taking given commands, for a
+replay or a learning agent), then letting the
+:class:`~soccer_sim.referee.Referee` apply the rules. Same spec, same match,
+bit for bit.
 
 Teams: ``blue`` defends the left goal (x = x_min) and attacks right;
-``yellow`` the opposite. A team's robots are ordered; the default AI gives
-index 0 the striker, index 1 the goalkeeper, then support and defenders in
-turn (see ``controllers/team_ai.py``), and the kickoff formation puts them in
-matching places.
+``yellow`` the opposite. A team's robots are ordered (team index 0 kicks
+off; the default AI keeps index 1 in goal), and the kickoff formation puts
+them in matching places.
+
+A team's controller is a team controller (one object for the team) or a
+robot controller (one instance per robot). A controller that fails (raises,
+returns something that is not a finite Command, fails in ``__init__`` or
+``reset``) is benched: its robots stand still for the rest of the match and a
+``controller_error`` event says who, when, what and where (file:line). With
+``strict=True`` the failure is raised instead.
 """
 
 from __future__ import annotations
@@ -19,16 +26,31 @@ from __future__ import annotations
 import hashlib
 import json
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 from pydantic import Field
 
 from .config import Spec
+from .control import (
+    AnyController,
+    BadCommand,
+    Controller,
+    ControllerCrash,
+    ControllerSpec,
+    Failure,
+    Guard,
+    TeamController,
+    build,
+    checked_command,
+    checked_team_commands,
+    failure_of,
+    kind_of,
+)
 from .errors import ConfigError
-from .field import FieldSpec, load_field
-from .observation import Command, Observation
+from .field import FieldSpec, RobotSpec, load_field
+from .observation import Command, MatchInfo, Observation
 from .referee import DEFENDS_DEFAULT, TEAMS, MatchEvent, Referee, Side
 from .world import World, WorldState
 
@@ -36,13 +58,18 @@ DEFAULT_DURATION = 60.0  # s of match time; a VSS half is 300 s
 DEFENDS: dict[str, Side] = DEFENDS_DEFAULT
 
 
+def _default_ai() -> ControllerSpec:
+    return ControllerSpec(name="default_ai")
+
+
 class MatchSpec(Spec):
     """Everything that decides a match; hashed into recordings."""
 
     field: str = "vss"  # a bundled field name or a YAML path
     team_size: int = Field(3, ge=1, le=11)  # robots per team
-    blue: str = "default_ai"  # controller name (registry) of the blue team
-    yellow: str = "default_ai"  # controller name of the yellow team
+    # The teams' controllers: "NAME", "NAME[key=value,...]" or {name: ..., params: {...}}
+    blue: ControllerSpec = Field(default_factory=_default_ai)
+    yellow: ControllerSpec = Field(default_factory=_default_ai)
     duration: float = Field(DEFAULT_DURATION, gt=0.0)  # s of match time
     seed: int = Field(0, ge=0)  # seeds world.rng (kickoff toss, formation jitter) and controllers
     physics_dt: float = Field(1 / 240, gt=0.0)  # s
@@ -53,6 +80,10 @@ class MatchSpec(Spec):
     def load_field(self) -> FieldSpec:
         """The field this match is played on."""
         return load_field(self.field)
+
+    def controller(self, team: str) -> ControllerSpec:
+        """The controller spec of a team."""
+        return self.blue if team == "blue" else self.yellow
 
     def config_hash(self, field_spec: FieldSpec | None = None) -> str:
         """SHA-256 of this spec and of the field's full definition (not just its name)."""
@@ -70,7 +101,7 @@ class MatchResult:
     spec: MatchSpec
     score: dict[str, int]  # goals by team
     events: list[MatchEvent]
-    controllers: dict[str, str]  # team -> controller name (a human robot is noted)
+    controllers: dict[str, str]  # team -> controller label (robots driven otherwise noted)
     ticks: int  # control ticks played
     sim_time: float  # s of match time
     wall_time: float  # s of real time it took
@@ -125,7 +156,7 @@ class MatchResult:
                 lines.append(f"  {e.time:7.2f} s  end")
             elif e.kind == "controller_error":
                 lines.append(f"  {e.time:7.2f} s  robot {e.robot} ({e.team}) benched: "
-                             f"its controller failed ({e.detail})")
+                             f"its controller failed: {e.detail}")
         return "\n".join(lines)
 
 
@@ -134,8 +165,8 @@ class TickRecord:
     """What one control tick did (handed to tick listeners such as a recorder)."""
 
     tick: int
-    commands: list[Command]  # by robot id, as applied this tick
-    events: list[MatchEvent] = field(default_factory=list)
+    commands: list[Command]  # by robot id, as held this tick
+    events: list[MatchEvent] = field(default_factory=list)  # every event of the tick
 
 
 def parse_robot_ref(text: str, team_size: int) -> tuple[str, int]:
@@ -155,16 +186,29 @@ def parse_robot_ref(text: str, team_size: int) -> tuple[str, int]:
     return team, k
 
 
+def _label_of(controller: Any) -> str:
+    """How results name a controller instance handed to a match."""
+    name = getattr(controller, "name", None)
+    if name == "keyboard":
+        return "human"
+    return name if isinstance(name, str) and name else type(controller).__name__
+
+
 class Match:
     """One match, stepped a control tick at a time.
 
-    ``controllers`` overrides some robots' controllers (by robot id), e.g. a
-    keyboard controller for a human. With ``scripted=True`` no controllers are
-    built and :meth:`step` must be given every robot's command (replays).
+    ``controllers`` overrides what drives some robots or teams: keys are robot
+    ids (a robot controller instance, e.g. a keyboard for a human) or team
+    names (a team or robot controller instance for that team). Robots in
+    ``external`` have no controller: they hold what :meth:`step` gives them
+    (a learning agent); ``scripted=True`` makes every robot external (replays).
+    ``strict=True`` raises a controller's failure instead of benching it.
     """
 
-    def __init__(self, spec: MatchSpec, *, controllers: Mapping[int, Any] | None = None,
-                 scripted: bool = False, field_spec: FieldSpec | None = None) -> None:
+    def __init__(self, spec: MatchSpec, *,
+                 controllers: Mapping[int | str, Any] | None = None,
+                 scripted: bool = False, field_spec: FieldSpec | None = None,
+                 external: Iterable[int] = (), strict: bool = False) -> None:
         self.spec = spec
         self.field = field_spec or spec.load_field()
         if self.field.goal is None:
@@ -178,12 +222,15 @@ class Match:
         for team in TEAMS:
             self.teams[team] = [world.add_robot(team, (0.0, 0.0, 0.0))
                                 for _ in range(spec.team_size)]
+        self.team_of = {i: team for team, ids in self.teams.items() for i in ids}
         # Park robots apart before the first kickoff so no two start overlapped.
         for team in TEAMS:
             for k, robot_id in enumerate(self.teams[team]):
                 world.place_robot(robot_id, (-1.0 + 0.2 * k, 5.0 + robot_id, 0.0))
+        self.events: list[MatchEvent] = []  # the one log: referee calls and controller errors
         self.referee = Referee(world, self.teams, DEFENDS, duration=spec.duration,
-                               stuck_time=spec.stuck_time, stuck_distance=spec.stuck_distance)
+                               stuck_time=spec.stuck_time, stuck_distance=spec.stuck_distance,
+                               events=self.events)
         # The coin toss for the first kickoff comes from the seeded world rng.
         first = TEAMS[int(world.rng.integers(0, 2))]
         try:
@@ -191,53 +238,163 @@ class Match:
         except ValueError as exc:  # no legal formation: too many robots for the field
             raise ConfigError(str(exc), key_path="team_size") from None
         self.scripted = scripted
-        self.controllers: list[Any] = []
-        self.controller_names = {"blue": spec.blue, "yellow": spec.yellow}
-        # Each robot's controller name as it was given (a benched robot keeps its name
-        # here) and when its controller was benched, by robot id.
-        self.robot_controllers = [self.controller_names[world.robot_team(i)]
-                                  for i in world.robot_ids]
-        self.benched: dict[int, float] = {}
-        self._own_team_controller: set[int] = set()  # robots playing their team's controller
-        self._extras: list[dict[str, object]] = []
-        for robot_id in world.robot_ids:
-            team = world.robot_team(robot_id)
-            self._extras.append({
-                "team_index": self.teams[team].index(robot_id),
-                "team_ids": tuple(self.teams[team]),
-                "team_size": spec.team_size,
-                "attack_side": "right" if DEFENDS[team] == "left" else "left",
-                "defend_side": DEFENDS[team],
-            })
-        self._specs = [world.robot_spec(i) for i in world.robot_ids]
-        if not scripted:
-            self._build_controllers(controllers or {})
+        self.guard = Guard(strict=strict)
+        n = len(world.robot_ids)
+        # Each robot's controller sees its own copy of the field and of its limits:
+        # nothing one controller holds is read by the world, the referee or another.
+        self._fields = [self.field.model_copy(deep=True) for _ in range(n)]
+        self._specs: list[RobotSpec] = [world.robot_spec(i).model_copy(deep=True)
+                                        for i in range(n)]
+        self._info_key: tuple[Any, ...] | None = None
+        self._infos: list[MatchInfo] = []
+        self.labels = {team: spec.controller(team).label for team in TEAMS}
+        self.benched: dict[int, float] = {}  # robot id -> match time its controller failed
+        # robots driven by a robot controller of their own, teams by one team controller
+        self.robot_controllers: dict[int, Controller] = {}
+        self.team_controllers: dict[str, TeamController] = {}
+        self._own: dict[int, Controller] = {}  # each robot's controller from the spec
+        self._overridden: dict[int, str] = {}  # robot id -> label of what drives it instead
+        self.external: set[int] = set(world.robot_ids) if scripted else set(external)
         self.commands: list[Command] = [Command() for _ in world.robot_ids]
         self.listeners: list[Callable[[Match, TickRecord], None]] = []
         self.wall_time = 0.0
+        if not scripted:
+            self._build_controllers(controllers or {})
 
-    def _build_controllers(self, overrides: Mapping[int, Any]) -> None:
-        from controllers import make_controller
-        self.controllers = []
-        for robot_id in self.world.robot_ids:
-            if robot_id in overrides:
-                ctrl = overrides[robot_id]
-                self.robot_controllers[robot_id] = getattr(ctrl, "name", "?")
-            else:
-                team = self.world.robot_team(robot_id)
-                ctrl = make_controller(self.controller_names[team])
-                self._own_team_controller.add(robot_id)
-            self.controllers.append(ctrl)
+    # ------------------------------------------------------------ controllers
+    def _seed_for(self, robot_id: int) -> int:
+        return self.spec.seed * 1000 + robot_id
+
+    def _build_controllers(self, overrides: Mapping[int | str, Any]) -> None:
         observations = self.observations()
-        for robot_id, ctrl in enumerate(self.controllers):
-            ctrl.reset(observations[robot_id], seed=self.spec.seed * 1000 + robot_id)
+        for team in TEAMS:
+            ids = [i for i in self.teams[team] if i not in self.external]
+            given = overrides.get(team)
+            ref = self.spec.controller(team)
+            if given is not None:
+                instances: list[AnyController] = self._given_for_team(team, given, ids)
+            else:
+                instances = self._instantiate(ref, team, ids)
+                if not instances:
+                    continue
+            first_instance = instances[0]
+            if isinstance(first_instance, TeamController) and kind_of(first_instance) == "team":
+                self.team_controllers[team] = first_instance
+            else:
+                for robot_id, ctrl in zip(ids, instances, strict=True):
+                    robot_ctrl = cast(Controller, ctrl)
+                    self.robot_controllers[robot_id] = robot_ctrl
+                    self._own[robot_id] = robot_ctrl
+        for key, ctrl in overrides.items():
+            if isinstance(key, int) and not isinstance(key, bool):
+                if key not in self.team_of:
+                    raise ConfigError(f"no robot {key} (ids are 0..{len(self.team_of) - 1})",
+                                      key_path="controllers")
+                self.robot_controllers[key] = ctrl
+                self._overridden[key] = _label_of(ctrl)
+        # reset: robot controllers one by one, team controllers with their robots
+        for robot_id in sorted(self.robot_controllers):
+            if robot_id not in self.benched:
+                self._reset_robot(robot_id, observations)
+        for team, team_ctrl in self.team_controllers.items():
+            ids = self._team_driven(team)
+            _, failure = self.guard.call(team_ctrl.reset, tuple(observations[i] for i in ids),
+                                         seed=self._seed_for(self.teams[team][0]))
+            if failure is not None:
+                self._bench(ids, failure, "reset")
 
-    def set_controller(self, robot_id: int, controller: Any) -> None:
-        """Replace one robot's controller (e.g. hand it to a human) mid-match."""
-        controller.reset(self.observations()[robot_id], seed=self.spec.seed * 1000 + robot_id)
-        self.controllers[robot_id] = controller
-        self.robot_controllers[robot_id] = getattr(controller, "name", "?")
-        self._own_team_controller.discard(robot_id)
+    def _given_for_team(self, team: str, given: Any, ids: list[int]) -> list[AnyController]:
+        """A team's controller handed in: a team controller instance, or a factory (a
+        class) called once per robot."""
+        if isinstance(given, type):
+            self.labels[team] = getattr(given, "name", None) or given.__name__
+            return [given()] if kind_of(given) == "team" else [given() for _ in ids]
+        if kind_of(given) == "team":
+            self.labels[team] = _label_of(given)
+            return [given]
+        raise ConfigError(f"controllers[{team!r}] must be a team controller instance or a "
+                          f"controller class, got {type(given).__name__}",
+                          key_path="controllers")
+
+    def _instantiate(self, ref: ControllerSpec, team: str,
+                     ids: list[int]) -> list[AnyController]:
+        """The team's controllers from its spec: one team controller or one per robot.
+        A failing ``__init__`` benches the team's robots (name and parameter mistakes
+        are ConfigErrors, raised)."""
+        if not ids:
+            return []
+        out: list[AnyController] = []
+        for _ in ids:
+            try:
+                ctrl = build(ref)
+            except ControllerCrash as exc:
+                if self.guard.strict:
+                    raise exc.__cause__ or exc from None
+                self._bench(ids, exc.failure, "__init__")
+                return []
+            out.append(ctrl)
+            if kind_of(ctrl) == "team":
+                return out
+        return out
+
+    def _reset_robot(self, robot_id: int, observations: list[Observation]) -> None:
+        ctrl = self.robot_controllers[robot_id]
+        _, failure = self.guard.call(ctrl.reset, observations[robot_id],
+                                     seed=self._seed_for(robot_id))
+        if failure is not None:
+            self._bench([robot_id], failure, "reset")
+
+    def _team_driven(self, team: str) -> list[int]:
+        """The robots the team's team controller drives now."""
+        return [i for i in self.teams[team] if i not in self.robot_controllers
+                and i not in self.benched and i not in self.external]
+
+    def _bench(self, robot_ids: Sequence[int], failure: Failure, stage: str = "act") -> None:
+        """Stop robots whose controller failed; log one ``controller_error`` per robot."""
+        detail = str(failure) if stage == "act" else f"{stage} failed: {failure}"
+        for robot_id in robot_ids:
+            if robot_id in self.benched:
+                continue
+            self.benched[robot_id] = self.world.time
+            self.robot_controllers.pop(robot_id, None)
+            self.commands[robot_id] = Command()
+            self.world.set_command(robot_id, Command())
+            self.events.append(MatchEvent(self.world.time, "controller_error",
+                                          team=self.team_of[robot_id], robot=robot_id,
+                                          detail=detail))
+
+    def set_controller(self, robot_id: int, controller: Controller | None) -> None:
+        """Drive one robot by ``controller`` from now on (reset first), e.g. hand it to a
+        human; ``None`` gives it back to its team's controller. A benched robot stays
+        benched."""
+        if robot_id not in self.team_of:
+            raise ConfigError(f"no robot {robot_id}", key_path="controllers")
+        if robot_id in self.benched:
+            return
+        if controller is None:
+            self._overridden.pop(robot_id, None)
+            own = self._own.get(robot_id)
+            if own is not None:
+                self.robot_controllers[robot_id] = own
+            else:
+                self.robot_controllers.pop(robot_id, None)
+            return
+        self.robot_controllers[robot_id] = controller
+        self._overridden[robot_id] = _label_of(controller)
+        self._reset_robot(robot_id, self.observations())
+
+    def controller_of(self, robot_id: int) -> AnyController | None:
+        """What drives a robot now: its robot controller, its team's team controller, or
+        None (external, scripted or benched)."""
+        if robot_id in self.benched or robot_id in self.external:
+            return None
+        if robot_id in self.robot_controllers:
+            return self.robot_controllers[robot_id]
+        return self.team_controllers.get(self.team_of[robot_id])
+
+    def driver_label(self, robot_id: int) -> str:
+        """The label of what drives (or drove, if benched) a robot."""
+        return self._overridden.get(robot_id, self.labels[self.team_of[robot_id]])
 
     # ------------------------------------------------------------------ ticks
     @property
@@ -255,71 +412,106 @@ class Match:
         """Goals by team so far."""
         return self.referee.score
 
-    @property
-    def events(self) -> list[MatchEvent]:
-        """The referee's events so far."""
-        return self.referee.events
-
     def state(self) -> WorldState:
         """The world's state now."""
         return self.world.state()
+
+    def match_infos(self) -> list[MatchInfo]:
+        """Each robot's :class:`MatchInfo` now (rebuilt only when the referee's state
+        changes)."""
+        ref = self.referee
+        key = (ref.score["blue"], ref.score["yellow"], ref.phase, ref.last_restart)
+        if key != self._info_key:
+            infos = []
+            for robot_id in self.world.robot_ids:
+                team = self.team_of[robot_id]
+                other = "yellow" if team == "blue" else "blue"
+                defend = DEFENDS[team]
+                infos.append(MatchInfo(
+                    team, self.teams[team].index(robot_id), tuple(self.teams[team]),
+                    "right" if defend == "left" else "left", defend,
+                    (ref.score[team], ref.score[other]), ref.phase, ref.last_restart,
+                    self.spec.duration))
+            self._infos = infos
+            self._info_key = key
+        return self._infos
 
     def observations(self) -> list[Observation]:
         """What every robot sees now, by robot id (robot states built once per tick)."""
         world = self.world
         robots = tuple(world.robot_state(i) for i in world.robot_ids)
         ball = world.ball_state()
-        t, f, dt = world.time, self.field, world.control_dt
-        extras, specs = self._extras, self._specs
-        return [Observation(t, robots[i], ball, robots, f, specs[i], dt, None, extras[i])
+        t, dt = world.time, world.control_dt
+        fields, specs, infos = self._fields, self._specs, self.match_infos()
+        return [Observation(t, robots[i], ball, robots, fields[i], specs[i], dt, None, infos[i])
                 for i in range(len(robots))]
 
-    def step(self, commands: Sequence[Command] | None = None) -> list[MatchEvent]:
-        """Play one control tick; returns the referee's events of this tick.
+    def step(self, commands: Mapping[int, Command] | None = None) -> list[MatchEvent]:
+        """Play one control tick; returns every event of this tick.
 
-        ``commands`` (one per robot id) replace the controllers' answers.
+        ``commands`` maps robot ids to commands, as :meth:`World.step` does: a
+        robot named there takes that command instead of asking its controller,
+        and a robot with no controller (external, scripted, benched) that is
+        not named keeps its last command.
         """
         if self.finished:
             return []
-        world = self.world
-        if commands is None:
-            if self.scripted:
-                raise ValueError("a scripted match needs commands for every tick")
-            commands = self._ask_controllers(self.observations())
-        elif len(commands) != len(self.commands):
-            raise ValueError(f"expected {len(self.commands)} commands, got {len(commands)}")
-        self.commands = list(commands)
-        world_events = world.step(dict(enumerate(self.commands)))
-        events = self.referee.update(world_events)
+        first = len(self.events)
+        given: Mapping[int, Command] = commands or {}
+        if given:
+            for robot_id in given:
+                if robot_id not in self.team_of or isinstance(robot_id, bool):
+                    raise ValueError(f"no robot {robot_id!r} "
+                                     f"(ids are 0..{len(self.team_of) - 1})")
+        if self.robot_controllers or self.team_controllers:
+            self._ask_controllers(given)
+        for robot_id, command in given.items():
+            if robot_id not in self.benched:
+                self.commands[robot_id] = command
+        world_events = self.world.step({i: self.commands[i] for i in self.world.robot_ids})
+        self.referee.update(world_events)
+        events = self.events[first:]
         if self.listeners:
-            record = TickRecord(world.tick, self.commands, events)
+            record = TickRecord(self.world.tick, list(self.commands), events)
             for listener in self.listeners:
                 listener(self, record)
         return events
 
-    def _ask_controllers(self, observations: list[Observation]) -> list[Command]:
-        """Every controller's command; a controller that raises or answers garbage
-        (not a Command, NaN, inf) is benched: its robot stands still for the rest of
-        the match and a ``controller_error`` event says who, when and why."""
-        commands = []
-        for robot_id, (ctrl, obs) in enumerate(zip(self.controllers, observations,
-                                                   strict=True)):
-            try:
-                command = ctrl.act(obs)
-                if not isinstance(command, Command) or not command.is_finite():
-                    raise ValueError(f"returned {command!r}")
-            except Exception as exc:  # any failure of user code is the robot's, not ours
-                detail = f"{type(exc).__name__}: {exc}"
-                team = self.world.robot_team(robot_id)
-                self.referee.events.append(MatchEvent(self.world.time, "controller_error",
-                                                      team=team, robot=robot_id,
-                                                      detail=detail[:200]))
-                from controllers.simple import Idle
-                self.controllers[robot_id] = Idle()
-                self.benched[robot_id] = self.world.time
-                command = Command()
-            commands.append(command)
-        return commands
+    def _ask_controllers(self, given: Mapping[int, Command]) -> None:
+        """Every controller's commands for this tick, into :attr:`commands`; a failure
+        benches the robots of the controller that failed (see the module docstring)."""
+        observations = self.observations()
+        guard = self.guard
+        for robot_id, ctrl in list(self.robot_controllers.items()):
+            if robot_id in given:
+                continue
+            answer, failure = guard.call(ctrl.act, observations[robot_id])
+            if failure is None:
+                try:
+                    self.commands[robot_id] = checked_command(answer)
+                    continue
+                except BadCommand as exc:
+                    if guard.strict:
+                        raise
+                    failure = failure_of(exc)
+                    failure = Failure(failure.exception, None, failure.traceback)
+            self._bench([robot_id], failure)
+        for team, team_ctrl in self.team_controllers.items():
+            ids = [i for i in self._team_driven(team) if i not in given]
+            if not ids:
+                continue
+            team_answer, failure = guard.call(team_ctrl.act,
+                                              tuple(observations[i] for i in ids))
+            if failure is None:
+                try:
+                    for robot_id, command in checked_team_commands(team_answer, ids).items():
+                        self.commands[robot_id] = command
+                    continue
+                except BadCommand as exc:
+                    if guard.strict:
+                        raise
+                    failure = Failure(failure_of(exc).exception, None)
+            self._bench(ids, failure)
 
     def run(self) -> MatchResult:
         """Play to the end as fast as possible."""
@@ -332,22 +524,17 @@ class Match:
 
     def result(self) -> MatchResult:
         """The result so far (final once :attr:`finished`)."""
-        names = dict(self.controller_names)
-        if self.controllers:
-            for team in TEAMS:
-                # Robots not played by the team's controller (a human, a test's own
-                # controller) are noted by team index: "default_ai + human:0".
-                others: dict[str, list[str]] = {}
-                for k, i in enumerate(self.teams[team]):
-                    if i in self._own_team_controller and i not in self.benched:
-                        continue
-                    live = getattr(self.controllers[i], "name", "?")
-                    name = self.robot_controllers[i] if i in self.benched else live
-                    if name != self.controller_names[team]:
-                        label = "human" if name == "keyboard" else name
-                        others.setdefault(label, []).append(str(k))
-                for label, ks in others.items():
-                    names[team] += f" + {label}:" + ",".join(ks)
+        names = dict(self.labels)
+        for team in TEAMS:
+            # Robots driven by something else than the team's controller (a human, a
+            # test's own controller) are noted by team index: "default_ai + human:0".
+            others: dict[str, list[str]] = {}
+            for k, robot_id in enumerate(self.teams[team]):
+                label = self._overridden.get(robot_id)
+                if label is not None and label != self.labels[team]:
+                    others.setdefault(label, []).append(str(k))
+            for label, ks in others.items():
+                names[team] += f" + {label}:" + ",".join(ks)
         return MatchResult(self.spec, dict(self.score), list(self.events), names,
                            self.world.tick, self.world.time, self.wall_time,
                            self.world.state_hash(), self.referee.finished)
@@ -356,3 +543,7 @@ class Match:
 def play(spec: MatchSpec, **kwargs: Any) -> MatchResult:
     """Build and play one match headless; returns its result."""
     return Match(spec, **kwargs).run()
+
+
+__all__ = ["DEFAULT_DURATION", "Match", "MatchResult", "MatchSpec", "TickRecord",
+           "parse_robot_ref", "play"]

@@ -1,18 +1,24 @@
-"""What a controller sees (read-only snapshots) and what it answers (Command)."""
+"""What a controller sees (read-only snapshots) and what it answers (Command).
+
+Every type here is a ``NamedTuple``: immutable at the C level (``object.__setattr__``
+cannot change one) and cheap to build, so an observation handed to one
+controller can be shared with the others without letting any of them change
+what the rest see. The field and robot specs inside an observation are each
+controller's own copies (see :class:`~soccer_sim.match.Match`).
+"""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from dataclasses import field as dataclass_field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal, NamedTuple
 
 if TYPE_CHECKING:
     from .field import FieldSpec, RobotSpec
 
+Side = Literal["left", "right"]
 
-@dataclass(frozen=True, slots=True)
-class Command:
+
+class Command(NamedTuple):
     """A unicycle command for one robot, held until the next control tick."""
 
     v: float = 0.0  # m/s, forward speed (negative drives backwards)
@@ -24,9 +30,8 @@ class Command:
         return math.isfinite(self.v) and math.isfinite(self.omega) and math.isfinite(self.kick)
 
 
-@dataclass(frozen=True, slots=True)
-class RobotState:
-    """One robot at one instant."""
+class RobotState(NamedTuple):
+    """One robot at one instant (world frame)."""
 
     id: int  # index in the world, in the order robots were added
     team: str  # team name, e.g. "blue" or "yellow"
@@ -48,9 +53,8 @@ class RobotState:
         return self.vx * math.cos(self.theta) + self.vy * math.sin(self.theta)
 
 
-@dataclass(frozen=True, slots=True)
-class BallState:
-    """The ball at one instant."""
+class BallState(NamedTuple):
+    """The ball at one instant (world frame)."""
 
     x: float  # m
     y: float  # m
@@ -68,8 +72,7 @@ class BallState:
         return (self.vx, self.vy)
 
 
-@dataclass(frozen=True, slots=True)
-class PointTarget:
+class PointTarget(NamedTuple):
     """A scripted point target (not a physical body), as in the paper."""
 
     x: float  # m
@@ -83,19 +86,42 @@ class PointTarget:
         return (self.x, self.y)
 
 
-@dataclass(frozen=True, slots=True)
-class Observation:
-    """Everything a controller may read on one control tick."""
+class Restart(NamedTuple):
+    """A restart the referee called: the ball and robots were placed anew."""
+
+    kind: str  # "kickoff" or "free_ball"
+    time: float  # s, match time of the restart
+    position: tuple[float, float]  # m, where the ball was put
+    team: str | None = None  # kickoff: the team that kicks off
+
+
+class MatchInfo(NamedTuple):
+    """What a match tells a robot's controller beyond the bodies: its team, the sides,
+    the score and the referee's phase and last restart."""
+
+    team: str  # "blue" or "yellow"
+    team_index: int  # my index in my team (0 kicks off; the default AI keeps 1 in goal)
+    team_ids: tuple[int, ...]  # robot ids of my team, in team order (index 0 first)
+    attack_side: Side  # the goal I attack: "right" is the goal at x_max
+    defend_side: Side  # the goal I defend
+    score: tuple[int, int]  # (my team's goals, the other team's)
+    phase: str  # the referee's phase: "kickoff", "free_ball" (until the ball moves), "play", "end"
+    last_restart: Restart | None  # the latest kickoff or free ball
+    duration: float  # s, the match's length
+
+
+class Observation(NamedTuple):
+    """Everything a controller may read on one control tick (world frame, SI units)."""
 
     time: float  # s since the world was built
     me: RobotState
     ball: BallState
     robots: tuple[RobotState, ...]  # every robot, ``me`` included, by id
-    field: FieldSpec
-    robot_spec: RobotSpec  # this robot's limits
+    field: FieldSpec  # this controller's own copy of the field
+    robot_spec: RobotSpec  # this robot's limits (its own copy)
     control_dt: float  # s, time until the next tick
     target: PointTarget | None = None  # the drill's scripted target, if any
-    extras: dict[str, object] = dataclass_field(default_factory=dict)  # referee info etc.
+    match: MatchInfo | None = None  # in a match: my team, sides, score, referee phase
 
     @property
     def teammates(self) -> tuple[RobotState, ...]:

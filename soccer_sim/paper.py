@@ -30,7 +30,8 @@ from typing import Any
 
 import numpy as np
 
-from .drill import Drill, DrillResult, ScriptedTarget, load_drill, run_drill
+from .drill import Drill, DrillResult, ScriptedTarget, load_drill, make_drill_controller, run_drill
+from .world import World
 
 # The paper's reported numbers (section V).
 PAPER_A = (1.311, (3.622, 10.0))  # s, m
@@ -305,23 +306,27 @@ def figure5(rep: Reproduction, out: Path) -> Path:
     return _save(fig, out / "fig5_circle.png")
 
 
+def _decomposition(drill: Drill) -> Any:
+    """The cell grid the drill's own (pursuit_avoid) controller builds in ``reset``."""
+    world = World(drill.field, physics_dt=1.0 / drill.spec.physics_rate,
+                  control_dt=1.0 / drill.spec.control_rate)
+    me = world.add_robot("blue", drill.spec.robot.pose, spec=drill.robot)
+    controller = make_drill_controller(drill)
+    controller.reset(world.observe(me))
+    return controller.grid
+
+
 def figure7(rep: Reproduction, out: Path) -> Path:
     """Fig. 7: interception among obstacles, modes and cell labels drawn."""
-    from controllers.cells import EMPTY, FULL, CellGrid
-
     plt = _plt()
     from matplotlib.patches import Circle as MplCircle
     from matplotlib.patches import Rectangle
 
     drill = rep.drills["obstacles"]
     result = rep.obstacles
+    grid = _decomposition(drill)
+    EMPTY, FULL = grid.EMPTY, grid.FULL
     grow = drill.robot.radius
-    params = drill.spec.controller_params
-    cell = float(params.get("cell_size", 0.2))
-    margin = float(params.get("margin", 0.0))
-    circles = [(o.center[0], o.center[1], o.radius + grow + margin)
-               for o in drill.field.obstacles]
-    grid = CellGrid.build(drill.field.bounds, circles, cell, wall_margin=grow + margin)
     fig, ax = plt.subplots(figsize=(6, 7))
     x_lo, x_hi, y_lo, y_hi = -1.0, 5.0, 0.0, 11.0
     for j in range(grid.ny):

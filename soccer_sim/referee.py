@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 from .field import FieldSpec
+from .observation import Restart
 from .world import Event, Pose, World
 
 Side = Literal["left", "right"]
@@ -248,12 +249,18 @@ class Referee:
 
     ``teams`` maps team name to its robot ids in team order (index 0 is the
     striker/kicker, index 1 the goalkeeper); ``defends`` maps team name to the
-    goal it defends.
+    goal it defends. ``events`` is the match's one event log: the referee
+    appends its calls to it (a new list if not given).
+
+    :attr:`phase` is ``"kickoff"`` or ``"free_ball"`` from that restart until
+    the ball has moved ``stuck_distance`` from its spot, then ``"play"``, and
+    ``"end"`` once the clock has run out; :attr:`last_restart` is the latest
+    restart. Controllers see both in ``observation.match``.
     """
 
     def __init__(self, world: World, teams: Mapping[str, Sequence[int]],
                  defends: Mapping[str, Side], *, duration: float, stuck_time: float = 10.0,
-                 stuck_distance: float = 0.05) -> None:
+                 stuck_distance: float = 0.05, events: list[MatchEvent] | None = None) -> None:
         if world.field.goal is None:
             raise ValueError(f"field {world.field.name!r} has no goals: no match possible")
         self.world = world
@@ -267,9 +274,11 @@ class Referee:
         self.stuck_time = stuck_time  # s
         self.stuck_distance = stuck_distance  # m
         self.score = {"blue": 0, "yellow": 0}
-        self.events: list[MatchEvent] = []
+        self.events: list[MatchEvent] = [] if events is None else events
         self.finished = False
-        self.restarts = 0  # kickoffs and free balls so far (controllers may watch it)
+        self.restarts = 0  # kickoffs and free balls so far
+        self.phase = "play"
+        self.last_restart: Restart | None = None
         self._anchor = (0.0, 0.0)
         self._anchor_time = 0.0
 
@@ -346,6 +355,9 @@ class Referee:
         self.world.place_ball(ball)
         self._reset_stuck(ball)
         self.restarts += 1
+        self.phase = event.kind
+        self.last_restart = Restart(event.kind, event.time, (float(ball[0]), float(ball[1])),
+                                    event.team)
         self.events.append(event)
 
     def _reset_stuck(self, ball: tuple[float, float]) -> None:
@@ -373,9 +385,11 @@ class Referee:
             if math.hypot(ball.x - ax, ball.y - ay) > self.stuck_distance:
                 self._anchor = (ball.x, ball.y)
                 self._anchor_time = world.time
+                self.phase = "play"
             elif world.time - self._anchor_time >= self.stuck_time:
                 self.free_ball()
         if world.time >= self.duration - 1e-9:
             self.finished = True
+            self.phase = "end"
             self.events.append(MatchEvent(world.time, "end", score=self._score_tuple()))
         return self.events[first:]

@@ -115,14 +115,8 @@ class Recorder:
         world = match.world
         robots: list[dict[str, Any]] = []
         for robot_id in world.robot_ids:
-            if robot_id in match.benched:
-                name = match.robot_controllers[robot_id]
-            elif match.controllers:
-                name = getattr(match.controllers[robot_id], "name", "?")
-            else:
-                name = match.controller_names[world.robot_team(robot_id)]
             entry: dict[str, Any] = {"id": robot_id, "team": world.robot_team(robot_id),
-                                     "controller": name}
+                                     "controller": match.driver_label(robot_id)}
             if robot_id in match.benched:
                 entry["benched_at"] = match.benched[robot_id]
             robots.append(entry)
@@ -388,7 +382,7 @@ def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> Ver
         return VerifyResult(False, 0, 0, "initial state differs", notes)
     commands = rec.commands.tolist()
     for k in range(n_ticks):
-        match.step([Command(v, w, kick) for v, w, kick in commands[k]])
+        match.step({i: Command(v, w, kick) for i, (v, w, kick) in enumerate(commands[k])})
         if bytes.fromhex(match.world.state_hash()) != hashes[k + 1]:
             return VerifyResult(False, k + 1, k + 1,
                                 f"re-simulated state after tick {k + 1} "

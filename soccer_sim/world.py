@@ -38,7 +38,7 @@ except (ImportError, AttributeError):  # pragma: no cover - other pymunk builds
 
 from .errors import SimulationError
 from .field import GRAVITY, TURN_GRIP_SHARE, FieldSpec, RobotSpec
-from .observation import BallState, Command, Observation, PointTarget, RobotState
+from .observation import BallState, Command, MatchInfo, Observation, PointTarget, RobotState
 
 Pose = tuple[float, float, float]
 Side = Literal["left", "right"]
@@ -151,6 +151,7 @@ class World:
         self.tick = 0
         self.events: list[Event] = []
         self._robots: list[_Robot] = []
+        self._views: dict[int, tuple[FieldSpec, RobotSpec]] = {}  # observe()'s copies
         self._tick_start = 0.0  # s, time at the start of the tick being stepped
         self._substep = 0  # physics step within that tick
         self._ball_speed_max = field.ball.max_speed
@@ -403,12 +404,21 @@ class World:
         return BallState(f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
 
     def observe(self, robot_id: int, target: PointTarget | None = None,
-                extras: dict[str, object] | None = None) -> Observation:
-        """What robot ``robot_id`` sees now (optionally with a scripted target)."""
+                match: MatchInfo | None = None) -> Observation:
+        """What robot ``robot_id`` sees now (optionally a scripted target, a match's info).
+
+        The field and robot spec in it are copies made once per world and robot:
+        a controller that changes them (``object.__setattr__`` defeats frozen
+        models) changes nothing the world reads.
+        """
+        robot = self._robot(robot_id)
         robots = tuple(self.robot_state(r.id) for r in self._robots)
-        return Observation(self.time, robots[robot_id], self.ball_state(), robots, self.field,
-                           self._robots[robot_id].spec, self.control_dt, target,
-                           extras or {})
+        views = self._views.get(robot_id)
+        if views is None:
+            views = (self.field.model_copy(deep=True), robot.spec.model_copy(deep=True))
+            self._views[robot_id] = views
+        return Observation(self.time, robots[robot_id], self.ball_state(), robots, views[0],
+                           views[1], self.control_dt, target, match)
 
     # ------------------------------------------------------------- commands
     @staticmethod

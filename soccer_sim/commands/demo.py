@@ -7,9 +7,8 @@ import math
 from pathlib import Path
 from typing import Any
 
-from controllers.pursuit_law import line_of_sight, pursuit_turn_rate, wrap_angle
-
 from ..field import FieldSpec, load_field
+from ..geometry import line_of_sight, wrap_angle
 from ..observation import Command
 from ..world import World
 
@@ -68,8 +67,10 @@ def _pursue(world: World, robot_id: int, point: tuple[float, float],
     me = world.robot_state(robot_id)
     spec = world.robot_spec(robot_id)
     los = line_of_sight(me.position, (me.vx, me.vy), point, velocity)
-    omega, _ = pursuit_turn_rate(me.theta, los, _PURSUIT_GAIN, spec.max_turn_rate)
-    return Command(speed, omega)
+    # ω = λ' + k·wrap(λ − θ), clamped: the pursuit law, as the bundled laws steer
+    omega = los.rate + _PURSUIT_GAIN * wrap_angle(los.angle - me.theta)
+    limit = spec.max_turn_rate
+    return Command(speed, max(-limit, min(limit, omega)))
 
 
 def commands(world: World) -> dict[int, Command]:

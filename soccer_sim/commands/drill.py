@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from ..control import ControllerSpec, check_buildable
 from ..drill import Drill, DrillResult, Trace, load_drill, run_drill
 from ..observation import PointTarget
 from ..world import World, WorldState
@@ -29,7 +30,9 @@ def register(sub: Any) -> None:
                        "the first run then plays in a window (Space pause, Esc quit); "
                        "without one, or with --headless or --json, nothing is shown.")
     p.add_argument("drill", metavar="FILE_OR_NAME", help="a bundled drill name or a YAML path")
-    p.add_argument("--controller", metavar="NAME", help="override the drill's controller")
+    p.add_argument("--controller", metavar="CTRL",
+                   help="override the drill's controller: NAME or 'NAME[key=value,...]' "
+                        "(see soccer-sim controllers)")
     p.add_argument("--seed", type=int, help="seed of the first run, >= 0 (default: the drill's)")
     p.add_argument("--runs", type=int, default=1, metavar="K",
                    help="run K times with seeds seed, seed+1, …")
@@ -40,6 +43,8 @@ def register(sub: Any) -> None:
                    help="no window, even with a display (--json implies it)")
     p.add_argument("--speed", type=float, default=1.0, metavar="X",
                    help="playback speed in the window (default 1: real time)")
+    p.add_argument("--strict", action="store_true",
+                   help="a failing controller stops the run with its traceback (exit 1)")
     p.set_defaults(handler=run)
 
 
@@ -53,6 +58,8 @@ def summary(result: DrillResult) -> str:
         x, y = result.intercept_point
         head = (f"intercepted at t = {result.intercept_time:.4f} s "
                 f"at ({x:.3f}, {y:.3f}) m")
+    elif result.controller_error is not None:
+        head = f"the controller failed at t = {result.duration:.4f} s"
     else:
         head = f"no interception within {result.duration:.2f} s"
     return "\n".join([
@@ -161,8 +168,8 @@ def _hud(result: DrillResult) -> list[str]:
     return [f"{result.drill}: {result.controller}", "no interception"]
 
 
-def run_with_pictures(drill: Drill, *, seed: int | None, controller: str | None,
-                      png: str | None, gif: str | None) -> DrillResult:
+def run_with_pictures(drill: Drill, *, seed: int | None, controller: ControllerSpec | None,
+                      png: str | None, gif: str | None, strict: bool = False) -> DrillResult:
     """One run, then its final frame and/or an animation (the run is repeated, bit
     for bit, with a frame hook, so the view can be fitted to the whole path)."""
     from PIL import Image
@@ -171,7 +178,7 @@ def run_with_pictures(drill: Drill, *, seed: int | None, controller: str | None,
     def keep(world: World, point: PointTarget | None, trace: Trace) -> None:
         last["world"] = world
 
-    result = run_drill(drill, seed=seed, controller=controller, on_tick=keep)
+    result = run_drill(drill, seed=seed, controller=controller, on_tick=keep, strict=strict)
     world = last.get("world")
     if world is None:
         return result
@@ -185,7 +192,8 @@ def run_with_pictures(drill: Drill, *, seed: int | None, controller: str | None,
             if (w.tick - 1) % every == 0:
                 frames.append(view.frame(w, overlays(drill, trace), [f"t = {w.time:.2f} s"]))
 
-        result = run_drill(drill, seed=seed, controller=controller, on_tick=on_tick)
+        result = run_drill(drill, seed=seed, controller=controller, on_tick=on_tick,
+                           strict=strict)
         world = last["world"]
         _place_final(world, result)
         final = view.frame(world, overlays(drill, result.trace), _hud(result))
@@ -287,9 +295,11 @@ def _output_problem(flag: str, path: str | None) -> str | None:
 def run(args: argparse.Namespace) -> int:
     """Run the drill ``--runs`` times; exit 0 (a missed interception is a result, not an error)."""
     drill = load_drill(args.drill)
+    controller: ControllerSpec | None = None
     if args.controller:
-        from controllers import make_controller
-        make_controller(args.controller)  # an unknown name fails before any run
+        # an unknown name, a bad parameter or a failing __init__ fails before any run
+        speed = {"speed": drill.spec.robot.speed} if drill.spec.robot.speed else {}
+        controller = check_buildable(args.controller, key_path="controller", defaults=speed)
     if args.runs < 1:
         print("soccer-sim drill: error: --runs must be >= 1", file=sys.stderr)
         return 2
@@ -307,20 +317,21 @@ def run(args: argparse.Namespace) -> int:
             return 2
     first_result: DrillResult | None = None
     results: list[DrillResult] = []
+    failed = False
     first = drill.spec.seed if args.seed is None else args.seed
     seeds: Sequence[int] = range(first, first + args.runs)
     for k, seed in enumerate(seeds):
         draw = k == 0 and (args.png or args.gif)
         if draw:
             try:
-                result = run_with_pictures(drill, seed=seed, controller=args.controller,
-                                           png=args.png, gif=args.gif)
+                result = run_with_pictures(drill, seed=seed, controller=controller,
+                                           png=args.png, gif=args.gif, strict=args.strict)
             except OSError as exc:  # e.g. a file system that refuses the file
                 print(f"soccer-sim drill: error: cannot write a picture: {exc}",
                       file=sys.stderr)
                 return 2
         else:
-            result = run_drill(drill, seed=seed, controller=args.controller)
+            result = run_drill(drill, seed=seed, controller=controller, strict=args.strict)
         if first_result is None:
             first_result = result
         results.append(result)
@@ -329,6 +340,10 @@ def run(args: argparse.Namespace) -> int:
                   flush=True)
         else:
             print(summary(result))
+        if result.controller_error is not None:
+            failed = True
+            print(f"soccer-sim drill: controller_error: {result.controller} (seed {seed}): "
+                  f"{result.controller_error}", file=sys.stderr, flush=True)
     if not args.json and len(results) > 1:
         print(runs_summary(results))
     if not args.json:
@@ -338,4 +353,4 @@ def run(args: argparse.Namespace) -> int:
     if first_result is not None and _use_window(args):
         sys.stdout.flush()  # the metrics are on the terminal while the window plays
         watch(drill, first_result, speed=args.speed)
-    return 0
+    return 1 if failed else 0

@@ -23,7 +23,8 @@ def register(sub: Any) -> None:
     p.add_argument("--team-size", type=int, default=3, metavar="N",
                    help="robots per team (default 3)")
     p.add_argument("--blue", default="default_ai", metavar="CTRL",
-                   help="blue team's controller (default default_ai)")
+                   help="blue team's controller: NAME or 'NAME[key=value,...]' "
+                        "(default default_ai; see soccer-sim controllers)")
     p.add_argument("--yellow", default="default_ai", metavar="CTRL",
                    help="yellow team's controller (default default_ai)")
     p.add_argument("--duration", type=float, default=DEFAULT_DURATION, metavar="S",
@@ -41,24 +42,30 @@ def register(sub: Any) -> None:
     p.add_argument("--stuck-time", type=float, default=10.0, metavar="S",
                    help="seconds without ball progress before a free ball (default 10)")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    p.add_argument("--strict", action="store_true",
+                   help="a failing controller stops the match with its traceback (exit 1) "
+                        "instead of being benched")
     p.set_defaults(handler=run)
 
 
 def _spec(args: argparse.Namespace) -> MatchSpec:
     from pydantic import ValidationError
 
-    from controllers import resolve_factory
+    from ..control import check_buildable
 
+    refs = {}
     for team in ("blue", "yellow"):
-        name = getattr(args, team)
-        resolve_factory(name)  # an unknown name or unimportable module:Class fails here
-        if name == "keyboard":
+        # An unknown name, a bad [key=value] or a failing __init__ fails here, before
+        # anything runs.
+        ref = check_buildable(getattr(args, team), key_path=team)
+        if ref.name == "keyboard":
             # Nobody could drive a whole team of keyboard robots: they would stand still.
             raise ConfigError(f"--{team} keyboard: use --human {team}:N to drive one robot "
                               "with the keyboard", key_path=team)
+        refs[team] = ref
     try:
-        spec = MatchSpec(field=args.field, team_size=args.team_size, blue=args.blue,
-                         yellow=args.yellow, duration=args.duration, seed=args.seed,
+        spec = MatchSpec(field=args.field, team_size=args.team_size, blue=refs["blue"],
+                         yellow=refs["yellow"], duration=args.duration, seed=args.seed,
                          stuck_time=args.stuck_time)
     except ValidationError as exc:
         err = exc.errors()[0]
@@ -124,7 +131,7 @@ def run(args: argparse.Namespace) -> int:
 def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
     from ..replay import Recorder
 
-    match = Match(spec)
+    match = Match(spec, strict=args.strict)
     recorder = Recorder(match) if args.record else None
     if args.gif:
         from ..render.match_window import record_gif_of_match
@@ -159,7 +166,7 @@ def _run_window(spec: MatchSpec, args: argparse.Namespace,
                               fps=args.gif_fps, control_dt=world.control_dt))
         return gifs[-1]
 
-    window = MatchWindow(lambda: Match(spec), human=human, speed=args.speed,
+    window = MatchWindow(lambda: Match(spec, strict=args.strict), human=human, speed=args.speed,
                          record=record if args.record else None,
                          gif_factory=gif_factory if args.gif else None)
     try:

@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json and not args.verify:
         # what the file holds, for scripts (verify adds its own object instead)
         print(json.dumps({"file": args.file, "field": spec.field, "team_size": spec.team_size,
-                          "controllers": {"blue": spec.blue, "yellow": spec.yellow},
+                          "controllers": {"blue": spec.blue.label, "yellow": spec.yellow.label},
                           "seed": spec.seed, "ticks": rec.ticks, "score": score,
                           "benched": {str(k): v for k, v in sorted(rec.benched().items())},
                           "notes": notes}))

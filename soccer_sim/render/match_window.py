@@ -172,7 +172,7 @@ class MatchWindow:
                  size: tuple[int, int] = DEFAULT_SIZE, fps: float = 60.0,
                  record: Callable[[Match], Recorder] | None = None,
                  gif_factory: Callable[[Match], GifWriter] | None = None) -> None:
-        from controllers.keyboard import KeyboardController
+        from ..control import build
 
         self.make_match = make_match
         self.human = human
@@ -180,7 +180,7 @@ class MatchWindow:
         self.fps = fps
         self.record = record
         self.gif_factory = gif_factory
-        self.keyboard = KeyboardController()
+        self.keyboard: Any = build("keyboard")  # it is handed the held keys each frame
         self.held: set[str] = set()
         self.paused = False
         self.quit = False
@@ -197,7 +197,6 @@ class MatchWindow:
         self.gif = self.gif_factory(match) if self.gif_factory else None
         if self.gif is not None:
             self.gif.add(match.state(), self._hud(match)[:2])
-        self._ai = list(match.controllers)
         self.selected: int | None = None
         if self.human is not None:
             team, index = self.human
@@ -222,9 +221,9 @@ class MatchWindow:
         # verify checks that they never move again on their own).
         free = [i for i in ids if i not in match.benched or i == old]
         new = free[(free.index(old) + 1) % len(free)]
-        match.controllers[old] = self._ai[old]
+        match.set_controller(old, None)  # back to its team's controller
         self.selected = new
-        match.controllers[new] = self.keyboard
+        match.set_controller(new, self.keyboard)
 
     # ---------------------------------------------------------------- events
     def handle(self, event: Any) -> None:

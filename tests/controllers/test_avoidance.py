@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from controllers.avoidance import PursuitAvoid
+from soccer_sim.controllers.avoidance import PursuitAvoid
 from soccer_sim.drill import build_drill, run_drill
 from soccer_sim.field import load_field
 from soccer_sim.observation import PointTarget

@@ -7,7 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from controllers.cells import EMPTY, FULL, MIXED, CellGrid, label_rectangle, segment_hits_circles
+from soccer_sim.controllers.cells import (
+    EMPTY,
+    FULL,
+    MIXED,
+    CellGrid,
+    label_rectangle,
+    segment_hits_circles,
+)
 
 UNIT = (0.0, 0.0, 1.0, 1.0)
 

@@ -8,9 +8,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-from controllers import make_controller
-from controllers.pure_pursuit import PurePursuit
-from controllers.pursuit_law import line_of_sight, wrap_angle
+from soccer_sim.control import make_controller
+from soccer_sim.controllers.pure_pursuit import PurePursuit
+from soccer_sim.controllers.pursuit_law import line_of_sight, wrap_angle
 from soccer_sim.drill import build_drill, run_drill
 from soccer_sim.field import load_field
 from soccer_sim.observation import PointTarget

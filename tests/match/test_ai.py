@@ -4,18 +4,47 @@ from __future__ import annotations
 
 import math
 
-from controllers import make_controller
-from controllers.team_ai import TeamAI, role_for_index
+from soccer_sim.control import make_controller
+from soccer_sim.controllers.team_ai import DefaultAI, RoleAI, role_for_index
 from soccer_sim.match import Match, MatchSpec, play
 
 
-def test_roles_by_team_index() -> None:
+def test_role_ai_plays_its_index_role_or_the_one_given() -> None:
     assert [role_for_index(k) for k in range(5)] == [
         "striker", "goalkeeper", "support", "defender", "support"]
-    m = Match(MatchSpec(team_size=4))
-    roles = [c.role for c in m.controllers]
+    m = Match(MatchSpec(team_size=4, blue="role_ai", yellow="role_ai"))
+    roles = [m.controller_of(i).role for i in m.world.robot_ids]
     assert roles == ["striker", "goalkeeper", "support", "defender"] * 2
-    assert isinstance(make_controller("default_ai", role="goalkeeper"), TeamAI)
+    keeper = make_controller("role_ai", role="goalkeeper")
+    assert isinstance(keeper, RoleAI) and keeper.fixed_role == "goalkeeper"
+
+
+def test_default_ai_is_one_team_controller_assigning_roles_each_tick() -> None:
+    m = Match(MatchSpec(team_size=4, duration=10.0, seed=3))
+    blue = m.team_controllers["blue"]
+    assert isinstance(blue, DefaultAI) and m.controller_of(0) is blue
+    strikers = set()
+    while not m.finished:
+        obs = m.observations()  # what the roles of this tick are decided on
+        m.step()
+        roles = blue.roles
+        # team index 1 keeps goal; of the three field players one attacks, the one
+        # nearest its own goal defends, the other supports
+        assert roles[1] == "goalkeeper"
+        assert sorted(r for i, r in roles.items() if i != 1) == ["defender", "striker",
+                                                                  "support"]
+        striker = next(i for i, r in roles.items() if r == "striker")
+        strikers.add(striker)
+        # the striker is the field player soonest on the ball (within the hysteresis)
+        me = blue.players[striker]
+        costs = {i: blue_cost(obs[i], me) for i in (0, 2, 3)}
+        assert costs[striker] <= min(costs.values()) + 0.15 + 1e-9
+    assert len(strikers) >= 2  # roles move with the play, they are not fixed by index
+
+
+def blue_cost(obs: object, player: RoleAI) -> float:
+    from soccer_sim.controllers.team_ai import attack_cost
+    return attack_cost(obs, player.dir, player.v_max, player.w_max)  # type: ignore[arg-type]
 
 
 def test_default_ai_beats_idle_over_seeds() -> None:
@@ -73,8 +102,8 @@ def test_goalkeeper_blocks_shots() -> None:
     saved = 0
     for shot_y, vy in ((0.15, -0.05), (-0.12, 0.02), (0.0, 0.1)):
         m = Match(MatchSpec(blue="idle", yellow="idle", duration=5.0, seed=0),
-                  controllers={4: TeamAI()})
-        assert m.teams["yellow"][1] == 4 and m.controllers[4].role == "goalkeeper"
+                  controllers={4: RoleAI()})
+        assert m.teams["yellow"][1] == 4 and m.controller_of(4).role == "goalkeeper"
         x1 = m.field.bounds[2]
         for _ in range(30):  # let it settle on its line
             m.step()

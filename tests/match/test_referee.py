@@ -17,8 +17,8 @@ from soccer_sim.referee import (
 )
 
 
-def idle(match: Match) -> list[Command]:
-    return [Command() for _ in match.world.robot_ids]
+def idle(match: Match) -> dict[int, Command]:
+    return {i: Command() for i in match.world.robot_ids}
 
 
 def scripted(**kw: object) -> Match:

@@ -11,7 +11,7 @@ import pygame
 import pytest
 from PIL import Image
 
-from controllers.keyboard import KeyboardController
+from soccer_sim.controllers.keyboard import KeyboardController
 from soccer_sim.match import Match, MatchSpec
 from soccer_sim.render.match_window import (
     MatchWindow,
@@ -47,7 +47,7 @@ def test_human_drives_a_robot_with_synthetic_keys() -> None:
     try:
         m = window.match
         rid = window.selected
-        assert rid == m.teams["blue"][0] and m.controllers[rid] is window.keyboard
+        assert rid == m.teams["blue"][0] and m.controller_of(rid) is window.keyboard
         start = m.world.robot_state(rid)
         key(pygame.KEYDOWN, pygame.K_UP)
         window.run(max_frames=30, realtime=False)  # half a second at 60 fps
@@ -64,7 +64,7 @@ def test_human_drives_a_robot_with_synthetic_keys() -> None:
         key(pygame.KEYDOWN, pygame.K_TAB)
         window.run(max_frames=46, realtime=False)
         assert window.selected == m.teams["blue"][1]
-        assert m.controllers[rid] is not window.keyboard
+        assert m.controller_of(rid) is not window.keyboard
         # Space pauses: the clock stops; N steps one tick.
         key(pygame.KEYDOWN, pygame.K_SPACE)
         window.run(max_frames=47, realtime=False)
@@ -178,7 +178,7 @@ def test_a_human_match_records_verifies_and_exports(tmp_path: Path) -> None:
     assert window.match.finished and window.match.time == pytest.approx(3.0)
     path = recorders[-1].save(tmp_path / "human.npz")
     rec = load(path)
-    assert [r["controller"] for r in rec.meta["robots"]][3] == "keyboard"
+    assert [r["controller"] for r in rec.meta["robots"]][3] == "human"
     assert rec.commands[10, 3, 0] < 0 and rec.commands[10, 3, 1] < 0  # back and right
     assert verify(rec).ok  # re-simulated from the recorded commands, not the keyboard
     assert len(gifs[-1].frames) == 31

@@ -1,0 +1,114 @@
+"""What went wrong in a controller, said in one line with the file:line to look at."""
+
+from __future__ import annotations
+
+import os
+import sys
+import sysconfig
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+from types import TracebackType
+
+_CORE_DIR = Path(__file__).resolve().parent.parent  # the soccer_sim package
+_LAWS_DIR = _CORE_DIR / "controllers"  # installed laws are controller code, not core
+_LIBRARY_DIRS = tuple({str(Path(p).resolve()) for key in ("stdlib", "platstdlib", "purelib",
+                                                            "platlib")
+                       if (p := sysconfig.get_paths().get(key))})
+_MAX_DETAIL = 300  # characters of an event's detail
+
+
+class ControllerCrash(Exception):
+    """A controller's own code failed (``__init__``, ``reset`` or ``act``).
+
+    ``failure`` says what and where; ``__cause__`` is the original exception.
+    """
+
+    def __init__(self, label: str, stage: str, failure: Failure) -> None:
+        super().__init__(f"{label}: {stage} failed: {failure}")
+        self.label = label
+        self.stage = stage
+        self.failure = failure
+
+
+@dataclass(frozen=True)
+class Failure:
+    """A controller's failure: the exception in one line and where it was raised."""
+
+    exception: str  # "RuntimeError: my bug", one line
+    where: str | None  # "my_bot.py:12 in act", the innermost frame of the controller's code
+    traceback: str = ""  # the full traceback, for --strict and logs
+
+    def __str__(self) -> str:
+        text = self.exception if self.where is None else f"{self.exception} ({self.where})"
+        return text if len(text) <= _MAX_DETAIL else text[: _MAX_DETAIL - 3] + "..."
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
+
+
+def _is_core(filename: str) -> bool:
+    path = Path(filename).resolve()
+    if path.is_relative_to(_LAWS_DIR):
+        return False
+    return path.is_relative_to(_CORE_DIR)
+
+
+def _is_library(filename: str) -> bool:
+    resolved = str(Path(filename).resolve())
+    return any(resolved.startswith(d + os.sep) for d in _LIBRARY_DIRS) \
+        or filename.startswith("<frozen ")
+
+
+def _shown(filename: str) -> str:
+    try:
+        rel = os.path.relpath(filename)
+    except ValueError:
+        return filename
+    return rel if not rel.startswith("..") else filename
+
+
+def innermost_user_frame(tb: TracebackType | None) -> str | None:
+    """``file:line in function`` of the innermost frame of the controller's code.
+
+    The controller's code is anything outside the soccer_sim core: a user's
+    file, a plug-in, or a bundled law. Frames in the standard library and in
+    installed libraries (numpy, …) are skipped, unless nothing else is left.
+    """
+    frames = traceback.extract_tb(tb)
+    if not frames:
+        return None
+    outside_core = [f for f in frames if not _is_core(f.filename)]
+    preferred = [f for f in outside_core if not _is_library(f.filename)]
+    frame = (preferred or outside_core or frames)[-1]
+    return f"{_shown(frame.filename)}:{frame.lineno} in {frame.name}"
+
+
+def failure_of(exc: BaseException) -> Failure:
+    """The :class:`Failure` an exception describes (its message cut to one line)."""
+    try:
+        message = str(exc)
+    except Exception:  # a hostile __str__
+        message = ""
+    name = type(exc).__name__
+    where = innermost_user_frame(exc.__traceback__)
+    if isinstance(exc, SyntaxError) and exc.filename:
+        # the place is the file being compiled, not a frame
+        message = exc.msg or message
+        where = f"{_shown(exc.filename)}:{exc.lineno}"
+    text = _one_line(f"{name}: {message}" if message else name)
+    if len(text) > _MAX_DETAIL:
+        text = text[: _MAX_DETAIL - 3] + "..."
+    full = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    return Failure(text, where, full)
+
+
+def is_users_interrupt(exc: BaseException) -> bool:
+    """True for the user's own Ctrl-C, which must stop the program, not bench a robot."""
+    return isinstance(exc, KeyboardInterrupt)
+
+
+def print_traceback(exc: BaseException) -> None:
+    """The full traceback on stderr (``--strict``)."""
+    traceback.print_exception(type(exc), exc, exc.__traceback__, file=sys.stderr)

@@ -1,0 +1,87 @@
+"""Calling into controllers: their failures become values, their answers are checked.
+
+A controller is user code. Whatever it does (raise, return garbage, ``sys.exit``)
+is turned into a :class:`~soccer_sim.control.failure.Failure` the match or
+drill can report, except the user's own Ctrl-C; with ``strict`` the original
+exception propagates instead, with its traceback, for debugging.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, TypeVar
+
+from ..observation import Command
+from .failure import Failure, failure_of, is_users_interrupt
+from .params import short_repr
+
+T = TypeVar("T")
+
+
+class BadCommand(ValueError):
+    """A controller's answer that is not a valid command."""
+
+
+def checked_command(value: Any) -> Command:
+    """``value`` as a finite :class:`Command` of floats with a kick >= 0, else BadCommand."""
+    if not isinstance(value, Command):
+        raise BadCommand(f"act returned {short_repr(value)}, not a Command")
+    # Read the tuple's own slots: a subclass cannot answer one thing here and
+    # another to the world.
+    v, omega, kick = (tuple.__getitem__(value, 0), tuple.__getitem__(value, 1),
+                      tuple.__getitem__(value, 2))
+    if type(v) is not float or type(omega) is not float or type(kick) is not float:
+        for part in (v, omega, kick):
+            if isinstance(part, bool) or not isinstance(part, numbers.Real):
+                raise BadCommand(f"act returned {short_repr(value)}: v, omega and kick "
+                                 "must be numbers")
+        v, omega, kick = float(v), float(omega), float(kick)
+        value = Command(v, omega, kick)
+    elif type(value) is not Command:
+        value = Command(v, omega, kick)
+    if not (math.isfinite(v) and math.isfinite(omega) and math.isfinite(kick)):
+        raise BadCommand(f"act returned a non-finite command {short_repr(value)}")
+    if kick < 0:
+        raise BadCommand(f"act returned a negative kick {short_repr(value)}")
+    return value
+
+
+def checked_team_commands(value: Any, team_ids: Sequence[int]) -> dict[int, Command]:
+    """A team controller's answer as robot id -> Command, for its own robots only."""
+    if isinstance(value, Mapping):
+        out: dict[int, Command] = {}
+        for robot_id, command in value.items():
+            if isinstance(robot_id, bool) or robot_id not in team_ids:
+                raise BadCommand(f"act returned a command for robot {short_repr(robot_id)}, "
+                                 f"which is not one of its robots {tuple(team_ids)}")
+            out[robot_id] = checked_command(command)
+        return out
+    if isinstance(value, Sequence) and not isinstance(value, str | bytes | Command):
+        if len(value) != len(team_ids):
+            raise BadCommand(f"act returned {len(value)} commands for {len(team_ids)} robots")
+        return {robot_id: checked_command(c) for robot_id, c in zip(team_ids, value,
+                                                                     strict=True)}
+    raise BadCommand(f"act returned {short_repr(value)}, not a mapping of robot id to Command")
+
+
+class Guard:
+    """Runs controller code; ``call`` returns (result, None) or (None, Failure).
+
+    With ``strict`` every failure is raised instead (the original exception,
+    with its traceback), so a debugger or ``--strict`` sees where it happened.
+    """
+
+    def __init__(self, *, strict: bool = False) -> None:
+        self.strict = strict
+
+    def call(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> tuple[T | None,
+                                                                            Failure | None]:
+        """``fn(*args, **kwargs)``, its failure caught (see the class docstring)."""
+        try:
+            return fn(*args, **kwargs), None
+        except BaseException as exc:
+            if self.strict or is_users_interrupt(exc):
+                raise
+            return None, failure_of(exc)

@@ -1,0 +1,40 @@
+"""Every script in examples/ runs, as a user would run it, and prints what it says."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+
+
+def run(name: str, *argv: str) -> str:
+    done = subprocess.run([sys.executable, str(EXAMPLES / name), *argv], capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert "Traceback" not in done.stderr
+    return done.stdout
+
+
+def test_examples_folder_is_covered() -> None:
+    assert sorted(p.name for p in EXAMPLES.glob("*.py")) == [
+        "chaser_match.py", "drill_from_python.py", "team_match.py"]
+
+
+def test_own_controller_in_a_match() -> None:
+    out = run("chaser_match.py", "--duration", "4")
+    assert "Chaser (robot controller) on vss" in out and ": OK" in out
+    assert "blue (chaser[gain=8])" in out and "yellow (default_ai)" in out
+
+
+def test_team_controller_in_a_match() -> None:
+    out = run("team_match.py", "--duration", "4")
+    assert out.startswith("blue (ChaseAndCover) ") and "yellow (default_ai)" in out
+
+
+def test_drill_from_python() -> None:
+    out = run("drill_from_python.py")
+    for needle in ("pure_pursuit ", "pure_pursuit[gain=3]",
+                   "my_drill [pure_pursuit[gain=8]]: success=True"):
+        assert needle in out
