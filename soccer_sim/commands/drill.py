@@ -157,7 +157,7 @@ class _View:
 
     def frame(self, world: World, items: list[Any], lines: list[str]) -> Any:
         """Draw one frame of ``world``; returns an (H, W, 3) uint8 array."""
-        self.draw(world.state(), items, ["   ".join(lines)])
+        self.draw(world.state(), items, lines)  # one HUD line each: long labels fit
         return self.renderer.rgb_array()
 
 
