@@ -29,7 +29,6 @@ from pydantic import Field, ValidationError
 
 from .config import Spec, load_yaml, validate
 from .control import (
-    BadCommand,
     ControllerCrash,
     ControllerNameError,
     ControllerSpec,
@@ -38,8 +37,7 @@ from .control import (
     build,
     check_buildable,
     checked_command,
-    controller_spec,
-    failure_of,
+    parse_spec,
     telemetry,
 )
 from .errors import ConfigError
@@ -246,11 +244,8 @@ def _check_controller(spec: DrillSpec, error: Callable[..., ConfigError]) -> Non
 
 
 def drill_controller_spec(spec: DrillSpec) -> ControllerSpec:
-    """The drill's controller with ``controller_params`` merged into its parameters."""
-    clash = sorted(set(spec.controller.params) & set(spec.controller_params))
-    if clash:
-        raise ConfigError(f"parameter {clash[0]!r} is given in controller and in "
-                          "controller_params", key_path="controller_params")
+    """The drill's controller with ``controller_params`` merged into its parameters
+    (``build_drill`` has refused a parameter given in both)."""
     if not spec.controller_params:
         return spec.controller
     return spec.controller.with_params(**spec.controller_params)
@@ -384,12 +379,7 @@ def drill_controller(drill: Drill,
     """The controller a run uses: ``controller`` if given, else the drill's own."""
     if controller is None:
         return drill_controller_spec(drill.spec)
-    try:
-        return controller_spec(controller)
-    except ValueError as exc:
-        first = exc.errors()[0]["msg"] if hasattr(exc, "errors") else str(exc)
-        raise ControllerNameError(str(first).removeprefix("Value error, "),
-                                  key_path="controller") from None
+    return parse_spec(controller, key_path="controller")
 
 
 def make_drill_controller(drill: Drill, controller: ControllerSpec | str | None = None) -> Any:
@@ -422,8 +412,7 @@ def run_drill(drill: Drill, *, seed: int | None = None,
     except ControllerCrash as exc:
         if strict:
             raise exc.__cause__ or exc from None
-        ctrl, failure = None, Failure(f"__init__ failed: {exc.failure.exception}",
-                                      exc.failure.where, exc.failure.traceback)
+        ctrl, failure = None, exc.failure.during("__init__")
     world = World(drill.field, physics_dt=1.0 / spec.physics_rate,
                   control_dt=1.0 / spec.control_rate, seed=seed)
     x0, y0, th0 = spec.robot.pose
@@ -455,9 +444,7 @@ def run_drill(drill: Drill, *, seed: int | None = None,
     point, tx, ty, tvx, tvy = target_now(0.0)
     if ctrl is not None:
         _, failure = guard.call(ctrl.reset, world.observe(me, target=point), seed=seed)
-        if failure is not None:
-            failure = Failure(f"reset failed: {failure.exception}", failure.where,
-                              failure.traceback)
+        failure = failure and failure.during("reset")
     path = 0.0
     min_dist = math.inf
     peak_w = 0.0
@@ -477,16 +464,9 @@ def run_drill(drill: Drill, *, seed: int | None = None,
             break
         if failure is not None:
             break
-        obs = world.observe(me, target=point)
-        answer, failure = guard.call(ctrl.act, obs)
-        if failure is not None:
-            break
-        try:
-            command = checked_command(answer)
-        except BadCommand as exc:
-            if strict:
-                raise
-            failure = Failure(failure_of(exc).exception, None)
+        command, failure = guard.ask(ctrl.act, world.observe(me, target=point),
+                                     checked_command)
+        if command is None:
             break
         info = telemetry(ctrl)
         world.step({me: command})

@@ -28,6 +28,7 @@ import json
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any, cast
 
 from pydantic import Field
@@ -35,7 +36,6 @@ from pydantic import Field
 from .config import Spec
 from .control import (
     AnyController,
-    BadCommand,
     Controller,
     ControllerCrash,
     ControllerSpec,
@@ -45,7 +45,6 @@ from .control import (
     build,
     checked_command,
     checked_team_commands,
-    failure_of,
     kind_of,
 )
 from .errors import ConfigError
@@ -351,7 +350,7 @@ class Match:
 
     def _bench(self, robot_ids: Sequence[int], failure: Failure, stage: str = "act") -> None:
         """Stop robots whose controller failed; log one ``controller_error`` per robot."""
-        detail = str(failure) if stage == "act" else f"{stage} failed: {failure}"
+        detail = str(failure if stage == "act" else failure.during(stage))
         for robot_id in robot_ids:
             if robot_id in self.benched:
                 continue
@@ -481,37 +480,26 @@ class Match:
         """Every controller's commands for this tick, into :attr:`commands`; a failure
         benches the robots of the controller that failed (see the module docstring)."""
         observations = self.observations()
-        guard = self.guard
+        ask = self.guard.ask
         for robot_id, ctrl in list(self.robot_controllers.items()):
             if robot_id in given:
                 continue
-            answer, failure = guard.call(ctrl.act, observations[robot_id])
-            if failure is None:
-                try:
-                    self.commands[robot_id] = checked_command(answer)
-                    continue
-                except BadCommand as exc:
-                    if guard.strict:
-                        raise
-                    failure = failure_of(exc)
-                    failure = Failure(failure.exception, None, failure.traceback)
-            self._bench([robot_id], failure)
+            command, failure = ask(ctrl.act, observations[robot_id], checked_command)
+            if failure is not None:
+                self._bench([robot_id], failure)
+            elif command is not None:
+                self.commands[robot_id] = command
         for team, team_ctrl in self.team_controllers.items():
             ids = [i for i in self._team_driven(team) if i not in given]
             if not ids:
                 continue
-            team_answer, failure = guard.call(team_ctrl.act,
-                                              tuple(observations[i] for i in ids))
-            if failure is None:
-                try:
-                    for robot_id, command in checked_team_commands(team_answer, ids).items():
-                        self.commands[robot_id] = command
-                    continue
-                except BadCommand as exc:
-                    if guard.strict:
-                        raise
-                    failure = Failure(failure_of(exc).exception, None)
-            self._bench(ids, failure)
+            commands, failure = ask(team_ctrl.act, tuple(observations[i] for i in ids),
+                                    partial(checked_team_commands, team_ids=ids))
+            if failure is not None:
+                self._bench(ids, failure)
+            elif commands is not None:
+                for robot_id, command in commands.items():
+                    self.commands[robot_id] = command
 
     def run(self) -> MatchResult:
         """Play to the end as fast as possible."""

@@ -39,6 +39,10 @@ class Failure:
     where: str | None  # "my_bot.py:12 in act", the innermost frame of the controller's code
     traceback: str = ""  # the full traceback, for --strict and logs
 
+    def during(self, stage: str) -> Failure:
+        """The same failure, said to have happened in ``stage`` ("reset", "__init__")."""
+        return Failure(f"{stage} failed: {self.exception}", self.where, self.traceback)
+
     def __str__(self) -> str:
         text = self.exception if self.where is None else f"{self.exception} ({self.where})"
         return text if len(text) <= _MAX_DETAIL else text[: _MAX_DETAIL - 3] + "..."

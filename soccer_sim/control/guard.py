@@ -18,6 +18,7 @@ from .failure import Failure, failure_of, is_users_interrupt
 from .params import short_repr
 
 T = TypeVar("T")
+R = TypeVar("R")
 
 
 class BadCommand(ValueError):
@@ -85,3 +86,17 @@ class Guard:
             if self.strict or is_users_interrupt(exc):
                 raise
             return None, failure_of(exc)
+
+    def ask(self, act: Callable[[Any], Any], observation: Any,
+            check: Callable[[Any], R]) -> tuple[R | None, Failure | None]:
+        """``check(act(observation))``: a controller's answer, checked. A BadCommand is a
+        failure of the answer, not of a line of code, so it names no file:line."""
+        answer, failure = self.call(act, observation)
+        if failure is not None:
+            return None, failure
+        try:
+            return check(answer), None
+        except BadCommand as exc:
+            if self.strict:
+                raise
+            return None, Failure(failure_of(exc).exception, None)

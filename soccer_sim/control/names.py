@@ -108,17 +108,11 @@ class ControllerSpec(Spec):
     @classmethod
     def _from_text(cls, value: Any) -> Any:
         if isinstance(value, str):
-            try:
-                name, params = parse_controller_text(value)
-            except ControllerSpecError as exc:
-                raise ValueError(str(exc)) from None
+            name, params = parse_controller_text(value)
             return {"name": name, "params": params}
         if isinstance(value, Mapping) and isinstance(value.get("name"), str) \
                 and "[" in value["name"]:
-            try:
-                name, params = parse_controller_text(value["name"])
-            except ControllerSpecError as exc:
-                raise ValueError(str(exc)) from None
+            name, params = parse_controller_text(value["name"])
             extra = value.get("params") or {}
             if not isinstance(extra, Mapping):
                 return value  # pydantic reports the bad params

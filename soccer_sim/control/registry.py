@@ -281,6 +281,17 @@ def checked_params(spec: ControllerSpec, resolved: Resolved | None = None) -> di
         raise ControllerNameError(f"controller {spec.label!r}: {exc}", param=exc.param) from None
 
 
+def parse_spec(value: ControllerSpec | str | Any, *, key_path: str = "") -> ControllerSpec:
+    """``value`` (text, a mapping or a spec) as a :class:`ControllerSpec`; a malformed
+    one is a ControllerNameError at ``key_path``."""
+    try:
+        return controller_spec(value)
+    except ValueError as exc:
+        first = exc.errors()[0]["msg"] if hasattr(exc, "errors") else str(exc)
+        raise ControllerNameError(str(first).removeprefix("Value error, "),
+                                  key_path=key_path) from None
+
+
 def build(spec: ControllerSpec | str, *, defaults: dict[str, Any] | None = None) -> AnyController:
     """A new controller instance from a reference.
 
@@ -290,11 +301,7 @@ def build(spec: ControllerSpec | str, *, defaults: dict[str, Any] | None = None)
     in the controller's own ``__init__`` raises
     :class:`~soccer_sim.control.failure.ControllerCrash`.
     """
-    try:
-        spec = controller_spec(spec)
-    except ValueError as exc:
-        first = exc.errors()[0]["msg"] if hasattr(exc, "errors") else str(exc)
-        raise ControllerNameError(str(first).removeprefix("Value error, ")) from None
+    spec = parse_spec(spec)
     resolved = resolve(spec.name)
     params = checked_params(spec, resolved)
     for key, value in (defaults or {}).items():
@@ -323,17 +330,13 @@ def check_buildable(spec: ControllerSpec | str, *, key_path: str = "",
                     defaults: dict[str, Any] | None = None) -> ControllerSpec:
     """Build the controller once and throw it away: every mistake (name, parameters,
     a failing ``__init__``) becomes a ConfigError before anything runs."""
+    spec = parse_spec(spec, key_path=key_path)
     try:
-        spec = controller_spec(spec)
         build(spec, defaults=defaults)
     except ControllerNameError as exc:
         raise ControllerNameError(exc.message, key_path=key_path, param=exc.param) from None
     except ControllerCrash as exc:
-        raise ControllerNameError(f"controller {exc.label!r}: __init__ failed: {exc.failure}",
-                                  key_path=key_path) from None
-    except ValueError as exc:
-        first = exc.errors()[0]["msg"] if hasattr(exc, "errors") else str(exc)
-        raise ControllerNameError(str(first).removeprefix("Value error, "),
+        raise ControllerNameError(f"controller {exc.label!r}: {exc.failure.during('__init__')}",
                                   key_path=key_path) from None
     return spec
 
