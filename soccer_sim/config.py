@@ -74,57 +74,118 @@ def _mark(node: yaml.Node) -> tuple[int, int]:
     return node.start_mark.line + 1, node.start_mark.column + 1
 
 
+# libyaml's parser when PyYAML was built with it: the same safe constructors and marks,
+# and about ten times faster on a large (hostile) document.
+_Loader: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 _PLAIN_TAGS = {"tag:yaml.org,2002:map", "tag:yaml.org,2002:seq"}
 
+# The largest document we validate, counting every value once per use: an alias of a
+# list of nine aliases of nine ... is a few hundred bytes that expands to billions of
+# values, and pydantic (like any walk of the result) sees the expansion. Real specs
+# hold a few hundred values; a megabyte of YAML holds at most about 500,000.
+MAX_VALUES = 100_000
+# Parsing is the one step that must see the whole text before counting; a spec is a few
+# kilobytes, and this bound keeps even a hostile one to a fraction of a second.
+MAX_CHARACTERS = 256 * 1024
 
-def _to_python(node: yaml.Node, path: KeyPath, loader: yaml.SafeLoader,
-               located: _Located, file: str, active: set[int] | None = None,
-               done: dict[int, Any] | None = None) -> Any:
-    active = set() if active is None else active
-    done = {} if done is None else done
-    located.values[path] = _mark(node)
-    if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
+
+class _Builder:
+    """Turns a composed YAML node tree into Python values, recording where each key and
+    value starts, in time linear in the document: a node shared through aliases is
+    converted once, and its expanded size counts against :data:`MAX_VALUES`."""
+
+    def __init__(self, loader: Any, located: _Located, file: str) -> None:
+        self.loader = loader
+        self.located = located
+        self.file = file
+        self.active: set[int] = set()  # nodes being converted: a cycle is an error
+        self.done: dict[int, Any] = {}  # id(node) -> value, for aliases
+        self.sizes: dict[int, int] = {}  # id(node) -> values it expands to
+        self.total = 0
+
+    def fail(self, node: yaml.Node, path: KeyPath, message: str) -> ConfigError:
         line, col = _mark(node)
+        return ConfigError(message, file=self.file, line=line, column=col,
+                           key_path=_dotted(path))
+
+    def count(self, node: yaml.Node, path: KeyPath, size: int) -> None:
+        self.total += size
+        if self.total > MAX_VALUES:
+            raise self.fail(node, path, f"the document expands to more than {MAX_VALUES} "
+                            "values (YAML aliases count once per use)")
+
+    def convert(self, node: yaml.Node, path: KeyPath) -> Any:
+        self.located.values[path] = _mark(node)
+        if not isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
+            self.count(node, path, 1)
+            return self.scalar(node, path)
         if node.tag not in _PLAIN_TAGS:
-            raise ConfigError(f"unsupported tag {node.tag!r}", file=file, line=line,
-                              column=col, key_path=_dotted(path))
-        if id(node) in active:
-            raise ConfigError("recursive alias", file=file, line=line, column=col,
-                              key_path=_dotted(path))
-        if id(node) in done:  # an alias of a node already converted: share it
-            return done[id(node)]
-        active.add(id(node))
-    if isinstance(node, yaml.MappingNode):
+            raise self.fail(node, path, f"unsupported tag {_short(node.tag)}")
+        key = id(node)
+        if key in self.active:
+            raise self.fail(node, path, "recursive alias")
+        if key in self.done:  # an alias of a node already converted: share it
+            self.count(node, path, self.sizes[key])
+            return self.done[key]
+        before = self.total
+        self.count(node, path, 1)
+        self.active.add(key)
+        value = self.mapping(node, path) if isinstance(node, yaml.MappingNode) else [
+            self.convert(item, (*path, i)) for i, item in enumerate(node.value)]
+        self.active.discard(key)
+        self.done[key] = value
+        self.sizes[key] = self.total - before
+        return value
+
+    def mapping(self, node: yaml.MappingNode, path: KeyPath) -> dict[str, Any]:
         explicit = sum(1 for key, _ in node.value if key.tag != "tag:yaml.org,2002:merge")
-        loader.flatten_mapping(node)
+        self.loader.flatten_mapping(node)
         merged = len(node.value) - explicit  # `<<` pairs come first; later keys override
-        result: dict[Any, Any] = {}
+        result: dict[str, Any] = {}
         seen: set[str] = set()
         for index, (key_node, value_node) in enumerate(node.value):
-            key = loader.construct_object(key_node, deep=True)
+            key = self.scalar(key_node, path) if isinstance(key_node, yaml.ScalarNode) else None
             if not isinstance(key, str):
-                line, col = _mark(key_node)
-                raise ConfigError(f"keys must be strings, got {key!r}", file=file, line=line,
-                                  column=col, key_path=_dotted(path))
+                raise self.fail(key_node, path, "keys must be strings, got "
+                                + (_short(key) if key is not None else "a collection"))
             if index >= merged:
                 if key in seen:
-                    line, col = _mark(key_node)
-                    raise ConfigError(f"duplicate key {key!r}", file=file, line=line,
-                                      column=col, key_path=_dotted((*path, key)))
+                    raise self.fail(key_node, (*path, key), f"duplicate key {_short(key)}")
                 seen.add(key)
             child = (*path, key)
-            located.keys[child] = _mark(key_node)
-            result[key] = _to_python(value_node, child, loader, located, file, active, done)
-        active.discard(id(node))
-        done[id(node)] = result
+            self.located.keys[child] = _mark(key_node)
+            result[key] = self.convert(value_node, child)
         return result
-    if isinstance(node, yaml.SequenceNode):
-        items = [_to_python(item, (*path, i), loader, located, file, active, done)
-                 for i, item in enumerate(node.value)]
-        active.discard(id(node))
-        done[id(node)] = items
-        return items
-    return loader.construct_object(node, deep=True)
+
+    def scalar(self, node: yaml.Node, path: KeyPath) -> Any:
+        try:
+            value = self.loader.construct_object(node, deep=True)
+        except (ValueError, KeyError, TypeError, AttributeError, OverflowError,
+                yaml.YAMLError):
+            # PyYAML's own constructors raise these for `!!bool maybe`, `!!float abc`,
+            # `!!timestamp nope` or an impossible date such as 2024-02-30.
+            tag = node.tag.rsplit(":", 1)[-1]
+            raise self.fail(node, path, f"cannot read {_short(node.value)} as a {tag}"
+                            ) from None
+        if isinstance(value, str) and _has_surrogate(value):
+            raise self.fail(node, path, "text holds a lone surrogate (\\ud800-\\udfff), "
+                            "which is not a character")
+        return value
+
+
+def _has_surrogate(text: str) -> bool:
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        return True
+    return False
+
+
+def _short(value: Any, limit: int = 60) -> str:
+    """``repr`` of a scalar, cut so that a message stays one short line."""
+    text = repr(value[:limit]) if isinstance(value, str) else repr(value)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 def _dotted(path: KeyPath) -> str:
@@ -138,7 +199,15 @@ def load_yaml(path: str | Path) -> tuple[Any, _Located]:
     """Parse one YAML document safely, keeping the position of every key and value."""
     file = str(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        # A FIFO or a device would block or never end: a spec is a regular file.
+        if Path(path).exists() and not (Path(path).is_file() or Path(path).is_dir()):
+            raise ConfigError("is not a regular file", file=file, line=1, column=1)
+        with open(path, "rb") as stream:  # never read more than a spec may hold
+            raw = stream.read(MAX_CHARACTERS + 1)
+        if len(raw) > MAX_CHARACTERS:
+            raise ConfigError(f"the file is larger than {MAX_CHARACTERS} bytes, the most a "
+                              "spec may hold", file=file, line=1, column=1)
+        text = raw.decode("utf-8")
     except FileNotFoundError:
         raise ConfigError("file not found", file=file) from None
     except UnicodeDecodeError as exc:
@@ -155,24 +224,45 @@ def load_yaml(path: str | Path) -> tuple[Any, _Located]:
 def parse_yaml(text: str, file: str = "<text>") -> tuple[Any, _Located]:
     """Like :func:`load_yaml` for text already in memory."""
     located = _Located()
-    loader = yaml.SafeLoader(text)
+    if len(text) > MAX_CHARACTERS:
+        raise ConfigError(f"the file holds {len(text)} characters; a spec may hold at most "
+                          f"{MAX_CHARACTERS}", file=file, line=1, column=1)
+    try:
+        loader = _Loader(text)
+    except yaml.reader.ReaderError as exc:  # the pure-Python reader checks here
+        raise _unprintable(exc, text, file) from None
     try:
         root = loader.get_single_node()
         if root is None:
             return {}, located
-        return _to_python(root, (), loader, located, file), located
+        return _Builder(loader, located, file).convert(root, ()), located
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark else (None, None)
         problem = exc.problem or str(exc)
+        if "nesting depth" in problem:  # libyaml stops at 1,000 levels
+            raise ConfigError("YAML nested too deeply", file=file, line=line,
+                              column=col) from None
         raise ConfigError(f"YAML syntax error: {problem}", file=file, line=line,
                           column=col) from None
+    except yaml.reader.ReaderError as exc:  # libyaml's reader checks while parsing
+        raise _unprintable(exc, text, file) from None
     except yaml.YAMLError as exc:
         raise ConfigError(f"YAML error: {exc}", file=file) from None
     except RecursionError:
         raise ConfigError("YAML nested too deeply", file=file, line=1, column=1) from None
     finally:
         loader.dispose()
+
+
+def _unprintable(exc: yaml.reader.ReaderError, text: str, file: str) -> ConfigError:
+    """A NUL, BEL or other character YAML forbids, placed at its line and column."""
+    position = min(max(int(exc.position), 0), len(text))
+    line = text.count("\n", 0, position) + 1
+    column = position - (text.rfind("\n", 0, position) + 1) + 1
+    code = exc.character if isinstance(exc.character, int) else ord(exc.character)
+    return ConfigError(f"unprintable character {code:#06x} is not allowed in YAML",
+                       file=file, line=line, column=column)
 
 
 def validate(model: type[Model], data: Any, located: _Located | None = None,

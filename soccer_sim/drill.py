@@ -22,7 +22,7 @@ import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field, ValidationError
@@ -41,12 +41,18 @@ from .control import (
     telemetry,
 )
 from .errors import ConfigError
-from .field import FieldSpec, ObstacleSpec, RobotSpec, load_field
+from .field import MAX_OBSTACLES, FieldSpec, ObstacleSpec, RobotSpec, load_field
 from .observation import PointTarget
 from .resources import resolve
 from .world import World
 
 Vec2 = tuple[float, float]
+Coordinate = Annotated[float, Field(ge=-10_000.0, le=10_000.0)]  # m
+Point = tuple[Coordinate, Coordinate]  # m
+Velocity = tuple[Annotated[float, Field(ge=-100.0, le=100.0)],
+                 Annotated[float, Field(ge=-100.0, le=100.0)]]  # m/s
+Angle = Annotated[float, Field(ge=-1000.0, le=1000.0)]  # rad, any turn count a user writes
+MAX_DRILL_DURATION = 3600.0  # s
 
 _SAMPLES_PER_TICK = 16  # sub-samples of each tick searched for the closest approach
 
@@ -57,27 +63,28 @@ class ScriptedTarget(Spec):
 
     kind: Literal["scripted"] = "scripted"
     motion: Literal["line", "circle", "random"] = "line"
-    position: Vec2  # m, at t = 0
-    speed: float = Field(ge=0.0)  # m/s, constant
-    heading: float = 0.0  # rad, θ_b0 at t = 0
+    position: Point  # m, at t = 0
+    speed: float = Field(ge=0.0, le=100.0)  # m/s, constant
+    heading: Angle = 0.0  # rad, θ_b0 at t = 0
     # rad/s: circle: the constant turn rate ω_b; random: the largest |ω| drawn
-    turn_rate: float = 0.0
-    change_interval: float = Field(0.5, gt=0.0)  # s, random: a new turn rate this often
+    turn_rate: float = Field(0.0, ge=-100.0, le=100.0)
+    # s, random: a new turn rate this often (at most 360,000 draws in the longest drill)
+    change_interval: float = Field(0.5, ge=0.01, le=MAX_DRILL_DURATION)
 
 
 class BallTarget(Spec):
     """The world's real ball, kicked at t = 0; it rolls with friction and bounces."""
 
     kind: Literal["ball"]
-    position: Vec2  # m
-    velocity: Vec2 = (0.0, 0.0)  # m/s, the kick
+    position: Point  # m
+    velocity: Velocity = (0.0, 0.0)  # m/s, the kick (clamped to the ball's max_speed)
 
 
 class DrillRobot(Spec):
     """The robot's start and, optionally, limits that override the field's robot."""
 
-    pose: tuple[float, float, float]  # x m, y m, heading rad
-    speed: float = Field(0.0, ge=0.0)  # m/s, moving forward at this from t = 0
+    pose: tuple[Coordinate, Coordinate, Angle]  # x m, y m, heading rad
+    speed: float = Field(0.0, ge=0.0, le=100.0)  # m/s, moving forward at this from t = 0
     max_speed: float | None = Field(None, gt=0.0)  # m/s
     max_turn_rate: float | None = Field(None, gt=0.0)  # rad/s
     max_accel: float | None = Field(None, gt=0.0)  # m/s²
@@ -101,17 +108,18 @@ class DrillSpec(Spec):
     name: str = ""  # defaults to the file's stem
     description: str = ""
     field: str = "arena"  # bundled field name or path (relative to the drill file)
-    duration: float = Field(gt=0.0)  # s, time limit
-    capture_radius: float = Field(0.01, ge=0.0)  # m
-    control_rate: float = Field(240.0, gt=0.0)  # Hz
-    physics_rate: float = Field(240.0, gt=0.0)  # Hz, a whole multiple of control_rate
-    seed: int = Field(0, ge=0)  # default seed (random maneuvers, world rng)
+    duration: float = Field(gt=0.0, le=MAX_DRILL_DURATION)  # s, time limit
+    capture_radius: float = Field(0.01, ge=0.0, le=100.0)  # m
+    control_rate: float = Field(240.0, ge=1.0, le=2000.0)  # Hz
+    physics_rate: float = Field(240.0, ge=60.0, le=2000.0)  # Hz, a whole multiple of control
+    seed: int = Field(0, ge=0, le=2**63 - 1)  # default seed (random maneuvers, world rng)
     robot: DrillRobot
     target: ScriptedTarget | BallTarget
     # "NAME", "NAME[key=value,...]" or {name: ..., params: {...}} (see docs/controllers.md)
     controller: ControllerSpec = Field(default_factory=lambda: ControllerSpec(name="pure_pursuit"))
     controller_params: dict[str, Any] = Field(default_factory=dict)  # more keyword arguments
-    obstacles: tuple[ObstacleSpec, ...] = ()  # added to the field's (physical too)
+    # added to the field's (physical too)
+    obstacles: tuple[ObstacleSpec, ...] = Field((), max_length=MAX_OBSTACLES)
 
 
 @dataclass(frozen=True)
@@ -192,6 +200,17 @@ def build_drill(data: Any, located: Any = None, file: str = "<input>") -> Drill:
         first = exc.errors(include_url=False)[0]
         where = ".".join(str(p) for p in first["loc"])
         raise error(f"robot limits: {where}: {first['msg']}", "robot") from None
+    short_side = min(field_spec.length, field_spec.width)
+    if 2 * robot.radius > short_side / 8:
+        raise error("the robot is too large for the field (it must fit 8 times across)",
+                    "robot", "size")
+    if len(field_spec.obstacles) > MAX_OBSTACLES:
+        raise error(f"the field and the drill hold more than {MAX_OBSTACLES} obstacles",
+                    "obstacles")
+    for k, obstacle in enumerate(spec.obstacles):
+        if obstacle.radius > short_side / 4:
+            raise error("is too large for the field (at most a quarter of its short side)",
+                        "obstacles", k, "radius")
     if spec.robot.speed > robot.max_speed:
         raise error(f"speed {spec.robot.speed:g} m/s exceeds the robot's max_speed "
                     f"{robot.max_speed:g} m/s", "robot", "speed")

@@ -33,10 +33,26 @@ class ConfigError(SoccerSimError):
     def format(self) -> str:
         """``file:line:col: key.path: message``; a problem with the whole file (missing,
         unreadable, an unknown name) is placed at 1:1 so every error parses alike."""
-        key = self.key_path or "<root>"
+        key = one_line(self.key_path or "<root>")
+        message = one_line(self.message, MAX_MESSAGE)
         if self.file is None:  # not from a file: a command-line value or an API call
-            return f"{key}: {self.message}" if self.key_path else self.message
-        return f"{self.file}:{self.line or 1}:{self.column or 1}: {key}: {self.message}"
+            return f"{key}: {message}" if self.key_path else message
+        return f"{one_line(self.file)}:{self.line or 1}:{self.column or 1}: {key}: {message}"
+
+
+# A located error is one line a user can read: a key or a value from a hostile file may
+# hold newlines, terminal escapes or a megabyte of text.
+MAX_MESSAGE = 400
+_CONTROL = {c: f"\\x{c:02x}" for c in (*range(0x20), 0x7F)} | {
+    ord("\n"): "\\n", ord("\r"): "\\r", ord("\t"): "\\t"}
+
+
+def one_line(text: str, limit: int = MAX_MESSAGE) -> str:
+    """``text`` with control characters escaped (``\\n``, ``\\x1b``), lone surrogates
+    replaced and cut to ``limit`` characters, so that it prints as one safe line."""
+    text = text.translate(_CONTROL)
+    text = text.encode("utf-8", "backslashreplace").decode("utf-8")
+    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 class SimulationError(SoccerSimError):

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from functools import cached_property
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
@@ -18,60 +18,70 @@ from .config import Spec, SpecValueError, load_spec
 from .resources import resolve
 
 Vec2 = tuple[float, float]
+# A position: bounded so that every coordinate stays far from float overflow.
+Coordinate = Annotated[float, Field(ge=-10_000.0, le=10_000.0)]  # m
+Point = tuple[Coordinate, Coordinate]
 
 GRAVITY = 9.81  # m/s², for Coulomb rolling resistance and wheel grip
 # Share of the wheels' grip a turn may use (v·ω ≤ share·F/m); the rest is kept for
 # speeding up and slowing down, and for the sampled arc's slightly larger demand.
 TURN_GRIP_SHARE = 0.9
+# Obstacles are static circles the world, the renderer and the avoidance grid visit
+# one by one: a field holds at most this many.
+MAX_OBSTACLES = 256
 
 
 class WallSpec(Spec):
     """The boundary walls (and goal walls, corner triangles)."""
 
     restitution: float = Field(0.6, ge=0.0, le=1.0)  # [-], multiplied by the ball's
-    friction: float = Field(0.3, ge=0.0)  # [-], multiplied by the other shape's
+    friction: float = Field(0.3, ge=0.0, le=10.0)  # [-], multiplied by the other shape's
 
 
 class GoalSpec(Spec):
     """A goal at each end of the x axis, centred on the field's y centre."""
 
-    width: float = Field(gt=0.0)  # m, inner width of the mouth
-    depth: float = Field(gt=0.0)  # m, from the goal line to the back wall
+    width: float = Field(gt=0.0, le=100.0)  # m, inner width of the mouth
+    depth: float = Field(gt=0.0, le=10.0)  # m, from the goal line to the back wall
 
 
 class BallSpec(Spec):
     """The ball: a rolling disc with Coulomb rolling resistance."""
 
-    radius: float = Field(gt=0.0)  # m
-    mass: float = Field(gt=0.0)  # kg
-    rolling_friction: float = Field(0.05, ge=0.0)  # [-], μ: deceleration μ·g
+    radius: float = Field(ge=0.005, le=1.0)  # m
+    mass: float = Field(ge=0.001, le=100.0)  # kg
+    rolling_friction: float = Field(0.05, ge=0.0, le=2.0)  # [-], μ: deceleration μ·g
     restitution: float = Field(0.8, ge=0.0, le=1.0)  # [-]
-    friction: float = Field(0.3, ge=0.0)  # [-], surface friction in contacts
-    max_speed: float = Field(gt=0.0)  # m/s, the ball is clamped to this
+    friction: float = Field(0.3, ge=0.0, le=10.0)  # [-], surface friction in contacts
+    # The 1 m thick walls stop a ball that moves less than 1 m per physics step: 50 m/s
+    # is 0.21 m per step at 240 Hz and 0.83 m at the slowest physics rate, 60 Hz.
+    max_speed: float = Field(gt=0.0, le=50.0)  # m/s, the ball is clamped to this
 
 
 class KickerSpec(Spec):
     """A kicker at a robot's front: sets the ball's speed when it is within reach."""
 
-    max_speed: float = Field(gt=0.0)  # m/s, ball speed of a full kick
-    reach: float = Field(0.02, ge=0.0)  # m, gap between robot front and ball allowed
+    max_speed: float = Field(gt=0.0, le=50.0)  # m/s, ball speed of a full kick
+    reach: float = Field(0.02, ge=0.0, le=1.0)  # m, gap between robot front and ball allowed
 
 
 class RobotSpec(Spec):
     """A unicycle (differential-drive) robot and its limits."""
 
     shape: Literal["box", "circle"] = "box"
-    size: float = Field(gt=0.0)  # m, side of a box or diameter of a circle
-    mass: float = Field(gt=0.0)  # kg
-    max_speed: float = Field(gt=0.0)  # m/s
-    max_turn_rate: float = Field(gt=0.0)  # rad/s
-    max_accel: float = Field(gt=0.0)  # m/s², ramp of the commanded speed
-    max_angular_accel: float = Field(gt=0.0)  # rad/s², ramp of the commanded turn rate
-    wheel_grip: float = Field(1.0, gt=0.0)  # [-], μ between wheels and floor
-    motor_force: float | None = Field(None, gt=0.0)  # N, drive force; default: grip-limited
-    motor_torque: float | None = Field(None, gt=0.0)  # N·m, turning torque; default from force
+    # Idealised robots (the paper's, the closed-form tests') turn at hundreds of rad/s
+    # with a near-instant ramp; the bounds keep every product of them finite.
+    size: float = Field(ge=0.01, le=5.0)  # m, side of a box or diameter of a circle
+    mass: float = Field(ge=0.01, le=1000.0)  # kg
+    max_speed: float = Field(gt=0.0, le=20.0)  # m/s
+    max_turn_rate: float = Field(gt=0.0, le=1000.0)  # rad/s
+    max_accel: float = Field(gt=0.0, le=10_000.0)  # m/s², ramp of the commanded speed
+    max_angular_accel: float = Field(gt=0.0, le=1e7)  # rad/s², ramp of the turn rate
+    wheel_grip: float = Field(1.0, gt=0.0, le=1000.0)  # [-], μ between wheels and floor
+    motor_force: float | None = Field(None, gt=0.0, le=1e6)  # N; default: grip-limited
+    motor_torque: float | None = Field(None, gt=0.0, le=1e6)  # N·m; default from force
     restitution: float = Field(0.3, ge=0.0, le=1.0)  # [-]
-    friction: float = Field(0.5, ge=0.0)  # [-], body surface friction
+    friction: float = Field(0.5, ge=0.0, le=10.0)  # [-], body surface friction
     kicker: KickerSpec | None = None
 
     @property
@@ -116,15 +126,17 @@ class RobotSpec(Spec):
 class ObstacleSpec(Spec):
     """A static circular obstacle."""
 
-    center: Vec2  # m
-    radius: float = Field(gt=0.0)  # m
+    center: Point  # m
+    radius: float = Field(ge=0.005, le=100.0)  # m
 
 
 class MarkingsSpec(Spec):
     """Lines that are drawn but have no physics."""
 
-    center_circle_radius: float = Field(0.0, ge=0.0)  # m, 0 for none
-    goal_area: Vec2 | None = None  # m, (depth, width) of the box in front of each goal
+    center_circle_radius: float = Field(0.0, ge=0.0, le=100.0)  # m, 0 for none
+    # m, (depth, width) of the box in front of each goal
+    goal_area: tuple[Annotated[float, Field(gt=0.0, le=100.0)],
+                     Annotated[float, Field(gt=0.0, le=200.0)]] | None = None
 
 
 class FieldSpec(Spec):
@@ -132,15 +144,15 @@ class FieldSpec(Spec):
 
     name: str
     description: str = ""
-    length: float = Field(gt=0.0)  # m, along x, goal line to goal line
-    width: float = Field(gt=0.0)  # m, along y
-    center: Vec2 = (0.0, 0.0)  # m, world coordinates of the field centre
+    length: float = Field(ge=0.2, le=200.0)  # m, along x, goal line to goal line
+    width: float = Field(ge=0.2, le=200.0)  # m, along y
+    center: Point = (0.0, 0.0)  # m, world coordinates of the field centre
     corner_cut: float = Field(0.0, ge=0.0)  # m, legs of the 45° corner triangles
     wall: WallSpec = WallSpec()
     goal: GoalSpec | None = None
     ball: BallSpec
     robot: RobotSpec
-    obstacles: tuple[ObstacleSpec, ...] = ()
+    obstacles: tuple[ObstacleSpec, ...] = Field((), max_length=MAX_OBSTACLES)
     markings: MarkingsSpec = MarkingsSpec()
 
     @model_validator(mode="after")
@@ -155,9 +167,27 @@ class FieldSpec(Spec):
             raise SpecValueError(("goal", "depth"), "must be more than the ball's diameter")
         if self.goal is not None and self.goal.width <= 2 * self.ball.radius:
             raise SpecValueError(("goal", "width"), "must be more than the ball's diameter")
+        short_side = min(self.length, self.width)
+        # Kickoffs place up to 11 robots a side in one half, and a drill's robot must be
+        # able to turn: a robot wider than an eighth of the short side cannot play.
+        if 2 * self.robot.radius > short_side / 8:
+            raise SpecValueError(("robot", "size"), f"is too large for a {self.length:g} x "
+                                 f"{self.width:g} m field (a robot must fit 8 times across)")
+        if 2 * self.ball.radius > short_side / 8:
+            raise SpecValueError(("ball", "radius"), "is too large for the field (the ball "
+                                 "must fit 8 times across)")
         for i, obstacle in enumerate(self.obstacles):
             if not self.contains(obstacle.center):
                 raise SpecValueError(("obstacles", i, "center"), "is outside the field")
+            if obstacle.radius > short_side / 4:
+                raise SpecValueError(("obstacles", i, "radius"), "is too large for the "
+                                     "field (at most a quarter of its short side)")
+        if self.markings.center_circle_radius > short_side / 2:
+            raise SpecValueError(("markings", "center_circle_radius"),
+                                 "is larger than the field")
+        area = self.markings.goal_area
+        if area is not None and (area[0] > self.length / 2 or area[1] > self.width):
+            raise SpecValueError(("markings", "goal_area"), "is larger than the field")
         return self
 
     @cached_property

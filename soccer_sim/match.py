@@ -54,6 +54,8 @@ from .referee import DEFENDS_DEFAULT, TEAMS, MatchEvent, Referee, Side
 from .world import World, WorldState
 
 DEFAULT_DURATION = 60.0  # s of match time; a VSS half is 300 s
+MAX_DURATION = 24 * 3600.0  # s: a day of match time, about 10 minutes of CPU per minute here
+MAX_SEED = 2**63 - 1  # seeds are written to JSON and recordings as 64-bit integers
 DEFENDS: dict[str, Side] = DEFENDS_DEFAULT
 
 
@@ -69,12 +71,14 @@ class MatchSpec(Spec):
     # The teams' controllers: "NAME", "NAME[key=value,...]" or {name: ..., params: {...}}
     blue: ControllerSpec = Field(default_factory=_default_ai)
     yellow: ControllerSpec = Field(default_factory=_default_ai)
-    duration: float = Field(DEFAULT_DURATION, gt=0.0)  # s of match time
-    seed: int = Field(0, ge=0)  # seeds world.rng (kickoff toss, formation jitter) and controllers
-    physics_dt: float = Field(1 / 240, gt=0.0)  # s
-    control_dt: float = Field(1 / 60, gt=0.0)  # s, controllers and referee run at this rate
-    stuck_time: float = Field(10.0, gt=0.0)  # s without ball progress before a free ball
-    stuck_distance: float = Field(0.05, gt=0.0)  # m, what counts as progress
+    duration: float = Field(DEFAULT_DURATION, gt=0.0, le=MAX_DURATION)  # s of match time
+    # seeds world.rng (kickoff toss, formation jitter) and controllers
+    seed: int = Field(0, ge=0, le=MAX_SEED)
+    physics_dt: float = Field(1 / 240, ge=1 / 2000, le=1 / 60)  # s
+    # s, controllers and referee run at this rate
+    control_dt: float = Field(1 / 60, ge=1 / 2000, le=1.0)
+    stuck_time: float = Field(10.0, gt=0.0, le=MAX_DURATION)  # s without progress: free ball
+    stuck_distance: float = Field(0.05, gt=0.0, le=100.0)  # m, what counts as progress
 
     def load_field(self) -> FieldSpec:
         """The field this match is played on."""

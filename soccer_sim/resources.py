@@ -50,6 +50,8 @@ def resolve(kind: str, name_or_path: str | Path) -> Path:
             return bundled
     if path.is_dir():
         raise ConfigError("is a directory, not a YAML file", file=text)
+    if path.exists() and not path.is_file():  # a FIFO or a device would block or never end
+        raise ConfigError("is not a regular file", file=text)
     if not path.is_file():
         raise ConfigError("file not found", file=text)
     return path

@@ -38,7 +38,7 @@ CASES = {
     "wrong type": (GOOD.replace("length: 1.50", "length: long"), "length: long",
                    "length", "valid number", "long"),
     "negative size": (GOOD.replace("  size: 0.075", "  size: -0.075"), "size: -0.075",
-                      "robot.size", "greater than 0", "-0.075"),
+                      "robot.size", "greater than or equal to 0.01", "-0.075"),
     "negative mu": (GOOD.replace("rolling_friction: 0.05", "rolling_friction: -0.1"),
                     "rolling_friction: -0.1", "ball.rolling_friction",
                     "greater than or equal to 0", "-0.1"),

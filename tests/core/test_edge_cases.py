@@ -25,7 +25,7 @@ BAD = {
     "recursive alias": (GOOD + "extra: &a [*a]\n", "extra[0]", "recursive alias"),
     "billion laughs": ("a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n" + "".join(
         f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]\n" for i in range(1, 8)),
-        "a0", "unknown key 'a0'"),  # reported at once, not after expanding 10^8 items
+        "a4[7]", "expands to more than"),  # refused at the 100,000th value, not after 10^8
     "deep nesting": ("a: " + "[" * 3000 + "]" * 3000 + "\n", "<root>", "nested too deeply"),
     "inf mass": (GOOD.replace("  mass: 0.5", "  mass: .inf"), "robot.mass", "finite"),
     "nan centre": (GOOD.replace("corner_cut: 0.07", "corner_cut: 0.07\ncenter: [.nan, 0]"),
