@@ -85,15 +85,17 @@ class DrillRobot(Spec):
 
     pose: tuple[Coordinate, Coordinate, Angle]  # x m, y m, heading rad
     speed: float = Field(0.0, ge=0.0, le=100.0)  # m/s, moving forward at this from t = 0
-    max_speed: float | None = Field(None, gt=0.0)  # m/s
-    max_turn_rate: float | None = Field(None, gt=0.0)  # rad/s
-    max_accel: float | None = Field(None, gt=0.0)  # m/s²
-    max_angular_accel: float | None = Field(None, gt=0.0)  # rad/s²
-    size: float | None = Field(None, gt=0.0)  # m
+    # The same ranges as the field's robot (fields/README.md).
+    max_speed: float | None = Field(None, gt=0.0, le=20.0)  # m/s
+    max_turn_rate: float | None = Field(None, gt=0.0, le=1000.0)  # rad/s
+    max_accel: float | None = Field(None, gt=0.0, le=10_000.0)  # m/s²
+    max_angular_accel: float | None = Field(None, gt=0.0, le=1e7)  # rad/s²
+    size: float | None = Field(None, ge=0.01, le=5.0)  # m
     shape: Literal["box", "circle"] | None = None
-    wheel_grip: float | None = Field(None, gt=0.0)  # [-], μ: the grip caps |v·ω| and ramps
-    motor_force: float | None = Field(None, gt=0.0)  # N
-    motor_torque: float | None = Field(None, gt=0.0)  # N·m
+    # [-], μ: the grip caps |v·ω| and ramps
+    wheel_grip: float | None = Field(None, gt=0.0, le=1000.0)
+    motor_force: float | None = Field(None, gt=0.0, le=1e6)  # N
+    motor_torque: float | None = Field(None, gt=0.0, le=1e6)  # N·m
 
     def overrides(self) -> dict[str, Any]:
         """The field robot keys this drill changes."""

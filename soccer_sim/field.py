@@ -147,7 +147,7 @@ class FieldSpec(Spec):
     length: float = Field(ge=0.2, le=200.0)  # m, along x, goal line to goal line
     width: float = Field(ge=0.2, le=200.0)  # m, along y
     center: Point = (0.0, 0.0)  # m, world coordinates of the field centre
-    corner_cut: float = Field(0.0, ge=0.0)  # m, legs of the 45° corner triangles
+    corner_cut: float = Field(0.0, ge=0.0, le=100.0)  # m, legs of the 45° corner triangles
     wall: WallSpec = WallSpec()
     goal: GoalSpec | None = None
     ball: BallSpec
@@ -182,9 +182,11 @@ class FieldSpec(Spec):
             if obstacle.radius > short_side / 4:
                 raise SpecValueError(("obstacles", i, "radius"), "is too large for the "
                                      "field (at most a quarter of its short side)")
-        if self.markings.center_circle_radius > short_side / 2:
-            raise SpecValueError(("markings", "center_circle_radius"),
-                                 "is larger than the field")
+        # Kickoffs place every robot in its own half, outside the circle.
+        if self.markings.center_circle_radius > min(self.length / 4, self.width / 2):
+            raise SpecValueError(("markings", "center_circle_radius"), "must leave room "
+                                 "for kickoffs (at most a quarter of the length and half "
+                                 "the width)")
         area = self.markings.goal_area
         if area is not None and (area[0] > self.length / 2 or area[1] > self.width):
             raise SpecValueError(("markings", "goal_area"), "is larger than the field")
