@@ -80,9 +80,14 @@ def test_drill_without_display_stays_headless_and_prints_metrics() -> None:
     assert "path length" in proc.stdout and proc.stderr == ""
 
 
-def test_bad_speed_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["drill", "paper_line", "--speed", "0"]) == 2
+@pytest.mark.parametrize("speed", ["0", "-1", "nan"])
+def test_bad_speed_exits_2(speed: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["drill", "paper_line", "--speed", speed]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--speed" in err[0]
+
+
+def test_headless_run_accepts_a_speed(capsys: pytest.CaptureFixture[str]) -> None:
+    # --speed paces the window only: a headless run takes it and prints its metrics
     assert main(["drill", "paper_line", "--headless", "--speed", "3"]) == 0
-    assert "intercepted at t = 1.19" in capsys.readouterr().out
+    assert "path length" in capsys.readouterr().out

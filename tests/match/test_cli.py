@@ -41,15 +41,6 @@ def test_match_text_record_and_verify(tmp_path: Path,
     (["--field", "arena"], "no goals"),
     (["--human", "red:0"], "unknown team"),
     (["--human", "blue:7"], "out of range"),
-])
-def test_bad_input_exits_2(argv: list[str], needle: str,
-                           capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["match", "--headless", "--duration", "1", *argv]) == 2
-    err = capsys.readouterr().err
-    assert needle in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
-
-
-@pytest.mark.parametrize("argv,needle", [
     (["--seed", "-1"], "seed"),
     (["--yellow", "keyboard"], "--human yellow:N"),
     (["--duration", "-1"], "duration"),
@@ -57,8 +48,8 @@ def test_bad_input_exits_2(argv: list[str], needle: str,
     (["--speed", "nan"], "--speed must be a positive number"),
     (["--gif-fps", "nan", "--gif", "x.gif"], "--gif-fps must be a positive number"),
 ])
-def test_more_bad_input_exits_2(argv: list[str], needle: str,
-                                capsys: pytest.CaptureFixture[str]) -> None:
+def test_bad_input_exits_2(argv: list[str], needle: str,
+                           capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["match", "--headless", "--duration", "1", *argv]) == 2
     err = capsys.readouterr().err
     assert needle in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
