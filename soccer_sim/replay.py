@@ -19,6 +19,7 @@ and compares the state hash on every tick.
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import math
 import os
@@ -28,12 +29,15 @@ import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import pymunk
+from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import Field as PField
 
 from . import __version__
+from .errors import one_line
 from .field import FieldSpec
 from .match import Match, MatchSpec, TickRecord
 from .observation import Command
@@ -260,76 +264,198 @@ class ReplayFormatError(ValueError):
     """A file that is not a soccer_sim recording."""
 
 
+# --------------------------------------------------------------------------- reading
+# A recording is read as hostile input: its zip directory, each array's npy header and
+# the metadata are checked against each other and against these caps before anything
+# is decompressed, so a crafted file costs at most what its declared sizes allow.
+MAX_RECORDING_BYTES = 2 * 1024**3  # uncompressed, all arrays: a day of 3 v 3 at 60 Hz
+MAX_META_BYTES = 64 * 1024**2  # the JSON metadata, uncompressed
+MAX_STATE_VALUE = 1e6  # m, m/s, rad: anything larger is not a state of any valid field
+_MEMBERS = {"meta.npy", *(f"{k}.npy" for k in _ARRAYS)}
+_NPY_HEADER_MAX = 4096
+
+
+class _EventMeta(BaseModel):
+    model_config = ConfigDict(extra="allow", allow_inf_nan=False)
+    time: float = PField(ge=0.0)  # s
+    kind: str
+    team: Literal["blue", "yellow"] | None = None
+    score: dict[Literal["blue", "yellow"], int] | None = None
+    robot: int | None = PField(None, ge=0)
+    detail: str | None = None
+
+
+class _RobotMeta(BaseModel):
+    model_config = ConfigDict(extra="allow", allow_inf_nan=False)
+    id: int = PField(ge=0)
+    team: Literal["blue", "yellow"]
+    controller: str
+    benched_at: float | None = PField(None, ge=0.0)
+
+
+class _Meta(BaseModel):
+    """The recording's JSON metadata, as this version writes it (extra keys allowed:
+    later versions may add some)."""
+
+    model_config = ConfigDict(extra="allow", allow_inf_nan=False)
+    format: str
+    versions: dict[str, str] = {}
+    spec: dict[str, Any]
+    field_definition: dict[str, Any] | None = None
+    config_hash: str | None = None
+    robots: list[_RobotMeta]
+    score: dict[Literal["blue", "yellow"], int] | None = None
+    events: list[_EventMeta] = []
+    ticks: int | None = PField(None, ge=0)
+
+
+def _npy_header(zf: zipfile.ZipFile, info: zipfile.ZipInfo) -> tuple[tuple[int, ...], np.dtype]:
+    """Shape and dtype from an npy member's header, read without decompressing the rest."""
+    with zf.open(info) as member:
+        head = member.read(_NPY_HEADER_MAX)
+    stream = io.BytesIO(head)
+    version = np.lib.format.read_magic(stream)
+    if version == (1, 0):
+        shape, fortran, dtype = np.lib.format.read_array_header_1_0(stream)
+    else:
+        shape, fortran, dtype = np.lib.format.read_array_header_2_0(stream)
+    if fortran or dtype.hasobject:
+        raise ValueError("a Fortran-ordered or object array")
+    expected = stream.tell() + int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+    if expected != info.file_size:
+        raise ValueError(f"its header says {expected} bytes, the archive {info.file_size}")
+    return tuple(int(n) for n in shape), dtype
+
+
 def load(path: str | Path) -> Recording:
     """Read a recording (``allow_pickle=False``: a file cannot run code).
 
     Anything that is not a complete, well-formed recording (not a zip, truncated,
-    object arrays, missing or misshapen arrays, bad metadata) raises
-    :class:`ReplayFormatError` with the reason.
+    a flipped bit, object arrays, missing, misshapen or oversized arrays, states that
+    are not finite, metadata of the wrong shape) raises :class:`ReplayFormatError`
+    with the reason, in one line, using memory bounded by the declared sizes.
     """
     path = Path(path)
 
     def bad(why: str) -> ReplayFormatError:
-        return ReplayFormatError(f"{path}: not a soccer_sim recording: {why}")
+        return ReplayFormatError(one_line(f"{path}: not a soccer_sim recording: {why}"))
 
     if not path.is_file():
         raise bad("no such file" if not path.exists() else "not a regular file")
     if not zipfile.is_zipfile(path):
         raise bad("not an .npz (zip) archive, or a truncated one")
     try:
-        with np.load(path, allow_pickle=False) as data:
-            missing = [k for k in ("meta", *_ARRAYS) if k not in data.files]
-            if missing:
-                raise bad(f"missing {', '.join(missing)}")
-            meta_arr = data["meta"]
-            arrays = {k: np.array(data[k]) for k in _ARRAYS}
+        with zipfile.ZipFile(path) as zf:
+            infos = {info.filename: info for info in zf.infolist()}
+            if set(infos) != _MEMBERS:
+                extra = sorted(set(infos) - _MEMBERS)
+                missing = sorted(m.removesuffix(".npy") for m in _MEMBERS - set(infos))
+                raise bad(f"missing {', '.join(missing)}" if missing
+                          else f"unexpected members {', '.join(extra)[:200]}")
+            headers = {name.removesuffix(".npy"): _npy_header(zf, info)
+                       for name, info in infos.items()}
+            _check_sizes(headers, infos, bad)
+            with zf.open(infos["meta.npy"]) as member:
+                meta_arr = np.lib.format.read_array(member, allow_pickle=False)
+            arrays = {}
+            for k in _ARRAYS:
+                with zf.open(infos[f"{k}.npy"]) as member:
+                    arrays[k] = np.lib.format.read_array(member, allow_pickle=False)
     except ReplayFormatError:
         raise
-    except ValueError as exc:
-        if "allow_pickle" in str(exc) or "Object arrays" in str(exc):
-            raise bad("it holds pickled (object) data, which is never loaded") from None
-        raise bad(str(exc)) from None
-    except (OSError, EOFError, zipfile.BadZipFile, KeyError) as exc:
+    except MemoryError:
+        raise bad("too large to read") from None
+    except Exception as exc:  # zlib.error, BadZipFile, a bad npy header, EOF, ...
         raise bad(f"unreadable ({type(exc).__name__}: {exc})") from None
-    if meta_arr.dtype.kind != "U" or meta_arr.shape != ():
+    meta = _parse_meta(meta_arr, path, bad)
+    _check_arrays(arrays, meta, bad)
+    try:
+        rec = Recording(meta, path=path, **arrays)
+        spec = rec.spec
+        if len(meta["robots"]) != 2 * spec.team_size \
+                or [r["id"] for r in meta["robots"]] != list(range(2 * spec.team_size)):
+            raise bad("robot list does not match the team size")
+        if arrays["commands"].shape[1] != 2 * spec.team_size:
+            raise bad(f"the arrays hold {arrays['commands'].shape[1]} robots, the spec "
+                      f"{2 * spec.team_size}")
+        rec.field_spec  # noqa: B018 - validates the stored field definition
+    except ReplayFormatError:
+        raise
+    except (ValueError, KeyError, TypeError) as exc:
+        raise bad(f"bad metadata ({_first_problem(exc)})") from None
+    return rec
+
+
+def _check_sizes(headers: dict[str, tuple[tuple[int, ...], np.dtype]],
+                 infos: dict[str, zipfile.ZipInfo], bad: Callable[[str], Exception]) -> None:
+    meta_shape, meta_dtype = headers["meta"]
+    if meta_dtype.kind != "U" or meta_shape != ():
         raise bad("meta is not a JSON string")
+    if infos["meta.npy"].file_size > MAX_META_BYTES:
+        raise bad(f"meta is larger than {MAX_META_BYTES} bytes")
+    total = sum(infos[f"{k}.npy"].file_size for k in _ARRAYS)
+    if total > MAX_RECORDING_BYTES:
+        raise bad(f"its arrays declare {total} bytes, more than the {MAX_RECORDING_BYTES} "
+                  "a recording may hold")
+    for k, ndim in _ARRAYS.items():
+        shape, dtype = headers[k]
+        want = np.dtype(np.uint8 if k == "hashes" else np.float64)
+        if len(shape) != ndim or dtype != want:
+            raise bad(f"{k} is {dtype} with {len(shape)} dimensions, expected {want} "
+                      f"with {ndim}")
+    ticks = headers["commands"][0][0]
+    robots = headers["commands"][0][1]
+    expected = {"commands": (ticks, robots, 3), "robots": (ticks + 1, robots, 6),
+                "ball": (ticks + 1, 4), "times": (ticks + 1,), "hashes": (ticks + 1, 32)}
+    for k, shape in expected.items():
+        if headers[k][0] != shape:
+            raise bad(f"{k} has shape {headers[k][0]}, expected {shape} for {ticks} ticks "
+                      f"of {robots} robots")
+
+
+def _parse_meta(meta_arr: np.ndarray, path: Path, bad: Callable[[str], Exception]
+                ) -> dict[str, Any]:
     try:
         meta = json.loads(str(meta_arr))
+    except RecursionError:
+        raise bad("meta is nested too deeply") from None
     except ValueError as exc:
         raise bad(f"meta is not valid JSON ({exc})") from None
     if not isinstance(meta, dict):
         raise bad("meta is not a JSON object")
     if meta.get("format") != FORMAT:
-        raise ReplayFormatError(f"{path}: unknown recording format {meta.get('format')!r} "
-                                f"(this soccer_sim reads {FORMAT!r})")
-    for k, ndim in _ARRAYS.items():
-        a = arrays[k]
-        want = np.uint8 if k == "hashes" else np.float64
-        if a.ndim != ndim or a.dtype != want:
-            raise bad(f"{k} is {a.dtype} with {a.ndim} dimensions, "
-                      f"expected {np.dtype(want)} with {ndim}")
-    if arrays["hashes"].shape[1] != 32 or arrays["commands"].shape[2] != 3 \
-            or arrays["robots"].shape[2] != 6 or arrays["ball"].shape[1] != 4:
-        raise bad("arrays have the wrong widths")
+        raise ReplayFormatError(one_line(
+            f"{path}: unknown recording format {str(meta.get('format'))[:80]!r} "
+            f"(this soccer_sim reads {FORMAT!r})"))
     try:
-        rec = Recording(meta, path=path, **arrays)
-        spec = rec.spec
-        robots = meta.get("robots", [])
-        if len(robots) != 2 * spec.team_size \
-                or any(r.get("team") not in ("blue", "yellow") for r in robots):
-            raise bad("robot list does not match the team size and teams")
-        rec.field_spec  # noqa: B018 - validates the stored field definition
-    except ReplayFormatError:
-        raise
-    except (ValueError, KeyError, TypeError) as exc:
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        if isinstance(exc, KeyError):
-            first = f"missing key {exc}"
-        if hasattr(exc, "errors"):  # pydantic: name the key and the problem
-            err = exc.errors()[0]
-            first = f"{'.'.join(str(p) for p in err['loc'])}: {err['msg']}"
-        raise bad(f"bad metadata ({first})") from None
-    return rec
+        _Meta.model_validate(meta)
+    except ValidationError as exc:
+        raise bad(f"bad metadata ({_first_problem(exc)})") from None
+    except RecursionError:
+        raise bad("meta is nested too deeply") from None
+    return meta
+
+
+def _check_arrays(arrays: dict[str, np.ndarray], meta: dict[str, Any],
+                  bad: Callable[[str], Exception]) -> None:
+    if meta.get("ticks") is not None and meta["ticks"] != arrays["commands"].shape[0]:
+        raise bad(f"meta says {meta['ticks']} ticks, the arrays hold "
+                  f"{arrays['commands'].shape[0]}")
+    for k in ("robots", "ball", "times"):
+        values = arrays[k]
+        if not np.isfinite(values).all() or np.abs(values).max(initial=0.0) > MAX_STATE_VALUE:
+            raise bad(f"{k} holds states that are not finite or out of any field's range")
+    if np.any(np.diff(arrays["times"]) <= 0.0):
+        raise bad("times do not increase")
+
+
+def _first_problem(exc: Exception) -> str:
+    if isinstance(exc, ValidationError):  # pydantic: name the key and the problem
+        err = exc.errors(include_url=False)[0]
+        return f"{'.'.join(str(p) for p in err['loc'])}: {err['msg']}"
+    if isinstance(exc, KeyError):
+        return f"missing key {exc}"
+    return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
 
 
 @dataclass
