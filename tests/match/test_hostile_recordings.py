@@ -101,7 +101,7 @@ def test_deeply_nested_meta_is_refused(good: Path, tmp_path: Path) -> None:
     members = _members(good)
     members["meta"] = np.array('{"format": "soccer_sim.replay/1", "x": ' + "[" * 100_000
                                + "]" * 100_000 + "}")
-    with pytest.raises(ReplayFormatError, match="nested too deeply|bad metadata"):
+    with pytest.raises(ReplayFormatError, match=r"nested too deeply|bad metadata"):
         load(_write(tmp_path / "deep.npz", members))
 
 
