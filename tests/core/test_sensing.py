@@ -3,6 +3,7 @@ determinism under the seed, and an exact world underneath."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -64,10 +65,10 @@ def test_a_dropped_frame_repeats_the_last_one(truth: Observation) -> None:
     p = 0.3
     sensor = Sensor(SensingSpec(drop_probability=p), seed=7, robot_id=0)
     seen = [sensor.sense(truth._replace(time=float(k))).time for k in range(10_000)]
-    repeats = sum(1 for a, b in zip(seen, seen[1:], strict=False) if a == b)
+    repeats = sum(1 for a, b in itertools.pairwise(seen) if a == b)
     # a repeat is a drop; the rate within 4 standard errors of p
     assert abs(repeats / 9_999 - p) < 4 * math.sqrt(p * (1 - p) / 9_999)
-    assert all(b >= a for a, b in zip(seen, seen[1:], strict=False))  # never from the future
+    assert all(b >= a for a, b in itertools.pairwise(seen))  # never from the future
 
 
 def test_same_seed_same_noise_and_robots_differ(truth: Observation) -> None:
