@@ -15,13 +15,21 @@ from .style import Style
 from .transform import Transform, field_extent, wall_thickness
 
 if TYPE_CHECKING:
-    from .renderer import Renderer, display_available, render_field_png, render_world_png
+    from .renderer import (
+        Renderer,
+        display_available,
+        display_warning,
+        render_field_png,
+        render_world_png,
+    )
 
-_LAZY = {"Renderer", "display_available", "render_field_png", "render_world_png"}
+_LAZY = {"Renderer", "display_available", "display_warning", "render_field_png",
+         "render_world_png"}
 
 __all__ = [
     "Circle", "Cross", "Hud", "Overlay", "Points", "Polyline", "Rect", "Renderer", "Style",
-    "Text", "Trails", "Transform", "display_available", "field_extent", "render_field_png",
+    "Text", "Trails", "Transform", "display_available", "display_warning", "field_extent",
+    "render_field_png",
     "render_world_png", "wall_thickness",
 ]
 
