@@ -35,6 +35,11 @@ RECT = (0.0, 0.0, 3.0, 4.0)  # a 3-4-5 rectangle: its diagonal is exactly 5
 ])
 def test_label_rectangle_exact(circle: tuple[float, float, float], expected: int) -> None:
     assert label_rectangle(RECT, [circle]) == expected
+    # ... and the same exact cases through the code the controller runs: a grid whose
+    # one cell is RECT (cell_size 5 covers 3 x 4 with one clipped cell).
+    grid = CellGrid.build(RECT, [circle], cell_size=5.0)
+    assert (grid.nx, grid.ny) == (1, 1) and grid.cell_rect(0, 0) == RECT
+    assert grid.labels[0, 0] == expected
 
 
 def test_full_needs_one_disc_union_is_mixed() -> None:
