@@ -328,16 +328,20 @@ def make_controller(name: str | ControllerSpec, **params: Any) -> AnyController:
 
 def check_buildable(spec: ControllerSpec | str, *, key_path: str = "",
                     defaults: dict[str, Any] | None = None) -> ControllerSpec:
-    """Build the controller once and throw it away: every mistake (name, parameters,
-    a failing ``__init__``) becomes a ConfigError before anything runs."""
+    """Build the controller once and throw it away: every mistake in the input (the
+    name, the parameters) becomes a ConfigError before anything runs.
+
+    A controller whose own ``__init__`` raises is not a mistake in the input but a
+    failure of the controller: it is left to the run, which benches its robots with a
+    ``controller_error`` event (or raises it under ``--strict``), as for ``act``.
+    """
     spec = parse_spec(spec, key_path=key_path)
     try:
         build(spec, defaults=defaults)
     except ControllerNameError as exc:
         raise ControllerNameError(exc.message, key_path=key_path, param=exc.param) from None
-    except ControllerCrash as exc:
-        raise ControllerNameError(f"controller {exc.label!r}: {exc.failure.during('__init__')}",
-                                  key_path=key_path) from None
+    except ControllerCrash:
+        pass
     return spec
 
 
