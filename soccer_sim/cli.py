@@ -46,8 +46,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    if not getattr(args, "handler", None):
-        parser.print_help()
+    if not getattr(args, "handler", None):  # no subcommand: a usage error, on stderr
+        parser.print_usage(sys.stderr)
+        print(f"{parser.prog}: error: a command is required (soccer-sim --help lists them)",
+              file=sys.stderr)
         return 2
     try:
         return int(args.handler(args) or 0)

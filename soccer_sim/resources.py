@@ -35,6 +35,8 @@ def resolve(kind: str, name_or_path: str | Path) -> Path:
     hide the bundled field; write ``./arena`` to mean that one.
     """
     text = str(name_or_path)
+    if not text.strip():
+        raise ConfigError(f"the {kind[:-1]} name is empty", key_path=kind[:-1])
     path = Path(text)
     if path.suffix == "" and "/" not in text and os.sep not in text and text not in ("", "."):
         bundled = data_dir(kind) / f"{text}.yaml"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -11,12 +12,14 @@ from ..field import FieldSpec, load_field
 from ..geometry import line_of_sight, wrap_angle
 from ..observation import Command
 from ..world import World
+from .common import check_output, check_seed, write_failed
 
 # Formation as fractions of the half-length (x, from the centre towards the own goal)
 # and of the half-width (y): a goalkeeper and two field players per team.
 _FORMATION = ((0.85, 0.0), (0.45, 0.45), (0.45, -0.45))
 _PURSUIT_GAIN = 6.0  # 1/s, heading feedback of the pursuit law
 _KEEPER_GAIN = 4.0  # 1/s, keeper speed per metre of y error
+_MAX_SECONDS = 600.0  # s: a demo is a picture; trails of ten minutes are plenty
 
 
 def _seconds(text: str) -> float:
@@ -24,8 +27,9 @@ def _seconds(text: str) -> float:
         value = float(text)
     except ValueError:
         value = math.nan
-    if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
+    if not (math.isfinite(value) and 0 <= value <= _MAX_SECONDS):
+        raise argparse.ArgumentTypeError(f"must be a number from 0 to {_MAX_SECONDS:g}, "
+                                         f"got {text!r}")
     return value
 
 
@@ -121,6 +125,8 @@ def run(args: argparse.Namespace) -> int:
     """Simulate, then draw the last frame with the trails of the whole run."""
     from ..render import Hud, Renderer, Trails
 
+    check_seed("seed", args.seed)
+    check_output("png", args.png, ".png")
     field = load_field(args.field)
     world = kickoff(field, args.seed)
     trails = Trails()
@@ -135,7 +141,11 @@ def run(args: argparse.Namespace) -> int:
     hud = Hud([f"{field.name}   t = {world.time:.2f} s   seed {args.seed}   "
                f"blue {blue} : {yellow} yellow"], size=16)
     renderer.draw_world(world, trails=trails, overlays=[hud])
-    out = renderer.save_png(Path(args.png))
+    try:
+        out = renderer.save_png(Path(args.png))
+    except OSError as exc:
+        print(write_failed("the picture", args.png, exc), file=sys.stderr)
+        return 1
     print(f"wrote {out} ({field.name}, {len(world.robot_ids)} robots, {world.time:.2f} s, "
           f"seed {args.seed}, score blue {blue} : {yellow} yellow)")
     return 0

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 from ..field import FieldSpec, load_field
 from ..resources import resolve
+from .common import check_output, write_failed
 
 
 def register(sub: Any) -> None:
@@ -41,11 +43,16 @@ def summary(field: FieldSpec) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Validate, print and optionally render."""
+    check_output("png", args.png, ".png")
     field = load_field(args.field)
     print(summary(field))
     print(f"  file: {resolve('fields', args.field)}")
     if args.png:
         from ..render import render_field_png
-        render_field_png(field, args.png)
+        try:
+            render_field_png(field, args.png)
+        except OSError as exc:
+            print(write_failed("the picture", args.png, exc), file=sys.stderr)
+            return 1
         print(f"wrote {args.png}")
     return 0

@@ -1,0 +1,109 @@
+"""What every subcommand checks the same way: output paths, numeric flags, seeds,
+whether a window can open, and how a failed write is reported.
+
+Each check raises a :class:`~soccer_sim.errors.ConfigError` naming the flag, which
+the CLI prints as one line with exit status 2, before any work starts.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import stat
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from ..errors import ConfigError, one_line
+
+MAX_SEED = 2**63 - 1  # seeds are written to JSON and recordings as 64-bit integers
+
+
+def check_output(flag: str, path: str | None, suffix: str | None = None) -> Path | None:
+    """Fail now, not after the work, when ``--flag path`` cannot be written.
+
+    The parent directory must exist and be writable; an existing target must be a
+    regular file (never a directory, a device, a FIFO or a symlink, which a save
+    would replace); ``suffix`` (``".gif"``) is the name's required ending.
+    """
+    if path is None:
+        return None
+    name = f"--{flag}"
+    if not path.strip():
+        raise ConfigError(f"{name}: the file name is empty")
+    target = Path(path)
+    if suffix is not None and target.suffix.lower() != suffix:
+        raise ConfigError(f"{name} {path}: the file name must end in {suffix}")
+    if target.is_symlink():
+        raise ConfigError(f"{name} {path}: is a symbolic link; name the file itself")
+    if target.exists():
+        mode = target.stat().st_mode
+        if stat.S_ISDIR(mode):
+            raise ConfigError(f"{name} {path}: is a directory")
+        if not stat.S_ISREG(mode):
+            raise ConfigError(f"{name} {path}: exists and is not a regular file")
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise ConfigError(f"{name} {path}: directory {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise ConfigError(f"{name} {path}: directory {str(parent)!r} is not writable")
+    return target
+
+
+def check_number(flag: str, value: float, *, low: float = 0.0, high: float = math.inf,
+                 low_open: bool = True) -> float:
+    """``value`` must be finite and in (low, high] (``low_open``) or [low, high]."""
+    name = f"--{flag}"
+    above = value > low if low_open else value >= low
+    if not (math.isfinite(value) and above and value <= high):
+        lower = f"> {low:g}" if low_open else f">= {low:g}"
+        upper = "" if high == math.inf else f" and <= {high:g}"
+        raise ConfigError(f"{name} must be a finite number {lower}{upper}")
+    return value
+
+
+def check_seed(flag: str, value: int | None) -> int | None:
+    """A seed is 0 … 2⁶³ − 1."""
+    if value is not None and not 0 <= value <= MAX_SEED:
+        raise ConfigError(f"--{flag} must be between 0 and 2**63 - 1")
+    return value
+
+
+def check_count(flag: str, value: int, high: int) -> int:
+    """A count such as ``--runs`` is 1 … ``high``."""
+    if not 1 <= value <= high:
+        raise ConfigError(f"--{flag} must be between 1 and {high}")
+    return value
+
+
+def flag_error(exc: Any, flags: Mapping[str, str]) -> ConfigError:
+    """A pydantic ValidationError of a spec built from flags, said in flags:
+    ``--seed must be greater than or equal to 0``."""
+    err = exc.errors(include_url=False)[0]
+    key = ".".join(str(p) for p in err["loc"])
+    flag = flags.get(key, key)
+    message = str(err["msg"]).removeprefix("Value error, ")
+    message = message.replace("Input should be", "must be")
+    return ConfigError(f"{flag} {message}")
+
+
+def use_window(headless: bool) -> bool:
+    """True when a window should open: not ``--headless`` and a display answers. A
+    display that was named but does not answer is said once, on stderr."""
+    if headless:
+        return False
+    from ..render import display_available, display_warning
+
+    if display_available():
+        return True
+    warning = display_warning()
+    if warning:
+        print(f"soccer-sim: {warning}", file=sys.stderr)
+    return False
+
+
+def write_failed(what: str, path: str | Path, exc: OSError) -> str:
+    """One line for a write that failed after the work (disk full, a read-only mount)."""
+    reason = exc.strerror or type(exc).__name__
+    return one_line(f"soccer-sim: error: could not write {what} {path}: {reason}")
