@@ -44,6 +44,7 @@ from .errors import ConfigError
 from .field import MAX_OBSTACLES, FieldSpec, ObstacleSpec, RobotSpec, load_field
 from .observation import PointTarget
 from .resources import resolve
+from .sensing import SensingSpec, Sensor
 from .world import World
 
 Vec2 = tuple[float, float]
@@ -122,6 +123,8 @@ class DrillSpec(Spec):
     controller_params: dict[str, Any] = Field(default_factory=dict)  # more keyword arguments
     # added to the field's (physical too)
     obstacles: tuple[ObstacleSpec, ...] = Field((), max_length=MAX_OBSTACLES)
+    # what the controller sees: noise, latency, dropped frames (default: exact)
+    sensing: SensingSpec = Field(default_factory=SensingSpec)
 
 
 @dataclass(frozen=True)
@@ -414,14 +417,17 @@ FrameHook = Callable[[World, "PointTarget | None", Trace], None]
 
 def run_drill(drill: Drill, *, seed: int | None = None,
               controller: ControllerSpec | str | None = None,
-              on_tick: FrameHook | None = None, strict: bool = False) -> DrillResult:
+              on_tick: FrameHook | None = None, strict: bool = False,
+              sensing: SensingSpec | None = None) -> DrillResult:
     """Run one episode of ``drill``; ``on_tick`` is called after every control tick.
 
     ``controller`` replaces the drill's own (a name, ``NAME[key=value,...]`` or a
     :class:`ControllerSpec`). A controller that fails (raises in ``__init__``,
     ``reset`` or ``act``, or answers something that is not a finite Command)
     ends the run as a failure whose ``controller_error`` says what and where,
-    as in a match; with ``strict`` the exception is raised instead.
+    as in a match; with ``strict`` the exception is raised instead. ``sensing``
+    replaces the drill's own sensing (what the controller sees; the world and the
+    metrics stay exact).
     """
     spec = drill.spec
     seed = spec.seed if seed is None else seed
@@ -459,6 +465,7 @@ def run_drill(drill: Drill, *, seed: int | None = None,
         b = world.ball_state()
         return None, b.x, b.y, b.vx, b.vy
 
+    sensor = Sensor(spec.sensing if sensing is None else sensing, seed, me)
     dt = world.control_dt
     ticks = round(spec.duration / dt)
     trace = Trace()
@@ -485,7 +492,7 @@ def run_drill(drill: Drill, *, seed: int | None = None,
             break
         if failure is not None:
             break
-        command, failure = guard.ask(ctrl.act, world.observe(me, target=point),
+        command, failure = guard.ask(ctrl.act, sensor.sense(world.observe(me, target=point)),
                                      checked_command)
         if command is None:
             break

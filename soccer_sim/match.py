@@ -51,6 +51,7 @@ from .errors import ConfigError
 from .field import FieldSpec, RobotSpec, load_field
 from .observation import Command, MatchInfo, Observation
 from .referee import DEFENDS_DEFAULT, TEAMS, MatchEvent, Referee, Side
+from .sensing import SensingSpec, Sensors
 from .world import World, WorldState
 
 DEFAULT_DURATION = 60.0  # s of match time; a VSS half is 300 s
@@ -79,6 +80,8 @@ class MatchSpec(Spec):
     control_dt: float = Field(1 / 60, ge=1 / 2000, le=1.0)
     stuck_time: float = Field(10.0, gt=0.0, le=MAX_DURATION)  # s without progress: free ball
     stuck_distance: float = Field(0.05, gt=0.0, le=100.0)  # m, what counts as progress
+    # what the controllers see: noise, latency, dropped frames (default: exact)
+    sensing: SensingSpec = Field(default_factory=SensingSpec)
 
     def load_field(self) -> FieldSpec:
         """The field this match is played on."""
@@ -261,6 +264,8 @@ class Match:
         self.commands: list[Command] = [Command() for _ in world.robot_ids]
         self.listeners: list[Callable[[Match, TickRecord], None]] = []
         self.wall_time = 0.0
+        # Imperfect sensing changes only what controllers are handed (see sensing.py).
+        self.sensors = Sensors(spec.sensing, spec.seed, list(world.robot_ids))
         if not scripted:
             self._build_controllers(controllers or {})
 
@@ -483,7 +488,7 @@ class Match:
     def _ask_controllers(self, given: Mapping[int, Command]) -> None:
         """Every controller's commands for this tick, into :attr:`commands`; a failure
         benches the robots of the controller that failed (see the module docstring)."""
-        observations = self.observations()
+        observations = self.sensors.sense(self.observations())
         ask = self.guard.ask
         for robot_id, ctrl in list(self.robot_controllers.items()):
             if robot_id in given:

@@ -110,3 +110,55 @@ def _robot(r: RobotState, noise: np.ndarray) -> RobotState:
     return RobotState(r.id, r.team, r.x + float(noise[0]), r.y + float(noise[1]),
                       r.theta + float(noise[2]), r.vx + float(noise[3]),
                       r.vy + float(noise[4]), r.omega)
+
+
+# Short names accepted by ``--sensing`` beside the field names.
+SENSING_ALIASES = {"pos": "position_noise", "position": "position_noise",
+                   "heading": "heading_noise", "vel": "velocity_noise",
+                   "velocity": "velocity_noise", "latency": "latency_ticks",
+                   "drop": "drop_probability"}
+
+
+def parse_sensing(text: str, key_path: str = "sensing") -> SensingSpec:
+    """``"pos=0.005,heading=0.02,latency=3,drop=0.1"`` -> a :class:`SensingSpec`.
+
+    Keys are the spec's field names or their short aliases (pos, heading, vel,
+    latency, drop); an empty text is perfect sensing. A bad key or value is a
+    one-line :class:`~soccer_sim.errors.ConfigError` naming ``key_path``.
+    """
+    from pydantic import ValidationError
+
+    from .errors import ConfigError
+
+    values: dict[str, str] = {}
+    for item in (p.strip() for p in text.split(",")):
+        if not item:
+            continue
+        key, eq, value = item.partition("=")
+        key = key.strip()
+        name = SENSING_ALIASES.get(key, key)
+        if not eq or name not in SensingSpec.model_fields:
+            known = ", ".join([*SensingSpec.model_fields, *SENSING_ALIASES])
+            raise ConfigError(f"{item!r}: expected key=value with a key among {known}",
+                              key_path=key_path)
+        values[name] = value.strip()
+    try:
+        return SensingSpec.model_validate(values)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        where = ".".join(str(p) for p in err["loc"])
+        raise ConfigError(f"{where}: {err['msg']}", key_path=key_path) from None
+
+
+class Sensors:
+    """Every robot's :class:`Sensor` in one run, applied to a list of observations."""
+
+    def __init__(self, spec: SensingSpec, seed: int, robot_ids: list[int]) -> None:
+        self.spec = spec
+        self._sensors = {i: Sensor(spec, seed, i) for i in robot_ids}
+
+    def sense(self, truth: list[Observation]) -> list[Observation]:
+        """What each robot's controller sees this tick (``truth`` indexed by robot id)."""
+        if self.spec.perfect:
+            return truth
+        return [self._sensors[i].sense(obs) for i, obs in enumerate(truth)]

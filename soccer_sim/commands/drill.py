@@ -45,6 +45,10 @@ def register(sub: Any) -> None:
                    help="playback speed in the window (default 1: real time)")
     p.add_argument("--strict", action="store_true",
                    help="a failing controller stops the run with its traceback (exit 1)")
+    p.add_argument("--sensing", metavar="K=V,...",
+                   help="imperfect sensing of what the controller sees, e.g. "
+                        "'pos=0.005,heading=0.02,latency=2,drop=0.05' (m, rad, control "
+                        "ticks, probability; see docs/rules.md); replaces the drill's own")
     p.set_defaults(handler=run)
 
 
@@ -295,6 +299,12 @@ def _output_problem(flag: str, path: str | None) -> str | None:
 def run(args: argparse.Namespace) -> int:
     """Run the drill ``--runs`` times; exit 0 (a missed interception is a result, not an error)."""
     drill = load_drill(args.drill)
+    if args.sensing is not None:
+        from dataclasses import replace
+
+        from ..sensing import parse_sensing
+        sensing = parse_sensing(args.sensing, key_path="sensing")
+        drill = replace(drill, spec=drill.spec.model_copy(update={"sensing": sensing}))
     controller: ControllerSpec | None = None
     if args.controller:
         # an unknown name, a bad parameter or a failing __init__ fails before any run

@@ -41,6 +41,10 @@ def register(sub: Any) -> None:
                    help="GIF frame rate (default 15)")
     p.add_argument("--stuck-time", type=float, default=10.0, metavar="S",
                    help="seconds without ball progress before a free ball (default 10)")
+    p.add_argument("--sensing", metavar="K=V,...",
+                   help="imperfect sensing of what controllers see, e.g. "
+                        "'pos=0.005,heading=0.02,latency=2,drop=0.05' (m, rad, control "
+                        "ticks, probability; see docs/rules.md)")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     p.add_argument("--strict", action="store_true",
                    help="a failing controller stops the match with its traceback (exit 1) "
@@ -63,10 +67,14 @@ def _spec(args: argparse.Namespace) -> MatchSpec:
             raise ConfigError(f"--{team} keyboard: use --human {team}:N to drive one robot "
                               "with the keyboard", key_path=team)
         refs[team] = ref
+    extra: dict[str, Any] = {}
+    if args.sensing is not None:
+        from ..sensing import parse_sensing
+        extra["sensing"] = parse_sensing(args.sensing, key_path="sensing")
     try:
         spec = MatchSpec(field=args.field, team_size=args.team_size, blue=refs["blue"],
                          yellow=refs["yellow"], duration=args.duration, seed=args.seed,
-                         stuck_time=args.stuck_time)
+                         stuck_time=args.stuck_time, **extra)
     except ValidationError as exc:
         err = exc.errors()[0]
         key = ".".join(str(p) for p in err["loc"])
