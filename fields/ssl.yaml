@@ -23,3 +23,18 @@ robot:
   max_angular_accel: 40.0
   wheel_grip: 0.8
   kicker: {max_speed: 6.5, reach: 0.02}
+# The RoboCup SSL rules, simplified (see docs/rules.md): the ball out of play gives
+# goal kicks, corner and touch-line free kicks; robots keep 0.5 m from a restart.
+rules:
+  halves: {count: 1, swap_sides: true}
+  restarts:
+    free_ball: {enabled: true}
+    ball_out: true
+    distance: 0.5            # m, opponents from the ball at a restart
+    margin: 0.2              # m, a ball that went out is put back this far inside
+  fouls:
+    defenders_in_area: {enabled: true, max_defenders: 1, time: 2.0}
+    pushing_goalkeeper: {enabled: true, time: 0.5, speed: 0.05}
+    robot_in_goal: {enabled: true, time: 0.5}
+    holding: {enabled: true, time: 10.0, gap: 0.01}
+    restart_distance: {enabled: true, distance: 0.5, time: 0.5}

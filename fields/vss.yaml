@@ -23,3 +23,16 @@ robot:
   max_accel: 6.0
   max_angular_accel: 150.0
   wheel_grip: 1.0
+# The IEEE VSS rules, simplified (see docs/rules.md): one 60 s "half" by default (a
+# match's --duration), the stuck-ball free ball, and four fouls.
+rules:
+  halves: {count: 1, swap_sides: true}
+  restarts:
+    free_ball: {enabled: true}
+    ball_out: false          # the field is walled: the ball never leaves it
+    distance: 0.21           # m, opponents from the ball at a free or penalty kick
+  fouls:
+    defenders_in_area: {enabled: true, max_defenders: 1, time: 2.0}
+    pushing_goalkeeper: {enabled: true, time: 0.5, speed: 0.05}
+    robot_in_goal: {enabled: true, time: 0.5}
+    holding: {enabled: true, time: 10.0, gap: 0.01}

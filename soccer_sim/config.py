@@ -191,7 +191,9 @@ def _short(value: Any, limit: int = 60) -> str:
 def _dotted(path: KeyPath) -> str:
     text = ""
     for part in path:
-        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+        # A key holding whitespace is escaped so the key path stays one word of the line.
+        name = str(part).replace(" ", "\\x20")
+        text += f"[{part}]" if isinstance(part, int) else (f".{name}" if text else name)
     return text
 
 

@@ -16,6 +16,7 @@ from pydantic import Field, model_validator
 
 from .config import Spec, SpecValueError, load_spec
 from .resources import resolve
+from .rules import RulesSpec
 
 Vec2 = tuple[float, float]
 # A position: bounded so that every coordinate stays far from float overflow.
@@ -154,6 +155,9 @@ class FieldSpec(Spec):
     robot: RobotSpec
     obstacles: tuple[ObstacleSpec, ...] = Field((), max_length=MAX_OBSTACLES)
     markings: MarkingsSpec = MarkingsSpec()
+    # how matches on this field are refereed (see docs/rules.md); default: kickoffs,
+    # goals and stuck-ball free balls only
+    rules: RulesSpec = RulesSpec()
 
     @model_validator(mode="after")
     def _check_geometry(self) -> FieldSpec:
@@ -190,6 +194,9 @@ class FieldSpec(Spec):
         area = self.markings.goal_area
         if area is not None and (area[0] > self.length / 2 or area[1] > self.width):
             raise SpecValueError(("markings", "goal_area"), "is larger than the field")
+        problem = rules_problem(self, self.rules)
+        if problem is not None:
+            raise SpecValueError(("rules", *problem[0]), problem[1])
         return self
 
     @cached_property
@@ -213,6 +220,21 @@ class FieldSpec(Spec):
         x = x0 if side == "left" else x1
         half = self.goal.width / 2
         return (x, cy - half), (x, cy + half)
+
+
+def rules_problem(field: FieldSpec, rules: RulesSpec) -> tuple[tuple[str, ...], str] | None:
+    """Why ``rules`` cannot be played on ``field`` (key path inside the rules, message),
+    or None."""
+    if rules.restarts.ball_out and field.corner_cut > 0:
+        return (("restarts", "ball_out"), "needs a field without closed corners "
+                "(corner_cut: 0): the ball cannot leave a field walled at its corners")
+    mark = rules.restarts.penalty_mark
+    if mark is not None and mark >= field.length / 2:
+        return (("restarts", "penalty_mark"), f"must be less than half the field's length "
+                f"({field.length / 2:g} m)")
+    if rules.restarts.margin * 2 >= min(field.length, field.width):
+        return (("restarts", "margin"), "is too large for the field")
+    return None
 
 
 def load_field(name_or_path: str | Path) -> FieldSpec:

@@ -48,9 +48,10 @@ from .control import (
     kind_of,
 )
 from .errors import ConfigError
-from .field import FieldSpec, RobotSpec, load_field
+from .field import FieldSpec, RobotSpec, load_field, rules_problem
 from .observation import Command, MatchInfo, Observation
 from .referee import DEFENDS_DEFAULT, TEAMS, MatchEvent, Referee, Side
+from .rules import RulesSpec
 from .sensing import SensingSpec, Sensors
 from .world import World, WorldState
 
@@ -82,10 +83,16 @@ class MatchSpec(Spec):
     stuck_distance: float = Field(0.05, gt=0.0, le=100.0)  # m, what counts as progress
     # what the controllers see: noise, latency, dropped frames (default: exact)
     sensing: SensingSpec = Field(default_factory=SensingSpec)
+    # the match's rules instead of its field's ``rules`` section (see docs/rules.md)
+    rules: RulesSpec | None = None
 
     def load_field(self) -> FieldSpec:
         """The field this match is played on."""
         return load_field(self.field)
+
+    def rules_for(self, field_spec: FieldSpec) -> RulesSpec:
+        """The rules this match is played by on ``field_spec``: its own, or the field's."""
+        return self.rules if self.rules is not None else field_spec.rules
 
     def controller(self, team: str) -> ControllerSpec:
         """The controller spec of a team."""
@@ -155,9 +162,22 @@ class MatchResult:
                              f"{e.score[0]}-{e.score[1]}")
             elif e.kind == "free_ball" and e.position:
                 lines.append(f"  {e.time:7.2f} s  free ball at "
-                             f"({e.position[0]:.2f}, {e.position[1]:.2f})")
+                             f"({e.position[0]:.2f}, {e.position[1]:.2f})"
+                             + (f"  ({e.reason.replace('_', ' ')})" if e.reason else ""))
             elif e.kind == "kickoff":
-                lines.append(f"  {e.time:7.2f} s  kickoff {e.team}")
+                lines.append(f"  {e.time:7.2f} s  kickoff {e.team}"
+                             + (f"  ({e.reason.replace('_', ' ')})" if e.reason else ""))
+            elif e.kind in ("free_kick", "goal_kick", "penalty_kick") and e.position:
+                lines.append(f"  {e.time:7.2f} s  {e.kind.replace('_', ' ')} {e.team:<6} at "
+                             f"({e.position[0]:.2f}, {e.position[1]:.2f})"
+                             + (f"  ({e.reason.replace('_', ' ')})" if e.reason else ""))
+            elif e.kind in ("foul", "ball_out"):
+                who = f"robot {e.robot} ({e.team})" if e.robot is not None else "-"
+                lines.append(f"  {e.time:7.2f} s  {e.kind.replace('_', ' ')}: "
+                             f"{(e.reason or '').replace('_', ' ')}, {who}: {e.detail}")
+            elif e.kind == "half_time" and e.score:
+                lines.append(f"  {e.time:7.2f} s  half time  {e.score[0]}-{e.score[1]}  "
+                             f"({e.detail})")
             elif e.kind == "end":
                 lines.append(f"  {e.time:7.2f} s  end")
             elif e.kind == "controller_error":
@@ -234,9 +254,14 @@ class Match:
             for k, robot_id in enumerate(self.teams[team]):
                 world.place_robot(robot_id, (-1.0 + 0.2 * k, 5.0 + robot_id, 0.0))
         self.events: list[MatchEvent] = []  # the one log: referee calls and controller errors
+        rules = spec.rules_for(self.field)
+        if spec.rules is not None:
+            problem = rules_problem(self.field, rules)
+            if problem is not None:
+                raise ConfigError(problem[1], key_path=".".join(("rules", *problem[0])))
         self.referee = Referee(world, self.teams, DEFENDS, duration=spec.duration,
                                stuck_time=spec.stuck_time, stuck_distance=spec.stuck_distance,
-                               events=self.events)
+                               events=self.events, rules=rules)
         # The coin toss for the first kickoff comes from the seeded world rng.
         first = TEAMS[int(world.rng.integers(0, 2))]
         try:
@@ -428,18 +453,19 @@ class Match:
         """Each robot's :class:`MatchInfo` now (rebuilt only when the referee's state
         changes)."""
         ref = self.referee
-        key = (ref.score["blue"], ref.score["yellow"], ref.phase, ref.last_restart)
+        key = (ref.score["blue"], ref.score["yellow"], ref.phase, ref.last_restart,
+               ref.last_call, ref.half)
         if key != self._info_key:
             infos = []
             for robot_id in self.world.robot_ids:
                 team = self.team_of[robot_id]
                 other = "yellow" if team == "blue" else "blue"
-                defend = DEFENDS[team]
+                defend = ref.defends[team]  # teams may change ends at half time
                 infos.append(MatchInfo(
                     team, self.teams[team].index(robot_id), tuple(self.teams[team]),
                     "right" if defend == "left" else "left", defend,
                     (ref.score[team], ref.score[other]), ref.phase, ref.last_restart,
-                    self.spec.duration))
+                    ref.duration, ref.half, ref.last_call))
             self._infos = infos
             self._info_key = key
         return self._infos

@@ -89,10 +89,22 @@ class PointTarget(NamedTuple):
 class Restart(NamedTuple):
     """A restart the referee called: the ball and robots were placed anew."""
 
-    kind: str  # "kickoff" or "free_ball"
+    # "kickoff", "free_ball", "free_kick", "goal_kick" or "penalty_kick"
+    kind: str
     time: float  # s, match time of the restart
     position: tuple[float, float]  # m, where the ball was put
-    team: str | None = None  # kickoff: the team that kicks off
+    team: str | None = None  # the team that kicks (none for a free ball)
+    reason: str | None = None  # why: "goal", "stuck", "half_time", a foul's name, "ball_out"
+
+
+class Call(NamedTuple):
+    """A foul or other call of the referee (see docs/rules.md for the reasons)."""
+
+    kind: str  # "foul" or "ball_out"
+    time: float  # s, match time of the call
+    reason: str  # e.g. "defenders_in_area", "pushing_goalkeeper", "goal_line"
+    team: str | None = None  # foul: the offending team; ball_out: the last to touch it
+    robot: int | None = None  # the robot involved (world id)
 
 
 class MatchInfo(NamedTuple):
@@ -108,6 +120,8 @@ class MatchInfo(NamedTuple):
     phase: str  # the referee's phase: "kickoff", "free_ball" (until the ball moves), "play", "end"
     last_restart: Restart | None  # the latest kickoff or free ball
     duration: float  # s, the match's length
+    half: int = 1  # the half being played, from 1
+    last_call: Call | None = None  # the latest foul or ball-out call
 
 
 class Observation(NamedTuple):

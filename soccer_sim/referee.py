@@ -19,6 +19,12 @@ Rules (after the IEEE VSS rules, simplified):
   the nearest robot of each team 0.2 m (for VSS) from it on its own side, and
   any other robot too close to it is moved clear.
 - End: the match ends when the clock reaches its duration.
+
+The configurable rules (:class:`~soccer_sim.rules.RulesSpec`: halves, ball out of
+play, goal/free/penalty kicks, fouls) are listed with where they depart from the
+official VSS and SSL rules in ``docs/rules.md``. Each call is a ``foul`` or
+``ball_out`` event naming the reason and the robot involved, followed by the
+restart it gives.
 """
 
 from __future__ import annotations
@@ -29,7 +35,8 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 from .field import FieldSpec
-from .observation import Restart
+from .observation import Call, Restart
+from .rules import RulesSpec, footprint_x, goal_area_box, in_box
 from .world import Event, Pose, World
 
 Side = Literal["left", "right"]
@@ -54,13 +61,19 @@ class MatchEvent:
     """Something the referee decided, with the match time it happened."""
 
     time: float  # s
-    kind: str  # "kickoff", "goal", "free_ball", "end" or "controller_error"
-    team: str | None = None  # goal: the scoring team; kickoff: the kicking team
+    # "kickoff", "goal", "free_ball", "free_kick", "goal_kick", "penalty_kick", "foul",
+    # "ball_out", "half_time", "end" or "controller_error"
+    kind: str
+    # goal: the scoring team; a restart: the kicking team; foul: the offending team;
+    # ball_out: the team that touched the ball last
+    team: str | None = None
     side: Side | None = None  # goal: the goal the ball went into
     score: tuple[int, int] | None = None  # goal, end: (blue, yellow) after it
-    position: tuple[float, float] | None = None  # free ball: the spot (m)
-    robot: int | None = None  # controller_error: the robot whose controller failed
-    detail: str | None = None  # controller_error: what went wrong
+    position: tuple[float, float] | None = None  # a restart: the ball's spot (m)
+    # controller_error: the robot whose controller failed; foul, ball_out: the robot
+    robot: int | None = None
+    detail: str | None = None  # controller_error, foul: what went wrong, in words
+    reason: str | None = None  # foul, ball_out, restart: why (see docs/rules.md)
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict without the empty fields."""
@@ -77,6 +90,8 @@ class MatchEvent:
             out["robot"] = self.robot
         if self.detail is not None:
             out["detail"] = self.detail
+        if self.reason is not None:
+            out["reason"] = self.reason
         return out
 
 
@@ -244,50 +259,82 @@ def free_ball_spot(field: FieldSpec, ball: tuple[float, float]) -> tuple[float, 
     return (cx + sx * field.length / 4, cy + sy * field.width * 0.3)
 
 
+_RESTART_KINDS = ("kickoff", "free_ball", "free_kick", "goal_kick", "penalty_kick")
+
+
+def _other(team: str) -> str:
+    return "yellow" if team == "blue" else "blue"
+
+
 class Referee:
     """Applies the rules to a :class:`World` after each control tick.
 
     ``teams`` maps team name to its robot ids in team order (index 0 is the
     striker/kicker, index 1 the goalkeeper); ``defends`` maps team name to the
-    goal it defends. ``events`` is the match's one event log: the referee
-    appends its calls to it (a new list if not given).
+    goal it defends (teams change ends at half time when the rules say so).
+    ``events`` is the match's one event log: the referee appends its calls to it
+    (a new list if not given). ``rules`` are the match's rules (default: today's
+    kickoffs, goals and stuck-ball free balls, nothing else).
 
-    :attr:`phase` is ``"kickoff"`` or ``"free_ball"`` from that restart until
+    :attr:`phase` is the latest restart's kind (``"kickoff"``, ``"free_ball"``,
+    ``"free_kick"``, ``"goal_kick"``, ``"penalty_kick"``) from that restart until
     the ball has moved ``stuck_distance`` from its spot, then ``"play"``, and
     ``"end"`` once the clock has run out; :attr:`last_restart` is the latest
-    restart. Controllers see both in ``observation.match``.
+    restart and :attr:`last_call` the latest foul or ball-out call. Controllers
+    see them in ``observation.match``.
     """
 
     def __init__(self, world: World, teams: Mapping[str, Sequence[int]],
                  defends: Mapping[str, Side], *, duration: float, stuck_time: float = 10.0,
-                 stuck_distance: float = 0.05, events: list[MatchEvent] | None = None) -> None:
+                 stuck_distance: float = 0.05, events: list[MatchEvent] | None = None,
+                 rules: RulesSpec | None = None) -> None:
         if world.field.goal is None:
             raise ValueError(f"field {world.field.name!r} has no goals: no match possible")
         self.world = world
         self.field = world.field
+        self.rules = rules if rules is not None else RulesSpec()
         self.teams = {team: list(ids) for team, ids in teams.items()}
         self.team_of = {i: team for team, ids in self.teams.items() for i in ids}
-        self.defends = dict(defends)
-        self.scorer_of: dict[Side, str] = {side: next(t for t in TEAMS if defends[t] != side)
-                                           for side in ("left", "right")}
-        self.duration = duration  # s
+        self.defends: dict[str, Side] = dict(defends)
+        self.scorer_of: dict[Side, str] = {}
+        self._sides_changed()
+        halves = self.rules.halves
+        # s: a half's length, and the match's (count × length when the rules set it)
+        self.half_length = halves.length if halves.length is not None else duration / halves.count
+        self.duration = halves.count * halves.length if halves.length is not None else duration
+        self.half = 1
         self.stuck_time = stuck_time  # s
         self.stuck_distance = stuck_distance  # m
         self.score = {"blue": 0, "yellow": 0}
         self.events: list[MatchEvent] = [] if events is None else events
         self.finished = False
-        self.restarts = 0  # kickoffs and free balls so far
+        self.restarts = 0  # restarts of any kind so far
         self.phase = "play"
         self.last_restart: Restart | None = None
+        self.last_call: Call | None = None
+        self.last_touch: int | None = None  # robot id that touched the ball last
+        self._first_kickoff: str | None = None
         self._anchor = (0.0, 0.0)
         self._anchor_time = 0.0
+        self._since: dict[tuple[Any, ...], float] = {}  # condition -> time it began
+        self._prev_ball: tuple[float, float, float, float] | None = None
+        fouls = self.rules.fouls
+        self._judging = (self.rules.restarts.ball_out or fouls.defenders_in_area.enabled
+                         or fouls.pushing_goalkeeper.enabled or fouls.robot_in_goal.enabled
+                         or fouls.holding.enabled or fouls.restart_distance.enabled)
+
+    def _sides_changed(self) -> None:
+        self.scorer_of = {side: next(t for t in TEAMS if self.defends[t] != side)
+                          for side in ("left", "right")}
 
     # ---------------------------------------------------------------- restarts
     def _score_tuple(self) -> tuple[int, int]:
         return (self.score["blue"], self.score["yellow"])
 
-    def kickoff(self, team: str) -> None:
+    def kickoff(self, team: str, reason: str | None = None) -> None:
         """Put every robot in kickoff formation and the ball on the centre spot."""
+        if self._first_kickoff is None:
+            self._first_kickoff = team
         world = self.world
         size = max(len(ids) for ids in self.teams.values())
         poses = kickoff_positions(self.field, size, self.defends, team)
@@ -307,19 +354,20 @@ class Referee:
                                               self.defends, team):
                         x, y, theta = cand
                 placed[robot_id] = (x, y, theta)
-        self._restart(placed, ball, MatchEvent(world.time, "kickoff", team=team))
+        self._restart(placed, ball, MatchEvent(world.time, "kickoff", team=team,
+                                               reason=reason))
 
-    def free_ball(self) -> None:
-        """Restart from the free-ball spot of the ball's quarter."""
+    def free_ball(self, spot: tuple[float, float] | None = None,
+                  reason: str | None = None) -> None:
+        """Restart from ``spot`` (default: the free-ball mark of the ball's quarter)."""
         world = self.world
         f = self.field
         bx, by = world.ball_state().position
-        spot = free_ball_spot(f, (bx, by))
+        spot = free_ball_spot(f, (bx, by)) if spot is None else spot
         r = f.robot.radius
         gap = 2.5 * f.robot.size + f.ball.radius  # 0.21 m on VSS, as its rules
         ball_gap = r + f.ball.radius + 0.005
-        current = {i: (s.x, s.y, s.theta) for i in world.robot_ids
-                   for s in (world.robot_state(i),)}
+        current = self._poses()
         new: dict[int, Pose] = {}
         # One robot per team (the nearest, not the goalkeeper when there is another)
         # faces the ball from its own side.
@@ -329,23 +377,113 @@ class Referee:
                                                             current[i][1] - spot[1]), i))
             own = -1.0 if self.defends[team] == "left" else 1.0
             x, y = spot[0] + own * gap, spot[1]
+            if not in_play_area(f, x, y, r + 0.002):
+                x, y = _free_spot(f, (x, y), [p[:2] for p in new.values()], spot, gap)
             new[near] = (x, y, 0.0 if own < 0 else math.pi)
         placed = [(p[0], p[1]) for p in new.values()]
+        self._clear(new, placed, current, spot, lambda i: gap, ball_gap)
+        self._restart(new, spot, MatchEvent(world.time, "free_ball", position=spot,
+                                            reason=reason))
+
+    def _poses(self) -> dict[int, Pose]:
+        world = self.world
+        return {i: (s.x, s.y, s.theta) for i in world.robot_ids
+                for s in (world.robot_state(i),)}
+
+    def _clear(self, new: dict[int, Pose], placed: list[tuple[float, float]],
+               current: Mapping[int, Pose], spot: tuple[float, float],
+               need_of: Any, ball_gap: float,
+               band: Mapping[int, tuple[float, float]] | None = None) -> None:
+        """Keep every robot not in ``new`` where it is, unless it is closer to ``spot``
+        than ``need_of(id)``, overlaps a placed robot, is off the field or outside its
+        x ``band``: then move it straight away from the spot to the nearest legal point."""
+        f = self.field
+        r = f.robot.radius
         for i in sorted(current):
             if i in new:
                 continue
             x, y, theta = current[i]
-            too_close = math.hypot(x - spot[0], y - spot[1]) < gap
+            need = max(need_of(i), ball_gap)
+            half = band.get(i) if band else None
+            too_close = math.hypot(x - spot[0], y - spot[1]) < need
             overlaps = any(math.hypot(x - px, y - py) < clearance(f) for px, py in placed)
-            if too_close or overlaps or not in_play_area(f, x, y, r):
-                # Move it straight away from the spot until it is clear.
+            outside = half is not None and not half[0] <= x <= half[1]
+            if too_close or overlaps or outside or not in_play_area(f, x, y, r):
                 dx, dy = x - spot[0], y - spot[1]
                 d = math.hypot(dx, dy) or 1.0
-                want = (spot[0] + dx / d * (gap + r), spot[1] + dy / d * (gap + r))
-                x, y = _free_spot(f, want, placed, spot, max(ball_gap, gap))
+                want = (spot[0] + dx / d * (need + r), spot[1] + dy / d * (need + r))
+                x, y = _free_spot(f, want, placed, spot, need, half)
             new[i] = (x, y, theta)
             placed.append((x, y))
-        self._restart(new, spot, MatchEvent(world.time, "free_ball", position=spot))
+
+    def _ball_spot(self, spot: tuple[float, float]) -> tuple[float, float]:
+        """``spot`` moved toward the centre until a robot fits around the ball."""
+        f = self.field
+        cx, cy = f.center
+        room = f.ball.radius + 2 * f.robot.radius + 0.01
+        x, y = spot
+        for _ in range(400):
+            if in_play_area(f, x, y, room):
+                break
+            x, y = x + (cx - x) * 0.02, y + (cy - y) * 0.02
+        return (x, y)
+
+    def set_piece(self, kind: str, team: str, spot: tuple[float, float],
+                  reason: str | None = None) -> None:
+        """A free, goal or penalty kick (``kind``) for ``team`` from ``spot``.
+
+        The kicker (the team's striker for a penalty, else its nearest robot but the
+        goalkeeper) stands behind the ball facing the goal it attacks; every robot
+        of the other team is at least ``restarts.distance`` from the ball. At a
+        penalty the defending goalkeeper stands on its goal line and every other
+        robot at least that far from the ball on the far side of it from the goal.
+        """
+        world = self.world
+        f = self.field
+        r, br = f.robot.radius, f.ball.radius
+        spot = self._ball_spot(spot)
+        current = self._poses()
+        ids = self.teams[team]
+        keeper = min(self.rules.goalkeeper, len(ids) - 1)
+        if kind == "penalty_kick":
+            kicker = ids[0]
+        else:
+            field_ids = [i for k, i in enumerate(ids) if k != keeper] or list(ids)
+            kicker = min(field_ids, key=lambda i: (math.hypot(current[i][0] - spot[0],
+                                                              current[i][1] - spot[1]), i))
+        x0, _, x1, _ = f.bounds
+        cy = f.center[1]
+        attack = "right" if self.defends[team] == "left" else "left"
+        gx = x1 if attack == "right" else x0
+        dx, dy = gx - spot[0], cy - spot[1]
+        d = math.hypot(dx, dy) or 1.0
+        ux, uy = dx / d, dy / d
+        back = r + br + 0.01
+        kx, ky = spot[0] - ux * back, spot[1] - uy * back
+        ball_gap = r + br + 0.005
+        if not in_play_area(f, kx, ky, r + 0.002):
+            kx, ky = _free_spot(f, (kx, ky), [], spot, ball_gap)
+        new: dict[int, Pose] = {kicker: (kx, ky, math.atan2(uy, ux))}
+        placed = [(kx, ky)]
+        distance = self.rules.restarts.distance
+        band: dict[int, tuple[float, float]] = {}
+        if kind == "penalty_kick":
+            other = _other(team)
+            oids = self.teams[other]
+            gk = oids[min(self.rules.goalkeeper, len(oids) - 1)]
+            inward = 1.0 if attack == "left" else -1.0
+            gxk = gx + inward * (r + 0.005)  # on its line, wholly in the field
+            new[gk] = (gxk, cy, math.pi / 2)
+            placed.append((gxk, cy))
+            # Everyone else behind the mark, away from the goal.
+            far = (spot[0] + inward * (distance + r), x1 if inward > 0 else x0)
+            lo, hi = min(far), max(far)
+            band = {i: (lo, hi) for i in current if i not in new}
+        self._clear(new, placed, current, spot,
+                    lambda i: distance if (self.team_of[i] != team or kind == "penalty_kick")
+                    else 0.0, ball_gap, band)
+        self._restart(new, spot, MatchEvent(world.time, kind, team=team, position=spot,
+                                            reason=reason))
 
     def _restart(self, poses: dict[int, Pose], ball: tuple[float, float],
                  event: MatchEvent) -> None:
@@ -354,15 +492,303 @@ class Referee:
             self.world.place_robot(robot_id, poses[robot_id])
         self.world.place_ball(ball)
         self._reset_stuck(ball)
+        self._since.clear()
+        self._prev_ball = None
         self.restarts += 1
         self.phase = event.kind
         self.last_restart = Restart(event.kind, event.time, (float(ball[0]), float(ball[1])),
-                                    event.team)
+                                    event.team, event.reason)
         self.events.append(event)
 
     def _reset_stuck(self, ball: tuple[float, float]) -> None:
         self._anchor = ball
         self._anchor_time = self.world.time
+
+    # ------------------------------------------------------------------- calls
+    def _call(self, kind: str, reason: str, team: str | None, robot: int | None,
+              detail: str) -> None:
+        t = self.world.time
+        self.events.append(MatchEvent(t, kind, team=team, robot=robot, detail=detail,
+                                      reason=reason))
+        self.last_call = Call(kind, t, reason, team, robot)
+
+    def _held(self, key: tuple[Any, ...], now: bool, limit: float) -> bool:
+        """True once condition ``key`` has held for ``limit`` seconds (it must hold now)."""
+        if not now:
+            self._since.pop(key, None)
+            return False
+        start = self._since.setdefault(key, self.world.time)
+        return self.world.time - start >= limit - 1e-9
+
+    def _goal_kick_spot(self, side: Side, toward_y: float) -> tuple[float, float]:
+        """Where a goal kick (or a free kick for the defenders near their goal) is taken:
+        the front corner of the goal area on the ball's side."""
+        f = self.field
+        depth, width = self._area()
+        x0, _, x1, _ = f.bounds
+        cy = f.center[1]
+        x = x0 + depth if side == "left" else x1 - depth
+        y = cy + (width / 2 if toward_y >= cy else -width / 2)
+        return (x, y)
+
+    def _area(self) -> tuple[float, float]:
+        """(depth, width) of the goal area, or a stand-in when the field draws none."""
+        f = self.field
+        area = f.markings.goal_area
+        if area is not None:
+            return area
+        assert f.goal is not None
+        return (min(f.length / 10, f.length / 2), min(f.goal.width * 1.5, f.width))
+
+    def penalty_spot(self, side: Side) -> tuple[float, float]:
+        """The penalty mark in front of the goal on ``side`` (m)."""
+        f = self.field
+        mark = self.rules.restarts.penalty_mark
+        if mark is None:
+            mark = 2.5 * self._area()[0]
+        mark = min(mark, f.length / 2 - f.robot.size)
+        x0, _, x1, _ = f.bounds
+        return (x0 + mark if side == "left" else x1 - mark, f.center[1])
+
+    def _judge(self, world_events: Sequence[Event]) -> bool:
+        """Apply the configured rules; True when one of them restarted play."""
+        f = self.field
+        world = self.world
+        rules = self.rules
+        fouls = rules.fouls
+        robots = [world.robot_state(i) for i in world.robot_ids]
+        ball = world.ball_state()
+        r, br = f.robot.radius, f.ball.radius
+        touch = r + br + 0.005
+        for e in world_events:
+            if e.kind == "kick" and e.robot is not None:
+                self.last_touch = e.robot
+        near = [(math.hypot(s.x - ball.x, s.y - ball.y), s.id) for s in robots]
+        touching = sorted(i for d, i in near if d <= touch)
+        if touching:
+            self.last_touch = min((d, i) for d, i in near)[1]
+        prev, self._prev_ball = self._prev_ball, (ball.x, ball.y, ball.vx, ball.vy)
+        if rules.restarts.ball_out and self._ball_out(ball, prev):
+            return True
+        if fouls.robot_in_goal.enabled and self._robot_in_goal(robots):
+            return True
+        if fouls.defenders_in_area.enabled and self._defenders_in_area(robots):
+            return True
+        if fouls.pushing_goalkeeper.enabled and self._pushing(robots):
+            return True
+        if fouls.restart_distance.enabled and self._restart_distance(robots):
+            return True
+        return bool(fouls.holding.enabled and self._holding(ball, touching))
+
+    def _ball_out(self, ball: Any, prev: tuple[float, float, float, float] | None) -> bool:
+        """The ball went over a goal line (outside the goal) or a touch line: it touched
+        that wall now or bounced off it during the tick."""
+        f = self.field
+        assert f.goal is not None
+        x0, y0, x1, y1 = f.bounds
+        cy = f.center[1]
+        br = f.ball.radius
+        dt = self.world.control_dt
+        pvx, pvy = (prev[2], prev[3]) if prev is not None else (ball.vx, ball.vy)
+
+        def hit(gap: float, v_before: float, v_now: float, toward: float) -> bool:
+            # touching, or it came toward the wall, is near and now moves away
+            if gap <= 0.003:
+                return True
+            bounced = v_before * toward > 0 and v_now * toward <= 0
+            return bounced and gap <= abs(v_now) * dt + abs(v_before) * dt + 0.003
+
+        outside_mouth = abs(ball.y - cy) > f.goal.width / 2
+        for side, gap, toward in (("left", ball.x - br - x0, -1.0),
+                                  ("right", x1 - ball.x - br, 1.0)):
+            if outside_mouth and hit(gap, pvx, ball.vx, toward):
+                self._out_over_goal_line(side, ball)  # type: ignore[arg-type]
+                return True
+        for gap, toward in ((ball.y - br - y0, -1.0), (y1 - ball.y - br, 1.0)):
+            if hit(gap, pvy, ball.vy, toward):
+                self._out_over_touch_line(ball, toward)
+                return True
+        return False
+
+    def _last_team(self) -> str | None:
+        return self.team_of.get(self.last_touch) if self.last_touch is not None else None
+
+    def _out_over_goal_line(self, side: Side, ball: Any) -> None:
+        defending = next(t for t in TEAMS if self.defends[t] == side)
+        last = self._last_team()
+        self._call("ball_out", "goal_line", last, self.last_touch,
+                   f"ball over the {side} goal line, last touched by "
+                   f"{'robot ' + str(self.last_touch) if last else 'nobody'}")
+        if last == defending:
+            # A corner: a free kick for the attackers from the corner on the ball's side.
+            f = self.field
+            x0, y0, x1, y1 = f.bounds
+            m = self.rules.restarts.margin
+            x = x0 + m if side == "left" else x1 - m
+            y = y0 + m if ball.y < f.center[1] else y1 - m
+            self.set_piece("free_kick", _other(defending), (x, y), "ball_out")
+        else:
+            self.set_piece("goal_kick", defending, self._goal_kick_spot(side, ball.y),
+                           "ball_out")
+
+    def _out_over_touch_line(self, ball: Any, toward: float) -> None:
+        f = self.field
+        x0, y0, x1, y1 = f.bounds
+        m = self.rules.restarts.margin
+        last = self._last_team()
+        self._call("ball_out", "touch_line", last, self.last_touch,
+                   f"ball over the {'lower' if toward < 0 else 'upper'} touch line, last "
+                   f"touched by {'robot ' + str(self.last_touch) if last else 'nobody'}")
+        spot = (min(max(ball.x, x0 + m), x1 - m), y0 + m if toward < 0 else y1 - m)
+        if last is None:
+            self.free_ball(spot, "ball_out")
+        else:
+            self.set_piece("free_kick", _other(last), spot, "ball_out")
+
+    def _robot_in_goal(self, robots: Sequence[Any]) -> bool:
+        f = self.field
+        x0, _, x1, _ = f.bounds
+        limit = self.rules.fouls.robot_in_goal.time
+        spec = f.robot
+        for s in robots:
+            lo, hi = footprint_x(spec.shape, spec.size, s.x, s.theta)
+            side: Side | None = "left" if hi < x0 else "right" if lo > x1 else None
+            if not self._held(("in_goal", s.id), side is not None, limit) or side is None:
+                continue
+            team = self.team_of[s.id]
+            own = self.defends[team] == side
+            self._call("foul", "robot_in_goal", team, s.id,
+                       f"robot {s.id} ({team}) wholly inside the {side} goal")
+            if own:
+                self.set_piece("penalty_kick", _other(team), self.penalty_spot(side),
+                               "robot_in_goal")
+            else:
+                self.set_piece("goal_kick", _other(team), self._goal_kick_spot(side, s.y),
+                               "robot_in_goal")
+            return True
+        return False
+
+    def _area_box(self, side: Side) -> tuple[float, float, float, float]:
+        return goal_area_box(self.field.bounds, self.field.center[1], self._area(), side)
+
+    def _defenders_in_area(self, robots: Sequence[Any]) -> bool:
+        rule = self.rules.fouls.defenders_in_area
+        t = self.world.time
+        for team in TEAMS:
+            box = self._area_box(self.defends[team])
+            inside = []
+            for s in robots:
+                if self.team_of[s.id] != team:
+                    continue
+                if in_box(box, s.x, s.y):
+                    inside.append((self._since.setdefault(("area", s.id), t), s.id))
+                else:
+                    self._since.pop(("area", s.id), None)
+            if not self._held(("area", team), len(inside) > rule.max_defenders, rule.time):
+                continue
+            robot = max(inside)[1]  # the last one in
+            self._call("foul", "defenders_in_area", team, robot,
+                       f"{len(inside)} {team} robots in their goal area for {rule.time:g} s "
+                       f"(at most {rule.max_defenders})")
+            self.set_piece("penalty_kick", _other(team), self.penalty_spot(self.defends[team]),
+                           "defenders_in_area")
+            return True
+        return False
+
+    def _pushing(self, robots: Sequence[Any]) -> bool:
+        rule = self.rules.fouls.pushing_goalkeeper
+        reach = clearance(self.field)
+        for team in TEAMS:
+            ids = self.teams[team]
+            gk = robots[ids[min(self.rules.goalkeeper, len(ids) - 1)]]
+            side = self.defends[team]
+            in_area = in_box(self._area_box(side), gk.x, gk.y)
+            for s in robots:
+                if self.team_of[s.id] == team:
+                    continue
+                dx, dy = gk.x - s.x, gk.y - s.y
+                d = math.hypot(dx, dy)
+                pushing = in_area and 0 < d <= reach
+                if pushing:
+                    # What the attacker's wheels drive, not how fast it moves: a robot
+                    # pinning the goalkeeper against its goal hardly moves.
+                    v = self.world.driven(s.id)[0]
+                    toward = v * (math.cos(s.theta) * dx + math.sin(s.theta) * dy) / d
+                    pushing = toward > rule.speed
+                if not self._held(("push", s.id), pushing, rule.time):
+                    continue
+                self._call("foul", "pushing_goalkeeper", self.team_of[s.id], s.id,
+                           f"robot {s.id} pushed the {team} goalkeeper (robot {gk.id}) in "
+                           "its goal area")
+                self.set_piece("free_kick", team, self._goal_kick_spot(side, gk.y),
+                               "pushing_goalkeeper")
+                return True
+        return False
+
+    def _restart_distance(self, robots: Sequence[Any]) -> bool:
+        rule = self.rules.fouls.restart_distance
+        last = self.last_restart
+        active = self.phase in _RESTART_KINDS and last is not None and last.team is not None
+        for s in robots:
+            close = False
+            if active and last is not None:
+                # Measured to the restart's spot: the ball is at rest there until kicked.
+                bx, by = last.position
+                close = (self.team_of[s.id] != last.team
+                         and math.hypot(s.x - bx, s.y - by) < rule.distance - 0.01)
+                if close and last.kind == "penalty_kick":
+                    ids = self.teams[self.team_of[s.id]]
+                    close = s.id != ids[min(self.rules.goalkeeper, len(ids) - 1)]
+            if not self._held(("near", s.id), close, rule.time) or last is None:
+                continue
+            team = self.team_of[s.id]
+            self._call("foul", "restart_distance", team, s.id,
+                       f"robot {s.id} ({team}) within {rule.distance:g} m of the ball at a "
+                       f"{last.kind.replace('_', ' ')}")
+            kicking = last.team
+            assert kicking is not None
+            if last.kind == "kickoff":
+                self.kickoff(kicking, "restart_distance")
+            else:
+                self.set_piece(last.kind, kicking, last.position, "restart_distance")
+            return True
+        return False
+
+    def _holding(self, ball: Any, touching: Sequence[int]) -> bool:
+        f = self.field
+        rule = self.rules.fouls.holding
+        if not touching or self.world.time - self._anchor_time < rule.time - 1e-9:
+            return False
+        br = f.ball.radius
+        x0, _, x1, _ = f.bounds
+        assert f.goal is not None
+        at_mouth = (abs(ball.y - f.center[1]) < f.goal.width / 2 - br
+                    and min(ball.x - x0, x1 - ball.x) < br + rule.gap)
+        if at_mouth or in_play_area(f, ball.x, ball.y, br + rule.gap):
+            return False
+        teams = sorted({self.team_of[i] for i in touching})
+        robot = touching[0]
+        spot = free_ball_spot(f, (ball.x, ball.y))
+        if len(teams) == 1:
+            self._call("foul", "holding", teams[0], robot,
+                       f"{teams[0]} held the ball against the wall for {rule.time:g} s")
+            self.set_piece("free_kick", _other(teams[0]), spot, "holding")
+        else:
+            self._call("foul", "holding", None, robot,
+                       f"both teams held the ball against the wall for {rule.time:g} s")
+            self.free_ball(spot, "holding")
+        return True
+
+    def _half_time(self) -> None:
+        self.half += 1
+        self.events.append(MatchEvent(self.world.time, "half_time", score=self._score_tuple(),
+                                      detail=f"half {self.half} of {self.rules.halves.count}"))
+        if self.rules.halves.swap_sides:
+            self.defends = {t: ("right" if s == "left" else "left")
+                            for t, s in self.defends.items()}
+            self._sides_changed()
+        first = self._first_kickoff or TEAMS[0]
+        self.kickoff(first if self.half % 2 == 1 else _other(first), "half_time")
 
     # -------------------------------------------------------------------- tick
     def update(self, world_events: Sequence[Event]) -> list[MatchEvent]:
@@ -379,17 +805,21 @@ class Referee:
                                           score=self._score_tuple()))
             conceding = next(t for t in TEAMS if t != scorer)
             self.kickoff(conceding)
-        else:
+        elif not (self._judging and self._judge(world_events)):
             ball = world.ball_state()
             ax, ay = self._anchor
             if math.hypot(ball.x - ax, ball.y - ay) > self.stuck_distance:
                 self._anchor = (ball.x, ball.y)
                 self._anchor_time = world.time
                 self.phase = "play"
-            elif world.time - self._anchor_time >= self.stuck_time:
+            elif (self.rules.restarts.free_ball.enabled
+                  and world.time - self._anchor_time >= self.stuck_time):
                 self.free_ball()
         if world.time >= self.duration - 1e-9:
             self.finished = True
             self.phase = "end"
             self.events.append(MatchEvent(world.time, "end", score=self._score_tuple()))
+        elif (self.half < self.rules.halves.count
+              and world.time >= self.half * self.half_length - 1e-9):
+            self._half_time()
         return self.events[first:]

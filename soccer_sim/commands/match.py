@@ -41,6 +41,9 @@ def register(sub: Any) -> None:
                    help="GIF frame rate (default 15)")
     p.add_argument("--stuck-time", type=float, default=10.0, metavar="S",
                    help="seconds without ball progress before a free ball (default 10)")
+    p.add_argument("--rules", metavar="FILE",
+                   help="play by the rules in this YAML file instead of the field's "
+                        "(see docs/rules.md)")
     p.add_argument("--sensing", metavar="K=V,...",
                    help="imperfect sensing of what controllers see, e.g. "
                         "'pos=0.005,heading=0.02,latency=2,drop=0.05' (m, rad, control "
@@ -71,6 +74,9 @@ def _spec(args: argparse.Namespace) -> MatchSpec:
     if args.sensing is not None:
         from ..sensing import parse_sensing
         extra["sensing"] = parse_sensing(args.sensing, key_path="sensing")
+    if args.rules is not None:
+        from ..rules import load_rules
+        extra["rules"] = load_rules(args.rules)
     try:
         spec = MatchSpec(field=args.field, team_size=args.team_size, blue=refs["blue"],
                          yellow=refs["yellow"], duration=args.duration, seed=args.seed,
@@ -79,7 +85,13 @@ def _spec(args: argparse.Namespace) -> MatchSpec:
         err = exc.errors()[0]
         key = ".".join(str(p) for p in err["loc"])
         raise ConfigError(err["msg"], key_path=key) from None
-    spec.load_field()  # a bad field name fails here, as a ConfigError
+    field_spec = spec.load_field()  # a bad field name fails here, as a ConfigError
+    if spec.rules is not None:
+        from ..field import rules_problem
+        problem = rules_problem(field_spec, spec.rules)
+        if problem is not None:
+            raise ConfigError(f"{problem[1]} (on field {field_spec.name!r})",
+                              file=args.rules, key_path=".".join(problem[0]))
     return spec
 
 

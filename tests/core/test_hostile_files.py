@@ -29,6 +29,22 @@ from soccer_sim.field import (
 )
 from soccer_sim.match import MatchSpec
 from soccer_sim.resources import data_dir
+from soccer_sim.rules import (
+    DefendersInAreaSpec,
+    FoulsSpec,
+    HalvesSpec,
+    HoldingSpec,
+    InGoalSpec,
+    PushingSpec,
+    RestartDistanceSpec,
+    RestartsSpec,
+    RulesSpec,
+)
+from soccer_sim.sensing import SensingSpec
+
+RULE_SPECS: list[type[BaseModel]] = [RulesSpec, HalvesSpec, RestartsSpec, FoulsSpec,
+                                     DefendersInAreaSpec, PushingSpec, InGoalSpec,
+                                     HoldingSpec, RestartDistanceSpec]
 
 GOOD = (data_dir("fields") / "vss.yaml").read_text()
 LOCATED = re.compile(r"(.+):(\d+):(\d+): (\S+): (.+)")
@@ -124,7 +140,7 @@ def test_a_fifo_is_refused_without_blocking(tmp_path: Path) -> None:
 # ----------------------------------------------------------------- documented ranges
 SPECS: list[type[BaseModel]] = [FieldSpec, WallSpec, GoalSpec, BallSpec, KickerSpec, RobotSpec,
                                 ObstacleSpec, MarkingsSpec, DrillSpec, DrillRobot,
-                                ScriptedTarget, MatchSpec]
+                                ScriptedTarget, MatchSpec, *RULE_SPECS, SensingSpec]
 
 
 def _numbers(annotation: typing.Any, metadata: list[typing.Any]) -> list[list[typing.Any]]:

@@ -1,0 +1,151 @@
+"""Calls in a real match: events with a time, a reason and a robot, in MatchInfo, the
+text and JSON results and the recording, which replay --verify compares; the rules as
+configuration, with located one-line errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from soccer_sim.field import load_field
+from soccer_sim.match import Match, MatchSpec
+from soccer_sim.observation import Observation
+from soccer_sim.replay import Recorder, load, verify
+from soccer_sim.rules import RulesSpec
+
+# 60 s of default_ai v default_ai on vss, seed 1: blue's defenders crowd their area.
+SPEC = MatchSpec(seed=1)
+
+
+class Watcher:
+    """Blue's default_ai, noting the calls its robots are told about (it plays the same
+    match as the plain default_ai)."""
+
+    kind = "team"
+
+    def __init__(self) -> None:
+        from soccer_sim.control import ControllerSpec, build
+        self.ai = build(ControllerSpec(name="default_ai"))
+        self.calls: set[tuple[float, str, int | None]] = set()
+        self.restarts: set[tuple[str, str | None]] = set()
+
+    def reset(self, observations: Sequence[Observation], *, seed: int = 0) -> None:
+        self.ai.reset(observations, seed=seed)
+
+    def act(self, observations: Sequence[Observation]) -> Any:
+        info = observations[0].match
+        assert info is not None
+        if info.last_call is not None:
+            c = info.last_call
+            self.calls.add((c.time, c.reason, c.robot))
+        if info.last_restart is not None:
+            self.restarts.add((info.last_restart.kind, info.last_restart.reason))
+        return self.ai.act(observations)
+
+
+@pytest.fixture(scope="module")
+def played(tmp_path_factory: pytest.TempPathFactory) -> tuple[Match, Watcher, Path]:
+    watcher = Watcher()
+    match = Match(SPEC, controllers={"blue": watcher})
+    recorder = Recorder(match)
+    match.run()
+    assert match.world.state_hash() == Match(SPEC).run().final_hash  # the same match
+    return match, watcher, recorder.save(tmp_path_factory.mktemp("rec") / "fouls.npz")
+
+
+def test_calls_are_events_and_controllers_see_them(played: tuple[Match, Watcher, Path]
+                                                   ) -> None:
+    match, watcher, _ = played
+    fouls = [e for e in match.events if e.kind == "foul"]
+    assert fouls, "the scene this test relies on has no foul any more"
+    for foul in fouls:
+        assert foul.reason and foul.robot is not None and foul.team and foul.detail
+        # the restart it gives follows at the same time
+        after = match.events[match.events.index(foul) + 1]
+        assert after.kind in ("penalty_kick", "free_kick", "goal_kick", "free_ball")
+        assert after.time == foul.time and after.reason == foul.reason
+    assert {(f.time, f.reason, f.robot) for f in fouls} == watcher.calls
+    assert {(k, r) for k, r in watcher.restarts if k == "penalty_kick"} == \
+        {("penalty_kick", "defenders_in_area")}
+
+
+def test_calls_are_in_the_text_and_json_results(played: tuple[Match, Watcher, Path]) -> None:
+    match, _, _ = played
+    result = match.result()
+    text = result.summary()
+    assert "foul: defenders in area, robot" in text and "penalty kick yellow" in text
+    events = result.to_dict()["events"]
+    foul = next(e for e in events if e["kind"] == "foul")
+    assert set(foul) >= {"time", "kind", "reason", "robot", "team", "detail"}
+    json.dumps(result.to_dict())
+
+
+def test_the_recording_holds_the_calls_and_verify_compares_them(
+        played: tuple[Match, Watcher, Path], tmp_path: Path) -> None:
+    match, _, path = played
+    rec = load(path)
+    assert [e for e in rec.meta["events"] if e["kind"] == "foul"] == \
+        [e.to_dict() for e in match.events if e.kind == "foul"]
+    assert verify(rec).ok
+    meta = dict(rec.meta)
+    meta["events"] = [dict(e) for e in meta["events"]]
+    foul = next(e for e in meta["events"] if e["kind"] == "foul")
+    foul["reason"] = "holding"
+    with np.load(path, allow_pickle=False) as data:
+        arrays = {k: np.array(data[k]) for k in data.files}
+    arrays["meta"] = np.array(json.dumps(meta))
+    np.savez_compressed(tmp_path / "edited.npz", **arrays)  # type: ignore[arg-type]
+    result = verify(load(tmp_path / "edited.npz"))
+    assert not result.ok and "events differ" in result.reason
+
+
+def test_match_rules_override_the_fields() -> None:
+    quiet = RulesSpec()  # no fouls: the calls above go away
+    result = Match(SPEC.model_copy(update={"rules": quiet})).run()
+    assert not [e for e in result.events if e.kind == "foul"]
+    assert load_field("vss").rules.fouls.defenders_in_area.enabled
+    assert not load_field("arena").rules.fouls.holding.enabled  # a field without rules
+
+
+def _cli(*argv: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "soccer_sim", "match", "--headless",
+                           "--duration", "1", *argv], capture_output=True, text=True,
+                          timeout=60)
+
+
+def test_a_rules_file_plays_and_bad_ones_fail_in_one_located_line(tmp_path: Path) -> None:
+    good = tmp_path / "two_halves.yaml"
+    good.write_text("halves: {count: 2}\nfouls:\n  holding: {enabled: true, time: 3}\n")
+    out = _cli("--rules", str(good), "--json")
+    assert out.returncode == 0, out.stderr
+    assert [e["kind"] for e in json.loads(out.stdout)["events"]].count("half_time") == 1
+    cases = {
+        "halves:\n  count: 0\n": ":2:10: halves.count: Input should be greater",
+        "fouls:\n  holding: {time: -1}\n": ":2:19: fouls.holding.time: Input should be",
+        "fouls:\n  pushing: {}\n": ":2:3: fouls.pushing: unknown key",
+        "restarts: {ball_out: true}\n": ": restarts.ball_out: needs a field without closed",
+    }
+    for k, (text, needle) in enumerate(cases.items()):
+        bad = tmp_path / f"bad{k}.yaml"
+        bad.write_text(text)
+        out = _cli("--rules", str(bad))
+        assert out.returncode == 2, text
+        assert len(out.stderr.strip().splitlines()) == 1
+        assert needle in out.stderr, out.stderr
+
+
+def test_a_field_with_bad_rules_is_refused_at_the_key(tmp_path: Path) -> None:
+    src = (Path(__file__).parents[2] / "fields" / "vss.yaml").read_text()
+    field = tmp_path / "f.yaml"
+    field.write_text(src.replace("max_defenders: 1", "max_defenders: 20"))
+    out = _cli("--field", str(field))
+    assert out.returncode == 2
+    assert "rules.fouls.defenders_in_area.max_defenders: Input should be less than or " \
+        "equal to 11" in out.stderr
