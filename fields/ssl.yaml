@@ -34,7 +34,7 @@ rules:
     margin: 0.2              # m, a ball that went out is put back this far inside
   fouls:
     defenders_in_area: {enabled: true, max_defenders: 1, time: 2.0}
-    pushing_goalkeeper: {enabled: true, time: 0.5, speed: 0.05}
+    pushing_goalkeeper: {enabled: true, time: 1.0, speed: 0.05}
     robot_in_goal: {enabled: true, time: 0.5}
     holding: {enabled: true, time: 10.0, gap: 0.01}
     restart_distance: {enabled: true, distance: 0.5, time: 0.5}

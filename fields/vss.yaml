@@ -33,6 +33,6 @@ rules:
     distance: 0.21           # m, opponents from the ball at a free or penalty kick
   fouls:
     defenders_in_area: {enabled: true, max_defenders: 1, time: 2.0}
-    pushing_goalkeeper: {enabled: true, time: 0.5, speed: 0.05}
+    pushing_goalkeeper: {enabled: true, time: 1.0, speed: 0.05}
     robot_in_goal: {enabled: true, time: 0.5}
     holding: {enabled: true, time: 10.0, gap: 0.01}

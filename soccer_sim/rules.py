@@ -73,7 +73,7 @@ class PushingSpec(Spec):
     ``time``: free kick to the defenders."""
 
     enabled: bool = False
-    time: float = Field(0.5, ge=0.0, le=3600.0)  # s the push must last
+    time: float = Field(1.0, ge=0.0, le=3600.0)  # s the push must last
     speed: float = Field(0.05, ge=0.0, le=20.0)  # m/s toward the goalkeeper that counts
 
 

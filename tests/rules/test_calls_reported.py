@@ -149,3 +149,44 @@ def test_a_field_with_bad_rules_is_refused_at_the_key(tmp_path: Path) -> None:
     assert out.returncode == 2
     assert "rules.fouls.defenders_in_area.max_defenders: Input should be less than or " \
         "equal to 11" in out.stderr
+
+
+def test_every_restart_of_real_matches_is_placed_legally() -> None:
+    from soccer_sim.referee import placement_problems
+
+    seen: set[str] = set()
+
+    def check(match: Match, record: Any) -> None:
+        for e in record.events:
+            if e.kind not in ("free_kick", "goal_kick", "penalty_kick", "free_ball"):
+                continue
+            seen.add(e.kind)
+            w = match.world
+            ball = w.ball_state().position
+            poses = {i: (s.x, s.y, s.theta) for i in w.robot_ids for s in (w.robot_state(i),)}
+            assert placement_problems(match.field, poses, ball) == [], e
+            if e.kind == "free_ball":
+                continue
+            distance = match.referee.rules.restarts.distance
+            for i in w.robot_ids:
+                if match.team_of[i] != e.team:
+                    d = ((poses[i][0] - ball[0]) ** 2 + (poses[i][1] - ball[1]) ** 2) ** 0.5
+                    keeper = e.kind == "penalty_kick" and match.teams[match.team_of[i]][1] == i
+                    assert keeper or d >= distance - 1e-9, (e, i, d)
+
+    for field, seed in (("ssl", 0), ("ssl", 2), ("vss", 1)):
+        match = Match(MatchSpec(field=field, seed=seed, duration=40.0))
+        match.listeners.append(check)
+        match.run()
+    assert seen >= {"free_kick", "goal_kick", "penalty_kick"}
+
+
+def test_same_rules_same_calls_in_another_process() -> None:
+    argv = ["--field", "ssl", "--seed", "2", "--json"]
+    out = subprocess.run([sys.executable, "-m", "soccer_sim", "match", "--headless",
+                          "--duration", "20", *argv], capture_output=True, text=True,
+                         timeout=120)
+    there = json.loads(out.stdout)
+    here = Match(MatchSpec(field="ssl", seed=2, duration=20.0)).run().to_dict()
+    assert [e for e in there["events"] if e["kind"] in ("foul", "ball_out")]
+    assert there["events"] == here["events"] and there["final_hash"] == here["final_hash"]
