@@ -115,3 +115,23 @@ def test_bad_sensing_flags_exit_2_in_one_line(command: str, value: str, needle: 
     assert out.returncode == 2
     assert len(out.stderr.strip().splitlines()) == 1
     assert needle in out.stderr
+
+
+def test_a_drill_file_sets_its_sensing_and_a_bad_value_is_located(tmp_path: Path) -> None:
+    from soccer_sim.errors import ConfigError
+    from soccer_sim.resources import data_dir
+
+    base = (data_dir("drills") / "paper_line.yaml").read_text()  # ends with a newline
+    good = tmp_path / "late.yaml"
+    good.write_text(base + "sensing: {latency_ticks: 8}\n")
+    late = load_drill(good)
+    assert late.spec.sensing == SensingSpec(latency_ticks=8)
+    assert run_drill(late).intercept_time == \
+        run_drill(load_drill("paper_line"), sensing=SensingSpec(latency_ticks=8)).intercept_time
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(base + "sensing: {drop_probability: 1.5}\n")
+    with pytest.raises(ConfigError) as err:
+        load_drill(bad)
+    line = base.count("\n") + 1
+    assert str(err.value).endswith(f":{line}:29: sensing.drop_probability: Input should be less "
+                                   "than 1")
