@@ -1,0 +1,231 @@
+"""Observation encodings: what a learning agent sees, as bounded float32 vectors.
+
+Every encoding is a pure function of what a controller's
+:class:`~soccer_sim.observation.Observation` holds, so the same numbers reach a
+policy inside an environment and inside a match or drill through
+:class:`~soccer_sim.envs.PolicyController`. Environments feed the encoders from
+the world's state directly (no Observation objects are built per step: that is
+the environments' hot path); :meth:`MatchEncoder.from_observation` and
+:meth:`InterceptEncoder.from_observation` feed them from an Observation.
+
+Frames: positions and velocities of other things are in the robot's own frame
+(x forward, y to its left), so a policy is the same wherever it stands; the
+robot's own position and heading are in its *team frame*, in which the team
+attacks +x (the world turned by 180° about the field centre for a team that
+attacks the left goal), so a policy trained as blue plays as yellow.
+
+Every component is divided by a scale from the field (listed in
+``docs/envs.md``) and clipped to [-1, 1].
+
+The encoders are written in plain Python floats, not numpy: for one robot's
+fifty numbers that is several times faster than numpy's per-call overhead, and
+the environments' overhead over a bare match step is what the bench measures.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from ..field import FieldSpec, RobotSpec
+from ..observation import Observation
+
+# The referee phases, in the order of the one-hot block of a match observation. A
+# phase not in this list (a later rule's restart) leaves the block all zeros.
+PHASES = ("kickoff", "free_ball", "play", "end")
+OWN_FEATURES = 6  # x, y (team frame), cos θ, sin θ (team frame), v, ω
+BALL_FEATURES = 4  # relative x, y; velocity x, y (robot frame)
+GOAL_FEATURES = 4  # opponent goal x, y; own goal x, y (robot frame)
+ROBOT_FEATURES = 6  # relative x, y; cos, sin of relative heading; velocity x, y
+GAME_FEATURES = len(PHASES) + 3  # phase one-hot, our kickoff, time left, score difference
+SCORE_SCALE = 5.0  # goals: a score difference of ±5 or more reads ±1
+OBSTACLE_SLOTS = 4  # nearest obstacles an intercept observation lists
+INTERCEPT_FEATURES = 11 + 3 * OBSTACLE_SLOTS
+
+Row = list[float]
+
+
+def match_obs_size(team_size: int) -> int:
+    """Length of one robot's match observation for ``team_size`` robots a side."""
+    return (OWN_FEATURES + BALL_FEATURES + GOAL_FEATURES
+            + ROBOT_FEATURES * (2 * team_size - 1) + GAME_FEATURES)
+
+
+def field_scales(field: FieldSpec, robot: RobotSpec) -> tuple[float, float, float, float, float]:
+    """(distance, half length, half width, speed, ball speed) scales of a field (m, m/s).
+
+    Distances are divided by the diagonal of the field with its goals, the longest
+    distance two things on it can be apart; the robot's own position by the half
+    length with a goal's depth and the half width.
+    """
+    depth = field.goal.depth if field.goal is not None else 0.0
+    diagonal = math.hypot(field.length + 2 * depth, field.width)
+    return (diagonal, field.length / 2 + depth, field.width / 2, robot.max_speed,
+            max(field.ball.max_speed, robot.max_speed))
+
+
+def clip_rows(rows: Sequence[Row] | Row) -> np.ndarray:
+    """Rows of floats as a float32 array clipped to [-1, 1] (each float is rounded to
+    float32 once; clipping after the rounding gives the same numbers as before it)."""
+    out = np.array(rows, dtype=np.float32)
+    np.clip(out, -1.0, 1.0, out=out)
+    return out
+
+
+class MatchEncoder:
+    """One robot's match observation: itself, the ball, both goals, every other
+    robot (its team-mates in team order, then the opponents in team order) and the
+    game (referee phase, kickoff, clock, score).
+
+    ``teams`` maps team name to robot ids in team order; ``attack`` maps team name
+    to the goal it attacks (``"right"``: the goal at x_max).
+    """
+
+    def __init__(self, field: FieldSpec, robot: RobotSpec, teams: Mapping[str, Sequence[int]],
+                 attack: Mapping[str, str], viewer: int) -> None:
+        team = next(t for t, ids in teams.items() if viewer in ids)
+        other = next(t for t in teams if t != team)
+        self.viewer = viewer
+        self.team = team
+        self.sign = 1.0 if attack[team] == "right" else -1.0  # +1: the team attacks +x
+        self.others = [i for i in teams[team] if i != viewer] + list(teams[other])
+        self.team_size = len(teams[team])
+        self.size = match_obs_size(len(teams[team]))
+        if len(self.others) != 2 * self.team_size - 1:
+            raise ValueError("a match observation needs two teams of the same size")
+        d, hl, hw, vmax, vball = field_scales(field, robot)
+        self.inv_d, self.inv_hl, self.inv_hw = 1.0 / d, 1.0 / hl, 1.0 / hw
+        self.inv_v, self.inv_w, self.inv_vb = 1.0 / vmax, 1.0 / robot.max_turn_rate, 1.0 / vball
+        self.cx, self.cy = field.center
+        x0, _, x1, _ = field.bounds
+        self.opp_goal = (x1 if self.sign > 0 else x0, self.cy)
+        self.own_goal = (x0 if self.sign > 0 else x1, self.cy)
+
+    def row(self, robots: Sequence[Sequence[float]], ball: Sequence[float], phase: str,
+            kickoff_team: str | None, time_left: float, score: Mapping[str, int]) -> Row:
+        """The observation as floats (not yet clipped), from world-frame states.
+
+        ``robots[i]`` is robot i's (x, y, θ, vx, vy, ω); ``ball`` (x, y, vx, vy);
+        ``kickoff_team`` the team kicking off while the phase is a kickoff;
+        ``time_left`` the share of the match still to play (0..1).
+        """
+        x, y, th, vx, vy, w = robots[self.viewer]
+        c, s = math.cos(th), math.sin(th)
+        inv_d, inv_v = self.inv_d, self.inv_v
+        sign = self.sign
+        out: Row = [sign * (x - self.cx) * self.inv_hl, sign * (y - self.cy) * self.inv_hw,
+                    sign * c, sign * s, (vx * c + vy * s) * inv_v, w * self.inv_w]
+        bx, by, bvx, bvy = ball
+        dx, dy = bx - x, by - y
+        inv_vb = self.inv_vb
+        out += ((c * dx + s * dy) * inv_d, (c * dy - s * dx) * inv_d,
+                (c * bvx + s * bvy) * inv_vb, (c * bvy - s * bvx) * inv_vb)
+        for gx, gy in (self.opp_goal, self.own_goal):
+            dx, dy = gx - x, gy - y
+            out += ((c * dx + s * dy) * inv_d, (c * dy - s * dx) * inv_d)
+        for j in self.others:
+            ox, oy, oth, ovx, ovy, _ = robots[j]
+            dx, dy = ox - x, oy - y
+            rel = oth - th
+            out += ((c * dx + s * dy) * inv_d, (c * dy - s * dx) * inv_d,
+                    math.cos(rel), math.sin(rel),
+                    (c * ovx + s * ovy) * inv_v, (c * ovy - s * ovx) * inv_v)
+        out += [1.0 if phase == p else 0.0 for p in PHASES]
+        if phase == "kickoff" and kickoff_team is not None:
+            out.append(1.0 if kickoff_team == self.team else -1.0)
+        else:
+            out.append(0.0)
+        other = "yellow" if self.team == "blue" else "blue"
+        diff = score.get(self.team, 0) - score.get(other, 0)
+        out += (time_left, diff / SCORE_SCALE)
+        return out
+
+    @classmethod
+    def for_observation(cls, observation: Observation) -> MatchEncoder:
+        """The encoder of the robot an Observation belongs to (it needs ``match``)."""
+        info = observation.match
+        if info is None:
+            raise ValueError("a match observation needs observation.match (play it in a match)")
+        mine = set(info.team_ids)
+        other_team = next((r.team for r in observation.robots if r.id not in mine), "yellow")
+        teams = {info.team: list(info.team_ids),
+                 other_team: [r.id for r in observation.robots if r.id not in mine]}
+        other_attack = "left" if info.attack_side == "right" else "right"
+        return cls(observation.field, observation.robot_spec, teams,
+                   {info.team: info.attack_side, other_team: other_attack}, observation.me.id)
+
+    def from_observation(self, observation: Observation) -> Row:
+        """:meth:`row` from a controller's Observation (in a match)."""
+        info = observation.match
+        if info is None:
+            raise ValueError("a match observation needs observation.match")
+        robots = [(r.x, r.y, r.theta, r.vx, r.vy, r.omega) for r in observation.robots]  # by id
+        b = observation.ball
+        restart = info.last_restart
+        kicking = restart.team if restart is not None and restart.kind == "kickoff" else None
+        other = "yellow" if info.team == "blue" else "blue"
+        time_left = max(0.0, info.duration - observation.time) / info.duration
+        score = {info.team: info.score[0], other: info.score[1]}
+        return self.row(robots, (b.x, b.y, b.vx, b.vy), info.phase, kicking, time_left,
+                        score)
+
+
+class InterceptEncoder:
+    """One robot's intercept observation: the target (a scripted point or the ball)
+    in the robot's frame, the robot's own motion and place, and the nearest
+    obstacles.
+
+    Layout: target x, y (robot frame), target velocity x, y (robot frame),
+    distance, v, ω, x, y (field frame, from the centre), cos θ, sin θ, then
+    ``OBSTACLE_SLOTS`` × (obstacle x, y in the robot frame, radius), nearest
+    surface first, zeros (radius 0) for an empty slot.
+    """
+
+    size = INTERCEPT_FEATURES
+
+    def __init__(self, field: FieldSpec, robot: RobotSpec) -> None:
+        d, _, _, vmax, vball = field_scales(field, robot)
+        self.inv_d, self.inv_v, self.inv_vt = 1.0 / d, 1.0 / vmax, 1.0 / vball
+        self.inv_w = 1.0 / robot.max_turn_rate
+        self.inv_hl, self.inv_hw = 2.0 / field.length, 2.0 / field.width
+        self.cx, self.cy = field.center
+        self.obstacles = [(o.center[0], o.center[1], o.radius) for o in field.obstacles]
+
+    def row(self, me: Sequence[float], target: Sequence[float]) -> Row:
+        """The observation as floats (not yet clipped): ``me`` = (x, y, θ, vx, vy, ω),
+        ``target`` = (x, y, vx, vy), world frame."""
+        x, y, th, vx, vy, w = me
+        c, s = math.cos(th), math.sin(th)
+        tx, ty, tvx, tvy = target
+        dx, dy = tx - x, ty - y
+        inv_d, inv_vt = self.inv_d, self.inv_vt
+        out: Row = [(c * dx + s * dy) * inv_d, (c * dy - s * dx) * inv_d,
+                    (c * tvx + s * tvy) * inv_vt, (c * tvy - s * tvx) * inv_vt,
+                    math.hypot(dx, dy) * inv_d, (vx * c + vy * s) * self.inv_v, w * self.inv_w,
+                    (x - self.cx) * self.inv_hl, (y - self.cy) * self.inv_hw, c, s]
+        if self.obstacles:
+            near = sorted(self.obstacles,
+                          key=lambda o: math.hypot(o[0] - x, o[1] - y) - o[2])[:OBSTACLE_SLOTS]
+            for ox, oy, r in near:
+                dx, dy = ox - x, oy - y
+                out += ((c * dx + s * dy) * inv_d, (c * dy - s * dx) * inv_d, r * inv_d)
+        out += [0.0] * (INTERCEPT_FEATURES - len(out))
+        return out
+
+    @classmethod
+    def for_observation(cls, observation: Observation) -> InterceptEncoder:
+        """The encoder for the field and robot an Observation carries."""
+        return cls(observation.field, observation.robot_spec)
+
+    def from_observation(self, observation: Observation) -> Row:
+        """:meth:`row` from a controller's Observation: its scripted target, or the
+        ball when there is none (as in a drill)."""
+        me = observation.me
+        t = observation.target if observation.target is not None else observation.ball
+        return self.row((me.x, me.y, me.theta, me.vx, me.vy, me.omega), (t.x, t.y, t.vx, t.vy))
+
+
+__all__ = ["INTERCEPT_FEATURES", "OBSTACLE_SLOTS", "PHASES", "InterceptEncoder",
+           "MatchEncoder", "clip_rows", "field_scales", "match_obs_size"]

@@ -1,0 +1,86 @@
+"""The options of the match environments, validated like every other spec.
+
+A bad option is a :class:`~soccer_sim.errors.ConfigError` naming it
+(``team_size: Input should be less than or equal to 11``), raised when the
+environment is built, before anything runs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, Literal
+
+from pydantic import Field
+
+from ..config import Spec, validate
+from ..control import ControllerSpec, check_buildable, kind_of
+from ..errors import ConfigError
+from ..field import FieldSpec, load_field
+from ..match import MatchSpec
+
+Team = Literal["blue", "yellow"]
+ControllerOption = Any  # "NAME[k=v]", {name, params}, a ControllerSpec, a class or a team instance
+
+
+class MatchOptions(Spec):
+    """What every match environment takes (Match-v0, the PettingZoo env, the vector env)."""
+
+    field: str = "vss"  # a bundled field name or a field YAML path: geometry, robots, rules
+    team_size: int = Field(3, ge=1, le=11)  # robots per team
+    duration: float = Field(60.0, gt=0.0)  # s of match time per episode
+    # control ticks (MatchSpec.control_dt, 1/60 s by default) per environment step
+    action_repeat: int = Field(1, ge=1, le=600)
+    end_on_goal: bool = False  # end the episode (terminated) at the first goal
+    start: Literal["kickoff", "random"] = "kickoff"  # random: robots and ball anywhere
+    goal_reward: float = 10.0  # reward per goal scored (minus per goal conceded)
+    shaping: bool | dict[str, float] = True  # True, False or {term: weight} (rewards.py)
+    match: dict[str, Any] = Field(default_factory=dict)  # more MatchSpec keys (stuck_time, ...)
+    render_size: tuple[int, int] | None = None  # px (width, height); None: about 640 px wide
+
+
+def validate_options(model: type[Spec], values: Mapping[str, Any]) -> Any:
+    """``values`` validated into ``model`` (a ConfigError names the bad key)."""
+    return validate(model, dict(values))
+
+
+def match_spec(options: MatchOptions, blue: ControllerSpec, yellow: ControllerSpec,
+               seed: int) -> MatchSpec:
+    """The MatchSpec of one episode."""
+    reserved = {"field", "team_size", "duration", "seed", "blue", "yellow"} & set(options.match)
+    if reserved:
+        name = sorted(reserved)[0]
+        raise ConfigError(f"{name!r} is an environment option of its own, not a match key",
+                          key_path=f"match.{name}")
+    data = {**options.match, "field": options.field, "team_size": options.team_size,
+            "duration": options.duration, "seed": seed, "blue": blue, "yellow": yellow}
+    try:
+        return validate(MatchSpec, data)
+    except ConfigError as exc:
+        raise ConfigError(exc.message, key_path=f"match.{exc.key_path}") from None
+
+
+def load_match_field(options: MatchOptions) -> FieldSpec:
+    """The field of the options, checked to be a match field."""
+    field = load_field(options.field)  # a bad name or file is its own located error
+    if field.goal is None:
+        raise ConfigError(f"field {field.name!r} has no goals; matches need goals",
+                          key_path="field")
+    # the spec checks the match keys and the rates once, before any episode
+    match_spec(options, ControllerSpec(name="idle"), ControllerSpec(name="idle"), 0)
+    return field
+
+
+def controller_option(value: ControllerOption, key_path: str) -> tuple[ControllerSpec, Any]:
+    """A controller option as (spec, given): a name or spec is checked by building it
+    once (given is None); a class or a team-controller instance is handed to the match
+    as it is (its spec is ``idle``, a placeholder the match never builds)."""
+    if isinstance(value, type) or (kind_of(value) == "team" and hasattr(value, "act")):
+        return ControllerSpec(name="idle"), value
+    if hasattr(value, "act") and hasattr(value, "reset"):
+        raise ConfigError("a robot controller is given as its class (one instance per robot), "
+                          "not as an instance", key_path=key_path)
+    return check_buildable(value, key_path=key_path), None
+
+
+__all__ = ["ControllerOption", "MatchOptions", "Team", "controller_option", "load_match_field",
+           "match_spec", "validate_options"]

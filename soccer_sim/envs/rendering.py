@@ -1,0 +1,70 @@
+"""Drawing for the environments: ``rgb_array`` frames and the ``human`` window.
+
+pygame is imported (through :mod:`soccer_sim.render`) only when the first frame
+is drawn, so an environment without a render mode, or one in a vector worker
+that never draws, never loads it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..field import FieldSpec
+
+if TYPE_CHECKING:
+    from ..world import World
+
+RENDER_MODES = ["human", "rgb_array"]
+_WIDTH = 640  # px, default frame width
+
+
+def default_size(field: FieldSpec, width: int = _WIDTH) -> tuple[int, int]:
+    """A frame size with the field's proportions (walls and goals included)."""
+    from ..render.transform import field_extent
+
+    x0, y0, x1, y1 = field_extent(field)
+    return width, max(1, round(width * (y1 - y0) / (x1 - x0)))
+
+
+class EnvRenderer:
+    """Draws one environment's world in its fixed render mode."""
+
+    def __init__(self, field: FieldSpec, mode: str | None, fps: float,
+                 size: tuple[int, int] | None = None, title: str = "soccer_sim") -> None:
+        if mode is not None and mode not in RENDER_MODES:
+            raise ValueError(f"render_mode must be one of {RENDER_MODES} or None, got {mode!r}")
+        self.field = field
+        self.mode = mode
+        self.fps = fps
+        self.size = size or default_size(field)
+        self.title = title
+        self._renderer: Any = None
+
+    def draw(self, world: World, hud: Sequence[str], overlays: Iterable[Any] = ()) -> Any:
+        """Draw a frame; returns it as (H, W, 3) uint8 in ``rgb_array`` mode, shows it
+        (at ``fps``) in ``human`` mode and returns None, does nothing without a mode."""
+        if self.mode is None:
+            return None
+        from ..render import Hud, Renderer
+
+        if self._renderer is None:
+            self._renderer = Renderer(self.field, size=self.size, mode=self.mode,  # type: ignore[arg-type]
+                                      title=self.title)
+        self._renderer.draw_world(world, overlays=[*overlays, Hud(list(hud), size=16)])
+        if self.mode == "rgb_array":
+            frame: np.ndarray = self._renderer.rgb_array()
+            return frame
+        self._renderer.present(fps=self.fps)
+        return None
+
+    def close(self) -> None:
+        """Close the window (frees the pygame display); drawing again reopens it."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+__all__ = ["RENDER_MODES", "EnvRenderer", "default_size"]

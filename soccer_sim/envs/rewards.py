@@ -1,0 +1,128 @@
+"""Rewards of the match and intercept environments, term by term.
+
+Match (per learning unit: the learned team in ``Match-v0``, each agent in the
+PettingZoo env), each step:
+
+- ``goal``: +``goal_reward`` (10) for each goal the unit's team scores, −10 for
+  each it concedes;
+- ``ball_progress`` (weight 1): how much nearer the ball came to the goal the
+  team attacks, in field lengths;
+- ``approach`` (weight 0.2): how much nearer the unit's nearest robot came to the
+  ball, in field lengths;
+- ``energy`` (weight 0.001): minus the mean of v² + ω² of the unit's normalised
+  actions.
+
+``ball_progress`` and ``approach`` are differences of a potential, so they add up
+to the change over the episode and cannot be farmed; a step with a restart (the
+referee put the ball back) adds neither. Any weight can be 0, and ``shaping=False``
+turns every shaping term off. The total is the sum of the components, all in
+``info["reward_components"]``.
+
+Intercept, each step: ``progress`` (weight 1): the distance to the target closed,
+as a share of the start distance; ``time`` (weight 1): minus the seconds of the
+step; ``capture`` (10): on capture.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+from ..errors import ConfigError
+
+MATCH_SHAPING: dict[str, float] = {"ball_progress": 1.0, "approach": 0.2, "energy": 0.001}
+INTERCEPT_WEIGHTS: dict[str, float] = {"progress": 1.0, "time": 1.0, "capture": 10.0}
+
+
+def shaping_weights(shaping: bool | Mapping[str, float] | None,
+                    defaults: Mapping[str, float], key_path: str = "shaping") -> dict[str, float]:
+    """The shaping weights: the defaults, ``False``/``None`` for all zero, or the
+    defaults updated by a mapping (an unknown term is a ConfigError)."""
+    if shaping is True:
+        return dict(defaults)
+    if shaping is False or shaping is None:
+        return dict.fromkeys(defaults, 0.0)
+    out = dict(defaults)
+    for name, weight in shaping.items():
+        if name not in defaults:
+            raise ConfigError(f"unknown reward term {name!r} (known: {', '.join(defaults)})",
+                              key_path=f"{key_path}.{name}")
+        if isinstance(weight, bool) or not isinstance(weight, int | float) \
+                or not math.isfinite(weight):
+            raise ConfigError(f"weight must be a finite number, got {weight!r}",
+                              key_path=f"{key_path}.{name}")
+        out[name] = float(weight)
+    return out
+
+
+class MatchReward:
+    """The reward of one learning unit: a team and the robots whose actions it owns."""
+
+    def __init__(self, team: str, robots: Sequence[int], attacked_goal: tuple[float, float],
+                 field_length: float, goal_reward: float, weights: Mapping[str, float]) -> None:
+        self.team = team
+        self.robots = list(robots)
+        self.goal_x, self.goal_y = attacked_goal
+        self.inv_length = 1.0 / field_length
+        self.goal_reward = goal_reward
+        self.w = dict(weights)
+        self._ball_d = 0.0
+        self._near_d = 0.0
+
+    def _potentials(self, robots: Sequence[Sequence[float]],
+                    ball: Sequence[float]) -> tuple[float, float]:
+        bx, by = ball[0], ball[1]
+        ball_d = math.hypot(self.goal_x - bx, self.goal_y - by)
+        near = min(math.hypot(robots[i][0] - bx, robots[i][1] - by) for i in self.robots)
+        return ball_d, near
+
+    def reset(self, robots: Sequence[Sequence[float]], ball: Sequence[float]) -> None:
+        """Start the potentials from the episode's first state."""
+        self._ball_d, self._near_d = self._potentials(robots, ball)
+
+    def step(self, robots: Sequence[Sequence[float]], ball: Sequence[float],
+             goals: Sequence[str], restarted: bool,
+             action_rows: Sequence[Sequence[float]]) -> dict[str, float]:
+        """The components for one step: ``goals`` lists the scoring team of each goal
+        in it; ``action_rows`` are the unit's normalised actions this step."""
+        ball_d, near_d = self._potentials(robots, ball)
+        goal = sum(self.goal_reward if g == self.team else -self.goal_reward for g in goals)
+        w = self.w
+        if restarted:
+            progress = approach = 0.0
+        else:
+            progress = w["ball_progress"] * (self._ball_d - ball_d) * self.inv_length
+            approach = w["approach"] * (self._near_d - near_d) * self.inv_length
+        self._ball_d, self._near_d = ball_d, near_d
+        energy = 0.0
+        if w["energy"] and action_rows:
+            energy = -w["energy"] * sum(a[0] * a[0] + a[1] * a[1]
+                                        for a in action_rows) / len(action_rows)
+        return {"goal": float(goal), "ball_progress": progress, "approach": approach,
+                "energy": energy}
+
+
+class InterceptReward:
+    """The intercept reward (see the module docstring)."""
+
+    def __init__(self, weights: Mapping[str, float]) -> None:
+        self.w = dict(weights)
+        self._d = 0.0
+        self._inv_d0 = 1.0
+
+    def reset(self, distance: float) -> None:
+        """Start from the robot–target distance at the episode's start (m)."""
+        self._d = distance
+        self._inv_d0 = 1.0 / max(distance, 1e-9)
+
+    def step(self, distance: float, seconds: float, captured: bool) -> dict[str, float]:
+        """Components of a step that ended ``distance`` from the target (0 at capture)."""
+        w = self.w
+        progress = w["progress"] * (self._d - distance) * self._inv_d0
+        self._d = distance
+        return {"progress": progress, "time": -w["time"] * seconds,
+                "capture": w["capture"] if captured else 0.0}
+
+
+__all__ = ["INTERCEPT_WEIGHTS", "MATCH_SHAPING", "InterceptReward", "MatchReward",
+           "shaping_weights"]
