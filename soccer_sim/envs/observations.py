@@ -45,6 +45,7 @@ OBSTACLE_SLOTS = 4  # nearest obstacles an intercept observation lists
 INTERCEPT_FEATURES = 11 + 3 * OBSTACLE_SLOTS
 
 Row = list[float]
+_EMPTY_ROBOT = (0.0,) * ROBOT_FEATURES
 
 
 def match_obs_size(team_size: int) -> int:
@@ -86,15 +87,18 @@ class MatchEncoder:
     def __init__(self, field: FieldSpec, robot: RobotSpec, teams: Mapping[str, Sequence[int]],
                  attack: Mapping[str, str], viewer: int) -> None:
         team = next(t for t, ids in teams.items() if viewer in ids)
-        other = next(t for t in teams if t != team)
+        other = next((t for t in teams if t != team), "")
         self.viewer = viewer
         self.team = team
         self.sign = 1.0 if attack[team] == "right" else -1.0  # +1: the team attacks +x
-        self.others = [i for i in teams[team] if i != viewer] + list(teams[other])
-        self.team_size = len(teams[team])
-        self.size = match_obs_size(len(teams[team]))
-        if len(self.others) != 2 * self.team_size - 1:
-            raise ValueError("a match observation needs two teams of the same size")
+        n = len(teams[team])
+        # n - 1 team-mates, then n opponent slots: a missing opponent (an uneven scene, as
+        # the conformance check plays) reads as zeros, a surplus one is not seen
+        opponents = list(teams.get(other, ()))[:n]
+        self.others: list[int | None] = [i for i in teams[team] if i != viewer] + opponents \
+            + [None] * (n - len(opponents))
+        self.team_size = n
+        self.size = match_obs_size(n)
         d, hl, hw, vmax, vball = field_scales(field, robot)
         self.inv_d, self.inv_hl, self.inv_hw = 1.0 / d, 1.0 / hl, 1.0 / hw
         self.inv_v, self.inv_w, self.inv_vb = 1.0 / vmax, 1.0 / robot.max_turn_rate, 1.0 / vball
@@ -126,6 +130,9 @@ class MatchEncoder:
             dx, dy = gx - x, gy - y
             out += ((c * dx + s * dy) * inv_d, (c * dy - s * dx) * inv_d)
         for j in self.others:
+            if j is None:
+                out += _EMPTY_ROBOT
+                continue
             ox, oy, oth, ovx, ovy, _ = robots[j]
             dx, dy = ox - x, oy - y
             rel = oth - th
@@ -144,32 +151,40 @@ class MatchEncoder:
 
     @classmethod
     def for_observation(cls, observation: Observation) -> MatchEncoder:
-        """The encoder of the robot an Observation belongs to (it needs ``match``)."""
+        """The encoder of the robot an Observation belongs to. Outside a match (no
+        ``observation.match``: a drill, a test scene) the robot's team is the robots
+        of its team name, it attacks the right goal (blue) or the left (any other),
+        and the game reads as play, 0-0, the whole match to go."""
+        me = observation.me
         info = observation.match
-        if info is None:
-            raise ValueError("a match observation needs observation.match (play it in a match)")
-        mine = set(info.team_ids)
-        other_team = next((r.team for r in observation.robots if r.id not in mine), "yellow")
-        teams = {info.team: list(info.team_ids),
-                 other_team: [r.id for r in observation.robots if r.id not in mine]}
-        other_attack = "left" if info.attack_side == "right" else "right"
+        if info is not None:
+            mine, team, attack = list(info.team_ids), info.team, info.attack_side
+        else:
+            team = me.team
+            mine = [r.id for r in observation.robots if r.team == team]
+            attack = "right" if team == "blue" else "left"
+        members = set(mine)
+        other = next((r.team for r in observation.robots if r.id not in members),
+                     "yellow" if team == "blue" else "blue")
+        teams = {team: mine, other: [r.id for r in observation.robots if r.id not in members]}
+        other_attack = "left" if attack == "right" else "right"
         return cls(observation.field, observation.robot_spec, teams,
-                   {info.team: info.attack_side, other_team: other_attack}, observation.me.id)
+                   {team: attack, other: other_attack}, me.id)
 
     def from_observation(self, observation: Observation) -> Row:
-        """:meth:`row` from a controller's Observation (in a match)."""
-        info = observation.match
-        if info is None:
-            raise ValueError("a match observation needs observation.match")
+        """:meth:`row` from a controller's Observation."""
         robots = [(r.x, r.y, r.theta, r.vx, r.vy, r.omega) for r in observation.robots]  # by id
         b = observation.ball
+        ball = (b.x, b.y, b.vx, b.vy)
+        info = observation.match
+        if info is None:
+            return self.row(robots, ball, "play", None, 1.0, {})
         restart = info.last_restart
         kicking = restart.team if restart is not None and restart.kind == "kickoff" else None
         other = "yellow" if info.team == "blue" else "blue"
         time_left = max(0.0, info.duration - observation.time) / info.duration
         score = {info.team: info.score[0], other: info.score[1]}
-        return self.row(robots, (b.x, b.y, b.vx, b.vy), info.phase, kicking, time_left,
-                        score)
+        return self.row(robots, ball, info.phase, kicking, time_left, score)
 
 
 class InterceptEncoder:

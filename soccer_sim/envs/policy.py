@@ -101,10 +101,9 @@ class PolicyTeamController:
         """Build one encoding per robot of the team, in team order."""
         first = observations[0]
         info = first.match
-        if info is None:
-            raise ValueError("PolicyTeamController plays in matches (observation.match)")
+        ids = info.team_ids if info is not None else tuple(o.me.id for o in observations)
         self._encoders = {i: MatchEncoder.for_observation(first._replace(me=first.robots[i]))
-                          for i in info.team_ids}
+                          for i in ids}
         self._decoder = ActionDecoder(first.robot_spec)
 
     def observe(self, observations: Sequence[Observation]) -> np.ndarray:
