@@ -61,7 +61,8 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
     ``time``, ``capture``).
     """
 
-    metadata = {"render_modes": RENDER_MODES, "render_fps": 60,
+    # the library declares metadata on instances; each instance sets its own render_fps
+    metadata: dict[str, Any] = {"render_modes": RENDER_MODES, "render_fps": 60,  # noqa: RUF012
                 "autoreset_mode": gym.vector.AutoresetMode.NEXT_STEP}
 
     def __init__(self, render_mode: str | None = None, *, drill: str | Path | Drill | None = None,

@@ -62,7 +62,8 @@ class MatchEnv(gym.Env[np.ndarray, np.ndarray]):
     """Match-v0 (see the module docstring); keyword options as :class:`MatchEnvOptions`
     plus ``opponent``, ``teammates`` and ``render_mode``."""
 
-    metadata = {"render_modes": RENDER_MODES, "render_fps": 60,
+    # the library declares metadata on instances; each instance sets its own render_fps
+    metadata: dict[str, Any] = {"render_modes": RENDER_MODES, "render_fps": 60,  # noqa: RUF012
                 "autoreset_mode": AUTORESET_MODE}
 
     def __init__(self, render_mode: str | None = None, *,

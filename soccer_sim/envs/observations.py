@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -67,11 +68,13 @@ def field_scales(field: FieldSpec, robot: RobotSpec) -> tuple[float, float, floa
             max(field.ball.max_speed, robot.max_speed))
 
 
-def clip_rows(rows: Sequence[Row] | Row) -> np.ndarray:
+def clip_rows(rows: Sequence[Any]) -> np.ndarray:
     """Rows of floats as a float32 array clipped to [-1, 1] (each float is rounded to
     float32 once; clipping after the rounding gives the same numbers as before it)."""
     out = np.array(rows, dtype=np.float32)
-    np.clip(out, -1.0, 1.0, out=out)
+    # the ufuncs themselves: np.clip's Python wrapper costs more than the work here
+    np.maximum(out, -1.0, out=out)
+    np.minimum(out, 1.0, out=out)
     return out
 
 

@@ -50,7 +50,9 @@ class MatchParallelEnv(ParallelEnv[AgentID, np.ndarray, np.ndarray]):
     """A match as a PettingZoo ParallelEnv (see the module docstring); options as
     :class:`~soccer_sim.envs.options.MatchOptions`."""
 
-    metadata = {"name": "soccer_sim_match_v0", "render_modes": RENDER_MODES, "render_fps": 60,
+    # the library declares metadata on instances; each instance sets its own render_fps
+    metadata: dict[str, Any] = {"name": "soccer_sim_match_v0",  # noqa: RUF012
+                "render_modes": RENDER_MODES, "render_fps": 60,
                 "is_parallelizable": True}
 
     def __init__(self, render_mode: str | None = None, *, agents: Sequence[str] | None = None,
@@ -87,9 +89,10 @@ class MatchParallelEnv(ParallelEnv[AgentID, np.ndarray, np.ndarray]):
         self.action_spaces = self._action_spaces
         control_dt = match_spec(opts, controllers["blue"][0], controllers["yellow"][0],
                                 0).control_dt
-        self.metadata = {**self.metadata, "render_fps": 1.0 / (control_dt * opts.action_repeat)}
+        fps = 1.0 / (control_dt * opts.action_repeat)
+        self.metadata = {**self.metadata, "render_fps": fps}
         self.render_mode = render_mode
-        self._renderer = EnvRenderer(field, render_mode, self.metadata["render_fps"],
+        self._renderer = EnvRenderer(field, render_mode, fps,
                                      opts.render_size, title="soccer_sim match (PettingZoo)")
         self.agents: list[AgentID] = []
         self._np_random: np.random.Generator | None = None

@@ -24,8 +24,8 @@ from ..match import Match
 from ..observation import Command
 from ..referee import DEFENDS_DEFAULT, TEAMS, MatchEvent, clearance, in_play_area
 from .observations import MatchEncoder, Row
-from .rewards import MATCH_SHAPING, MatchReward, shaping_weights
 from .options import MatchOptions, match_spec
+from .rewards import MATCH_SHAPING, MatchReward, shaping_weights
 
 _SEED_LIMIT = 2**31 - 1  # match seeds drawn from np_random are below this
 _PLACEMENT_TRIES = 10_000
@@ -89,8 +89,9 @@ class MatchSession:
         blue, given_blue = self.controllers["blue"]
         yellow, given_yellow = self.controllers["yellow"]
         spec = match_spec(self.options, blue, yellow, seed)
-        given = {t: g for t, g in (("blue", given_blue), ("yellow", given_yellow))
-                 if g is not None}
+        given: dict[int | str, Any] = {t: g for t, g in (("blue", given_blue),
+                                                         ("yellow", given_yellow))
+                                       if g is not None}
         self.match = Match(spec, controllers=given, field_spec=self.field,
                            external=self.external)
         if self.options.start == "random":
@@ -203,4 +204,4 @@ class MatchSession:
                 "events": [e.to_dict() for e in events]}
 
 
-__all__ = ["MatchSession", "Unit", "attack_sides", "robot_name", "team_ids", "TEAMS"]
+__all__ = ["TEAMS", "MatchSession", "Unit", "attack_sides", "robot_name", "team_ids"]

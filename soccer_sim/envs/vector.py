@@ -34,7 +34,8 @@ _ZERO = dict.fromkeys(("goal", "ball_progress", "approach", "energy"), 0.0)
 class MatchVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
     """``num_envs`` Match-v0 episodes in one process; options as :class:`MatchEnv`."""
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 60,
+    # the library declares metadata on instances; each instance sets its own render_fps
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 60,  # noqa: RUF012
                 "autoreset_mode": AutoresetMode.NEXT_STEP}
 
     def __init__(self, num_envs: int = 1, render_mode: str | None = None,

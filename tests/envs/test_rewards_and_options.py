@@ -143,7 +143,7 @@ def test_bad_match_options_are_config_errors_naming_the_key(options: dict, key: 
 def test_bad_intercept_and_parallel_options() -> None:
     with pytest.raises(ConfigError, match="distance"):
         envs.InterceptEnv(family={"distance": [2.0, 1.0]})
-    with pytest.raises(ConfigError, match="reward.speed"):
+    with pytest.raises(ConfigError, match=r"reward\.speed"):
         envs.InterceptEnv(reward={"speed": 1.0})
     with pytest.raises(ConfigError, match="unknown agent 'green_0'"):
         envs.match_parallel_env(agents=["green_0"])

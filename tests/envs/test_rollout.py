@@ -25,7 +25,7 @@ def test_ten_thousand_random_match_steps_stay_finite_and_inside_the_field() -> N
     slack = 0.005  # m: contacts may push a body this far into a wall
     total = 0.0
     for _ in range(STEPS):
-        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        obs, reward, terminated, truncated, _ = env.step(env.action_space.sample())
         assert obs.dtype == np.float32 and np.isfinite(obs).all()
         assert (np.abs(obs) <= 1.0).all()
         assert np.isfinite(reward)

@@ -18,7 +18,7 @@ def test_make_vec_async_with_two_workers() -> None:
         vec.action_space.seed(0)
         ended = False
         for _ in range(35):
-            obs, rewards, terminated, truncated, infos = vec.step(vec.action_space.sample())
+            obs, rewards, terminated, _, infos = vec.step(vec.action_space.sample())
             assert obs.shape == (2, 51) and rewards.shape == (2,)
             ended = ended or bool(terminated.all())
         assert ended  # 0.5 s matches: 30 steps, then autoreset
