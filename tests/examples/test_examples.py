@@ -19,7 +19,8 @@ def run(name: str, *argv: str) -> str:
 
 def test_examples_folder_is_covered() -> None:
     assert sorted(p.name for p in EXAMPLES.glob("*.py")) == [
-        "chaser_match.py", "drill_from_python.py", "team_match.py"]
+        "chaser_match.py", "drill_from_python.py", "rl_rollout.py", "team_match.py",
+        "train_ppo.py"]
 
 
 def test_own_controller_in_a_match() -> None:
@@ -38,3 +39,23 @@ def test_drill_from_python() -> None:
     for needle in ("pure_pursuit ", "pure_pursuit[gain=3]",
                    "my_drill [pure_pursuit[gain=8]]: success=True"):
         assert needle in out
+
+
+def test_rl_rollout() -> None:
+    out = run("rl_rollout.py", "--steps", "200")
+    assert "Match-v0, random blue robot 0: 200 steps" in out and "PettingZoo 2 v 2" in out
+    assert "Intercept-v0 (steering policy): captured 100% of 20 drills" in out
+    assert "drill ball_bounce [steer_policy]: success=True" in out
+
+
+def test_train_ppo_when_stable_baselines3_is_installed() -> None:
+    import importlib.util
+
+    import pytest
+
+    if importlib.util.find_spec("stable_baselines3") is None:
+        pytest.skip("stable-baselines3 is not installed (it is no extra: it brings torch)")
+    out = run("train_ppo.py", "--timesteps", "1024", "--episodes", "2")
+    assert "PPO on Intercept-v0, 1024 steps: capture rate" in out
+    assert "drill ball_bounce [ppo_intercept]: success=" in out
+    assert "blue (default_ai + policy:0)" in out
