@@ -99,6 +99,7 @@ class MatchEnv(gym.Env[np.ndarray, np.ndarray]):
         self._renderer = EnvRenderer(field, render_mode, self.metadata["render_fps"],
                                      opts.render_size, title="soccer_sim Match-v0")
         self._team = opts.team
+        self._single = len(self.learned) == 1
 
     def session_control_dt(self) -> float:
         """Seconds of match time per control tick."""
@@ -111,8 +112,11 @@ class MatchEnv(gym.Env[np.ndarray, np.ndarray]):
         return self.session.match
 
     def _obs(self) -> np.ndarray:
-        rows = self.session.rows()
-        return clip_rows(rows if self.options.learn == "team" else rows[0])
+        session = self.session
+        if self._single:  # the hot path: one robot's row, without the list of rows
+            return clip_rows(session.encoders[0].row(session.robots, session.ball,
+                                                     *session.game()))
+        return clip_rows(session.rows())
 
     def reset(self, *, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
@@ -133,7 +137,7 @@ class MatchEnv(gym.Env[np.ndarray, np.ndarray]):
         flat = np.asarray(action).ravel().tolist()
         learned = self.learned
         decode = self.decoder.command
-        if len(learned) == 1:
+        if self._single:
             rows = [flat]
             commands = {learned[0]: decode(flat)}
         else:

@@ -46,6 +46,8 @@ OBSTACLE_SLOTS = 4  # nearest obstacles an intercept observation lists
 INTERCEPT_FEATURES = 11 + 3 * OBSTACLE_SLOTS
 
 Row = list[float]
+_LOW, _HIGH = np.float32(-1.0), np.float32(1.0)
+_maximum, _minimum = np.maximum, np.minimum
 _EMPTY_ROBOT = (0.0,) * ROBOT_FEATURES
 
 
@@ -73,8 +75,8 @@ def clip_rows(rows: Sequence[Any]) -> np.ndarray:
     float32 once; clipping after the rounding gives the same numbers as before it)."""
     out = np.array(rows, dtype=np.float32)
     # the ufuncs themselves: np.clip's Python wrapper costs more than the work here
-    np.maximum(out, -1.0, out=out)
-    np.minimum(out, 1.0, out=out)
+    _maximum(out, _LOW, out=out)
+    _minimum(out, _HIGH, out=out)
     return out
 
 

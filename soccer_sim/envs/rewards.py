@@ -66,6 +66,7 @@ class MatchReward:
         self.inv_length = 1.0 / field_length
         self.goal_reward = goal_reward
         self.w = dict(weights)
+        self._weights = (self.w["ball_progress"], self.w["approach"], self.w["energy"])
         self._ball_d = 0.0
         self._near_d = 0.0
 
@@ -73,7 +74,8 @@ class MatchReward:
                     ball: Sequence[float]) -> tuple[float, float]:
         bx, by = ball[0], ball[1]
         ball_d = math.hypot(self.goal_x - bx, self.goal_y - by)
-        near = min(math.hypot(robots[i][0] - bx, robots[i][1] - by) for i in self.robots)
+        hypot = math.hypot
+        near = min([hypot(robots[i][0] - bx, robots[i][1] - by) for i in self.robots])
         return ball_d, near
 
     def reset(self, robots: Sequence[Sequence[float]], ball: Sequence[float]) -> None:
@@ -86,19 +88,23 @@ class MatchReward:
         """The components for one step: ``goals`` lists the scoring team of each goal
         in it; ``action_rows`` are the unit's normalised actions this step."""
         ball_d, near_d = self._potentials(robots, ball)
-        goal = sum(self.goal_reward if g == self.team else -self.goal_reward for g in goals)
-        w = self.w
+        goal = 0.0
+        for g in goals:
+            goal += self.goal_reward if g == self.team else -self.goal_reward
+        w_progress, w_approach, w_energy = self._weights
         if restarted:
             progress = approach = 0.0
         else:
-            progress = w["ball_progress"] * (self._ball_d - ball_d) * self.inv_length
-            approach = w["approach"] * (self._near_d - near_d) * self.inv_length
+            progress = w_progress * (self._ball_d - ball_d) * self.inv_length
+            approach = w_approach * (self._near_d - near_d) * self.inv_length
         self._ball_d, self._near_d = ball_d, near_d
         energy = 0.0
-        if w["energy"] and action_rows:
-            energy = -w["energy"] * sum(a[0] * a[0] + a[1] * a[1]
-                                        for a in action_rows) / len(action_rows)
-        return {"goal": float(goal), "ball_progress": progress, "approach": approach,
+        if w_energy and action_rows:
+            total = 0.0
+            for a in action_rows:
+                total += a[0] * a[0] + a[1] * a[1]
+            energy = -w_energy * total / len(action_rows)
+        return {"goal": goal, "ball_progress": progress, "approach": approach,
                 "energy": energy}
 
 

@@ -78,3 +78,30 @@ def test_human_mode_headless_draws_off_screen_and_close_frees_the_display() -> N
     env.close()
     assert env._renderer._renderer is None
     assert not pygame.display.get_init() or pygame.display.get_surface() is None
+
+
+def test_human_mode_opens_a_real_window_under_xvfb_and_close_frees_the_display() -> None:
+    import os
+    import shutil
+    import subprocess
+    import sys
+
+    import pytest
+
+    if shutil.which("xvfb-run") is None:
+        pytest.skip("xvfb-run is not installed")
+    code = ("import numpy as np, pygame, soccer_sim.envs as E\n"
+            "env = E.MatchEnv(render_mode='human', duration=1.0)\n"
+            "env.reset(seed=1)\n"
+            "env.step(np.array([1.0, 0.3]))\n"
+            "print(env._renderer._renderer.has_window, pygame.display.get_driver())\n"
+            "shown = pygame.surfarray.array3d(pygame.display.get_surface())\n"
+            "print(int(shown.std() > 10))\n"
+            "env.close()\n"
+            "print(pygame.display.get_init())\n")
+    environment = {k: v for k, v in os.environ.items() if k != "SDL_VIDEODRIVER"}
+    done = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", sys.executable,
+                           "-c", code], capture_output=True, text=True, timeout=120,
+                          env=environment)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split()[-4:] == ["True", "x11", "1", "False"]
