@@ -16,6 +16,7 @@ MATCH_VARIANTS = [
     {"learn": "team"},
     {"team": "yellow", "robot": 1, "action_repeat": 4, "start": "random"},
     {"field": "ssl", "team_size": 2},  # robots with kickers: a third action component
+    {"team_size": 5, "learn": "team"},  # VSS 5 v 5 is one argument
 ]
 INTERCEPT_VARIANTS = [
     {},
@@ -71,3 +72,12 @@ def test_spaces_are_cached_per_agent() -> None:
         assert env.observation_space(agent) is env.observation_space(agent)
         assert env.action_space(agent) is env.action_space(agent)
         assert env.observation_space(agent).shape == (51,)
+
+
+def test_eleven_a_side_is_one_argument() -> None:
+    env = envs.match_parallel_env(field="ssl", team_size=11)
+    observations, _ = env.reset(seed=0)
+    assert len(env.agents) == 22 and observations["yellow_10"].shape == (21 + 6 * 21,)
+    for _ in range(10):
+        observations, *_ = env.step({a: env.action_space(a).sample() for a in env.agents})
+    assert env.match.world.field.name == "ssl" and len(env.match.world.robot_ids) == 22
