@@ -22,7 +22,7 @@ _ENTRY = {
 
 
 def register_envs() -> None:
-    """Register every id (again: a re-registration replaces the entry quietly)."""
+    """Register every id not registered yet (importing twice registers once)."""
     registry = gymnasium.envs.registration.registry
     for name, (entry, vector) in _ENTRY.items():
         for env_id in (f"soccer_sim/{name}", name):
