@@ -70,11 +70,11 @@ def main() -> None:
           f"score {info['score']['blue']}-{info['score']['yellow']}, obs {obs.shape}")
 
     par = envs.match_parallel_env(team_size=2)
-    observations, _ = par.reset(seed=args.seed)
+    par.reset(seed=args.seed)
     returns = dict.fromkeys(par.agents, 0.0)
     for _ in range(args.steps):
         actions = {a: par.action_space(a).sample() for a in par.agents}
-        observations, rewards, terminations, truncations, _ = par.step(actions)
+        _, rewards, _, _, _ = par.step(actions)
         for agent, r in rewards.items():
             returns[agent] += r
         if not par.agents:

@@ -31,7 +31,6 @@ from gymnasium import spaces
 
 from ..drill import BallTarget, Drill, ScriptedMotion, _first_contact, load_drill
 from ..errors import ConfigError
-from ..observation import PointTarget
 from ..world import World
 from .actions import ActionDecoder, action_space
 from .family import DrillFamily, load_family, sample_drill
@@ -237,11 +236,4 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
         super().close()
 
 
-def point_target(env: InterceptEnv) -> PointTarget | None:
-    """The scripted target now (None for a ball drill), e.g. for a scripted policy."""
-    if env._motion is None or env.world is None:
-        return None
-    return env._motion.point(env.world.time)
-
-
-__all__ = ["InterceptEnv", "point_target"]
+__all__ = ["InterceptEnv"]

@@ -34,6 +34,7 @@ from pydantic import Field
 
 from ..control import ControllerSpec
 from ..errors import ConfigError
+from ..match import Match
 from .actions import ActionDecoder, action_space
 from .observations import clip_rows, match_obs_size
 from .options import (
@@ -41,7 +42,7 @@ from .options import (
     MatchOptions,
     controller_option,
     load_match_field,
-    match_spec,
+    step_seconds,
     validate_options,
 )
 from .rendering import RENDER_MODES, EnvRenderer
@@ -93,21 +94,15 @@ class MatchEnv(gym.Env[np.ndarray, np.ndarray]):
         else:
             self.observation_space = spaces.Box(-1.0, 1.0, (size,), np.float32)
             self.action_space = action_space(field.robot)
-        spec_dt = self.session_control_dt()
-        self.metadata = {**self.metadata, "render_fps": 1.0 / (spec_dt * opts.action_repeat)}
+        self.metadata = {**self.metadata, "render_fps": 1.0 / step_seconds(opts)}
         self.render_mode = render_mode
         self._renderer = EnvRenderer(field, render_mode, self.metadata["render_fps"],
                                      opts.render_size, title="soccer_sim Match-v0")
         self._team = opts.team
         self._single = len(self.learned) == 1
 
-    def session_control_dt(self) -> float:
-        """Seconds of match time per control tick."""
-        return match_spec(self.options, ControllerSpec(name="idle"),
-                          ControllerSpec(name="idle"), 0).control_dt
-
     @property
-    def match(self) -> Any:
+    def match(self) -> Match | None:
         """The :class:`~soccer_sim.match.Match` of the current episode."""
         return self.session.match
 

@@ -59,6 +59,12 @@ def match_spec(options: MatchOptions, blue: ControllerSpec, yellow: ControllerSp
         raise ConfigError(exc.message, key_path=f"match.{exc.key_path}") from None
 
 
+def step_seconds(options: MatchOptions) -> float:
+    """Match time one environment step plays (s): ``action_repeat`` control ticks."""
+    idle = ControllerSpec(name="idle")
+    return match_spec(options, idle, idle, 0).control_dt * options.action_repeat
+
+
 def load_match_field(options: MatchOptions) -> FieldSpec:
     """The field of the options, checked to be a match field."""
     field = load_field(options.field)  # a bad name or file is its own located error
@@ -83,4 +89,4 @@ def controller_option(value: ControllerOption, key_path: str) -> tuple[Controlle
 
 
 __all__ = ["ControllerOption", "MatchOptions", "Team", "controller_option", "load_match_field",
-           "match_spec", "validate_options"]
+           "match_spec", "step_seconds", "validate_options"]

@@ -30,6 +30,7 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
 from ..errors import ConfigError
+from ..match import Match
 from .actions import ActionDecoder, action_space
 from .observations import clip_rows, match_obs_size
 from .options import (
@@ -37,7 +38,7 @@ from .options import (
     MatchOptions,
     controller_option,
     load_match_field,
-    match_spec,
+    step_seconds,
     validate_options,
 )
 from .rendering import RENDER_MODES, EnvRenderer
@@ -87,9 +88,7 @@ class MatchParallelEnv(ParallelEnv[AgentID, np.ndarray, np.ndarray]):
         self._action_spaces = {a: action_space(field.robot) for a in self.possible_agents}
         self.observation_spaces = self._observation_spaces
         self.action_spaces = self._action_spaces
-        control_dt = match_spec(opts, controllers["blue"][0], controllers["yellow"][0],
-                                0).control_dt
-        fps = 1.0 / (control_dt * opts.action_repeat)
+        fps = 1.0 / step_seconds(opts)
         self.metadata = {**self.metadata, "render_fps": fps}
         self.render_mode = render_mode
         self._renderer = EnvRenderer(field, render_mode, fps,
@@ -106,7 +105,7 @@ class MatchParallelEnv(ParallelEnv[AgentID, np.ndarray, np.ndarray]):
         return self._action_spaces[agent]
 
     @property
-    def match(self) -> Any:
+    def match(self) -> Match | None:
         """The :class:`~soccer_sim.match.Match` of the current episode."""
         return self.session.match
 

@@ -22,7 +22,7 @@ from ..control import ControllerSpec
 from ..field import FieldSpec
 from ..match import Match
 from ..observation import Command
-from ..referee import DEFENDS_DEFAULT, TEAMS, MatchEvent, clearance, in_play_area
+from ..referee import DEFENDS_DEFAULT, MatchEvent, clearance, in_play_area
 from .observations import MatchEncoder, Row
 from .options import MatchOptions, match_spec
 from .rewards import MATCH_SHAPING, MatchReward, shaping_weights
@@ -204,4 +204,4 @@ class MatchSession:
                 "events": [e.to_dict() for e in events]}
 
 
-__all__ = ["TEAMS", "MatchSession", "Unit", "attack_sides", "robot_name", "team_ids"]
+__all__ = ["MatchSession", "Unit", "attack_sides", "robot_name", "team_ids"]

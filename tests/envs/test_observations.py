@@ -26,7 +26,7 @@ def test_ball_ahead_and_to_the_left_in_the_robot_frame() -> None:
     env = envs.MatchEnv(opponent="idle", teammates="idle")
     env.reset(seed=0)
     field = env.match.world.field
-    d, hl, hw, vmax, vball = field_scales(field, field.robot)
+    d, hl, hw, _, vball = field_scales(field, field.robot)
     # robot 0 at (-0.3, 0.1) facing +y; the ball 0.2 m ahead of it, rolling to its right
     obs = placed(env, {0: (-0.3, 0.1, math.pi / 2)}, (-0.3, 0.3), (0.5, 0.0))
     assert obs[6] == pytest.approx(0.2 / d, abs=1e-6)  # ahead
