@@ -80,3 +80,23 @@ def test_self_play_opponent_is_a_team_policy() -> None:
     yellow = env.match.teams["yellow"]
     assert all(env.match.commands[i].v == env.match.world.robot_spec(i).max_speed
                for i in yellow)
+
+
+def test_policy_subclass_by_file_name_plays_a_match_from_its_spec(tmp_path) -> None:
+    """How a trained policy enters a tournament: a file that loads it, named in a spec."""
+    bot = tmp_path / "my_policy.py"
+    bot.write_text(
+        "import numpy as np\n"
+        "from soccer_sim.envs import PolicyController\n\n"
+        "class Forward(PolicyController):\n"
+        "    def __init__(self, speed: float = 0.5):\n"
+        "        super().__init__(lambda obs: np.array([speed, 0.0]))\n")
+    spec = MatchSpec(blue=f"{bot}:Forward[speed=0.25]", duration=1.0, seed=2)
+    match = Match(spec)
+    match.step()
+    blue = match.teams["blue"]
+    assert all(match.commands[i].v == 0.25 * match.world.robot_spec(i).max_speed
+               for i in blue)
+    result = match.run()
+    assert result.controllers["blue"] == f"{bot}:Forward[speed=0.25]"
+    assert not [e for e in result.events if e.kind == "controller_error"]
