@@ -22,9 +22,9 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from ..config import Spec, SpecValueError, load_spec
-from ..drill import Drill, build_drill
-from ..field import load_field
+from ..config import Spec, SpecValueError, load_spec, validate
+from ..drill import Drill, DrillSpec, build_drill
+from ..field import FieldSpec, load_field
 from ..referee import in_play_area
 
 Range = tuple[float, float]
@@ -63,6 +63,9 @@ class DrillFamily(Spec):
             raise SpecValueError(("distance",), "must allow a positive distance")
         if not self.motions:
             raise SpecValueError(("motions",), "needs at least one motion")
+        substeps = self.physics_rate / self.control_rate
+        if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
+            raise SpecValueError(("physics_rate",), "must be a whole multiple of control_rate")
         return self
 
 
@@ -75,9 +78,18 @@ def _uniform(rng: np.random.Generator, r: Range) -> float:
     return float(r[0]) if r[0] == r[1] else float(rng.uniform(r[0], r[1]))
 
 
-def sample_drill(family: DrillFamily, rng: np.random.Generator) -> Drill:
-    """One drill of ``family``, drawn from ``rng`` (same generator state, same drill)."""
-    field = load_field(family.field)
+def sample_drill(family: DrillFamily, rng: np.random.Generator, *,
+                 field: FieldSpec | None = None) -> Drill:
+    """One drill of ``family``, drawn from ``rng`` (same generator state, same drill).
+
+    Without ``field`` the draw goes through :func:`~soccer_sim.drill.build_drill`,
+    every check of a drill file included; with the family's field already loaded
+    (what an environment passes at each reset) the document is validated as a
+    :class:`~soccer_sim.drill.DrillSpec` without loading the field's YAML again;
+    the draw itself keeps the robot and the target inside the field.
+    """
+    checked = field is None
+    field = field or load_field(family.field)
     x0, y0, x1, y1 = field.bounds
     r = field.robot.radius
     ball = family.target == "ball"
@@ -115,7 +127,10 @@ def sample_drill(family: DrillFamily, rng: np.random.Generator) -> Drill:
            "robot": {"pose": [float(rx), float(ry), heading],
                      "speed": min(_uniform(rng, family.robot_speed), field.robot.max_speed)},
            "target": target}
-    return build_drill(doc, file=f"<family {family.name}>")
+    file = f"<family {family.name}>"
+    if checked:
+        return build_drill(doc, file=file)
+    return Drill(validate(DrillSpec, doc, file=file), family.name, file, field, field.robot)
 
 
 __all__ = ["DrillFamily", "load_family", "sample_drill"]

@@ -138,7 +138,7 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
         seed comes from ``self.np_random``."""
         super().reset(seed=seed)
         if self.family is not None:
-            self.drill = sample_drill(self.family, self.np_random)
+            self.drill = sample_drill(self.family, self.np_random, field=self.drill.field)
         d = self.drill
         spec = d.spec
         world_seed = int(self.np_random.integers(0, 2**31 - 1))
