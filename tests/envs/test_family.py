@@ -38,5 +38,5 @@ def test_family_from_yaml_and_its_errors(tmp_path) -> None:
     with pytest.raises(ConfigError) as caught:
         envs.InterceptEnv(family=str(path))
     assert str(caught.value).startswith(f"{path}:2:") and "motions" in str(caught.value)
-    with pytest.raises(ConfigError, match="^physics_rate: must be a whole multiple"):
+    with pytest.raises(ConfigError, match=r"^physics_rate: must be a whole multiple"):
         envs.InterceptEnv(family={"control_rate": 70.0})
