@@ -2,8 +2,10 @@
 
 A :class:`DrillFamily` says the field, the rates and the ranges; each draw
 (:func:`sample_drill`, from the environment's ``np_random``) is an ordinary drill
-document checked by :func:`soccer_sim.drill.build_drill`, so a drawn drill obeys
-every rule a drill file does. A family can be written in YAML too
+document: the environment's first draw goes through
+:func:`soccer_sim.drill.build_drill` with every check of a drill file, later
+ones are validated as a :class:`~soccer_sim.drill.DrillSpec` on the field
+already loaded (a test checks both give the same drills). A family can be written in YAML too
 (``Intercept-v0`` takes ``family="my_family.yaml"``; keys as below).
 
 A draw: the robot at a uniformly random legal place and heading, starting at
