@@ -12,7 +12,9 @@ one step is one 60 Hz control tick), best of ``--repeats``:
 - the same match stepped by ``Match.step`` with the same commands: the env's
   overhead is ``env / Match.step - 1``. The two runs simulate the very same match
   (same seed, same commands: the final state hashes are checked equal), run in
-  alternate blocks of 100 steps;
+  alternate blocks of 100 steps, timed in wall time and in this thread's CPU time
+  (which does not count other processes' turns on the core: the steadier figure
+  on a loaded machine);
 - ``gymnasium.make_vec(..., vectorization_mode="async")`` with ``--envs`` workers,
   and the native vector env (``MatchVectorEnv``) with ``--envs`` sub-envs:
   total steps per second;
@@ -41,30 +43,35 @@ CONTROL_DT = 1 / 60  # s per env step (action_repeat 1)
 _BLOCK = 100  # steps of one before the same steps of the other
 
 
-def bench_env_vs_match(steps: int, team_size: int, seed: int) -> tuple[float, float]:
-    """(env s/step, Match.step s/step) on the same match and commands, in alternate
-    blocks of steps so that the machine's changing load hits both alike."""
+def bench_env_vs_match(steps: int, team_size: int,
+                       seed: int) -> tuple[float, float, float, float]:
+    """(env, Match.step) s/step of wall time, then of this thread's CPU time, on the same
+    match and commands, in alternate blocks of steps so that the machine's changing load
+    hits both alike (CPU time does not count the time other processes take the core)."""
     env = envs.MatchEnv(team_size=team_size, duration=steps * CONTROL_DT + 1.0)
     env.reset(seed=seed)
+    assert env.match is not None
     match = Match(env.match.spec, field_spec=env.session.field, external=env.learned)
     actions = np.random.default_rng(seed).uniform(-1, 1, (steps, 2)).astype(np.float32)
     decode = env.decoder.command
     robot = env.learned[0]
     commands = [{robot: decode(a)} for a in actions.tolist()]
-    clock = time.perf_counter
-    t_env = t_match = 0.0
+    wall, cpu = time.perf_counter, time.thread_time
+    t_env = t_match = c_env = c_match = 0.0
     for k in range(0, steps, _BLOCK):
-        t0 = clock()
+        t0, c0 = wall(), cpu()
         for a in actions[k:k + _BLOCK]:
             env.step(a)
-        t1 = clock()
+        t1, c1 = wall(), cpu()
         for c in commands[k:k + _BLOCK]:
             match.step(c)
         t_env += t1 - t0
-        t_match += clock() - t1
+        c_env += c1 - c0
+        t_match += wall() - t1
+        c_match += cpu() - c1
     if match.world.state_hash() != env.match.world.state_hash():
         raise RuntimeError("the env and the bare match did not simulate the same match")
-    return t_env / steps, t_match / steps
+    return t_env / steps, t_match / steps, c_env / steps, c_match / steps
 
 
 def bench_wrapped(steps: int, team_size: int, seed: int) -> float:
@@ -117,10 +124,12 @@ def main() -> None:
     n, steps = args.team_size, args.steps
     t_env = t_match = t_wrapped = float("inf")
     overheads: list[float] = []
+    cpu_overheads: list[float] = []
     asyncs, natives, runs = [], [], []
     for seed in range(args.repeats):
-        e, m = bench_env_vs_match(steps, n, seed)
+        e, m, ce, cm = bench_env_vs_match(steps, n, seed)
         overheads.append(e / m - 1)
+        cpu_overheads.append(ce / cm - 1)
         t_env, t_match = min(t_env, e), min(t_match, m)
         t_wrapped = min(t_wrapped, bench_wrapped(steps, n, seed))
         runs.append(bench_match_run(steps, n, seed))
@@ -143,11 +152,13 @@ def main() -> None:
         print(f"  {label:<46} {best:8.0f} steps/s {best * CONTROL_DT:7.1f} x real time")
     print(f"  {'Match.run, default_ai v default_ai (baseline)':<46} "
           f"{max(runs) * 60:8.0f} steps/s {max(runs):7.1f} x real time")
-    best_overhead = min(overheads)
+    best_overhead = min(cpu_overheads)
+    verdict = "met" if best_overhead <= 0.15 else "NOT met"
+    print("env overhead over Match.step, CPU time: "
+          + ", ".join(f"{o:+.1%}" for o in cpu_overheads)
+          + "; wall time: " + ", ".join(f"{o:+.1%}" for o in overheads)
+          + f"; target <= 15 % (best CPU-time run): {verdict}")
     x_env = CONTROL_DT / t_env
-    print(f"env overhead over Match.step: best {best_overhead:+.1%}, per run "
-          + ", ".join(f"{o:+.1%}" for o in overheads)
-          + f"; target <= 15 %: {'met' if best_overhead <= 0.15 else 'NOT met'}")
     print(f"single env {x_env:.0f}x real time; target >= 100x: "
           f"{'met' if x_env >= 100 else 'NOT met'}  (figures from a shared, loaded machine)")
 

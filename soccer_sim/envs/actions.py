@@ -10,7 +10,6 @@ the grip's cap on the turn rate), exactly as for any controller's command.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -48,7 +47,7 @@ class ActionDecoder:
             raise ValueError(f"expected an action of {self.size} numbers, got {len(action)}")
         v, w = float(action[0]), float(action[1])
         kick = float(action[2]) if self.size == 3 else 0.0
-        if math.isnan(v) or math.isnan(w) or math.isnan(kick):
+        if v != v or w != w or kick != kick:  # NaN, without a call per number
             raise ValueError(f"action contains NaN: {list(action)}")
         v = -1.0 if v < -1.0 else (1.0 if v > 1.0 else v)
         w = -1.0 if w < -1.0 else (1.0 if w > 1.0 else w)

@@ -36,7 +36,7 @@ from ..control import ControllerSpec
 from ..errors import ConfigError
 from ..match import Match
 from .actions import ActionDecoder, action_space
-from .observations import clip_rows, match_obs_size
+from .observations import as_array, match_obs_size
 from .options import (
     ControllerOption,
     MatchOptions,
@@ -109,9 +109,9 @@ class MatchEnv(gym.Env[np.ndarray, np.ndarray]):
     def _obs(self) -> np.ndarray:
         session = self.session
         if self._single:  # the hot path: one robot's row, without the list of rows
-            return clip_rows(session.encoders[0].row(session.robots, session.ball,
+            return as_array(session.encoders[0].row(session.robots, session.ball,
                                                      *session.game()))
-        return clip_rows(session.rows())
+        return as_array(session.rows())
 
     def reset(self, *, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
@@ -142,13 +142,15 @@ class MatchEnv(gym.Env[np.ndarray, np.ndarray]):
                 raise ValueError(f"expected an action of shape {self.action_space.shape}, "
                                  f"got {np.shape(action)}")
             commands = {rid: decode(row) for rid, row in zip(learned, rows, strict=True)}
-        events, (components,) = self.session.step(commands, [rows])
-        info = self.session.info(events)
+        session = self.session
+        events, (components,) = session.step(commands, [rows])
+        info = session.info(events)
         info["reward_components"] = components
-        reward = float(sum(components.values()))
-        if self.render_mode == "human":
+        reward = components["goal"] + components["ball_progress"] + components["approach"] \
+            + components["energy"]
+        if self.render_mode is not None and self.render_mode == "human":
             self.render()
-        return self._obs(), reward, self.session.terminated, False, info
+        return self._obs(), reward, session.terminated, False, info
 
     def render(self) -> np.ndarray | None:
         """The current frame (``rgb_array``), or draw it in the window (``human``)."""

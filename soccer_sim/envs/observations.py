@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from ..field import FieldSpec, RobotSpec
-from ..observation import Observation
+from ..observation import Observation, RobotState
 
 # The referee phases, in the order of the one-hot block of a match observation. A
 # phase not in this list (a later rule's restart) leaves the block all zeros.
@@ -49,6 +49,8 @@ Row = list[float]
 _LOW, _HIGH = np.float32(-1.0), np.float32(1.0)
 _maximum, _minimum = np.maximum, np.minimum
 _EMPTY_ROBOT = (0.0,) * ROBOT_FEATURES
+_PHASE_ROWS = {p: tuple(1.0 if p == q else 0.0 for q in PHASES) for p in PHASES}
+_NO_PHASE = (0.0,) * len(PHASES)
 
 
 def match_obs_size(team_size: int) -> int:
@@ -68,6 +70,11 @@ def field_scales(field: FieldSpec, robot: RobotSpec) -> tuple[float, float, floa
     diagonal = math.hypot(field.length + 2 * depth, field.width)
     return (diagonal, field.length / 2 + depth, field.width / 2, robot.max_speed,
             max(field.ball.max_speed, robot.max_speed))
+
+
+def as_array(rows: Sequence[Any]) -> np.ndarray:
+    """Rows whose numbers are already in [-1, 1] (match rows) as a float32 array."""
+    return np.array(rows, dtype=np.float32)
 
 
 def clip_rows(rows: Sequence[Any]) -> np.ndarray:
@@ -111,47 +118,62 @@ class MatchEncoder:
         x0, _, x1, _ = field.bounds
         self.opp_goal = (x1 if self.sign > 0 else x0, self.cy)
         self.own_goal = (x0 if self.sign > 0 else x1, self.cy)
+        self._goals = (*self.opp_goal, *self.own_goal)
+        self._other = "yellow" if team == "blue" else "blue"
 
-    def row(self, robots: Sequence[Sequence[float]], ball: Sequence[float], phase: str,
+    def row(self, robots: Sequence[RobotState], ball: Sequence[float], phase: str,
             kickoff_team: str | None, time_left: float, score: Mapping[str, int]) -> Row:
-        """The observation as floats (not yet clipped), from world-frame states.
+        """The observation as floats, each in [-1, 1], from world-frame states.
 
-        ``robots[i]`` is robot i's (x, y, θ, vx, vy, ω); ``ball`` (x, y, vx, vy);
-        ``kickoff_team`` the team kicking off while the phase is a kickoff;
+        ``robots[i]`` is robot i's :class:`~soccer_sim.observation.RobotState` (any
+        tuple laid out as one: id, team, x, y, θ, vx, vy, ω); ``ball`` is (x, y, vx,
+        vy); ``kickoff_team`` the team kicking off while the phase is a kickoff;
         ``time_left`` the share of the match still to play (0..1).
+
+        Only what can leave [-1, 1] is clipped here (speeds: a robot or the ball can
+        be knocked faster than its limit; the score): positions and distances cannot,
+        since every body is inside the walls and goals, whose diagonal is the scale.
+        So the row needs no clipping pass, which is most of an array's cost.
         """
-        x, y, th, vx, vy, w = robots[self.viewer]
+        _, _, x, y, th, vx, vy, w = robots[self.viewer]
         c, s = math.cos(th), math.sin(th)
         inv_d, inv_v = self.inv_d, self.inv_v
         sign = self.sign
+        v = (vx * c + vy * s) * inv_v
+        w *= self.inv_w
         out: Row = [sign * (x - self.cx) * self.inv_hl, sign * (y - self.cy) * self.inv_hw,
-                    sign * c, sign * s, (vx * c + vy * s) * inv_v, w * self.inv_w]
+                    sign * c, sign * s, -1.0 if v < -1.0 else (1.0 if v > 1.0 else v),
+                    -1.0 if w < -1.0 else (1.0 if w > 1.0 else w)]
         bx, by, bvx, bvy = ball
         dx, dy = bx - x, by - y
         inv_vb = self.inv_vb
+        u, v = (c * bvx + s * bvy) * inv_vb, (c * bvy - s * bvx) * inv_vb
         out += ((c * dx + s * dy) * inv_d, (c * dy - s * dx) * inv_d,
-                (c * bvx + s * bvy) * inv_vb, (c * bvy - s * bvx) * inv_vb)
-        for gx, gy in (self.opp_goal, self.own_goal):
-            dx, dy = gx - x, gy - y
-            out += ((c * dx + s * dy) * inv_d, (c * dy - s * dx) * inv_d)
+                -1.0 if u < -1.0 else (1.0 if u > 1.0 else u),
+                -1.0 if v < -1.0 else (1.0 if v > 1.0 else v))
+        gx, gy, hx, hy = self._goals
+        dx, dy, ex, ey = gx - x, gy - y, hx - x, hy - y
+        out += ((c * dx + s * dy) * inv_d, (c * dy - s * dx) * inv_d,
+                (c * ex + s * ey) * inv_d, (c * ey - s * ex) * inv_d)
+        cos, sin = math.cos, math.sin
         for j in self.others:
             if j is None:
                 out += _EMPTY_ROBOT
                 continue
-            ox, oy, oth, ovx, ovy, _ = robots[j]
+            _, _, ox, oy, oth, ovx, ovy, _ = robots[j]
             dx, dy = ox - x, oy - y
             rel = oth - th
-            out += ((c * dx + s * dy) * inv_d, (c * dy - s * dx) * inv_d,
-                    math.cos(rel), math.sin(rel),
-                    (c * ovx + s * ovy) * inv_v, (c * ovy - s * ovx) * inv_v)
-        out += [1.0 if phase == p else 0.0 for p in PHASES]
+            u, v = (c * ovx + s * ovy) * inv_v, (c * ovy - s * ovx) * inv_v
+            out += ((c * dx + s * dy) * inv_d, (c * dy - s * dx) * inv_d, cos(rel), sin(rel),
+                    -1.0 if u < -1.0 else (1.0 if u > 1.0 else u),
+                    -1.0 if v < -1.0 else (1.0 if v > 1.0 else v))
+        out += _PHASE_ROWS.get(phase, _NO_PHASE)
         if phase == "kickoff" and kickoff_team is not None:
             out.append(1.0 if kickoff_team == self.team else -1.0)
         else:
             out.append(0.0)
-        other = "yellow" if self.team == "blue" else "blue"
-        diff = score.get(self.team, 0) - score.get(other, 0)
-        out += (time_left, diff / SCORE_SCALE)
+        diff = (score.get(self.team, 0) - score.get(self._other, 0)) / SCORE_SCALE
+        out += (time_left, -1.0 if diff < -1.0 else (1.0 if diff > 1.0 else diff))
         return out
 
     @classmethod
@@ -178,9 +200,8 @@ class MatchEncoder:
 
     def from_observation(self, observation: Observation) -> Row:
         """:meth:`row` from a controller's Observation."""
-        robots = [(r.x, r.y, r.theta, r.vx, r.vy, r.omega) for r in observation.robots]  # by id
-        b = observation.ball
-        ball = (b.x, b.y, b.vx, b.vy)
+        robots = observation.robots  # by id
+        ball = observation.ball
         info = observation.match
         if info is None:
             return self.row(robots, ball, "play", None, 1.0, {})
@@ -248,4 +269,4 @@ class InterceptEncoder:
 
 
 __all__ = ["INTERCEPT_FEATURES", "OBSTACLE_SLOTS", "PHASES", "InterceptEncoder",
-           "MatchEncoder", "clip_rows", "field_scales", "match_obs_size"]
+           "MatchEncoder", "as_array", "clip_rows", "field_scales", "match_obs_size"]

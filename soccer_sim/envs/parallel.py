@@ -32,7 +32,7 @@ from pettingzoo.utils.conversions import parallel_to_aec
 from ..errors import ConfigError
 from ..match import Match
 from .actions import ActionDecoder, action_space
-from .observations import clip_rows, match_obs_size
+from .observations import as_array, match_obs_size
 from .options import (
     ControllerOption,
     MatchOptions,
@@ -110,7 +110,7 @@ class MatchParallelEnv(ParallelEnv[AgentID, np.ndarray, np.ndarray]):
         return self.session.match
 
     def _observations(self) -> dict[AgentID, np.ndarray]:
-        rows = clip_rows(self.session.rows())
+        rows = as_array(self.session.rows())
         return {a: rows[k] for k, a in enumerate(self.possible_agents)}
 
     def reset(self, seed: int | None = None,

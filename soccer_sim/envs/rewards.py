@@ -29,6 +29,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 from ..errors import ConfigError
+from ..observation import RobotState
 
 MATCH_SHAPING: dict[str, float] = {"ball_progress": 1.0, "approach": 0.2, "energy": 0.001}
 INTERCEPT_WEIGHTS: dict[str, float] = {"progress": 1.0, "time": 1.0, "capture": 10.0}
@@ -70,19 +71,19 @@ class MatchReward:
         self._ball_d = 0.0
         self._near_d = 0.0
 
-    def _potentials(self, robots: Sequence[Sequence[float]],
+    def _potentials(self, robots: Sequence[RobotState],
                     ball: Sequence[float]) -> tuple[float, float]:
         bx, by = ball[0], ball[1]
         ball_d = math.hypot(self.goal_x - bx, self.goal_y - by)
         hypot = math.hypot
-        near = min([hypot(robots[i][0] - bx, robots[i][1] - by) for i in self.robots])
+        near = min([hypot(robots[i].x - bx, robots[i].y - by) for i in self.robots])
         return ball_d, near
 
-    def reset(self, robots: Sequence[Sequence[float]], ball: Sequence[float]) -> None:
+    def reset(self, robots: Sequence[RobotState], ball: Sequence[float]) -> None:
         """Start the potentials from the episode's first state."""
         self._ball_d, self._near_d = self._potentials(robots, ball)
 
-    def step(self, robots: Sequence[Sequence[float]], ball: Sequence[float],
+    def step(self, robots: Sequence[RobotState], ball: Sequence[float],
              goals: Sequence[str], restarted: bool,
              action_rows: Sequence[Sequence[float]]) -> dict[str, float]:
         """The components for one step: ``goals`` lists the scoring team of each goal

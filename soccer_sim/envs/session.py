@@ -21,7 +21,7 @@ import numpy as np
 from ..control import ControllerSpec
 from ..field import FieldSpec
 from ..match import Match
-from ..observation import Command
+from ..observation import BallState, Command, RobotState
 from ..referee import DEFENDS_DEFAULT, MatchEvent, clearance, in_play_area
 from .observations import MatchEncoder, Row
 from .options import MatchOptions, match_spec
@@ -78,8 +78,10 @@ class MatchSession:
                                        options.goal_reward, weights))
                       for team, robots in units]
         self.match: Match | None = None
-        self.robots: list[list[float]] = []  # robot states (x, y, θ, vx, vy, ω) by id, now
-        self.ball: list[float] = []  # x, y, vx, vy now
+        self._ids = list(range(2 * n))
+        self._repeat = options.action_repeat
+        self.robots: list[RobotState] = []  # every robot's state now, by id
+        self.ball: BallState = BallState(0.0, 0.0, 0.0, 0.0)  # the ball's state now
         self.goal_scored = False  # a goal in the last step
 
     # ---------------------------------------------------------------- episodes
@@ -135,9 +137,9 @@ class MatchSession:
     # ------------------------------------------------------------------- steps
     def _read(self) -> None:
         assert self.match is not None
-        state = self.match.world.state()
-        self.robots = state.robots.tolist()
-        self.ball = state.ball.tolist()
+        world = self.match.world
+        self.robots = [world.robot_state(i) for i in self._ids]
+        self.ball = world.ball_state()
 
     def step(self, commands: Mapping[int, Command],
              action_rows: Sequence[Sequence[Sequence[float]]]) -> tuple[list[MatchEvent],
@@ -154,20 +156,23 @@ class MatchSession:
         restarts = referee.restarts
         events = match.step(commands)
         goal = bool(events) and any(e.kind == "goal" for e in events)
-        end_on_goal = self.options.end_on_goal
-        for _ in range(self.options.action_repeat - 1):
-            if match.finished or (goal and end_on_goal):
-                break
-            tick = match.step()
-            if tick:
-                events = [*events, *tick]
-                goal = goal or any(e.kind == "goal" for e in tick)
+        if self._repeat > 1:
+            end_on_goal = self.options.end_on_goal
+            for _ in range(self._repeat - 1):
+                if match.finished or (goal and end_on_goal):
+                    break
+                tick = match.step()
+                if tick:
+                    events = [*events, *tick]
+                    goal = goal or any(e.kind == "goal" for e in tick)
         self.goal_scored = goal
-        self._read()
+        world = match.world
+        robot_state = world.robot_state
+        self.robots = robots = [robot_state(i) for i in self._ids]
+        self.ball = ball = world.ball_state()
         goals = [e.team for e in events if e.kind == "goal" and e.team is not None] \
             if goal else []
         restarted = referee.restarts != restarts
-        robots, ball = self.robots, self.ball
         rewards = [unit.reward.step(robots, ball, goals, restarted, rows)
                    for unit, rows in zip(self.units, action_rows, strict=True)]
         return events, rewards
@@ -200,8 +205,9 @@ class MatchSession:
         """The info every match environment returns (components are added by the env)."""
         match = self.match
         assert match is not None
-        return {"time": match.time, "score": dict(match.score), "phase": match.referee.phase,
-                "events": [e.to_dict() for e in events]}
+        referee = match.referee
+        return {"time": match.world.time, "score": dict(referee.score), "phase": referee.phase,
+                "events": [e.to_dict() for e in events] if events else []}
 
 
 __all__ = ["MatchSession", "Unit", "attack_sides", "robot_name", "team_ids"]

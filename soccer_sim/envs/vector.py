@@ -26,7 +26,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from .match_env import MatchEnv
-from .observations import clip_rows
+from .observations import as_array
 
 _ZERO = dict.fromkeys(("goal", "ball_progress", "approach", "energy"), 0.0)
 
@@ -81,7 +81,7 @@ class MatchVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
             infos = self._add_info(infos, info, k)
         self._steps[:] = 0
         self._autoreset[:] = False
-        return clip_rows([self._rows(k) for k in range(self.num_envs)]), infos
+        return as_array([self._rows(k) for k in range(self.num_envs)]), infos
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray,
                                                   np.ndarray, dict[str, Any]]:
@@ -114,7 +114,7 @@ class MatchVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
                     and not terminated[k]
             infos = self._add_info(infos, info, k)
         self._autoreset = terminated | truncated
-        obs = clip_rows([self._rows(k) for k in range(n)])
+        obs = as_array([self._rows(k) for k in range(n)])
         return obs, rewards, terminated, truncated, infos
 
     def render(self) -> tuple[np.ndarray, ...] | None:
