@@ -129,7 +129,8 @@ class MatchEnv(gym.Env[np.ndarray, np.ndarray]):
         """One step of ``action_repeat`` control ticks with the learned robots' action."""
         if self.session.match is None:
             raise RuntimeError("call reset() before step()")
-        flat = np.asarray(action).ravel().tolist()
+        flat = action.tolist() if type(action) is np.ndarray and action.ndim == 1 \
+            else np.asarray(action).ravel().tolist()
         learned = self.learned
         decode = self.decoder.command
         if self._single:

@@ -53,6 +53,13 @@ _PHASE_ROWS = {p: tuple(1.0 if p == q else 0.0 for q in PHASES) for p in PHASES}
 _NO_PHASE = (0.0,) * len(PHASES)
 
 
+def share_left(duration: float, time: float) -> float:
+    """The share of a match of ``duration`` s still to play at ``time`` s (0..1); the
+    environments and :meth:`MatchEncoder.from_observation` both use this, bit for bit."""
+    left = (duration - time) * (1.0 / duration)
+    return left if left > 0.0 else 0.0
+
+
 def match_obs_size(team_size: int) -> int:
     """Length of one robot's match observation for ``team_size`` robots a side."""
     return (OWN_FEATURES + BALL_FEATURES + GOAL_FEATURES
@@ -208,9 +215,9 @@ class MatchEncoder:
         restart = info.last_restart
         kicking = restart.team if restart is not None and restart.kind == "kickoff" else None
         other = "yellow" if info.team == "blue" else "blue"
-        time_left = max(0.0, info.duration - observation.time) / info.duration
         score = {info.team: info.score[0], other: info.score[1]}
-        return self.row(robots, ball, info.phase, kicking, time_left, score)
+        return self.row(robots, ball, info.phase, kicking,
+                        share_left(info.duration, observation.time), score)
 
 
 class InterceptEncoder:
@@ -269,4 +276,5 @@ class InterceptEncoder:
 
 
 __all__ = ["INTERCEPT_FEATURES", "OBSTACLE_SLOTS", "PHASES", "InterceptEncoder",
-           "MatchEncoder", "as_array", "clip_rows", "field_scales", "match_obs_size"]
+           "MatchEncoder", "as_array", "clip_rows", "field_scales", "match_obs_size",
+           "share_left"]

@@ -63,6 +63,7 @@ class MatchReward:
                  field_length: float, goal_reward: float, weights: Mapping[str, float]) -> None:
         self.team = team
         self.robots = list(robots)
+        self._single = self.robots[0] if len(self.robots) == 1 else None
         self.goal_x, self.goal_y = attacked_goal
         self.inv_length = 1.0 / field_length
         self.goal_reward = goal_reward
@@ -76,6 +77,9 @@ class MatchReward:
         bx, by = ball[0], ball[1]
         ball_d = math.hypot(self.goal_x - bx, self.goal_y - by)
         hypot = math.hypot
+        if self._single is not None:
+            r = robots[self._single]
+            return ball_d, hypot(r.x - bx, r.y - by)
         near = min([hypot(robots[i].x - bx, robots[i].y - by) for i in self.robots])
         return ball_d, near
 

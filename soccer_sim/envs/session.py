@@ -23,7 +23,7 @@ from ..field import FieldSpec
 from ..match import Match
 from ..observation import BallState, Command, RobotState
 from ..referee import DEFENDS_DEFAULT, MatchEvent, clearance, in_play_area
-from .observations import MatchEncoder, Row
+from .observations import MatchEncoder, Row, share_left
 from .options import MatchOptions, match_spec
 from .rewards import MATCH_SHAPING, MatchReward, shaping_weights
 
@@ -80,6 +80,7 @@ class MatchSession:
         self.match: Match | None = None
         self._ids = list(range(2 * n))
         self._repeat = options.action_repeat
+        self._duration = options.duration  # s
         self.robots: list[RobotState] = []  # every robot's state now, by id
         self.ball: BallState = BallState(0.0, 0.0, 0.0, 0.0)  # the ball's state now
         self.goal_scored = False  # a goal in the last step
@@ -173,8 +174,12 @@ class MatchSession:
         goals = [e.team for e in events if e.kind == "goal" and e.team is not None] \
             if goal else []
         restarted = referee.restarts != restarts
+        units = self.units
+        if len(units) == 1:
+            return events, [units[0].reward.step(robots, ball, goals, restarted,
+                                                 action_rows[0])]
         rewards = [unit.reward.step(robots, ball, goals, restarted, rows)
-                   for unit, rows in zip(self.units, action_rows, strict=True)]
+                   for unit, rows in zip(units, action_rows, strict=True)]
         return events, rewards
 
     @property
@@ -192,8 +197,7 @@ class MatchSession:
         ref = match.referee
         restart = ref.last_restart
         kicking = restart.team if restart is not None and restart.kind == "kickoff" else None
-        duration = self.options.duration
-        return ref.phase, kicking, max(0.0, duration - match.time) / duration, ref.score
+        return ref.phase, kicking, share_left(self._duration, match.world.time), ref.score
 
     def rows(self) -> list[Row]:
         """Every viewer's observation, unclipped, in viewer order."""
