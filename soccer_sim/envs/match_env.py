@@ -40,6 +40,7 @@ from .observations import as_array, match_obs_size
 from .options import (
     ControllerOption,
     MatchOptions,
+    Team,
     controller_option,
     load_match_field,
     step_seconds,
@@ -54,7 +55,7 @@ AUTORESET_MODE = gym.vector.AutoresetMode.NEXT_STEP
 class MatchEnvOptions(MatchOptions):
     """The options of Match-v0 (with those of every match environment)."""
 
-    team: Literal["blue", "yellow"] = "blue"  # the learning team
+    team: Team = "blue"  # the learning team
     learn: Literal["robot", "team"] = "robot"  # one robot of it, or all
     robot: int = Field(0, ge=0)  # learn="robot": its team index (0 kicks off, 1 keeps goal)
 
