@@ -149,3 +149,20 @@ def test_bad_intercept_and_parallel_options() -> None:
         envs.match_parallel_env(agents=["green_0"])
     with pytest.raises(ConfigError, match="unknown drill name"):
         envs.InterceptEnv(drill="no_such_drill")
+
+
+def test_opponent_as_a_class_or_team_instance_and_not_a_robot_instance() -> None:
+    from soccer_sim.controllers.simple import Constant
+
+    class Forward(Constant):
+        def __init__(self) -> None:
+            super().__init__(v=0.3, omega=0.0)
+
+    env = envs.MatchEnv(opponent=Forward, duration=1.0)  # a class: one instance per robot
+    env.reset(seed=0)
+    env.step(np.zeros(2))
+    assert all(env.match.commands[i].v == 0.3 for i in env.match.teams["yellow"])
+    assert env.match.result().controllers["yellow"] == "constant"  # its name attribute
+    with pytest.raises(ConfigError) as caught:
+        envs.MatchEnv(opponent=Forward())
+    assert caught.value.key_path == "opponent" and "class" in caught.value.message
