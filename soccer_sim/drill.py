@@ -389,11 +389,14 @@ def make_drill_controller(drill: Drill, controller: ControllerSpec | str | None 
 
 
 FrameHook = Callable[[World, "PointTarget | None", Trace], None]
+ControllerFactory = Callable[[ControllerSpec, dict[str, Any]], Any]  # (spec, defaults)
 
 
 def run_drill(drill: Drill, *, seed: int | None = None,
               controller: ControllerSpec | str | None = None,
-              on_tick: FrameHook | None = None, strict: bool = False) -> DrillResult:
+              on_tick: FrameHook | None = None, strict: bool = False,
+              act_timeout: float | None = None,
+              make_controller: ControllerFactory | None = None) -> DrillResult:
     """Run one episode of ``drill``; ``on_tick`` is called after every control tick.
 
     ``controller`` replaces the drill's own (a name, ``NAME[key=value,...]`` or a
@@ -401,14 +404,18 @@ def run_drill(drill: Drill, *, seed: int | None = None,
     ``reset`` or ``act``, or answers something that is not a finite Command)
     ends the run as a failure whose ``controller_error`` says what and where,
     as in a match; with ``strict`` the exception is raised instead.
+    ``act_timeout`` (s) is a time budget per ``act`` (an overrun fails the run);
+    ``make_controller(spec, defaults)`` builds the controller instead of
+    :func:`~soccer_sim.control.build` (e.g. a proxy to a controller in another process).
     """
     spec = drill.spec
     seed = spec.seed if seed is None else seed
     ref = drill_controller(drill, controller)
-    guard = Guard(strict=strict)
+    guard = Guard(strict=strict, act_timeout=act_timeout)
     failure: Failure | None = None
     try:
-        ctrl: Any = build(ref, defaults=_speed_default(spec))
+        ctrl: Any = (build(ref, defaults=_speed_default(spec)) if make_controller is None
+                     else make_controller(ref, _speed_default(spec)))
     except ControllerCrash as exc:
         if strict:
             raise exc.__cause__ or exc from None

@@ -202,12 +202,15 @@ class Match:
     ``external`` have no controller: they hold what :meth:`step` gives them
     (a learning agent); ``scripted=True`` makes every robot external (replays).
     ``strict=True`` raises a controller's failure instead of benching it.
+    ``act_timeout`` (s) is a time budget per ``act`` call: a call that overruns
+    it is interrupted and fails like a raise (see :mod:`soccer_sim.control.budget`).
     """
 
     def __init__(self, spec: MatchSpec, *,
                  controllers: Mapping[int | str, Any] | None = None,
                  scripted: bool = False, field_spec: FieldSpec | None = None,
-                 external: Iterable[int] = (), strict: bool = False) -> None:
+                 external: Iterable[int] = (), strict: bool = False,
+                 act_timeout: float | None = None) -> None:
         self.spec = spec
         self.field = field_spec or spec.load_field()
         if self.field.goal is None:
@@ -237,7 +240,7 @@ class Match:
         except ValueError as exc:  # no legal formation: too many robots for the field
             raise ConfigError(str(exc), key_path="team_size") from None
         self.scripted = scripted
-        self.guard = Guard(strict=strict)
+        self.guard = Guard(strict=strict, act_timeout=act_timeout)  # act_timeout: s per act
         n = len(world.robot_ids)
         # Each robot's controller sees its own copy of the field and of its limits:
         # nothing one controller holds is read by the world, the referee or another.

@@ -89,8 +89,19 @@ def innermost_user_frame(tb: TracebackType | None) -> str | None:
     return f"{_shown(frame.filename)}:{frame.lineno} in {frame.name}"
 
 
+class ReportedFailure(Exception):
+    """A failure that happened elsewhere (a controller in another process) and was
+    reported here: :func:`failure_of` gives back the original's :class:`Failure`."""
+
+    def __init__(self, failure: Failure) -> None:
+        super().__init__(failure.exception)
+        self.failure = failure
+
+
 def failure_of(exc: BaseException) -> Failure:
     """The :class:`Failure` an exception describes (its message cut to one line)."""
+    if isinstance(exc, ReportedFailure):
+        return exc.failure
     try:
         message = str(exc)
     except Exception:  # a hostile __str__

@@ -14,6 +14,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any, TypeVar
 
 from ..observation import Command
+from .budget import CallBudget
 from .failure import Failure, failure_of, is_users_interrupt
 from .params import short_repr
 
@@ -74,8 +75,10 @@ class Guard:
     with its traceback), so a debugger or ``--strict`` sees where it happened.
     """
 
-    def __init__(self, *, strict: bool = False) -> None:
+    def __init__(self, *, strict: bool = False, act_timeout: float | None = None) -> None:
         self.strict = strict
+        # s per ``ask`` (a controller's act); None: no limit
+        self.budget = None if act_timeout is None else CallBudget(act_timeout)
 
     def call(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> tuple[T | None,
                                                                             Failure | None]:
@@ -90,8 +93,12 @@ class Guard:
     def ask(self, act: Callable[[Any], Any], observation: Any,
             check: Callable[[Any], R]) -> tuple[R | None, Failure | None]:
         """``check(act(observation))``: a controller's answer, checked. A BadCommand is a
-        failure of the answer, not of a line of code, so it names no file:line."""
-        answer, failure = self.call(act, observation)
+        failure of the answer, not of a line of code, so it names no file:line. With an
+        ``act_timeout`` an act that overruns it fails with BudgetExceeded."""
+        if self.budget is None:
+            answer, failure = self.call(act, observation)
+        else:
+            answer, failure = self.call(self.budget.call, act, observation)
         if failure is not None:
             return None, failure
         try:

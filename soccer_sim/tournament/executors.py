@@ -1,0 +1,264 @@
+"""Where games are played: a pool of local worker processes, or a dask cluster.
+
+Both play whole games (:func:`~soccer_sim.tournament.play.play_game`), never
+steps, and hand each finished record to a callback in the parent, which
+writes it to disk before anything else. A game's record does not depend on
+where it was played.
+
+The local pool is our own: ``N`` processes, each fed one game at a time over
+a pipe, so that when one dies (a controller that segfaults, ``os._exit``, the
+OOM killer) the parent knows which game it was playing. The dead worker is
+replaced and its game retried once; a second death forfeits the game.
+Workers are started by a fork server that has imported the game code once,
+and they play in their main thread (the per-act budget's timer signal needs
+it).
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import traceback
+from collections import deque
+from collections.abc import Callable, Iterable, Iterator
+from multiprocessing.connection import Connection, wait
+from typing import Any
+
+from .play import game_drill, play_game
+from .schedule import Game
+from .spec import Tournament
+
+OnResult = Callable[[dict[str, Any]], bool]  # returns False to stop the run
+MAX_ATTEMPTS = 2  # a game whose worker died is retried once, then forfeited
+
+
+class StrictStop(Exception):
+    """``--strict``: a controller failed; ``text`` is its traceback from the worker."""
+
+    def __init__(self, text: str) -> None:
+        super().__init__(text.strip().splitlines()[-1] if text.strip() else "failure")
+        self.text = text
+
+
+def died_record(tournament: Tournament, game: Game, how: str) -> dict[str, Any]:
+    """The forfeit recorded for a game whose worker died on every attempt."""
+    reason = f"the worker process died ({how}) on each of {MAX_ATTEMPTS} attempts"
+    base = {"game": game.id, "digest": tournament.digest, "kind": game.kind,
+            "event": game.event, "round": game.round, "seed": game.seed}
+    if game.kind == "drill":
+        return {**base, "entrant": game.entrants[0],
+                "drill": game_drill(tournament, game).name, "success": False,
+                "intercept_time": None, "path_length": 0.0, "min_distance": None,
+                "duration": 0.0, "forfeit": reason, "wall_time": 0.0}
+    blue, yellow = game.entrants
+    # in-process, the parent cannot tell whose code killed the worker: neither side scores
+    return {**base, "leg": game.leg, "blue": blue, "yellow": yellow, "score": [0, 0],
+            "time": 0.0, "forfeit": {"team": "both", "time": 0.0, "entrant": None,
+                                     "reason": reason}, "wall_time": 0.0}
+
+
+# ------------------------------------------------------------------- local pool
+def _worker(conn: Connection, tournament: Tournament, strict: bool) -> None:
+    """A pool worker: play games as they come until told to stop."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
+    while True:
+        try:
+            game = conn.recv()
+        except EOFError:
+            return
+        if game is None:
+            return
+        try:
+            conn.send(("done", play_game(tournament, game, strict=strict)))
+        except BaseException:
+            conn.send(("raise", traceback.format_exc()))
+
+
+class _Slot:
+    def __init__(self, ctx: Any, tournament: Tournament, strict: bool) -> None:
+        self.conn, child = ctx.Pipe(duplex=True)
+        self.process = ctx.Process(target=_worker, args=(child, tournament, strict),
+                                   daemon=False)  # a worker may fork isolated controllers
+        self.process.start()
+        child.close()
+        self.game: Game | None = None
+
+    def exit_text(self) -> str:
+        self.process.join(5)
+        code = self.process.exitcode
+        if code is None:
+            return "unresponsive"
+        return f"signal {-code}" if code < 0 else f"exit status {code}"
+
+    def stop(self) -> None:
+        try:
+            self.conn.send(None)
+        except OSError:
+            pass
+        self.process.join(2)
+        if self.process.is_alive():
+            self.process.kill()
+            self.process.join()
+        self.conn.close()
+
+
+class ProcessPool:
+    """``workers`` local processes playing one game at a time each."""
+
+    def __init__(self, tournament: Tournament, workers: int, *, strict: bool = False) -> None:
+        self.tournament = tournament
+        self.workers = max(1, workers)
+        self.strict = strict
+        self.ctx = mp.get_context("forkserver")
+        self.ctx.set_forkserver_preload(["soccer_sim.tournament.play"])
+        self.replaced = 0  # workers that died and were replaced
+
+    def run(self, games: Iterable[Game], on_result: OnResult) -> None:
+        """Play ``games``; ``on_result`` gets each record as it finishes."""
+        todo: Iterator[Game] = iter(games)
+        retry: deque[Game] = deque()
+        attempts: dict[str, int] = {}
+        slots = [_Slot(self.ctx, self.tournament, self.strict) for _ in range(self.workers)]
+        stopping = False
+
+        def feed(slot: _Slot) -> None:
+            game = retry.popleft() if retry else next(todo, None)
+            slot.game = game
+            if game is not None:
+                slot.conn.send(game)
+
+        try:
+            for slot in slots:
+                feed(slot)
+            while any(s.game is not None for s in slots):
+                busy = [s for s in slots if s.game is not None]
+                ready = wait([s.conn for s in busy] + [s.process.sentinel for s in busy])
+                for slot in busy:
+                    if slot.conn not in ready and slot.process.sentinel not in ready:
+                        continue
+                    game = slot.game
+                    assert game is not None
+                    message = None
+                    if slot.conn in ready:
+                        try:
+                            message = slot.conn.recv()
+                        except (EOFError, OSError):
+                            message = None
+                    if message is None:  # the worker died with this game
+                        how = slot.exit_text()
+                        slot.conn.close()
+                        slots[slots.index(slot)] = new = _Slot(self.ctx, self.tournament,
+                                                               self.strict)
+                        self.replaced += 1
+                        attempts[game.id] = attempts.get(game.id, 0) + 1
+                        if attempts[game.id] < MAX_ATTEMPTS:
+                            retry.appendleft(game)
+                        elif on_result(died_record(self.tournament, game, how)) is False:
+                            stopping = True
+                        if stopping:
+                            new.game = None
+                        else:
+                            feed(new)
+                        continue
+                    kind, value = message
+                    if kind == "raise":
+                        raise StrictStop(value)
+                    if on_result(value) is False:
+                        stopping = True
+                    if stopping:
+                        slot.game = None
+                    else:
+                        feed(slot)
+        finally:
+            for slot in slots:
+                if slot.game is not None and slot.process.is_alive():
+                    slot.process.kill()
+                slot.stop()
+
+
+# ------------------------------------------------------------------------- dask
+def _dask_play(tournament: Tournament, game: Game, strict: bool) -> dict[str, Any]:
+    return play_game(tournament, game, strict=strict)
+
+
+class DaskExecutor:
+    """Games as dask tasks: ``address`` of a running scheduler, or ``"local"`` for a
+    :class:`distributed.LocalCluster` of ``workers`` single-threaded worker processes on
+    127.0.0.1. A task whose worker dies is retried once by the scheduler, then forfeited
+    (``distributed.scheduler.allowed-failures`` = 1; set it on your own scheduler too)."""
+
+    def __init__(self, tournament: Tournament, address: str, workers: int, *,
+                 strict: bool = False) -> None:
+        self.tournament = tournament
+        self.address = address
+        self.workers = max(1, workers)
+        self.strict = strict
+
+    def run(self, games: Iterable[Game], on_result: OnResult) -> None:
+        """Play ``games`` on the cluster, at most a few per worker in flight."""
+        try:
+            import dask
+            from distributed import Client, LocalCluster, as_completed
+        except ImportError:
+            from ..errors import ConfigError
+
+            raise ConfigError("--dask needs dask.distributed: pip install "
+                              "'soccer_sim[dask]'", key_path="--dask") from None
+        settings = {"distributed.scheduler.allowed-failures": MAX_ATTEMPTS - 1,
+                    # workers may fork isolated controllers: not daemonic processes
+                    "distributed.worker.daemon": False,
+                    "distributed.admin.tick.limit": "60s"}
+        with dask.config.set(settings):
+            cluster = None
+            if self.address == "local":
+                cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
+                                       processes=True, host="127.0.0.1",
+                                       dashboard_address=None, silence_logs=40)
+                client = Client(cluster)
+            else:
+                client = Client(self.address)
+            try:
+                self._run(client, as_completed, games, on_result)
+            finally:
+                client.close()
+                if cluster is not None:
+                    cluster.close()
+
+    def _run(self, client: Any, as_completed: Any, games: Iterable[Game],
+             on_result: OnResult) -> None:
+        from distributed import KilledWorker
+
+        shared = client.scatter(self.tournament, broadcast=True)
+        ncores = sum(client.nthreads().values()) or self.workers
+        in_flight = 2 * ncores
+        todo = iter(games)
+        futures: dict[Any, Game] = {}
+
+        def submit() -> Any:
+            game = next(todo, None)
+            if game is None:
+                return None
+            future = client.submit(_dask_play, shared, game, self.strict, pure=False,
+                                   key=f"game-{self.tournament.digest[:12]}-{game.id}")
+            futures[future] = game
+            return future
+
+        queue = as_completed([f for f in (submit() for _ in range(in_flight)) if f])
+        for future in queue:
+            game = futures.pop(future)
+            try:
+                record = future.result()
+            except KilledWorker as exc:
+                record = died_record(self.tournament, game, f"dask: {exc.__class__.__name__}")
+            except Exception:
+                if self.strict:
+                    raise StrictStop(traceback.format_exc()) from None
+                raise
+            if on_result(record) is False:
+                for other in list(futures):
+                    other.cancel()
+                return
+            nxt = submit()
+            if nxt is not None:
+                queue.add(nxt)

@@ -1,0 +1,173 @@
+"""``isolation: process``: an entrant's controller in a process of its own.
+
+The game's process forks one child per team (per drill robot). The child
+builds the controller and answers one message per tick over a pipe; it holds
+nothing but the controller, so it cannot reach the world, the referee or the
+other team. The full observations (with the field and the robot's limits)
+cross once, at ``reset``; every tick sends only what changes (time, robot and
+ball states, the match info, a drill's target) and the child rebuilds each
+robot's :class:`~soccer_sim.observation.Observation` around its own copies.
+
+An answer that does not come within the act budget gets the child killed
+(``SIGKILL``: this also stops a controller stuck in native code) and the call
+fails with a budget failure; a child that dies fails the call too. Failures
+inside the child cross as :class:`~soccer_sim.control.failure.Failure`
+values, so they keep the controller's own file:line.
+
+Seen from the game, a team's proxy is a team controller (``kind = "team"``),
+whether the entrant is one or a robot controller: then the child holds one
+instance per robot, reset with the seeds a match gives robot controllers.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+from multiprocessing import Pipe
+from multiprocessing.connection import Connection
+from typing import Any
+
+from ..control import ControllerCrash, ControllerSpec, Failure, build, failure_of
+from ..control.failure import ReportedFailure
+from ..observation import Observation
+
+_SETUP_TIMEOUT = 30.0  # s for __init__ and reset in the child (grids may be built there)
+
+
+def _compact(observations: tuple[Observation, ...]) -> tuple[Any, ...]:
+    first = observations[0]
+    return (first.time, tuple(o.me.id for o in observations), first.ball, first.robots,
+            tuple(o.target for o in observations), tuple(o.match for o in observations))
+
+
+def _serve(conn: Connection, spec: ControllerSpec, defaults: dict[str, Any],
+           mode: str) -> None:
+    """The child: build, then answer ``reset`` and ``act`` until the pipe closes."""
+    controllers: list[Any] = []
+    templates: dict[int, Observation] = {}
+    try:
+        controllers.append(build(spec, defaults=defaults))
+        conn.send(("ok", None))
+    except ControllerCrash as exc:
+        conn.send(("fail", exc.failure))
+        return
+    except BaseException as exc:
+        conn.send(("fail", failure_of(exc)))
+        return
+    while True:
+        try:
+            message = conn.recv()
+        except EOFError:
+            return
+        try:
+            if message[0] == "reset":
+                _, observations, seed = message
+                templates = {o.me.id: o for o in observations}
+                if mode == "robots":
+                    while len(controllers) < len(observations):
+                        controllers.append(build(spec, defaults=defaults))
+                    first = observations[0].me.id
+                    for ctrl, obs in zip(controllers, observations, strict=False):
+                        ctrl.reset(obs, seed=seed - first + obs.me.id)
+                else:
+                    controllers[0].reset(observations if mode == "team" else observations[0],
+                                         seed=seed)
+                conn.send(("ok", None))
+            else:
+                _, (t, ids, ball, robots, targets, infos) = message
+                obs = tuple(templates[i]._replace(time=t, me=robots[i], ball=ball,
+                                                  robots=robots, target=target, match=info)
+                            for i, target, info in zip(ids, targets, infos, strict=True))
+                if mode == "robots":
+                    answer: Any = {o.me.id: ctrl.act(o)
+                                   for ctrl, o in zip(controllers, obs, strict=False)}
+                elif mode == "team":
+                    answer = controllers[0].act(obs)
+                else:
+                    answer = controllers[0].act(obs[0])
+                conn.send(("ok", answer))
+        except BaseException as exc:
+            conn.send(("fail", failure_of(exc)))
+
+
+class ProcessController:
+    """A controller running in a child process (see the module docstring).
+
+    ``mode``: ``"team"`` (a team controller), ``"robots"`` (one robot controller
+    per robot of the team, seen as a team controller) or ``"robot"`` (a drill's
+    single robot). ``budget`` is the time (s) an ``act`` may take.
+    """
+
+    def __init__(self, spec: ControllerSpec, *, mode: str, budget: float,
+                 defaults: dict[str, Any] | None = None) -> None:
+        self.kind = "robot" if mode == "robot" else "team"
+        self.name = spec.label  # how the match labels this team
+        self.mode = mode
+        self.budget = budget
+        self._conn, child = Pipe(duplex=True)
+        pid = os.fork()
+        if pid == 0:  # the child: nothing of the parent's state is used again
+            code = 0
+            try:
+                self._conn.close()
+                signal.signal(signal.SIGINT, signal.SIG_IGN)
+                signal.signal(signal.SIGALRM, signal.SIG_DFL)
+                _serve(child, spec, defaults or {}, mode)
+            except BaseException:
+                code = 1
+            finally:
+                os._exit(code)
+        child.close()
+        self.pid = pid
+        self._alive = True
+        self._request(None, _SETUP_TIMEOUT, "__init__")
+
+    def _request(self, message: Any, timeout: float, stage: str) -> Any:
+        if not self._alive:
+            raise ReportedFailure(Failure("the controller's process has ended", None))
+        try:
+            if message is not None:
+                self._conn.send(message)
+            ready = self._conn.poll(timeout)
+            if not ready:
+                self.close()
+                what = "act" if stage == "act" else stage
+                raise ReportedFailure(Failure(
+                    f"BudgetExceeded: {what} took longer than its time budget of "
+                    f"{timeout * 1000:g} ms (its process was killed)", None))
+            status, value = self._conn.recv()
+        except (EOFError, OSError, BrokenPipeError):
+            code = self.close()
+            raise ReportedFailure(Failure(f"the controller's process died ({code})",
+                                          None)) from None
+        except BaseException:
+            self.close()  # the game's own budget or a Ctrl-C: do not leave it running
+            raise
+        if status == "fail":
+            raise ReportedFailure(value)
+        return value
+
+    def reset(self, observations: Any, *, seed: int = 0) -> None:
+        """Reset the controller(s) in the child with the full observations."""
+        obs = (observations,) if self.mode == "robot" else tuple(observations)
+        self._request(("reset", obs, seed), _SETUP_TIMEOUT, "reset")
+
+    def act(self, observations: Any) -> Any:
+        """The child's answer to this tick's observations (sent compactly)."""
+        obs = (observations,) if self.mode == "robot" else tuple(observations)
+        return self._request(("act", _compact(obs)), self.budget, "act")
+
+    def close(self) -> str:
+        """Kill the child (if still running) and say how it ended."""
+        if not self._alive:
+            return "ended"
+        self._alive = False
+        self._conn.close()
+        try:
+            os.kill(self.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        _, status = os.waitpid(self.pid, 0)
+        if os.WIFSIGNALED(status):
+            return f"signal {os.WTERMSIG(status)}"
+        return f"exit status {os.WEXITSTATUS(status)}"

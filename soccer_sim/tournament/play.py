@@ -1,0 +1,150 @@
+"""Playing one game (in a worker): a drill run or a match leg, into a result record.
+
+A record is a JSON-ready dict; everything in it but ``wall_time`` is a
+function of (spec digest, game id). A controller failure (a raise, a
+non-finite or malformed command, an act over its time budget) forfeits the
+game: a drill run fails, a match stops at the first failure and the team at
+fault loses. The reason is recorded with the controller's file:line.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from ..control import ControllerCrash, ControllerSpec
+from ..control.failure import ReportedFailure
+from ..drill import Drill, run_drill
+from ..match import Match, MatchSpec
+from .families import family_drill
+from .isolation import ProcessController
+from .schedule import Game
+from .spec import Tournament
+
+
+def game_drill(tournament: Tournament, game: Game) -> Drill:
+    """The drill a drill game runs."""
+    event = tournament.spec.events.drills[game.event]
+    if event.drill is not None:
+        return tournament.drills[event.drill]
+    return family_drill(tournament, game.event, game.seed)
+
+
+def _isolated_robot(budget: float, ref: ControllerSpec,
+                    defaults: dict[str, Any]) -> ProcessController:
+    return ProcessController(ref, mode="robot", budget=budget, defaults=defaults)
+
+
+def play_drill(tournament: Tournament, game: Game, *, strict: bool = False) -> dict[str, Any]:
+    """One entrant's run of one drill on the game's seed."""
+    spec = tournament.spec
+    name = game.entrants[0]
+    drill = game_drill(tournament, game)
+    isolated = spec.isolation == "process"
+    made: list[ProcessController] = []
+
+    def make(ref: ControllerSpec, defaults: dict[str, Any]) -> ProcessController:
+        try:
+            proxy = _isolated_robot(spec.act_timeout, ref, defaults)
+        except ReportedFailure as exc:  # its __init__ failed in the child
+            raise ControllerCrash(ref.label, "__init__", exc.failure) from None
+        made.append(proxy)
+        return proxy
+
+    try:
+        result = run_drill(drill, seed=game.seed, controller=spec.entrants[name], strict=strict,
+                           act_timeout=None if isolated else spec.act_timeout,
+                           make_controller=make if isolated else None)
+    finally:
+        for proxy in made:
+            proxy.close()
+    return {
+        "kind": "drill", "event": game.event, "round": game.round, "seed": game.seed,
+        "entrant": name, "drill": drill.name, "success": result.success,
+        "intercept_time": result.intercept_time, "path_length": result.path_length,
+        "min_distance": result.min_distance, "duration": result.duration,
+        "forfeit": result.controller_error,
+    }
+
+
+def play_match(tournament: Tournament, game: Game, *, strict: bool = False) -> dict[str, Any]:
+    """One match leg; it stops at the first controller failure (a forfeit)."""
+    spec = tournament.spec
+    event = spec.events.matches[game.event]
+    blue, yellow = game.entrants
+    mspec = MatchSpec(field=event.field, team_size=event.team_size,
+                      blue=spec.entrants[blue], yellow=spec.entrants[yellow],
+                      duration=event.duration, seed=game.seed)
+    isolated = spec.isolation == "process"
+    proxies: dict[int | str, Any] = {}
+    try:
+        if isolated:
+            from .spec import entrant_kind
+
+            for team, name in (("blue", blue), ("yellow", yellow)):
+                ref = spec.entrants[name]
+                mode = "team" if entrant_kind(ref) == "team" else "robots"
+                proxies[team] = _proxy(ref, mode, spec.act_timeout)
+        match = Match(mspec, field_spec=tournament.fields[event.field], strict=strict,
+                      act_timeout=None if isolated else spec.act_timeout,
+                      controllers=proxies or None)
+        forfeit: dict[str, Any] | None = None
+        errors = [e for e in match.events if e.kind == "controller_error"]
+        while not match.finished and not errors:
+            errors = [e for e in match.step() if e.kind == "controller_error"]
+    finally:
+        for proxy in proxies.values():
+            proxy.close()
+    if errors:
+        teams = sorted({e.team for e in errors if e.team})
+        team = teams[0] if len(teams) == 1 else "both"
+        forfeit = {"team": team, "time": errors[0].time,
+                   "entrant": {"blue": blue, "yellow": yellow}.get(team),
+                   "reason": errors[0].detail}
+    return {
+        "kind": "match", "event": game.event, "round": game.round, "leg": game.leg,
+        "seed": game.seed, "blue": blue, "yellow": yellow,
+        "score": [match.score["blue"], match.score["yellow"]],
+        "time": match.time, "forfeit": forfeit,
+    }
+
+
+def _proxy(ref: ControllerSpec, mode: str, budget: float) -> Any:
+    """A team's controller in its own process. An ``__init__`` that fails in the child is
+    reported like a crash of the controller's own ``__init__``."""
+    try:
+        return ProcessController(ref, mode=mode, budget=budget)
+    except ReportedFailure as exc:
+        return _Failed(ref.label, ControllerCrash(ref.label, "__init__", exc.failure))
+
+
+class _Failed:
+    """A team whose isolated controller could not be built: it fails at reset."""
+
+    kind = "team"
+
+    def __init__(self, name: str, crash: Exception) -> None:
+        self.name = name
+        self.crash = crash
+
+    def reset(self, observations: Any, *, seed: int = 0) -> None:
+        raise ReportedFailure(self.crash.failure.during("__init__"))  # type: ignore[attr-defined]
+
+    def act(self, observations: Any) -> Any:
+        return self.reset(observations)
+
+    def close(self) -> None:
+        return None
+
+
+def play_game(tournament: Tournament, game: Game, *, strict: bool = False) -> dict[str, Any]:
+    """Play one game; the record starts with its id and the spec digest."""
+    start = time.perf_counter()
+    run = play_drill if game.kind == "drill" else play_match
+    record = {"game": game.id, "digest": tournament.digest,
+              **run(tournament, game, strict=strict)}
+    record["wall_time"] = round(time.perf_counter() - start, 6)  # s; the one unfixed field
+    return record
+
+
+__all__ = ["game_drill", "play_drill", "play_game", "play_match"]

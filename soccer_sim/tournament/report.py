@@ -1,0 +1,223 @@
+"""Standings as a terminal table, ``standings.md``, ``standings.csv`` and ``standings.png``.
+
+The Markdown and CSV hold only numbers fixed by the results (rounded the same
+way every time), no times or dates: they are byte-identical for the same
+results whatever the worker count, the executor or the interruptions.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+from .standings import Standings
+from .stats import PENTANOMIAL
+
+
+def _r(value: float, digits: int) -> float:
+    return round(value, digits) + 0.0  # no "-0.000"
+
+
+def _f(value: float | None, digits: int = 3) -> str:
+    return "-" if value is None else f"{_r(value, digits):.{digits}f}"
+
+
+def _ci(ci: tuple[float, float] | None, digits: int = 3) -> str:
+    if ci is None:
+        return "-"
+    return f"[{_r(ci[0], digits):.{digits}f}, {_r(ci[1], digits):.{digits}f}]"
+
+
+def _p(value: float | None) -> str:
+    return "-" if value is None else f"{value:.3g}"
+
+
+def tables(s: Standings) -> list[tuple[str, list[str], list[list[str]]]]:
+    """(title, header, rows) of each table of the standings."""
+    out = []
+    if s.drills:
+        header = ["entrant", "runs", "caught", "success (95% CI)", "mean time s (95% CI)",
+                  "median time s (95% CI)", f"vs {s.best_drill}: Δ mean s (95% CI)",
+                  "paired n", "Wilcoxon p", "forfeits"]
+        rows = []
+        for r in s.drills:
+            best = r.entrant == s.best_drill
+            rows.append([r.entrant, str(r.games), str(r.successes),
+                         f"{r.rate:.3f} {_ci(r.rate_ci)}",
+                         f"{_f(r.mean)} {_ci(r.mean_ci)}",
+                         f"{_f(r.median)} {_ci(r.median_ci)}",
+                         "best" if best else f"{_f(r.diff)} {_ci(r.diff_ci)}",
+                         "-" if best else str(r.paired_n),
+                         "-" if best else _p(r.wilcoxon), str(r.forfeits)])
+        out.append(("Drills", header, rows))
+    if s.matches:
+        header = ["entrant", "Elo (95% CI)", "games", "W", "D", "L", "GF", "GA", "points",
+                  "forfeits"]
+        rows = [[r.entrant, f"{_r(r.elo, 1):+.1f} {_ci(r.elo_ci, 1)}", str(r.games), str(r.wins),
+                 str(r.draws), str(r.losses), str(r.goals_for), str(r.goals_against),
+                 f"{r.points:g}", str(r.forfeits)] for r in s.matches]
+        out.append(("Matches (Bradley–Terry, Elo scale, mean 0)", header, rows))
+        header = ["pairing", "pairs", *PENTANOMIAL, "W-D-L", "LOS"]
+        rows = [[f"{h.a} v {h.b}", str(h.pairs), *map(str, h.pentanomial),
+                 f"{h.wins}-{h.draws}-{h.losses}", _f(h.los)] for h in s.head_to_head]
+        out.append(("Head to head (game pairs, same seed, sides swapped)", header, rows))
+    return out
+
+
+def terminal(s: Standings) -> str:
+    """Aligned plain-text tables."""
+    parts = [f"{s.tournament.name}: {s.games} games (spec {s.tournament.digest[:12]})"]
+    if s.sprt:
+        parts.append(s.sprt)
+    for title, header, rows in tables(s):
+        widths = [max(len(x) for x in col) for col in zip(header, *rows, strict=True)]
+        lines = [title, "  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)),
+                 "  ".join("-" * w for w in widths)]
+        lines += ["  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True))
+                  for row in rows]
+        parts.append("\n".join(lines))
+    if s.void:
+        parts.append(f"{s.void} match games void (both sides forfeited)")
+    if s.forfeits:
+        parts.append(f"{len(s.forfeits)} forfeits; the first: {s.forfeits[0][0]} "
+                     f"({s.forfeits[0][1]}): {s.forfeits[0][2]}")
+    return "\n\n".join(parts)
+
+
+def markdown(s: Standings) -> str:
+    """``standings.md``."""
+    t = s.tournament
+    parts = [f"# {t.name}: standings", "",
+             f"{s.games} games; spec digest `{t.digest[:12]}`; 95 % intervals "
+             f"({t.spec.bootstrap} bootstrap resamples seeded from the digest; Wilson for "
+             "success rates)."]
+    if s.sprt:
+        parts += ["", s.sprt]
+    for title, header, rows in tables(s):
+        parts += ["", f"## {title}", "", "| " + " | ".join(header) + " |",
+                  "|" + "|".join("---" for _ in header) + "|"]
+        parts += ["| " + " | ".join(c.replace("|", "\\|") for c in row) + " |" for row in rows]
+    if s.void:
+        parts += ["", f"{s.void} match games void (both sides forfeited)."]
+    if s.forfeits:
+        parts += ["", "## Forfeits", "", "| game | entrant | reason |", "|---|---|---|"]
+        parts += [f"| {g} | {e} | {reason.replace('|', '/')} |" for g, e, reason in s.forfeits]
+    return "\n".join(parts) + "\n"
+
+
+CSV_COLUMNS = ["section", "entrant", "opponent", "games", "successes", "success_rate",
+               "success_low", "success_high", "mean_time", "mean_low", "mean_high",
+               "median_time", "median_low", "median_high", "diff_vs_best", "diff_low",
+               "diff_high", "paired_n", "wilcoxon_p", "wins", "draws", "losses", "forfeits",
+               "goals_for", "goals_against", "elo", "elo_low", "elo_high", "LL", "LD",
+               "DD_WL", "WD", "WW", "los"]
+
+
+def _num(value: float | None, digits: int = 6) -> str:
+    return "" if value is None else f"{_r(value, digits):.{digits}f}"
+
+
+def csv_text(s: Standings) -> str:
+    """``standings.csv``: one row per entrant and section, one per head-to-head."""
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, CSV_COLUMNS, lineterminator="\n")
+    w.writeheader()
+    for r in s.drills:
+        w.writerow({
+            "section": "drills", "entrant": r.entrant, "games": r.games,
+            "successes": r.successes, "success_rate": _num(r.rate),
+            "success_low": _num(r.rate_ci[0]), "success_high": _num(r.rate_ci[1]),
+            "mean_time": _num(r.mean), "mean_low": _num(r.mean_ci and r.mean_ci[0]),
+            "mean_high": _num(r.mean_ci and r.mean_ci[1]), "median_time": _num(r.median),
+            "median_low": _num(r.median_ci and r.median_ci[0]),
+            "median_high": _num(r.median_ci and r.median_ci[1]),
+            "diff_vs_best": _num(r.diff), "diff_low": _num(r.diff_ci and r.diff_ci[0]),
+            "diff_high": _num(r.diff_ci and r.diff_ci[1]), "paired_n": r.paired_n,
+            "wilcoxon_p": _num(r.wilcoxon), "forfeits": r.forfeits})
+    for m in s.matches:
+        w.writerow({
+            "section": "matches", "entrant": m.entrant, "games": m.games, "wins": m.wins,
+            "draws": m.draws, "losses": m.losses, "forfeits": m.forfeits,
+            "goals_for": m.goals_for, "goals_against": m.goals_against,
+            "elo": _num(m.elo, 3), "elo_low": _num(m.elo_ci[0], 3),
+            "elo_high": _num(m.elo_ci[1], 3)})
+    for h in s.head_to_head:
+        w.writerow({"section": "head_to_head", "entrant": h.a, "opponent": h.b,
+                    "games": h.wins + h.draws + h.losses, "wins": h.wins, "draws": h.draws,
+                    "losses": h.losses, **dict(zip(["LL", "LD", "DD_WL", "WD", "WW"],
+                                                   h.pentanomial, strict=True)),
+                    "los": _num(h.los)})
+    return buf.getvalue()
+
+
+def _err(centre: list[float], lows: list[float], highs: list[float]) -> list[list[float]]:
+    """Error-bar lengths below and above (never negative from rounding)."""
+    return [[max(0.0, c - lo) for c, lo in zip(centre, lows, strict=True)],
+            [max(0.0, hi - c) for c, hi in zip(centre, highs, strict=True)]]
+
+
+def plot(s: Standings, path: Path) -> None:
+    """``standings.png``: Elo with intervals, drill success rates and intercept times."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    panels = (1 if s.matches else 0) + (2 if s.drills else 0)
+    fig, axes = plt.subplots(1, max(panels, 1), figsize=(4.8 * max(panels, 1), 3.8),
+                             squeeze=False)
+    ax_iter = iter(axes[0])
+    if s.matches:
+        ax = next(ax_iter)
+        rows = s.matches[::-1]
+        y = range(len(rows))
+        elo = [r.elo for r in rows]
+        ax.errorbar(elo, y, xerr=_err(elo, [r.elo_ci[0] for r in rows],
+                                      [r.elo_ci[1] for r in rows]),
+                    fmt="o", color="tab:blue", capsize=4)
+        ax.set_yticks(list(y), [r.entrant for r in rows])
+        ax.axvline(0, color="0.7", lw=0.8)
+        ax.set_xlabel("Elo (Bradley–Terry, mean 0), 95 % CI")
+        ax.set_title("Matches")
+    if s.drills:
+        drows = s.drills[::-1]
+        y = range(len(drows))
+        ax = next(ax_iter)
+        rate = [r.rate for r in drows]
+        ax.errorbar(rate, y, xerr=_err(rate, [r.rate_ci[0] for r in drows],
+                                       [r.rate_ci[1] for r in drows]),
+                    fmt="o", color="tab:green", capsize=4)
+        ax.set_yticks(list(y), [r.entrant for r in drows])
+        ax.set_xlim(-0.02, 1.02)
+        ax.set_xlabel("drill success rate, Wilson 95 % CI")
+        ax.set_title("Drills: success")
+        ax = next(ax_iter)
+        timed = [(k, r) for k, r in enumerate(drows) if r.mean is not None]
+        if timed:
+            mean = [float(r.mean) for _, r in timed if r.mean is not None]
+            cis = [r.mean_ci or (m, m) for (_, r), m in zip(timed, mean, strict=True)]
+            ax.errorbar(mean, [k for k, _ in timed],
+                        xerr=_err(mean, [c[0] for c in cis], [c[1] for c in cis]),
+                        fmt="s", color="tab:orange", capsize=4, label="mean")
+            ax.plot([r.median for _, r in timed], [k for k, _ in timed], "x", color="k",
+                    label="median")
+            ax.legend(loc="best", fontsize=8)
+        ax.set_yticks(list(y), [r.entrant for r in drows])
+        ax.set_xlabel("intercept time s (successes), bootstrap 95 % CI")
+        ax.set_title("Drills: intercept time")
+    fig.suptitle(f"{s.tournament.name}: {s.games} games")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def write_all(s: Standings, directory: Path) -> list[Path]:
+    """Write standings.md, standings.csv and standings.png into ``directory``."""
+    md = directory / "standings.md"
+    md.write_text(markdown(s), encoding="utf-8")
+    table = directory / "standings.csv"
+    table.write_text(csv_text(s), encoding="utf-8")
+    png = directory / "standings.png"
+    plot(s, png)
+    return [md, table, png]

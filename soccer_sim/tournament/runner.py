@@ -1,0 +1,189 @@
+"""Running a tournament: schedule → executor → results file → standings.
+
+:func:`run_tournament` skips the games already in ``DIR/results.jsonl``,
+plays the rest on the chosen executor, writes each record durably as it
+arrives, and computes the standings from the file (not from memory: a
+resumed run and an uninterrupted one read the same thing).
+
+With ``sprt`` (two entrants, matches only) the test is applied to game pairs
+in schedule order, on the longest run of consecutive finished pairs, so its
+verdict and the pairs it used do not depend on the order games finished in.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..errors import ConfigError
+from . import stats
+from .executors import DaskExecutor, ProcessPool
+from .schedule import game_count, games
+from .spec import Tournament
+from .standings import Standings, compute, game_points, leader
+from .store import ResultStore, read_results
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """How to run (none of it changes a result)."""
+
+    out: Path
+    workers: int = 0  # 0: every core
+    dask: str | None = None  # "local" or a scheduler address
+    strict: bool = False
+    restart: bool = False
+    sprt: tuple[float, float] | None = None  # (elo0, elo1)
+    progress: bool | None = None  # None: when stderr is a terminal
+
+
+@dataclass
+class RunReport:
+    """What a run did."""
+
+    standings: Standings
+    played: int  # games played by this run
+    skipped: int  # games found finished on disk
+    torn: bool  # a torn last line was found and replayed
+    replaced_workers: int
+
+
+class _Sprt:
+    """The SPRT over pairs in schedule order (see the module docstring)."""
+
+    def __init__(self, tournament: Tournament, elo0: float, elo1: float) -> None:
+        spec = tournament.spec
+        if len(spec.entrants) != 2 or spec.events.drills or not spec.events.matches:
+            raise ConfigError("--sprt needs a tournament of two entrants with match events "
+                              "only", key_path="--sprt")
+        self.elo0, self.elo1 = elo0, elo1
+        self.first = tournament.entrant_names[0]
+        self.order = [g.id.rsplit(".", 1)[0] for g in games(tournament) if g.leg == 0]
+        self.points: dict[str, dict[int, float]] = {}
+        self.prefix: list[float] = []
+        self.state = stats.sprt([], elo0, elo1)
+
+    def add(self, record: dict[str, Any]) -> str | None:
+        """Take one record; the verdict once the test decides."""
+        if self.state.decision is not None:
+            return self.state.decision
+        key = record["game"].rsplit(".", 1)[0]
+        pts = game_points(record)
+        first_points = 0.5 if pts is None else (pts if record["blue"] == self.first
+                                                else 1 - pts)
+        self.points.setdefault(key, {})[record["leg"]] = first_points
+        while len(self.prefix) < len(self.order):
+            legs = self.points.get(self.order[len(self.prefix)], {})
+            if len(legs) < 2:
+                break
+            self.prefix.append(legs[0] + legs[1])
+            self.state = stats.sprt(self.prefix, self.elo0, self.elo1)
+            if self.state.decision is not None:
+                break
+        return self.state.decision
+
+    def used(self) -> set[str]:
+        """Pair keys the verdict is based on."""
+        return set(self.order[:len(self.prefix)])
+
+    def verdict(self) -> str:
+        s = self.state
+        other = [k for k in ("H0", "H1") if k != s.decision]
+        hyp = {"H0": f"Elo = {self.elo0:g}", "H1": f"Elo = {self.elo1:g}"}
+        if s.decision is None:
+            return (f"SPRT ({self.first} vs the other, H0 {hyp['H0']}, H1 {hyp['H1']}): "
+                    f"undecided after {s.pairs} pairs (LLR {s.llr:.3f}, bounds "
+                    f"[{s.lower:.3f}, {s.upper:.3f}])")
+        return (f"SPRT ({self.first} vs the other): {s.decision} accepted "
+                f"({hyp[s.decision]}, rejecting {other[0]} {hyp[other[0]]}) after "
+                f"{s.pairs} pairs (LLR {s.llr:.3f}, bounds [{s.lower:.3f}, {s.upper:.3f}], "
+                "α = β = 0.05)")
+
+
+def _bar(total: int, initial: int, enabled: bool) -> Any:
+    from tqdm import tqdm
+
+    tqdm.monitor_interval = 0  # no monitor thread (workers are forked from a server)
+    return tqdm(total=total, initial=initial, unit="game", disable=not enabled,
+                dynamic_ncols=True, file=sys.stderr, smoothing=0.1)
+
+
+def run_tournament(tournament: Tournament, options: RunOptions,
+                   on_record: Callable[[dict[str, Any]], None] | None = None) -> RunReport:
+    """Play what is left of ``tournament`` into ``options.out``; the standings."""
+    store = ResultStore(options.out, tournament.digest, restart=options.restart,
+                        name=tournament.name)
+    sprt = None if options.sprt is None else _Sprt(tournament, *options.sprt)
+    scheduled = {g.id for g in games(tournament)}
+    drill_tally: dict[str, list[int]] = {n: [0, 0] for n in tournament.entrant_names}
+    match_tally: dict[str, list[float]] = {n: [0.0, 0] for n in tournament.entrant_names}
+
+    def tally(record: dict[str, Any]) -> None:
+        if record["kind"] == "drill":
+            t = drill_tally[record["entrant"]]
+            t[0] += bool(record["success"])
+            t[1] += 1
+            return
+        pts = game_points(record)
+        if pts is None:
+            return
+        for name, p in ((record["blue"], pts), (record["yellow"], 1 - pts)):
+            match_tally[name][0] += p
+            match_tally[name][1] += 1
+
+    skipped = 0
+    decided = None
+    for record in read_results(options.out):
+        if record["game"] in scheduled:
+            skipped += 1
+            tally(record)
+            if sprt is not None:
+                decided = sprt.add(record)
+    total = len(scheduled)
+    if len(scheduled) != game_count(tournament):
+        raise ConfigError("game ids are not unique (entrant names clash)", key_path="entrants")
+    todo = (g for g in games(tournament) if g.id not in store.done)
+    progress = options.progress if options.progress is not None else sys.stderr.isatty()
+    bar = _bar(total, skipped, progress)
+    played = 0
+
+    def on_result(record: dict[str, Any]) -> bool:
+        nonlocal played, decided
+        store.append(record)
+        played += 1
+        tally(record)
+        bar.set_postfix_str(f"leader {leader(drill_tally, match_tally)}", refresh=False)
+        bar.update(1)
+        if on_record is not None:
+            on_record(record)
+        if sprt is not None:
+            decided = sprt.add(record)
+            return decided is None
+        return True
+
+    workers = options.workers or os.cpu_count() or 1
+    executor: ProcessPool | DaskExecutor
+    if options.dask is not None:
+        executor = DaskExecutor(tournament, options.dask, workers, strict=options.strict)
+    else:
+        executor = ProcessPool(tournament, workers, strict=options.strict)
+    try:
+        if decided is None:
+            executor.run(todo, on_result)
+    finally:
+        bar.close()
+        store.close()
+    records: Any = (r for r in read_results(options.out) if r["game"] in scheduled)
+    verdict = None
+    if sprt is not None:
+        used = sprt.used()
+        records = [r for r in records if r["game"].rsplit(".", 1)[0] in used]
+        verdict = sprt.verdict()
+    standings = compute(tournament, records, verdict)
+    return RunReport(standings, played, skipped, store.torn,
+                     getattr(executor, "replaced", 0))
+

@@ -1,0 +1,291 @@
+"""The tournament spec: a YAML file of entrants, a format and events.
+
+Validated like fields and drills: the first problem is one line
+``file:line:col: key.path: message`` (a :class:`~soccer_sim.errors.ConfigError`,
+exit status 2). Every key, with its unit, is documented in ``docs/tournaments.md``.
+
+The spec's **digest** (SHA-256) covers the spec itself and the full text or
+definition of every drill and field it refers to: a game is fully determined
+by (digest, game id), and results written under one digest are refused under
+another.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from ..config import Spec, SpecValueError, load_yaml, validate
+from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
+from ..drill import Drill
+from ..errors import ConfigError
+from ..field import FieldSpec
+from ..resources import data_dir
+from ..resources import resolve as resolve_file
+
+Range = tuple[float, float]
+DEFAULT_ACT_TIMEOUT = 0.05  # s per act call
+_NAME = re.compile(r"^[A-Za-z0-9_.+-]{1,40}$")
+
+
+def _check_range(value: Range, key: str, lo: float | None = None) -> None:
+    if value[0] > value[1]:
+        raise SpecValueError((key,), f"range [{value[0]:g}, {value[1]:g}] is empty "
+                             "(write [low, high])")
+    if lo is not None and value[0] < lo:
+        raise SpecValueError((key,), f"must be >= {lo:g}, got {value[0]:g}")
+
+
+class DrillFamily(Spec):
+    """A random drill family: each seed draws one drill from these ranges.
+
+    The robot starts at the field's centre with a random heading; the target
+    starts ``distance`` away in a random direction; obstacles are put between them.
+    """
+
+    field: str = "arena"  # a bundled field name or a YAML path (relative to the spec)
+    target: Literal["scripted", "ball"] = "scripted"
+    distance: Range = (2.0, 6.0)  # m, robot–target distance at t = 0
+    target_speed: Range = (0.5, 2.0)  # m/s, a scripted target's speed
+    manoeuvre: tuple[Literal["line", "circle", "random"], ...] = ("line",)  # drawn uniformly
+    turn_rate: Range = (0.2, 1.0)  # rad/s, |ω| of a circle, or the largest of a random one
+    kick_speed: Range = (0.5, 3.0)  # m/s, a ball target's initial speed
+    obstacles: tuple[int, int] = (0, 0)  # how many obstacles, drawn uniformly in [low, high]
+    obstacle_radius: Range = (0.2, 0.6)  # m
+    robot_max_speed: float | None = Field(None, gt=0.0)  # m/s, overrides the field's robot
+    duration: float = Field(10.0, gt=0.0)  # s, time limit
+    capture_radius: float = Field(0.05, ge=0.0)  # m
+    control_rate: float = Field(60.0, gt=0.0)  # Hz
+    physics_rate: float = Field(240.0, gt=0.0)  # Hz
+
+    @model_validator(mode="after")
+    def _ranges(self) -> DrillFamily:
+        _check_range(self.distance, "distance", 0.0)
+        _check_range(self.target_speed, "target_speed", 0.0)
+        _check_range(self.turn_rate, "turn_rate", 0.0)
+        _check_range(self.kick_speed, "kick_speed", 0.0)
+        _check_range(self.obstacle_radius, "obstacle_radius", 0.0)
+        _check_range((float(self.obstacles[0]), float(self.obstacles[1])), "obstacles", 0.0)
+        if not self.manoeuvre:
+            raise SpecValueError(("manoeuvre",), "name at least one of line, circle, random")
+        return self
+
+
+class DrillEvent(Spec):
+    """Drills every entrant runs on the same K seeds: a bundled name or file, or a family."""
+
+    drill: str | None = None  # a bundled drill name or a YAML path (relative to the spec)
+    family: DrillFamily | None = None  # or a random drill family
+    seeds: int = Field(1, ge=1, le=100_000)  # K seeds
+
+    @model_validator(mode="after")
+    def _one_source(self) -> DrillEvent:
+        if (self.drill is None) == (self.family is None):
+            raise SpecValueError((), "give either drill (a name or file) or family")
+        return self
+
+
+class MatchEvent(Spec):
+    """Matches: every pairing plays ``pairs`` game pairs (same seed, sides swapped)."""
+
+    field: str = "vss"  # a bundled field name or a YAML path (relative to the spec)
+    team_size: int = Field(3, ge=1, le=11)  # robots per team
+    duration: float = Field(10.0, gt=0.0)  # s of match time
+    pairs: int = Field(1, ge=1, le=100_000)  # game pairs per pairing
+
+
+class Events(Spec):
+    """What the entrants play."""
+
+    drills: tuple[DrillEvent, ...] = ()
+    matches: tuple[MatchEvent, ...] = ()
+
+
+class TournamentSpec(Spec):
+    """A whole tournament file."""
+
+    name: str = ""  # defaults to the file's stem
+    description: str = ""
+    # entrant name -> controller: "NAME", "NAME[key=value,...]" or {name: ..., params: {...}}
+    entrants: dict[str, ControllerSpec] = Field(min_length=2)
+    format: Literal["round_robin", "gauntlet"] = "round_robin"
+    gauntlet: str | None = None  # gauntlet: the entrant that plays all the others
+    events: Events
+    act_timeout: float = Field(DEFAULT_ACT_TIMEOUT, gt=0.0)  # s per act call, else a forfeit
+    isolation: Literal["in_process", "process"] = "in_process"  # process: untrusted entrants
+    bootstrap: int = Field(1000, ge=100, le=100_000)  # resamples of every bootstrap interval
+
+    @model_validator(mode="after")
+    def _consistent(self) -> TournamentSpec:
+        for name in self.entrants:
+            if not _NAME.match(name):
+                raise SpecValueError(("entrants", name), "an entrant name is 1-40 letters, "
+                                     "digits or _ . + -")
+        if self.format == "gauntlet":
+            if self.gauntlet is None:
+                raise SpecValueError(("gauntlet",), "format gauntlet needs gauntlet: "
+                                     "ENTRANT (the one that plays all the others)")
+            if self.gauntlet not in self.entrants:
+                raise SpecValueError(("gauntlet",), f"{self.gauntlet!r} is not an entrant "
+                                     f"(entrants: {', '.join(self.entrants)})")
+        elif self.gauntlet is not None:
+            raise SpecValueError(("gauntlet",), "only format gauntlet takes gauntlet")
+        if not self.events.drills and not self.events.matches:
+            raise SpecValueError(("events",), "no events: give drills, matches or both")
+        return self
+
+
+@dataclass(frozen=True)
+class Tournament:
+    """A validated tournament: its spec, where it came from, its digest.
+
+    ``drill_files`` and ``field_files`` map each drill and field reference of
+    the events to the file it names, resolved against the spec's directory;
+    ``drills`` and ``fields`` hold them loaded, so that a worker (on another
+    machine, say) needs no files: only a drill family's field is named by
+    ``family_fields`` (a bundled name, or the path of the user's file).
+    """
+
+    spec: TournamentSpec
+    name: str
+    file: str
+    digest: str
+    drill_files: Mapping[str, str]
+    field_files: Mapping[str, str]
+    drills: Mapping[str, Drill]
+    fields: Mapping[str, FieldSpec]
+    family_fields: Mapping[str, str]
+
+    @property
+    def entrant_names(self) -> list[str]:
+        """Entrants in the spec's order."""
+        return list(self.spec.entrants)
+
+    def pairings(self) -> list[tuple[str, str]]:
+        """Who meets whom in matches, each pairing once, in a fixed order."""
+        names = self.entrant_names
+        if self.spec.format == "gauntlet":
+            hero = self.spec.gauntlet
+            return [(hero, other) for other in names if other != hero]  # type: ignore[misc]
+        return [(a, b) for i, a in enumerate(names) for b in names[i + 1:]]
+
+
+def _resolve_ref(kind: str, ref: str, base: Path) -> Path:
+    """A bundled name, or a path resolved against the spec's directory first."""
+    beside = base / ref
+    if Path(ref).suffix in {".yaml", ".yml"} and beside.is_file():
+        return beside
+    return resolve_file(kind, ref)
+
+
+def _digest(spec: TournamentSpec, drill_files: Mapping[str, str],
+            field_files: Mapping[str, str]) -> str:
+    texts = {f"{kind}:{ref}": Path(path).read_text(encoding="utf-8")
+             for kind, files in (("drill", drill_files), ("field", field_files))
+             for ref, path in sorted(files.items())}
+    # a drill names its own field: a bundled one is covered by its text too
+    for path in drill_files.values():
+        text = Path(path).read_text(encoding="utf-8")
+        match = re.search(r"^field:\s*(\S+)", text, re.MULTILINE)
+        if match:
+            bundled = data_dir("fields") / f"{match.group(1)}.yaml"
+            if bundled.is_file():
+                texts[f"field:{match.group(1)}"] = bundled.read_text(encoding="utf-8")
+    blob = json.dumps({"spec": spec.model_dump(mode="json"), "files": texts},
+                      sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def load_tournament(path: str | Path) -> Tournament:
+    """Load and check a tournament by bundled name (``quick``) or path."""
+    file_path = resolve_file("tournaments", path)
+    data, located = load_yaml(file_path)
+    file = str(file_path)
+    if not isinstance(data, Mapping):
+        raise ConfigError("the document must be a mapping of keys", file=file, line=1, column=1)
+    spec = validate(TournamentSpec, data, located, file)
+
+    def error(message: str, *key: str | int) -> ConfigError:
+        pos = located.value_position(key)
+        text = "".join(f"[{k}]" if isinstance(k, int) else (f".{k}" if i else k)
+                       for i, k in enumerate(key))
+        return ConfigError(message, file=file, line=pos[0] if pos else None,
+                           column=pos[1] if pos else None, key_path=text)
+
+    kinds: dict[str, str] = {}
+    for name, ref in spec.entrants.items():
+        try:
+            check_buildable(ref)
+            kinds[name] = resolve(ref.name).kind
+        except ControllerNameError as exc:
+            raise error(exc.message, "entrants", name) from None
+    if spec.events.drills:
+        for name, kind in kinds.items():
+            if kind == "team":
+                raise error("a team controller cannot run drills (one robot); remove the "
+                            "drills or this entrant", "entrants", name)
+    base = file_path.parent
+    drill_files: dict[str, str] = {}
+    field_files: dict[str, str] = {}
+    drills: dict[str, Drill] = {}
+    fields: dict[str, FieldSpec] = {}
+    family_fields: dict[str, str] = {}
+    from ..drill import load_drill
+    from ..field import load_field
+
+    for k, event in enumerate(spec.events.drills):
+        try:
+            if event.drill is not None:
+                found = _resolve_ref("drills", event.drill, base)
+                drills[event.drill] = load_drill(found)
+                drill_files[event.drill] = str(found)
+            else:
+                assert event.family is not None
+                field_ref = event.family.field
+                found = _resolve_ref("fields", field_ref, base)
+                fields[field_ref] = load_field(found)
+                field_files[field_ref] = str(found)
+                bundled = found.resolve().parent == data_dir("fields").resolve()
+                family_fields[field_ref] = found.stem if bundled else str(found.resolve())
+        except ConfigError as exc:
+            if exc.file in (event.drill, getattr(event.family, "field", None)):
+                key = ("drill",) if event.drill is not None else ("family", "field")
+                raise error(exc.message, "events", "drills", k, *key) from None
+            raise
+    for k, match_event in enumerate(spec.events.matches):
+        try:
+            found = _resolve_ref("fields", match_event.field, base)
+            field_spec = load_field(found)
+        except ConfigError as exc:
+            if exc.file == match_event.field:
+                raise error(exc.message, "events", "matches", k, "field") from None
+            raise
+        if field_spec.goal is None:
+            raise error(f"field {match_event.field!r} has no goals; matches need goals",
+                        "events", "matches", k, "field")
+        field_files[match_event.field] = str(found)
+        fields[match_event.field] = field_spec
+    tournament = Tournament(spec, spec.name or file_path.stem, file,
+                            _digest(spec, drill_files, field_files), drill_files, field_files,
+                            drills, fields, family_fields)
+    from .families import check_families
+
+    check_families(tournament, error)
+    return tournament
+
+
+def entrant_kind(spec: ControllerSpec) -> str:
+    """"robot" or "team"."""
+    return resolve(spec.name).kind
+
+
+__all__ = ["DEFAULT_ACT_TIMEOUT", "DrillEvent", "DrillFamily", "Events", "MatchEvent",
+           "Tournament", "TournamentSpec", "entrant_kind", "load_tournament"]
+

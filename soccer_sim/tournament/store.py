@@ -1,0 +1,142 @@
+"""The results file: ``DIR/results.jsonl``, one line per finished game, never rewritten.
+
+Each line is written whole with one ``write``, flushed and ``fsync``'d before
+the next game is counted as done, so a run killed at any moment leaves every
+finished game on disk and at most one torn last line (a line without its
+newline, or one that does not parse). Opening the store for a resumed run
+finds that line, cuts it off and replays its game.
+
+``DIR/tournament.json`` names the spec digest the results belong to; a
+changed spec is refused (one line, exit status 2) unless the run restarts.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from ..errors import ConfigError
+
+RESULTS = "results.jsonl"
+HEADER = "tournament.json"
+
+
+class SpecChanged(ConfigError):
+    """The results in DIR were written for another spec."""
+
+
+def _fsync_dir(path: Path) -> None:
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+class ResultStore:
+    """Append-only results of one tournament in one directory."""
+
+    def __init__(self, directory: str | Path, digest: str, *, restart: bool = False,
+                 name: str = "") -> None:
+        self.dir = Path(directory)
+        self.path = self.dir / RESULTS
+        self.digest = digest
+        self.torn = False  # a torn last line was found (and cut off)
+        self.dir.mkdir(parents=True, exist_ok=True)
+        header = self.dir / HEADER
+        if restart:
+            for stale in (self.path, header):
+                stale.unlink(missing_ok=True)
+        if header.is_file():
+            try:
+                old = json.loads(header.read_text(encoding="utf-8")).get("digest")
+            except (ValueError, AttributeError):
+                old = None
+            if old != digest:
+                raise SpecChanged(
+                    f"the spec changed since {self.path} was written (digest "
+                    f"{str(old)[:12]} there, {digest[:12]} now); use --restart to discard "
+                    "those results, or another --out", key_path="--out")
+        elif self.path.is_file() and self.path.stat().st_size:
+            raise SpecChanged(f"{self.path} has no {HEADER} beside it: cannot tell which spec "
+                              "it belongs to; use --restart or another --out",
+                              key_path="--out")
+        else:
+            tmp = header.with_suffix(".tmp")
+            tmp.write_text(json.dumps({"digest": digest, "name": name}) + "\n",
+                           encoding="utf-8")
+            os.replace(tmp, header)
+            _fsync_dir(self.dir)
+        self._done = self._scan()
+        self._file = open(self.path, "ab")  # held for the whole run
+
+    def _scan(self) -> set[str]:
+        """Ids of the games on disk; a torn last line is cut off (its game replays)."""
+        done: set[str] = set()
+        if not self.path.is_file():
+            return done
+        good = 0  # bytes of complete, parsed lines
+        with open(self.path, "rb") as f:
+            data = f.read()
+        lines = data.split(b"\n")
+        for number, line in enumerate(lines[:-1], 1):
+            try:
+                record = json.loads(line)
+                game = record["game"]
+            except (ValueError, KeyError, TypeError):
+                if number == len(lines) - 1 and lines[-1] == b"":
+                    break  # the last line is complete but garbage: a torn write
+                raise ConfigError(f"line {number} is not a result (corrupt file; "
+                                  "use --restart)", file=str(self.path), line=number) from None
+            if record.get("digest") != self.digest:
+                raise SpecChanged(f"line {number} belongs to another spec; use --restart",
+                                  file=str(self.path), line=number)
+            done.add(game)
+            good += len(line) + 1
+        if good != len(data):
+            self.torn = True
+            with open(self.path, "r+b") as f:
+                f.truncate(good)
+                f.flush()
+                os.fsync(f.fileno())
+        return done
+
+    @property
+    def done(self) -> set[str]:
+        """Ids of finished games."""
+        return self._done
+
+    def append(self, record: dict[str, Any]) -> None:
+        """Write one finished game, durably, before it counts as done."""
+        if record["game"] in self._done:
+            return  # already on disk (a retried task that had finished after all)
+        line = json.dumps(record, sort_keys=True, separators=(",", ":")) + "\n"
+        self._file.write(line.encode())
+        self._file.flush()
+        os.fsync(self._file.fileno())
+        self._done.add(record["game"])
+
+    def close(self) -> None:
+        """Close the file."""
+        self._file.close()
+
+
+def read_results(directory: str | Path) -> Iterator[dict[str, Any]]:
+    """Every complete result line in ``DIR/results.jsonl`` (a torn last one skipped)."""
+    path = Path(directory) / RESULTS
+    if not path.is_file():
+        return
+    with open(path, "rb") as f:
+        for line in f:
+            if not line.endswith(b"\n"):
+                return
+            try:
+                yield json.loads(line)
+            except ValueError:
+                return
