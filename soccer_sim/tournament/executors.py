@@ -17,6 +17,7 @@ it).
 from __future__ import annotations
 
 import multiprocessing as mp
+import os
 import traceback
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
@@ -57,11 +58,15 @@ def died_record(tournament: Tournament, game: Game, how: str) -> dict[str, Any]:
 
 
 # ------------------------------------------------------------------- local pool
-def _worker(conn: Connection, tournament: Tournament, strict: bool) -> None:
+def _worker(conn: Connection, tournament: Tournament, strict: bool, cwd: str) -> None:
     """A pool worker: play games as they come until told to stop."""
+    import os
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C
+    # the fork server keeps the directory it started in; file.py:Class names are
+    # found from the parent's, as everywhere else
+    os.chdir(cwd)
     while True:
         try:
             game = conn.recv()
@@ -78,7 +83,8 @@ def _worker(conn: Connection, tournament: Tournament, strict: bool) -> None:
 class _Slot:
     def __init__(self, ctx: Any, tournament: Tournament, strict: bool) -> None:
         self.conn, child = ctx.Pipe(duplex=True)
-        self.process = ctx.Process(target=_worker, args=(child, tournament, strict),
+        self.process = ctx.Process(target=_worker,
+                                   args=(child, tournament, strict, os.getcwd()),
                                    daemon=False)  # a worker may fork isolated controllers
         self.process.start()
         child.close()

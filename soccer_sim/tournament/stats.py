@@ -167,6 +167,13 @@ def elo_to_score(elo: float) -> float:
     return 1.0 / (1.0 + 10 ** (-elo / 400.0))
 
 
+# Pairs before the SPRT may decide: the per-pair variance is estimated from the
+# data, and from a handful of pairs it can be tiny, which made the test decide
+# early and wrongly (measured on synthetic results: 20 % wrong verdicts deciding
+# from 2 pairs on, 6 % from 10, with α = β = 0.05 and 40 Elo between hypotheses).
+SPRT_MIN_PAIRS = 10
+
+
 @dataclass(frozen=True)
 class SprtState:
     """The test's state after some game pairs."""
@@ -178,7 +185,9 @@ class SprtState:
 
     @property
     def decision(self) -> str | None:
-        """``"H1"``, ``"H0"`` or None (keep playing)."""
+        """``"H1"``, ``"H0"`` or None (keep playing; always before SPRT_MIN_PAIRS)."""
+        if self.pairs < SPRT_MIN_PAIRS:
+            return None
         if self.llr >= self.upper:
             return "H1"
         if self.llr <= self.lower:
