@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import time
 import traceback
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
@@ -119,6 +120,7 @@ class ProcessPool:
         self.ctx = mp.get_context("forkserver")
         self.ctx.set_forkserver_preload(["soccer_sim.tournament.play"])
         self.replaced = 0  # workers that died and were replaced
+        self.parent_time = 0.0  # s the parent spent handling results (writing, feeding)
 
     def run(self, games: Iterable[Game], on_result: OnResult) -> None:
         """Play ``games``; ``on_result`` gets each record as it finishes."""
@@ -140,6 +142,7 @@ class ProcessPool:
             while any(s.game is not None for s in slots):
                 busy = [s for s in slots if s.game is not None]
                 ready = wait([s.conn for s in busy] + [s.process.sentinel for s in busy])
+                handling = time.perf_counter()
                 for slot in busy:
                     if slot.conn not in ready and slot.process.sentinel not in ready:
                         continue
@@ -170,12 +173,15 @@ class ProcessPool:
                     kind, value = message
                     if kind == "raise":
                         raise StrictStop(value)
-                    if on_result(value) is False:
-                        stopping = True
+                    # the worker gets its next game before this result is written, so
+                    # it does not wait for the fsync
                     if stopping:
                         slot.game = None
                     else:
                         feed(slot)
+                    if on_result(value) is False:
+                        stopping = True
+                self.parent_time += time.perf_counter() - handling
         finally:
             for slot in slots:
                 if slot.game is not None and slot.process.is_alive():

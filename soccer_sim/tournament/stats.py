@@ -38,10 +38,15 @@ def bootstrap_ci(values: Sequence[float], statistic: str, rng: np.random.Generat
     x = np.asarray(values, dtype=float)
     if len(x) < 2:
         return None
-    idx = rng.integers(0, len(x), size=(resamples, len(x)))
-    samples = x[idx]
-    stats = samples.mean(axis=1) if statistic == "mean" else np.median(samples, axis=1)
-    lo, hi = np.percentile(stats, [2.5, 97.5])
+    # in chunks of resamples: memory stays bounded however many games there are
+    chunk = max(1, min(resamples, 1_000_000 // len(x)))
+    parts = []
+    for start in range(0, resamples, chunk):
+        idx = rng.integers(0, len(x), size=(min(chunk, resamples - start), len(x)))
+        samples = x[idx]
+        parts.append(samples.mean(axis=1) if statistic == "mean"
+                     else np.median(samples, axis=1))
+    lo, hi = np.percentile(np.concatenate(parts), [2.5, 97.5])
     return float(lo), float(hi)
 
 
