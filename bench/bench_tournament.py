@@ -67,27 +67,31 @@ def _spec(directory: Path, name: str, text: str) -> Tournament:
     return load_tournament(path)
 
 
-def _run(tournament: Tournament, out: Path, workers: int) -> tuple[float, float]:
-    """Wall time of a run, and the workers' busy fraction (sum of the games' own wall
-    times over workers x wall): what is lost to scheduling rather than to the cores."""
+def _run(tournament: Tournament, out: Path, workers: int) -> tuple[float, float, float]:
+    """Wall time of a run; the workers' busy fraction (sum of the games' own wall times
+    over workers x wall: what scheduling loses); the mean wall time of one game (what
+    sharing the cores with other processes costs each game)."""
     start = time.perf_counter()
     run_tournament(tournament, RunOptions(out=out, workers=workers, progress=False,
                                           restart=True))
     wall = time.perf_counter() - start
-    busy = sum(json.loads(line)["wall_time"]
-               for line in (out / "results.jsonl").read_text().splitlines())
-    return wall, busy / (workers * wall)
+    per_game = [json.loads(line)["wall_time"]
+                for line in (out / "results.jsonl").read_text().splitlines()]
+    return wall, sum(per_game) / (workers * wall), sum(per_game) / len(per_game)
 
 
 def parallel(directory: Path, pairs: int) -> None:
     t = _spec(directory, "matches", MATCHES.format(duration=10, pairs=pairs))
     n = sum(1 for _ in games(t))
     _run(t, directory / "warm", 2)  # the fork server starts once per process
-    (one, busy1), (two, busy2) = _run(t, directory / "one", 1), _run(t, directory / "two", 2)
+    (one, busy1, g1), (two, busy2, g2) = (_run(t, directory / "one", 1),
+                                          _run(t, directory / "two", 2))
     r1, r2 = 60 * n / one, 60 * n / two
     print(f"1. {n} games (vss 3 v 3, 10 s matches, pool start-up included):")
-    print(f"   1 worker: {one:6.1f} s  {r1:6.1f} games/min  (workers busy {busy1:.0%})")
-    print(f"   2 workers: {two:5.1f} s  {r2:6.1f} games/min  (workers busy {busy2:.0%})")
+    print(f"   1 worker: {one:6.1f} s  {r1:6.1f} games/min  (workers busy {busy1:.0%}, "
+          f"{g1 * 1000:.0f} ms per game)")
+    print(f"   2 workers: {two:5.1f} s  {r2:6.1f} games/min  (workers busy {busy2:.0%}, "
+          f"{g2 * 1000:.0f} ms per game)")
     print(f"   parallel efficiency {r2 / (2 * r1) * 100:.0f} % (target >= 90 %)")
 
 

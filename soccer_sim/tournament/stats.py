@@ -39,7 +39,7 @@ def bootstrap_ci(values: Sequence[float], statistic: str, rng: np.random.Generat
     if len(x) < 2:
         return None
     # in chunks of resamples: memory stays bounded however many games there are
-    chunk = max(1, min(resamples, 1_000_000 // len(x)))
+    chunk = max(1, min(resamples, 100_000 // len(x)))
     parts = []
     for start in range(0, resamples, chunk):
         idx = rng.integers(0, len(x), size=(min(chunk, resamples - start), len(x)))
