@@ -43,41 +43,61 @@ class CallBudget:
         if not seconds > 0:
             raise ValueError(f"a time budget must be > 0 s, got {seconds!r}")
         self.seconds = float(seconds)  # s per call
+        self._message = f"act took longer than its time budget of {self.seconds * 1000:g} ms"
+        self._main = threading.main_thread()
+        self._installed = False
         self._watchdog: _Watchdog | None = None
 
     def message(self) -> str:
         """What the raised exception says."""
-        return f"act took longer than its time budget of {self.seconds * 1000:g} ms"
+        return self._message
 
     def call(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
         """``fn(*args, **kwargs)``, interrupted by :class:`BudgetExceeded` past the budget."""
-        if threading.current_thread() is threading.main_thread():
+        if threading.current_thread() is self._main:
             return self._call_with_timer(fn, *args, **kwargs)
         if self._watchdog is None or self._watchdog.thread_id != threading.get_ident():
             self._watchdog = _Watchdog(threading.get_ident(), self.message())
         return self._watchdog.call(self.seconds, fn, *args, **kwargs)
 
     def _call_with_timer(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
-        message = self.message()
-
-        def expired(signum: int, frame: Any) -> None:
-            raise BudgetExceeded(message)
-
-        previous = signal.signal(signal.SIGALRM, expired)
+        global _armed
+        if not self._installed:  # checked once per budget (getsignal is not cheap)
+            if signal.getsignal(signal.SIGALRM) is not _on_alarm:
+                _install()
+            self._installed = True
+        _armed = self._message
+        signal.setitimer(signal.ITIMER_REAL, self.seconds)
         try:
-            signal.setitimer(signal.ITIMER_REAL, self.seconds)
-            try:
-                return fn(*args, **kwargs)
-            finally:
-                signal.setitimer(signal.ITIMER_REAL, 0.0)
+            return fn(*args, **kwargs)
         finally:
-            signal.signal(signal.SIGALRM, previous)
+            signal.setitimer(signal.ITIMER_REAL, 0.0)
+            _armed = None
 
     def close(self) -> None:
         """Stop the watchdog thread, if one was started."""
         if self._watchdog is not None:
             self._watchdog.close()
             self._watchdog = None
+
+
+# The SIGALRM handler is installed once per process (installing it per call costs
+# more than the two setitimer calls); it raises only while a call is armed and
+# hands any other SIGALRM to the handler it replaced.
+_armed: str | None = None  # the message of the call the timer is armed for
+_previous: Any = signal.SIG_DFL
+
+
+def _on_alarm(signum: int, frame: Any) -> None:
+    if _armed is not None:
+        raise BudgetExceeded(_armed)
+    if callable(_previous):
+        _previous(signum, frame)
+
+
+def _install() -> None:
+    global _previous
+    _previous = signal.signal(signal.SIGALRM, _on_alarm)
 
 
 def _set_async_exc(thread_id: int, exc: type[BaseException] | None) -> None:
@@ -125,9 +145,12 @@ class _Watchdog:
             self._cv.notify()
         try:
             result = fn(*args, **kwargs)
-        except BudgetExceeded:
+        except BudgetExceeded as exc:
             self._disarm()
-            raise BudgetExceeded(self.message) from None
+            # raised as a bare class in the controller's frames: keep that traceback
+            # (it names the controller's file:line), give it its message
+            exc.args = (self.message,)
+            raise
         fired = self._disarm()
         if fired:  # sent but not delivered inside the call: the call overran all the same
             raise BudgetExceeded(self.message)

@@ -241,7 +241,10 @@ class DaskExecutor:
              on_result: OnResult) -> None:
         from distributed import KilledWorker
 
-        shared = client.scatter(self.tournament, broadcast=True)
+        # The tournament (a few kB) goes with each task rather than scattered once: a
+        # scattered copy is lost when every worker holding it dies (a controller that
+        # kills its worker, retried on the other one).
+        shared = self.tournament
         ncores = sum(client.nthreads().values()) or self.workers
         in_flight = 2 * ncores
         todo = iter(games)

@@ -40,3 +40,22 @@ def _compare(tmp_path: Path, write_all: object) -> None:
     write_all(dask.standings, tmp_path / "dask")
     for name in ("standings.md", "standings.csv"):
         assert (tmp_path / "dask" / name).read_bytes() == (tmp_path / "pool" / name).read_bytes()
+
+
+def test_forfeits_under_dask(in_bots_dir: Path, tmp_path: Path) -> None:
+    # the act budget in a worker thread (a watchdog, no signals) and a worker killed twice
+    import faulthandler
+
+    faulthandler.dump_traceback_later(240, exit=True)
+    try:
+        tournament = load_tournament("specs/faults.yaml")
+        run_tournament(tournament, RunOptions(out=tmp_path, workers=2, dask="local",
+                                              progress=False))
+    finally:
+        faulthandler.cancel_dump_traceback_later()
+    got = {r["entrant"]: r["forfeit"] for r in results(tmp_path).values()}
+    assert got["good"] is None
+    assert got["raiser"] == "RuntimeError: raiser fails on purpose (bots.py:24 in act)"
+    assert got["hanger"].startswith("BudgetExceeded: act took longer than its time budget "
+                                    "of 50 ms (bots.py:")
+    assert got["killer"].startswith("the worker process died (dask: KilledWorker)")

@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from soccer_sim.cli import main
+from soccer_sim.control import failure_of
 from soccer_sim.control.budget import BudgetExceeded, CallBudget
 from soccer_sim.tournament import RunOptions, games, load_tournament, run_tournament
 from soccer_sim.tournament.play import play_game
@@ -29,9 +30,10 @@ def test_budget_interrupts_a_python_loop_in_the_main_thread() -> None:
     budget = CallBudget(0.02)
     assert budget.call(_spin, 0.001) == "done"
     start = time.monotonic()
-    with pytest.raises(BudgetExceeded, match="20 ms"):
+    with pytest.raises(BudgetExceeded, match="20 ms") as caught:
         budget.call(_spin, 5.0)
     assert time.monotonic() - start < 1.0
+    assert "test_faults.py" in str(failure_of(caught.value).where)  # where it was stuck
     assert budget.call(_spin, 0.001) == "done"  # disarmed: nothing fires later
     time.sleep(0.05)
 
@@ -57,6 +59,8 @@ def test_budget_interrupts_a_python_loop_in_another_thread() -> None:
     thread.join(10)
     assert not thread.is_alive()
     assert outcome[0] == "done" and isinstance(outcome[1], BudgetExceeded)
+    assert "20 ms" in str(outcome[1])
+    assert "test_faults.py" in str(failure_of(outcome[1]).where)
     assert outcome[2:] == ["done", "after"]
 
 
@@ -154,3 +158,18 @@ def test_isolated_games_equal_in_process_games(in_bots_dir: Path) -> None:
             assert a == b, game.id
             checked += 1
     assert checked >= 6
+
+
+def test_isolated_failures_keep_their_file_line_and_a_dying_child_spares_the_worker(
+        in_bots_dir: Path, tmp_path: Path) -> None:
+    tournament = load_tournament("specs/isolated_faults.yaml")
+    report = run_tournament(tournament, RunOptions(out=tmp_path, workers=2, progress=False))
+    got = {r["entrant"]: r["forfeit"] for r in results(tmp_path).values()}
+    assert got == {
+        "good": None,
+        "raiser": "RuntimeError: raiser fails on purpose (bots.py:24 in act)",
+        "killer": "the controller's process died (signal 9)",
+        "nan": "BadCommand: act returned a non-finite command Command(v=nan, omega=0.0, "
+               "kick=0.0)",
+    }
+    assert report.replaced_workers == 0
