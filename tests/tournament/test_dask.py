@@ -1,39 +1,44 @@
-"""A dask LocalCluster on loopback plays the same games to the same results as the pool."""
+"""dask on loopback: a scheduler's address gives the same results as the pool; forfeits
+under ``--dask local``. Each test is time-boxed."""
 
 from __future__ import annotations
 
+import faulthandler
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 from soccer_sim.tournament import RunOptions, load_tournament, run_tournament
+from soccer_sim.tournament.report import write_all
 
 from .conftest import SPECS, results
 
 pytest.importorskip("distributed")
 
 
-def test_local_cluster_equals_process_pool(tmp_path: Path) -> None:
-    import faulthandler
-
-    from soccer_sim.tournament.report import write_all
-
-    # time-boxed: a cluster that hangs ends the test run with every thread's traceback
+@pytest.fixture(autouse=True)
+def time_box() -> Iterator[None]:
+    """A cluster that hangs ends the test run, with every thread's traceback."""
     faulthandler.dump_traceback_later(240, exit=True)
-    try:
-        _compare(tmp_path, write_all)
-    finally:
-        faulthandler.cancel_dump_traceback_later()
+    yield
+    faulthandler.cancel_dump_traceback_later()
 
 
-def _compare(tmp_path: Path, write_all: object) -> None:
-    assert callable(write_all)
+def test_scheduler_address_gives_the_results_of_the_process_pool(tmp_path: Path) -> None:
+    import dask.config
+    from distributed import LocalCluster
 
     tournament = load_tournament(SPECS / "tiny.yaml")
     pool = run_tournament(tournament, RunOptions(out=tmp_path / "pool", workers=2,
                                                  progress=False))
-    dask = run_tournament(tournament, RunOptions(out=tmp_path / "dask", workers=2,
-                                                 dask="local", progress=False))
+    # --dask ADDRESS: a scheduler started outside the run, as on a cluster (loopback)
+    with dask.config.set({"distributed.worker.daemon": False}), \
+            LocalCluster(n_workers=2, threads_per_worker=1, host="127.0.0.1",
+                         dashboard_address=None, silence_logs=40) as cluster:
+        dask = run_tournament(tournament, RunOptions(out=tmp_path / "dask", workers=2,
+                                                     dask=cluster.scheduler_address,
+                                                     progress=False))
     assert dask.played == pool.played == 12  # 2 entrants x 4 seeds + 2 pairs x 2 legs
     assert results(tmp_path / "dask") == results(tmp_path / "pool")
     write_all(pool.standings, tmp_path / "pool")
@@ -42,17 +47,11 @@ def _compare(tmp_path: Path, write_all: object) -> None:
         assert (tmp_path / "dask" / name).read_bytes() == (tmp_path / "pool" / name).read_bytes()
 
 
-def test_forfeits_under_dask(in_bots_dir: Path, tmp_path: Path) -> None:
+def test_forfeits_under_dask_local(in_bots_dir: Path, tmp_path: Path) -> None:
     # the act budget in a worker thread (a watchdog, no signals) and a worker killed twice
-    import faulthandler
-
-    faulthandler.dump_traceback_later(240, exit=True)
-    try:
-        tournament = load_tournament("specs/faults.yaml")
-        run_tournament(tournament, RunOptions(out=tmp_path, workers=2, dask="local",
-                                              progress=False))
-    finally:
-        faulthandler.cancel_dump_traceback_later()
+    tournament = load_tournament("specs/faults.yaml")
+    run_tournament(tournament, RunOptions(out=tmp_path, workers=2, dask="local",
+                                          progress=False))
     got = {r["entrant"]: r["forfeit"] for r in results(tmp_path).values()}
     assert got["good"] is None
     assert got["raiser"] == "RuntimeError: raiser fails on purpose (bots.py:24 in act)"
