@@ -229,7 +229,13 @@ class DaskExecutor:
                                        dashboard_address=None, silence_logs=40)
                 client = Client(cluster)
             else:
-                client = Client(self.address)
+                try:
+                    client = Client(self.address, timeout="20s")
+                except (OSError, ValueError, TypeError) as exc:
+                    from ..errors import ConfigError
+
+                    raise ConfigError(f"cannot reach a dask scheduler at {self.address!r}: "
+                                      f"{exc}", key_path="--dask") from None
             try:
                 self._run(client, as_completed, games, on_result)
             finally:
