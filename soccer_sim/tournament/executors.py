@@ -118,7 +118,8 @@ class ProcessPool:
         self.workers = max(1, workers)
         self.strict = strict
         self.ctx = mp.get_context("forkserver")
-        self.ctx.set_forkserver_preload(["soccer_sim.tournament.play"])
+        # the game code and the bundled laws, imported once in the server, not per worker
+        self.ctx.set_forkserver_preload(["soccer_sim.tournament.play", "soccer_sim.controllers"])
         self.replaced = 0  # workers that died and were replaced
         self.parent_time = 0.0  # s the parent spent handling results (writing, feeding)
 
