@@ -4,7 +4,7 @@ Validated like fields and drills: the first problem is one line
 ``file:line:col: key.path: message`` (a :class:`~soccer_sim.errors.ConfigError`,
 exit status 2). Every key, with its unit, is documented in ``docs/tournaments.md``.
 
-The spec's **digest** (SHA-256) covers the spec itself and the full text or
+The spec's **digest** (SHA-256) covers the spec itself and the full
 definition of every drill and field it refers to: a game is fully determined
 by (digest, game id), and results written under one digest are refused under
 another.
@@ -185,21 +185,18 @@ def _resolve_ref(kind: str, ref: str, base: Path) -> Path:
     return resolve_file(kind, ref)
 
 
-def _digest(spec: TournamentSpec, drill_files: Mapping[str, str],
-            field_files: Mapping[str, str]) -> str:
-    texts = {f"{kind}:{ref}": Path(path).read_text(encoding="utf-8")
-             for kind, files in (("drill", drill_files), ("field", field_files))
-             for ref, path in sorted(files.items())}
-    # a drill names its own field: a bundled one is covered by its text too
-    for path in drill_files.values():
-        text = Path(path).read_text(encoding="utf-8")
-        match = re.search(r"^field:\s*(\S+)", text, re.MULTILINE)
-        if match:
-            bundled = data_dir("fields") / f"{match.group(1)}.yaml"
-            if bundled.is_file():
-                texts[f"field:{match.group(1)}"] = bundled.read_text(encoding="utf-8")
-    blob = json.dumps({"spec": spec.model_dump(mode="json"), "files": texts},
-                      sort_keys=True, separators=(",", ":"))
+def _digest(spec: TournamentSpec, drills: Mapping[str, Drill],
+            fields: Mapping[str, FieldSpec]) -> str:
+    """SHA-256 of the spec and of the full definition of every drill (with its field) and
+    field it names: editing one of those files changes every game's seed."""
+    blob = json.dumps({
+        "spec": spec.model_dump(mode="json"),
+        "drills": {ref: {"drill": d.spec.model_dump(mode="json"),
+                         "field": d.field.model_dump(mode="json"),
+                         "robot": d.robot.model_dump(mode="json")}
+                   for ref, d in drills.items()},
+        "fields": {ref: f.model_dump(mode="json") for ref, f in fields.items()},
+    }, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
@@ -273,7 +270,7 @@ def load_tournament(path: str | Path) -> Tournament:
         field_files[match_event.field] = str(found)
         fields[match_event.field] = field_spec
     tournament = Tournament(spec, spec.name or file_path.stem, file,
-                            _digest(spec, drill_files, field_files), drill_files, field_files,
+                            _digest(spec, drills, fields), drill_files, field_files,
                             drills, fields, family_fields)
     from .families import check_families
 
