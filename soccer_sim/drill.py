@@ -404,7 +404,8 @@ def run_drill(drill: Drill, *, seed: int | None = None,
     ``reset`` or ``act``, or answers something that is not a finite Command)
     ends the run as a failure whose ``controller_error`` says what and where,
     as in a match; with ``strict`` the exception is raised instead.
-    ``act_timeout`` (s) is a time budget per ``act`` (an overrun fails the run);
+    ``act_timeout`` (s of CPU time, with a wall-time backstop) is a budget per
+    ``act`` (an overrun fails the run, see :mod:`soccer_sim.control.budget`);
     ``make_controller(spec, defaults)`` builds the controller instead of
     :func:`~soccer_sim.control.build` (e.g. a proxy to a controller in another process).
     """

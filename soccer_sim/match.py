@@ -202,8 +202,9 @@ class Match:
     ``external`` have no controller: they hold what :meth:`step` gives them
     (a learning agent); ``scripted=True`` makes every robot external (replays).
     ``strict=True`` raises a controller's failure instead of benching it.
-    ``act_timeout`` (s) is a time budget per ``act`` call: a call that overruns
-    it is interrupted and fails like a raise (see :mod:`soccer_sim.control.budget`).
+    ``act_timeout`` (s of CPU time) is a budget per ``act`` call, with a wall-time
+    backstop: a call that overruns is interrupted and fails like a raise (see
+    :mod:`soccer_sim.control.budget`).
     """
 
     def __init__(self, spec: MatchSpec, *,

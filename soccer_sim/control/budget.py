@@ -1,14 +1,26 @@
 """A time budget per controller call: a call that overruns is interrupted.
 
-A controller that loops forever in Python must not hang a match, a drill or a
-tournament. :class:`CallBudget` runs a call with a deadline:
+A controller that loops forever must not hang a match, a drill or a
+tournament. :class:`CallBudget` gives each call two limits:
+
+- ``seconds`` of **CPU time**: what the controller computes. CPU time, not wall
+  time, so that a result does not depend on the machine's load (a process
+  that waits for a core does not use up its budget);
+- ``wall`` seconds of **wall time**, a backstop (default the larger of 1 s
+  and 20 × ``seconds``) for a call that blocks without computing (a sleep, a
+  lock, a read).
+
+How a call is interrupted:
 
 - in the main thread (a tournament's pool worker, a plain ``soccer-sim match``)
-  a one-shot ``ITIMER_REAL`` timer raises :class:`BudgetExceeded` inside the
-  call when it fires (one ``setitimer`` system call to arm, one to disarm);
+  two one-shot timers, ``ITIMER_PROF`` (process CPU time) and ``ITIMER_REAL``
+  (wall time), raise :class:`BudgetExceeded` inside the call when one fires;
+  the handlers are installed once per process;
 - in any other thread (a dask worker runs tasks in threads, where signals
-  cannot be delivered) a watchdog thread raises it asynchronously in the
-  calling thread (``PyThreadState_SetAsyncExc``).
+  cannot be delivered) a watchdog thread reads the calling thread's own CPU
+  clock and raises the exception asynchronously in it
+  (``PyThreadState_SetAsyncExc``); there a blocking call is only interrupted
+  once it returns to Python.
 
 Either way the exception surfaces in Python code between two bytecodes: a
 controller stuck inside native code (a C extension that never returns) is not
@@ -31,47 +43,62 @@ from typing import Any, TypeVar
 
 T = TypeVar("T")
 
+MIN_WALL = 1.0  # s, the smallest default wall-time backstop
+WALL_FACTOR = 20.0  # default backstop: this many times the CPU budget (at least MIN_WALL)
+
 
 class BudgetExceeded(TimeoutError):
-    """A controller call took longer than its time budget."""
+    """A controller call went over its time budget."""
+
+
+def default_wall(seconds: float) -> float:
+    """The default wall-time backstop (s) of a CPU budget of ``seconds``."""
+    return max(MIN_WALL, WALL_FACTOR * seconds)
+
+
+def _ms(seconds: float) -> str:
+    return f"{seconds * 1000:g} ms" if seconds < 1 else f"{seconds:g} s"
 
 
 class CallBudget:
-    """Runs calls with a deadline of ``seconds`` each (see the module docstring)."""
+    """Runs calls with a CPU-time budget of ``seconds`` and a wall-time backstop
+    ``wall`` each (see the module docstring)."""
 
-    def __init__(self, seconds: float) -> None:
+    def __init__(self, seconds: float, wall: float | None = None) -> None:
         if not seconds > 0:
             raise ValueError(f"a time budget must be > 0 s, got {seconds!r}")
-        self.seconds = float(seconds)  # s per call
-        self._message = f"act took longer than its time budget of {self.seconds * 1000:g} ms"
+        self.seconds = float(seconds)  # s of CPU time per call
+        self.wall = float(wall) if wall is not None else default_wall(self.seconds)  # s
+        if not self.wall > 0:
+            raise ValueError(f"a wall-time limit must be > 0 s, got {wall!r}")
+        self.cpu_message = f"act used more than its time budget of {_ms(self.seconds)} of CPU time"
+        self.wall_message = (f"act took more than {_ms(self.wall)} of wall time (the backstop "
+                             f"of its {_ms(self.seconds)} CPU budget)")
         self._main = threading.main_thread()
         self._installed = False
         self._watchdog: _Watchdog | None = None
 
-    def message(self) -> str:
-        """What the raised exception says."""
-        return self._message
-
     def call(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
-        """``fn(*args, **kwargs)``, interrupted by :class:`BudgetExceeded` past the budget."""
+        """``fn(*args, **kwargs)``, interrupted by :class:`BudgetExceeded` past a limit."""
         if threading.current_thread() is self._main:
-            return self._call_with_timer(fn, *args, **kwargs)
+            return self._call_with_timers(fn, *args, **kwargs)
         if self._watchdog is None or self._watchdog.thread_id != threading.get_ident():
-            self._watchdog = _Watchdog(threading.get_ident(), self.message())
-        return self._watchdog.call(self.seconds, fn, *args, **kwargs)
+            self._watchdog = _Watchdog(threading.get_ident())
+        return self._watchdog.call(self, fn, *args, **kwargs)
 
-    def _call_with_timer(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
+    def _call_with_timers(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
         global _armed
         if not self._installed:  # checked once per budget (getsignal is not cheap)
-            if signal.getsignal(signal.SIGALRM) is not _on_alarm:
-                _install()
+            _install()
             self._installed = True
-        _armed = self._message
-        signal.setitimer(signal.ITIMER_REAL, self.seconds)
+        _armed = self
+        signal.setitimer(signal.ITIMER_PROF, self.seconds)
+        signal.setitimer(signal.ITIMER_REAL, self.wall)
         try:
             return fn(*args, **kwargs)
         finally:
             signal.setitimer(signal.ITIMER_REAL, 0.0)
+            signal.setitimer(signal.ITIMER_PROF, 0.0)
             _armed = None
 
     def close(self) -> None:
@@ -81,23 +108,27 @@ class CallBudget:
             self._watchdog = None
 
 
-# The SIGALRM handler is installed once per process (installing it per call costs
-# more than the two setitimer calls); it raises only while a call is armed and
-# hands any other SIGALRM to the handler it replaced.
-_armed: str | None = None  # the message of the call the timer is armed for
-_previous: Any = signal.SIG_DFL
+# The signal handlers are installed once per process (installing them per call costs
+# more than the timers); they raise only while a call is armed and hand any other
+# signal to the handler they replaced.
+_armed: CallBudget | None = None  # the budget of the call the timers are armed for
+_previous: dict[int, Any] = {}
 
 
-def _on_alarm(signum: int, frame: Any) -> None:
-    if _armed is not None:
-        raise BudgetExceeded(_armed)
-    if callable(_previous):
-        _previous(signum, frame)
+def _on_signal(signum: int, frame: Any) -> None:
+    budget = _armed
+    if budget is not None:
+        raise BudgetExceeded(budget.cpu_message if signum == signal.SIGPROF
+                             else budget.wall_message)
+    previous = _previous.get(signum)
+    if callable(previous):
+        previous(signum, frame)
 
 
 def _install() -> None:
-    global _previous
-    _previous = signal.signal(signal.SIGALRM, _on_alarm)
+    for signum in (signal.SIGPROF, signal.SIGALRM):
+        if signal.getsignal(signum) is not _on_signal:
+            _previous[signum] = signal.signal(signum, _on_signal)
 
 
 def _set_async_exc(thread_id: int, exc: type[BaseException] | None) -> None:
@@ -107,19 +138,24 @@ def _set_async_exc(thread_id: int, exc: type[BaseException] | None) -> None:
 
 
 class _Watchdog:
-    """A daemon thread that raises BudgetExceeded in one other thread past a deadline.
+    """A daemon thread that raises BudgetExceeded in one other thread past its limits.
 
-    The deadline is armed and disarmed under a lock, and the watchdog fires only
-    under it while still armed: once :meth:`call` has disarmed, no new exception
-    can be sent, and one sent just before (not yet delivered) is withdrawn.
+    It sleeps until the CPU budget could at the earliest be spent (CPU time
+    runs no faster than wall time), reads the thread's CPU clock, and sleeps
+    again for what is left. Limits are armed and disarmed under a lock, and the
+    watchdog fires only under it while still armed: once :meth:`call` has
+    disarmed, no new exception can be sent, and one sent just before (not yet
+    delivered) is withdrawn.
     """
 
-    def __init__(self, thread_id: int, message: str) -> None:
+    def __init__(self, thread_id: int) -> None:
         self.thread_id = thread_id
-        self.message = message
+        self._clock = time.pthread_getcpuclockid(thread_id)
         self._cv = threading.Condition()
-        self._deadline: float | None = None
-        self._fired = False
+        self._armed: CallBudget | None = None
+        self._cpu_end = 0.0  # s on the thread's CPU clock
+        self._wall_end = 0.0  # s on the monotonic clock
+        self._fired: str | None = None  # the message of the limit that fired
         self._closed = False
         self._thread = threading.Thread(target=self._run, name="soccer-sim-budget", daemon=True)
         self._thread.start()
@@ -127,40 +163,47 @@ class _Watchdog:
     def _run(self) -> None:
         with self._cv:
             while not self._closed:
-                if self._deadline is None:
+                budget = self._armed
+                if budget is None:
                     self._cv.wait()
                     continue
-                remaining = self._deadline - time.monotonic()
-                if remaining > 0:
-                    self._cv.wait(remaining)
+                cpu_left = self._cpu_end - time.clock_gettime(self._clock)
+                wall_left = self._wall_end - time.monotonic()
+                if cpu_left > 0 and wall_left > 0:
+                    self._cv.wait(min(cpu_left, wall_left))
                     continue
-                self._deadline = None
-                self._fired = True
+                self._armed = None
+                self._fired = budget.cpu_message if cpu_left <= 0 else budget.wall_message
                 _set_async_exc(self.thread_id, BudgetExceeded)
 
-    def call(self, seconds: float, fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
+    def call(self, budget: CallBudget, fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
         with self._cv:
-            self._fired = False
-            self._deadline = time.monotonic() + seconds
+            self._fired = None
+            self._cpu_end = time.clock_gettime(self._clock) + budget.seconds
+            self._wall_end = time.monotonic() + budget.wall
+            self._armed = budget
             self._cv.notify()
         try:
             result = fn(*args, **kwargs)
         except BudgetExceeded as exc:
-            self._disarm()
+            fired = self._disarm()
             # raised as a bare class in the controller's frames: keep that traceback
             # (it names the controller's file:line), give it its message
-            exc.args = (self.message,)
+            exc.args = (fired or budget.cpu_message,)
             raise
-        fired = self._disarm()
+        try:
+            fired = self._disarm()
+        except BudgetExceeded:  # delivered between the call's return and the disarm
+            raise BudgetExceeded(budget.cpu_message) from None
         if fired:  # sent but not delivered inside the call: the call overran all the same
-            raise BudgetExceeded(self.message)
+            raise BudgetExceeded(fired)
         return result
 
-    def _disarm(self) -> bool:
+    def _disarm(self) -> str | None:
         with self._cv:
-            self._deadline = None
+            self._armed = None
             fired = self._fired
-            self._fired = False
+            self._fired = None
         if fired:
             _set_async_exc(self.thread_id, None)  # withdraw one not yet delivered
         return fired

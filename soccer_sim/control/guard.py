@@ -77,7 +77,7 @@ class Guard:
 
     def __init__(self, *, strict: bool = False, act_timeout: float | None = None) -> None:
         self.strict = strict
-        # s per ``ask`` (a controller's act); None: no limit
+        # s of CPU time per ``ask`` (a controller's act), see budget.py; None: no limit
         self.budget = None if act_timeout is None else CallBudget(act_timeout)
 
     def call(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> tuple[T | None,

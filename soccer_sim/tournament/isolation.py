@@ -8,9 +8,11 @@ cross once, at ``reset``; every tick sends only what changes (time, robot and
 ball states, the match info, a drill's target) and the child rebuilds each
 robot's :class:`~soccer_sim.observation.Observation` around its own copies.
 
-An answer that does not come within the act budget gets the child killed
-(``SIGKILL``: this also stops a controller stuck in native code) and the call
-fails with a budget failure; a child that dies fails the call too. Failures
+In the child each act runs under the CPU-time budget (a Python loop is
+stopped there, with its file:line); an answer that does not come within the
+wall-time backstop gets the child killed (``SIGKILL``: this also stops a
+controller stuck in native code) and the call fails with a budget failure; a
+child that dies fails the call too. Failures
 inside the child cross as :class:`~soccer_sim.control.failure.Failure`
 values, so they keep the controller's own file:line.
 
@@ -28,10 +30,12 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from ..control import ControllerCrash, ControllerSpec, Failure, build, failure_of
+from ..control.budget import CallBudget, default_wall
 from ..control.failure import ReportedFailure
 from ..observation import Observation
 
 _SETUP_TIMEOUT = 30.0  # s for __init__ and reset in the child (grids may be built there)
+_WALL_MARGIN = 0.5  # s past the child's own wall backstop before the parent kills it
 
 
 def _compact(observations: tuple[Observation, ...]) -> tuple[Any, ...]:
@@ -41,8 +45,11 @@ def _compact(observations: tuple[Observation, ...]) -> tuple[Any, ...]:
 
 
 def _serve(conn: Connection, spec: ControllerSpec, defaults: dict[str, Any],
-           mode: str) -> None:
-    """The child: build, then answer ``reset`` and ``act`` until the pipe closes."""
+           mode: str, budget: float) -> None:
+    """The child: build, then answer ``reset`` and ``act`` until the pipe closes. Each act
+    runs under the CPU budget here, so that a Python loop is stopped with its file:line;
+    the parent kills the child past the wall-time backstop."""
+    guard = CallBudget(budget)
     controllers: list[Any] = []
     templates: dict[int, Observation] = {}
     try:
@@ -79,12 +86,12 @@ def _serve(conn: Connection, spec: ControllerSpec, defaults: dict[str, Any],
                                                   robots=robots, target=target, match=info)
                             for i, target, info in zip(ids, targets, infos, strict=True))
                 if mode == "robots":
-                    answer: Any = {o.me.id: ctrl.act(o)
+                    answer: Any = {o.me.id: guard.call(ctrl.act, o)
                                    for ctrl, o in zip(controllers, obs, strict=False)}
                 elif mode == "team":
-                    answer = controllers[0].act(obs)
+                    answer = guard.call(controllers[0].act, obs)
                 else:
-                    answer = controllers[0].act(obs[0])
+                    answer = guard.call(controllers[0].act, obs[0])
                 conn.send(("ok", answer))
         except BaseException as exc:
             conn.send(("fail", failure_of(exc)))
@@ -95,7 +102,8 @@ class ProcessController:
 
     ``mode``: ``"team"`` (a team controller), ``"robots"`` (one robot controller
     per robot of the team, seen as a team controller) or ``"robot"`` (a drill's
-    single robot). ``budget`` is the time (s) an ``act`` may take.
+    single robot). ``budget`` is the CPU time (s) an ``act`` may take; past
+    ``default_wall(budget)`` of wall time (and a margin) the child is killed.
     """
 
     def __init__(self, spec: ControllerSpec, *, mode: str, budget: float,
@@ -103,7 +111,9 @@ class ProcessController:
         self.kind = "robot" if mode == "robot" else "team"
         self.name = spec.label  # how the match labels this team
         self.mode = mode
-        self.budget = budget
+        self.budget = budget  # s of CPU time per act, enforced in the child
+        # s of wall time per act, enforced here by killing the child (a native hang)
+        self.wall = default_wall(budget) + _WALL_MARGIN
         self._conn, child = Pipe(duplex=True)
         pid = os.fork()
         if pid == 0:  # the child: nothing of the parent's state is used again
@@ -112,7 +122,7 @@ class ProcessController:
                 self._conn.close()
                 signal.signal(signal.SIGINT, signal.SIG_IGN)
                 signal.signal(signal.SIGALRM, signal.SIG_DFL)
-                _serve(child, spec, defaults or {}, mode)
+                _serve(child, spec, defaults or {}, mode, budget)
             except BaseException:
                 code = 1
             finally:
@@ -131,10 +141,9 @@ class ProcessController:
             ready = self._conn.poll(timeout)
             if not ready:
                 self.close()
-                what = "act" if stage == "act" else stage
                 raise ReportedFailure(Failure(
-                    f"BudgetExceeded: {what} took longer than its time budget of "
-                    f"{timeout * 1000:g} ms (its process was killed)", None))
+                    f"BudgetExceeded: {stage} took more than {timeout:g} s of wall time "
+                    "(its process was killed)", None))
             status, value = self._conn.recv()
         except (EOFError, OSError, BrokenPipeError):
             code = self.close()
@@ -155,7 +164,7 @@ class ProcessController:
     def act(self, observations: Any) -> Any:
         """The child's answer to this tick's observations (sent compactly)."""
         obs = (observations,) if self.mode == "robot" else tuple(observations)
-        return self._request(("act", _compact(obs)), self.budget, "act")
+        return self._request(("act", _compact(obs)), self.wall, "act")
 
     def close(self) -> str:
         """Kill the child (if still running) and say how it ended."""

@@ -31,7 +31,7 @@ from ..resources import data_dir
 from ..resources import resolve as resolve_file
 
 Range = tuple[float, float]
-DEFAULT_ACT_TIMEOUT = 0.05  # s per act call
+DEFAULT_ACT_TIMEOUT = 0.05  # s of CPU time per act call
 _NAME = re.compile(r"^[A-Za-z0-9_.+-]{1,40}$")
 
 
@@ -118,7 +118,8 @@ class TournamentSpec(Spec):
     format: Literal["round_robin", "gauntlet"] = "round_robin"
     gauntlet: str | None = None  # gauntlet: the entrant that plays all the others
     events: Events
-    act_timeout: float = Field(DEFAULT_ACT_TIMEOUT, gt=0.0)  # s per act call, else a forfeit
+    # s of CPU time per act call, else a forfeit (and a wall-time backstop, see budget.py)
+    act_timeout: float = Field(DEFAULT_ACT_TIMEOUT, gt=0.0)
     isolation: Literal["in_process", "process"] = "in_process"  # process: untrusted entrants
     bootstrap: int = Field(1000, ge=100, le=100_000)  # resamples of every bootstrap interval
 

@@ -51,13 +51,13 @@ class Hanger:
 
 
 class NativeHanger:
-    """Hangs where no timer signal reaches it (SIGALRM blocked), as a C extension stuck
-    in native code would: only killing its process stops it."""
+    """Hangs where no timer signal reaches it (SIGALRM, SIGPROF blocked), as a C extension
+    stuck in native code would: only killing its process stops it."""
 
     def reset(self, observation, *, seed=0): ...
 
     def act(self, observation):
-        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM})
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM, signal.SIGPROF})
         while True:
             pass
 

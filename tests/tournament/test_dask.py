@@ -55,6 +55,6 @@ def test_forfeits_under_dask_local(in_bots_dir: Path, tmp_path: Path) -> None:
     got = {r["entrant"]: r["forfeit"] for r in results(tmp_path).values()}
     assert got["good"] is None
     assert got["raiser"] == "RuntimeError: raiser fails on purpose (bots.py:24 in act)"
-    assert got["hanger"].startswith("BudgetExceeded: act took longer than its time budget "
-                                    "of 50 ms (bots.py:")
+    assert got["hanger"].startswith("BudgetExceeded: act used more than its time budget "
+                                    "of 50 ms of CPU time (bots.py:")
     assert got["killer"].startswith("the worker process died (dask: KilledWorker)")

@@ -38,6 +38,20 @@ def test_budget_interrupts_a_python_loop_in_the_main_thread() -> None:
     time.sleep(0.05)
 
 
+def test_budget_has_a_wall_time_backstop_for_a_call_that_blocks() -> None:
+    budget = CallBudget(0.01, wall=0.1)
+    start = time.monotonic()
+    with pytest.raises(BudgetExceeded, match="more than 100 ms of wall time"):
+        budget.call(time.sleep, 5.0)
+    assert time.monotonic() - start < 1.0
+
+
+def test_budget_counts_cpu_time_not_waiting() -> None:
+    # a call that sleeps 0.2 s uses almost no CPU: under a 50 ms CPU budget it passes,
+    # as a controller on a loaded machine waiting for a core would
+    assert CallBudget(0.05).call(lambda: time.sleep(0.2) or "slept") == "slept"
+
+
 def test_budget_interrupts_a_python_loop_in_another_thread() -> None:
     # as in a dask worker, which runs tasks in threads: no signals there
     outcome: list[object] = []
@@ -74,7 +88,7 @@ def test_each_drill_forfeit_path_is_recorded_and_the_tournament_continues(
     assert got["raiser"]["forfeit"] == "RuntimeError: raiser fails on purpose (bots.py:24 in act)"
     assert got["nan"]["forfeit"].startswith("BadCommand: act returned a non-finite command")
     assert got["hanger"]["forfeit"].startswith(
-        "BudgetExceeded: act took longer than its time budget of 50 ms (bots.py:")
+        "BudgetExceeded: act used more than its time budget of 50 ms of CPU time (bots.py:")
     assert got["killer"]["forfeit"] == ("the worker process died (signal 9) on each of 2 "
                                         "attempts")
     assert report.replaced_workers == 2  # the first death and the retry
@@ -125,8 +139,7 @@ def test_isolation_kills_a_native_hang_at_its_budget(in_bots_dir: Path,
     for record in native:
         assert record["forfeit"]["entrant"] == "native"
         assert record["forfeit"]["reason"] == (
-            "BudgetExceeded: act took longer than its time budget of 50 ms "
-            "(its process was killed)")
+            "BudgetExceeded: act took more than 1.5 s of wall time (its process was killed)")
     others = [r for r in got.values() if "native" not in (r["blue"], r["yellow"])]
     assert len(others) == 2 and all(r["forfeit"] is None for r in others)
 
