@@ -16,4 +16,4 @@ events:
       team_size: 3
       duration: 60.0               # s of match time
       pairs: 5
-act_timeout: 0.05                  # s per act
+act_timeout: 0.05                  # s of CPU time per act

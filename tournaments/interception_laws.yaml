@@ -49,4 +49,4 @@ events:
         obstacle_radius: [0.3, 0.8]  # m
         duration: 12.0
       seeds: 20
-act_timeout: 0.05                  # s per act
+act_timeout: 0.05                  # s of CPU time per act

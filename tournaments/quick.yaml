@@ -30,4 +30,4 @@ events:
       team_size: 2
       duration: 8.0
       pairs: 2
-act_timeout: 0.05
+act_timeout: 0.05                  # s of CPU time per act

@@ -213,3 +213,14 @@ def test_sprt_needs_two_entrants_and_matches_only(capsys: pytest.CaptureFixture[
         "soccer-sim tournament: error: --sprt: needs a tournament of two entrants "
         "with match events only")
     assert not out.exists()
+
+
+def test_the_readme_shows_the_quick_tournament_as_it_comes_out(quick_run: Path) -> None:
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    rows = [line for line in (quick_run / "standings.md").read_text().splitlines()
+            if line.startswith("| ")]
+    missing = [row for row in rows if row not in readme]
+    assert not missing, ("README's quick standings are stale: run `soccer-sim tournament "
+                         "quick --out DIR` and paste DIR/standings.md's tables and "
+                         f"standings.png (docs/tournament_quick.png); first stale row: "
+                         f"{missing[0]}")
