@@ -420,7 +420,8 @@ def run_drill(drill: Drill, *, seed: int | None = None,
               controller: ControllerSpec | str | None = None,
               on_tick: FrameHook | None = None, strict: bool = False,
               sensing: SensingSpec | None = None, act_timeout: float | None = None,
-              make_controller: ControllerFactory | None = None) -> DrillResult:
+              make_controller: ControllerFactory | None = None,
+              act_wall: float | None = None) -> DrillResult:
     """Run one episode of ``drill``; ``on_tick`` is called after every control tick.
 
     ``controller`` replaces the drill's own (a name, ``NAME[key=value,...]`` or a
@@ -431,14 +432,15 @@ def run_drill(drill: Drill, *, seed: int | None = None,
     replaces the drill's own sensing (what the controller sees; the world and the
     metrics stay exact).
     ``act_timeout`` (s of CPU time, with a wall-time backstop) is a budget per
-    ``act`` (an overrun fails the run, see :mod:`soccer_sim.control.budget`);
+    ``act`` (an overrun fails the run, see :mod:`soccer_sim.control.budget`) and
+    ``act_wall`` (s) its wall-time backstop;
     ``make_controller(spec, defaults)`` builds the controller instead of
     :func:`~soccer_sim.control.build` (e.g. a proxy to a controller in another process).
     """
     spec = drill.spec
     seed = spec.seed if seed is None else seed
     ref = drill_controller(drill, controller)
-    guard = Guard(strict=strict, act_timeout=act_timeout)
+    guard = Guard(strict=strict, act_timeout=act_timeout, act_wall=act_wall)
     failure: Failure | None = None
     try:
         ctrl: Any = (build(ref, defaults=_speed_default(spec)) if make_controller is None

@@ -230,15 +230,15 @@ class Match:
     (a learning agent); ``scripted=True`` makes every robot external (replays).
     ``strict=True`` raises a controller's failure instead of benching it.
     ``act_timeout`` (s of CPU time) is a budget per ``act`` call, with a wall-time
-    backstop: a call that overruns is interrupted and fails like a raise (see
-    :mod:`soccer_sim.control.budget`).
+    backstop (``act_wall`` s, by default the budget's): a call that overruns is
+    interrupted and fails like a raise (see :mod:`soccer_sim.control.budget`).
     """
 
     def __init__(self, spec: MatchSpec, *,
                  controllers: Mapping[int | str, Any] | None = None,
                  scripted: bool = False, field_spec: FieldSpec | None = None,
                  external: Iterable[int] = (), strict: bool = False,
-                 act_timeout: float | None = None) -> None:
+                 act_timeout: float | None = None, act_wall: float | None = None) -> None:
         self.spec = spec
         self.field = field_spec or spec.load_field()
         if self.field.goal is None:
@@ -273,7 +273,7 @@ class Match:
         except ValueError as exc:  # no legal formation: too many robots for the field
             raise ConfigError(str(exc), key_path="team_size") from None
         self.scripted = scripted
-        self.guard = Guard(strict=strict, act_timeout=act_timeout)  # act_timeout: s per act
+        self.guard = Guard(strict=strict, act_timeout=act_timeout, act_wall=act_wall)
         n = len(world.robot_ids)
         # Each robot's controller sees its own copy of the field and of its limits:
         # nothing one controller holds is read by the world, the referee or another.

@@ -75,10 +75,12 @@ class Guard:
     with its traceback), so a debugger or ``--strict`` sees where it happened.
     """
 
-    def __init__(self, *, strict: bool = False, act_timeout: float | None = None) -> None:
+    def __init__(self, *, strict: bool = False, act_timeout: float | None = None,
+                 act_wall: float | None = None) -> None:
         self.strict = strict
-        # s of CPU time per ``ask`` (a controller's act), see budget.py; None: no limit
-        self.budget = None if act_timeout is None else CallBudget(act_timeout)
+        # s of CPU time per ``ask`` (a controller's act), see budget.py; None: no limit.
+        # ``act_wall`` (s) replaces the budget's default wall-time backstop.
+        self.budget = None if act_timeout is None else CallBudget(act_timeout, act_wall)
 
     def call(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> tuple[T | None,
                                                                             Failure | None]:
