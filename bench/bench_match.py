@@ -1,88 +1,283 @@
-"""Headless match speed against bare physics of the same scene, measured in one run.
+"""Match engine speed against bare physics of the same scene, measured in one run.
 
-    python bench/bench_match.py [--seconds 60] [--repeats 3] [--team-size 3]
+    python bench/bench_match.py [--seconds 30] [--repeats 3] [--before REF]
 
-Three figures, in simulated seconds per wall second (x real time), best of
-``--repeats``:
+Every figure is CPU time (``time.process_time``), best of ``--repeats``, and
+every ratio is taken against a baseline measured in the same process, so a
+loaded machine moves the x-real-time figures more than the ratios. Rows:
 
-- match: a full ``default_ai`` v ``default_ai`` match on ``vss`` (controllers
-  for every robot, world step, referee), as ``soccer-sim match --headless``;
-- world: the same world stepped with fixed commands (no AI, no referee);
-- bare physics: ``space.step`` alone on the same Space (bodies, joints and
-  contacts of the match's kickoff scene) with no Python work between steps.
+- ``match``: a full ``default_ai`` v ``default_ai`` match (controllers, world
+  step, referee) on ``vss`` 3 v 3 and ``ssl`` 6 v 6, as a ratio of bare
+  physics; ``ai share``: the part of it spent inside the team controllers'
+  ``act`` (measured in a separate, instrumented run); ``engine``: the same match
+  with fixed-command controllers (``constant``), i.e. everything but the AI;
+- ``bare``: ``space.step`` alone on the same Space (the match's kickoff scene,
+  robots on arcs) with no Python work between steps: the floor;
+- ``11 v 11``: a default-AI match on ``ssl`` in x real time;
+- ``world / physics``: ``World.step`` fed a precomputed plan of commands (a new
+  (v, ω) for every robot every tick) against the ``space.step`` time inside
+  that same run;
+- ``per robot``: a least-squares line through the CPU time per simulated
+  second of default-AI (and fixed-command) matches on ``ssl`` with 1 … 11
+  robots a side; its slope is the cost of one more robot;
+- ``record``: the CPU cost of ``--record`` (a Recorder attached) as a share
+  of the match without it.
 
-Also one match with ``--record`` on, for the cost of recording.
+``--before REF`` also runs this script on the sources of git revision REF
+(exported to a temporary directory) and prints both columns side by side.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
 import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
 
 from soccer_sim.match import Match, MatchSpec
 from soccer_sim.observation import Command
 from soccer_sim.replay import Recorder
 
+CPU = time.process_time
+FIXED = "constant[v=0.5,omega=1.5]"
 
-def bench_match(spec: MatchSpec, record: bool = False) -> tuple[float, dict[str, int]]:
+
+def best(fn: Callable[[], float], repeats: int) -> float:
+    return min(fn() for _ in range(repeats))
+
+
+def match_cpu(spec: MatchSpec, record: bool = False) -> float:
+    """CPU seconds per simulated second of one match."""
     match = Match(spec)
     if record:
         Recorder(match)
-    start = time.perf_counter()
+    start = CPU()
     match.run()
-    return spec.duration / (time.perf_counter() - start), dict(match.score)
+    return (CPU() - start) / spec.duration
 
 
-def bench_world(spec: MatchSpec) -> float:
+def ai_share(spec: MatchSpec) -> float:
+    """Share of a match's CPU time spent in the team controllers' act."""
     match = Match(spec)
-    world = match.world
-    commands = {i: Command(0.5, 2.0 if i % 2 else -2.0) for i in world.robot_ids}
-    world.step(commands)
-    ticks = round(spec.duration / spec.control_dt)
-    start = time.perf_counter()
-    for _ in range(ticks):
-        world.step()
-    return spec.duration / (time.perf_counter() - start)
+    spent = 0.0
+    for ctrl in match.team_controllers.values():
+        inner = ctrl.act
+
+        def timed(observations: Any, inner: Any = inner) -> Any:
+            nonlocal spent
+            t = CPU()
+            out = inner(observations)
+            spent += CPU() - t
+            return out
+
+        ctrl.act = timed  # type: ignore[method-assign]
+    start = CPU()
+    match.run()
+    return spent / (CPU() - start)
 
 
-def bench_bare(spec: MatchSpec) -> float:
-    match = Match(spec)
+def _warm(match: Match) -> Any:
     world = match.world
     world.step({i: Command(0.5, 2.0 if i % 2 else -2.0) for i in world.robot_ids})
+    return world
+
+
+def bare_cpu(spec: MatchSpec) -> float:
+    """CPU seconds per simulated second of bare ``space.step`` on the match's scene."""
+    world = _warm(Match(spec))
     space, dt = world.space, spec.physics_dt
     steps = round(spec.duration / dt)
-    start = time.perf_counter()
+    start = CPU()
     for _ in range(steps):
         space.step(dt)
-    return spec.duration / (time.perf_counter() - start)
+    return (CPU() - start) / spec.duration
+
+
+def plan(world: Any, ticks: int) -> list[dict[int, Command]]:
+    spec = world.field.robot
+    return [{i: Command(spec.max_speed * math.sin(0.01 * k + i),
+                        spec.max_turn_rate * 0.5 * math.sin(0.023 * k + 2 * i))
+             for i in world.robot_ids} for k in range(ticks)]
+
+
+def _timer_cost() -> float:
+    """CPU seconds one pair of timer reads around a call costs (taken off each step)."""
+    def noop(dt: float) -> None:
+        pass
+    spent = 0.0
+    n = 20000
+    start = CPU()
+    for _ in range(n):
+        t = CPU()
+        noop(0.0)
+        spent += CPU() - t
+    total = CPU() - start
+    return min(spent, total) / n
+
+
+def _hook_physics(world: Any) -> list[float]:
+    """Time every physics step inside a World; returns the running total (a list).
+
+    Each step's timer reads are part of what it measures; :func:`world_vs_physics`
+    takes their calibrated cost back off."""
+    spent = [0.0]
+    if hasattr(world, "_cp_step"):  # the World calls the native step directly
+        inner = world._cp_step
+
+        def timed_native(space: Any, dt: float) -> None:
+            t = CPU()
+            inner(space, dt)
+            spent[0] += CPU() - t
+
+        world._cp_step = timed_native
+    else:
+        inner_py = world.space.step
+
+        def timed(dt: float) -> None:
+            t = CPU()
+            inner_py(dt)
+            spent[0] += CPU() - t
+
+        world.space.step = timed
+    return spent
+
+
+def world_vs_physics(spec: MatchSpec) -> tuple[float, float]:
+    """(World.step CPU s, space.step CPU s inside an identical run) over a command plan."""
+    ticks = round(spec.duration / spec.control_dt)
+    world = Match(spec, scripted=True).world
+    commands = plan(world, ticks)
+    step = world.step
+    start = CPU()
+    for c in commands:
+        step(c)
+    total = CPU() - start
+    world = Match(spec, scripted=True).world
+    spent = _hook_physics(world)
+    for c in commands:
+        world.step(c)
+    return total, spent[0] - _timer_cost() * ticks * world.substeps
+
+
+def fit(xs: list[float], ys: list[float]) -> tuple[float, float]:
+    """Least-squares (slope, intercept)."""
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sxx
+    return slope, my - slope * mx
+
+
+def measure(seconds: float, repeats: int) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for field, n in (("vss", 3), ("ssl", 6)):
+        key = f"{field}{n}"
+        spec = MatchSpec(field=field, team_size=n, duration=seconds)
+        fixed = MatchSpec(field=field, team_size=n, duration=seconds, blue=FIXED, yellow=FIXED)
+        out[f"{key}_match"] = best(lambda s=spec: match_cpu(s), repeats)
+        out[f"{key}_fixed"] = best(lambda s=fixed: match_cpu(s), repeats)
+        out[f"{key}_bare"] = best(lambda s=spec: bare_cpu(s), repeats)
+        out[f"{key}_ai"] = ai_share(spec)
+        runs = [world_vs_physics(spec) for _ in range(repeats)]
+        w, p = min(runs)
+        out[f"{key}_world"], out[f"{key}_physics"] = w / seconds, p / seconds
+        out[f"{key}_record"] = best(lambda s=spec: match_cpu(s, record=True), repeats)
+    big = MatchSpec(field="ssl", team_size=11, duration=seconds)
+    out["ssl11_match"] = best(lambda: match_cpu(big), repeats)
+    sizes = list(range(1, 12))
+    short = max(seconds / 3, 5.0)
+    for name, ctrl in (("ai", None), ("fixed", FIXED)):
+        ys = []
+        for n in sizes:
+            s = MatchSpec(field="ssl", team_size=n, duration=short,
+                          **({"blue": ctrl, "yellow": ctrl} if ctrl else {}))
+            ys.append(best(lambda s=s: match_cpu(s), max(1, repeats - 1)))
+        slope, _ = fit([2.0 * n for n in sizes], ys)
+        out[f"per_robot_{name}"] = slope
+    return out
+
+
+def report(cols: dict[str, dict[str, float]]) -> None:
+    names = list(cols)
+    width = 14
+
+    def row(label: str, fmt: Callable[[dict[str, float]], str], target: str = "") -> None:
+        cells = "".join(f"{fmt(cols[n]):>{width}}" for n in names)
+        print(f"{label:<44}{cells}   {target}")
+
+    print(f"{'':<44}" + "".join(f"{n:>{width}}" for n in names) + "   target")
+    for key, label, target in (("vss3", "vss 3 v 3", "0.18"), ("ssl6", "ssl 6 v 6", "0.15")):
+        row(f"{label}: default-AI match / bare physics",
+            lambda c, k=key: f"{c[k + '_bare'] / c[k + '_match']:.3f}", f">= {target}")
+        row(f"{label}: default-AI match, x real time",
+            lambda c, k=key: f"{1 / c[k + '_match']:.0f}")
+        row(f"{label}: the AI's share of the match",
+            lambda c, k=key: f"{100 * c[k + '_ai']:.0f} %")
+        row(f"{label}: fixed-command match / bare",
+            lambda c, k=key: f"{c[k + '_bare'] / c[k + '_fixed']:.3f}")
+        row(f"{label}: bare physics, x real time",
+            lambda c, k=key: f"{1 / c[k + '_bare']:.0f}")
+        row(f"{label}: World.step / physics inside it",
+            lambda c, k=key: f"{c[k + '_world'] / c[k + '_physics']:.2f}", "<= 2.0")
+        row(f"{label}: --record costs (share of match)",
+            lambda c, k=key: f"{100 * (c[k + '_record'] / c[k + '_match'] - 1):.1f} %", "<= 5 %")
+    row("ssl 11 v 11: default-AI match, x real time",
+        lambda c: f"{1 / c['ssl11_match']:.0f}", ">= 100")
+    row("per added robot, default AI (ms CPU / sim s)",
+        lambda c: f"{1000 * c['per_robot_ai']:.3f}", "<= 0.4")
+    row("per added robot, fixed commands (ms / sim s)",
+        lambda c: f"{1000 * c['per_robot_fixed']:.3f}")
+
+
+def export(ref: str) -> Path:
+    """The sources of git revision ``ref`` in a temporary directory, importable."""
+    root = Path(__file__).resolve().parent.parent
+    tmp = Path(tempfile.mkdtemp(prefix="bench-before-"))
+    archive = subprocess.run(["git", "-C", str(root), "archive", ref, "soccer_sim",
+                              "controllers", "fields", "drills"],
+                             check=True, capture_output=True).stdout
+    subprocess.run(["tar", "-x", "-C", str(tmp)], input=archive, check=True)
+    # the installed layout: controllers/, fields/, drills/ inside the package
+    for sub in ("controllers", "fields", "drills"):
+        (tmp / "soccer_sim" / sub).symlink_to(tmp / sub)
+    return tmp
+
+
+def run_child(args: argparse.Namespace, pythonpath: Path | None) -> dict[str, float]:
+    env = dict(os.environ)
+    if pythonpath is not None:
+        env["PYTHONPATH"] = str(pythonpath)
+    cmd = [sys.executable, __file__, "--json", "--seconds", str(args.seconds),
+           "--repeats", str(args.repeats)]
+    out = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True).stdout
+    return dict(json.loads(out))
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=60.0, help="simulated s per run")
+    parser.add_argument("--seconds", type=float, default=30.0, help="simulated s per match")
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--team-size", type=int, default=3)
+    parser.add_argument("--before", metavar="REF", help="also measure git revision REF")
+    parser.add_argument("--json", action="store_true", help="print the raw figures as JSON")
     args = parser.parse_args()
-    spec = MatchSpec(team_size=args.team_size, duration=args.seconds)
-    match_x, world_x, bare_x, rec_x = 0.0, 0.0, 0.0, 0.0
-    score: dict[str, int] = {}
-    for seed in range(args.repeats):
-        s = spec.model_copy(update={"seed": seed})
-        x, score = bench_match(s)
-        match_x = max(match_x, x)
-        world_x = max(world_x, bench_world(s))
-        bare_x = max(bare_x, bench_bare(s))
-        rec_x = max(rec_x, bench_match(s, record=True)[0])
-    n = args.team_size
-    print(f"vss {n} v {n}, {args.seconds:g} s simulated per run, best of {args.repeats}")
-    print(f"  match (default_ai v default_ai, referee):   {match_x:8.1f} x real time"
-          f"   (last score {score['blue']}-{score['yellow']})")
-    print(f"  match with --record:                        {rec_x:8.1f} x real time")
-    print(f"  world.step, fixed commands (no AI):          {world_x:8.1f} x real time")
-    print(f"  bare physics (space.step only):             {bare_x:8.1f} x real time")
-    print(f"  match / bare physics: {match_x / bare_x:.2f}; match / world: "
-          f"{match_x / world_x:.2f}; target >= 100x real time: "
-          f"{'met' if match_x >= 100 else 'NOT met'}")
+    if args.json:
+        print(json.dumps(measure(args.seconds, args.repeats)))
+        return
+    cols: dict[str, dict[str, float]] = {}
+    if args.before:
+        cols[f"before {args.before}"] = run_child(args, export(args.before))
+        cols["this tree"] = run_child(args, None)
+    else:
+        cols["this tree"] = measure(args.seconds, args.repeats)
+    print(f"{args.seconds:g} s simulated per match, CPU time, best of {args.repeats}")
+    report(cols)
 
 
 if __name__ == "__main__":
