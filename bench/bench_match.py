@@ -14,9 +14,10 @@ loaded machine moves the x-real-time figures more than the ratios. Rows:
 - ``bare``: ``space.step`` alone on the same Space (the match's kickoff scene,
   robots on arcs) with no Python work between steps: the floor;
 - ``11 v 11``: a default-AI match on ``ssl`` in x real time;
-- ``world / physics``: ``World.step`` fed a precomputed plan of commands (a new
-  (v, ω) for every robot every tick) against the ``space.step`` time inside
-  that same run;
+- ``World.step / physics``: ``World.step`` on the match's kickoff scene with
+  fixed commands (held from the first tick; and, harder, a precomputed new (v, ω)
+  for every robot every tick) against the time in Chipmunk's own step inside an
+  identical run (timer cost calibrated and taken off);
 - ``per robot``: a least-squares line through the CPU time per simulated
   second of default-AI (and fixed-command) matches on ``ssl`` with 1 … 11
   robots a side; its slope is the cost of one more robot;
@@ -137,32 +138,46 @@ def _hook_physics(world: Any) -> list[float]:
             spent[0] += CPU() - t
 
         world._cp_step = timed_native
-    else:
-        inner_py = world.space.step
+    else:  # an older World calls Space.step: time the native call inside it
+        import pymunk.space
 
-        def timed(dt: float) -> None:
-            t = CPU()
-            inner_py(dt)
-            spent[0] += CPU() - t
+        class TimedLib:
+            def __init__(self, lib: Any) -> None:
+                self._lib = lib
 
-        world.space.step = timed
+            def __getattr__(self, name: str) -> Any:
+                return getattr(self._lib, name)
+
+            def cpSpaceStep(self, space: Any, dt: float) -> None:  # noqa: N802
+                t = CPU()
+                self._lib.cpSpaceStep(space, dt)
+                spent[0] += CPU() - t
+
+        pymunk.space.lib = TimedLib(pymunk.space.lib)  # type: ignore[attr-defined]
     return spent
 
 
-def world_vs_physics(spec: MatchSpec) -> tuple[float, float]:
-    """(World.step CPU s, space.step CPU s inside an identical run) over a command plan."""
+def world_vs_physics(spec: MatchSpec, held: bool) -> tuple[float, float]:
+    """(World.step CPU s, Chipmunk's step CPU s inside an identical run) on the match's
+    kickoff scene: commands ``held`` from the first tick on, or a new one every tick."""
     ticks = round(spec.duration / spec.control_dt)
     world = Match(spec, scripted=True).world
     commands = plan(world, ticks)
+    if held:
+        commands = [commands[0]] + [{}] * (ticks - 1)
     step = world.step
     start = CPU()
     for c in commands:
         step(c)
     total = CPU() - start
     world = Match(spec, scripted=True).world
+    saved = sys.modules["pymunk.space"].lib
     spent = _hook_physics(world)
-    for c in commands:
-        world.step(c)
+    try:
+        for c in commands:
+            world.step(c)
+    finally:
+        sys.modules["pymunk.space"].lib = saved
     return total, spent[0] - _timer_cost() * ticks * world.substeps
 
 
@@ -185,9 +200,9 @@ def measure(seconds: float, repeats: int) -> dict[str, float]:
         out[f"{key}_fixed"] = best(lambda s=fixed: match_cpu(s), repeats)
         out[f"{key}_bare"] = best(lambda s=spec: bare_cpu(s), repeats)
         out[f"{key}_ai"] = ai_share(spec)
-        runs = [world_vs_physics(spec) for _ in range(repeats)]
-        w, p = min(runs)
-        out[f"{key}_world"], out[f"{key}_physics"] = w / seconds, p / seconds
+        for kind, held in (("world", True), ("plan", False)):
+            w, p = min(world_vs_physics(spec, held) for _ in range(repeats))
+            out[f"{key}_{kind}"], out[f"{key}_{kind}_physics"] = w / seconds, p / seconds
         out[f"{key}_record"] = best(lambda s=spec: match_cpu(s, record=True), repeats)
     big = MatchSpec(field="ssl", team_size=11, duration=seconds)
     out["ssl11_match"] = best(lambda: match_cpu(big), repeats)
@@ -224,8 +239,10 @@ def report(cols: dict[str, dict[str, float]]) -> None:
             lambda c, k=key: f"{c[k + '_bare'] / c[k + '_fixed']:.3f}")
         row(f"{label}: bare physics, x real time",
             lambda c, k=key: f"{1 / c[k + '_bare']:.0f}")
-        row(f"{label}: World.step / physics inside it",
-            lambda c, k=key: f"{c[k + '_world'] / c[k + '_physics']:.2f}", "<= 2.0")
+        row(f"{label}: World.step, held commands / physics",
+            lambda c, k=key: f"{c[k + '_world'] / c[k + '_world_physics']:.2f}", "<= 2.0")
+        row(f"{label}: World.step, new commands each tick / ph.",
+            lambda c, k=key: f"{c[k + '_plan'] / c[k + '_plan_physics']:.2f}")
         row(f"{label}: --record costs (share of match)",
             lambda c, k=key: f"{100 * (c[k + '_record'] / c[k + '_match'] - 1):.1f} %", "<= 5 %")
     row("ssl 11 v 11: default-AI match, x real time",

@@ -438,12 +438,14 @@ class Match:
     def observations(self) -> list[Observation]:
         """What every robot sees now, by robot id (robot states built once per tick)."""
         world = self.world
-        robots = tuple(world.robot_state(i) for i in world.robot_ids)
+        robots = world.robot_states()
         ball = world.ball_state()
         t, dt = world.time, world.control_dt
-        fields, specs, infos = self._fields, self._specs, self.match_infos()
-        return [Observation(t, robots[i], ball, robots, fields[i], specs[i], dt, None, infos[i])
-                for i in range(len(robots))]
+        infos = self.match_infos()
+        new = tuple.__new__  # Observation's own __new__ minus its Python frame: still immutable
+        return [new(Observation, (t, me, ball, robots, view, spec, dt, None, info))
+                for me, view, spec, info in zip(robots, self._fields, self._specs, infos,
+                                                strict=True)]
 
     def step(self, commands: Mapping[int, Command] | None = None) -> list[MatchEvent]:
         """Play one control tick; returns every event of this tick.
@@ -453,9 +455,10 @@ class Match:
         and a robot with no controller (external, scripted, benched) that is
         not named keeps its last command.
         """
-        if self.finished:
+        if self.referee.finished:
             return []
         first = len(self.events)
+        world = self.world
         given: Mapping[int, Command] = commands or {}
         if given:
             for robot_id in given:
@@ -466,8 +469,12 @@ class Match:
             self._ask_controllers(given)
         for robot_id, command in given.items():
             if robot_id not in self.benched:
+                world.set_command(robot_id, command)  # checks what a caller gives
                 self.commands[robot_id] = command
-        world_events = self.world.step({i: self.commands[i] for i in self.world.robot_ids})
+        # Every command held is checked now (controllers' answers by the guard), so the
+        # world takes them as they are.
+        world.hold(self.commands)
+        world_events = world.step()
         self.referee.update(world_events)
         events = self.events[first:]
         if self.listeners:

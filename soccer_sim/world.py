@@ -21,19 +21,25 @@ import array
 import functools
 import hashlib
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Literal, cast
+from typing import Literal
 
 import numpy as np
 import pymunk
 import pymunk.batch as batch
 
-try:  # pymunk's own setter is this one C call behind Python checks; call it directly
+try:  # pymunk's setters and steps are one C call behind Python checks; call them directly
+    from pymunk._chipmunk_cffi import ffi as _ffi
     from pymunk._chipmunk_cffi import lib as _chipmunk
 
     _set_pivot_anchor_a = _chipmunk.cpPivotJointSetAnchorA
+    _space_step = _chipmunk.cpSpaceStep
+    _each_body = _chipmunk.cpSpaceEachBody
+    _get_bodies = _ffi.addressof(_chipmunk, "pmSpaceBodyGetIteratorFuncBatched")
+    _set_bodies = _ffi.addressof(_chipmunk, "pmSpaceBodySetIteratorFuncBatched")
 except (ImportError, AttributeError):  # pragma: no cover - other pymunk builds
+    _ffi = None
     _set_pivot_anchor_a = None
 
 from .errors import SimulationError
@@ -87,12 +93,70 @@ class WorldState:
         return h.hexdigest()
 
 
+class _BodyIO:
+    """Every body's record, read from and written to pymunk through one persistent
+    native buffer: no allocation per tick (``pymunk.batch`` makes new cffi objects
+    on every call).
+
+    :attr:`view` is that buffer; :meth:`read` fills it from the bodies and returns
+    it as a list (fast to index), :meth:`write` sends the buffer back. Writers
+    change the list and the view together (``f[i] = view[i] = x``).
+    """
+
+    __slots__ = ("_arr", "_cspace", "_data", "_floats", "_ints", "buf", "size", "view")
+
+    def __init__(self, space: pymunk.Space, rows: int) -> None:
+        self.size = rows * _STRIDE
+        # pymunk's push grows its array when within 3 floats of the end; growing would
+        # realloc memory Python owns, so keep 4 spare floats past the records.
+        self.buf = array.array("d", bytes(8 * (self.size + 4)))
+        self.view = memoryview(self.buf)
+        self._cspace = space._space if _ffi is not None else None
+        if _ffi is not None:
+            self._arr = _ffi.from_buffer("cpFloat[]", self.buf)  # keeps the export alive
+            self._floats = _ffi.new("pmFloatArray *")
+            self._floats.arr = self._arr
+            self._floats.max = len(self.buf)
+            self._ints = _ffi.new("pmIntArray *")  # unused: no integer fields are asked for
+            self._data = _ffi.new("pmBatchedData *")
+            self._data.fields = _FIELDS.value
+            self._data.floatArray = self._floats
+            self._data.intArray = self._ints
+
+    def read(self, space: pymunk.Space) -> list[float]:
+        """Fill the buffer from every body (pymunk's native order); returns it as a list."""
+        if _ffi is None:  # pragma: no cover - other pymunk builds
+            out = batch.Buffer()
+            batch.get_space_bodies(space, _FIELDS, out)
+            self.view[:self.size] = memoryview(out.float_buf()).cast("d")
+            return self.buf.tolist()
+        floats = self._floats
+        floats.num = 0
+        _each_body(self._cspace, _get_bodies, self._data)
+        if floats.num != self.size:
+            raise SimulationError("the space's bodies changed under the world; call sync()")
+        return self.buf.tolist()
+
+    def write(self, space: pymunk.Space) -> None:
+        """Set every body from the buffer."""
+        if _ffi is None:  # pragma: no cover - other pymunk builds
+            out = batch.Buffer()
+            out.set_float_buf(array.array("d", self.buf[:self.size]))
+            batch.set_space_bodies(space, _FIELDS, out)
+            return
+        self._floats.num = 0
+        _each_body(self._cspace, _set_bodies, self._data)
+
+
+_new = tuple.__new__  # what a NamedTuple's generated __new__ calls, without its Python frame
+
+
 class _Robot:
     """A robot's bodies, joints and drive state (internal to World)."""
 
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
                  "v", "omega", "target", "kick_request", "limits", "rows", "anchored",
-                 "set_anchor", "grip_accel")
+                 "set_anchor", "grip_accel", "turn", "settled", "back")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
@@ -112,6 +176,9 @@ class _Robot:
         self.grip_accel = math.inf  # m/s², the most sideways acceleration the wheels hold
         self.rows = (0, 0)  # offsets of (robot, control body) records in the snapshot
         self.anchored = False  # pivot anchor away from the control body's centre
+        self.turn = (0.0, 1.0, 0.0)  # (ω, cos, sin) of the last arc's lead rotation
+        self.settled: Command | None = None  # a command whose ramp has settled (see _drive)
+        self.back = (0.0, 1.0, 0.0)  # (ω, cos, sin) turning pymunk's velocity back (state)
         self.set_anchor: Callable[[tuple[float, float]], None]
         if _set_pivot_anchor_a is not None:
             self.set_anchor = functools.partial(_set_pivot_anchor_a, pivot._constraint)
@@ -161,14 +228,23 @@ class World:
         space.collision_slop = _COLLISION_SLOP
         space.sleep_time_threshold = math.inf
         self.space = space
+        # Chipmunk's step called directly (see _native_steps) when pymunk's Space has
+        # the internals that Space.step looks after.
+        self._native = _ffi is not None and all(
+            hasattr(space, name) for name in ("_space", "_locked", "_add_later", "_remove_later",
+                                              "_post_step_callbacks", "_removed_shapes",
+                                              "_bodies_to_check", "_remove"))
+        if self._native:
+            self._cp_step = _space_step
+            self._cspace = space._space
         self._build_walls()
         self._build_obstacles()
         self._build_goals()
         self.ball_body, self.ball_shape = self._build_ball()
         space.on_collision(BALL, GOAL_SENSOR, begin=self._on_goal_sensor)
 
-        self._read = batch.Buffer()
-        self._write = batch.Buffer()
+        self._bodies = space.bodies  # a live view: its length tells of direct additions
+        self._states: tuple[RobotState, ...] | None = None  # robot states of this snapshot
         self._index_bodies()
         self._snapshot = self._read_bodies()
 
@@ -317,6 +393,7 @@ class World:
         self._n_bodies = len(self.space.bodies)
         order = list(memoryview(ids.int_buf()).cast("P"))
         row_of = {body_id: row for row, body_id in enumerate(order)}
+        self._io = _BodyIO(self.space, len(order))
         # Offsets of each body's record in the flat snapshot list.
         self._at_ball = row_of[self.ball_body.id] * _STRIDE
         self._at_robot = [row_of[r.body.id] * _STRIDE for r in self._robots]
@@ -327,11 +404,10 @@ class World:
 
     # ------------------------------------------------------------------ state
     def _read_bodies(self) -> list[float]:
-        """Every body's record, flat, in pymunk's native order (one C call)."""
-        self._read.clear()
-        batch.get_space_bodies(self.space, _FIELDS, self._read)
-        values = memoryview(self._read.float_buf()).cast("d").tolist()
-        return cast(list[float], values)
+        """Every body's record, flat, in pymunk's native order (one C call); the caller
+        makes it the snapshot."""
+        self._states = None
+        return self._io.read(self.space)
 
     def _check_finite(self, flat: list[float]) -> None:
         # NaN and inf survive a sum, so one sum checks every number at once.
@@ -395,8 +471,32 @@ class World:
 
     def robot_state(self, robot_id: int) -> RobotState:
         """One robot's state now (velocity as the unicycle's, see :meth:`_robot_row`)."""
-        x, y, theta, vx, vy, w = self._robot_row(self._at_robot[robot_id])
-        return RobotState(robot_id, self._robots[robot_id].team, x, y, theta, vx, vy, w)
+        return self.robot_states()[robot_id]
+
+    def robot_states(self) -> tuple[RobotState, ...]:
+        """Every robot's state now, by id (built once per snapshot and shared: they are
+        immutable)."""
+        states = self._states
+        if states is None:
+            # _robot_row inlined, with each robot's turn-back rotation kept while its ω
+            # stays the same (it depends on ω alone): this runs every tick of a match
+            f = self._snapshot
+            cos, sin = math.cos, math.sin
+            out = []
+            for r in self._robots:
+                a = r.rows[0]
+                vx, vy, w = f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL]
+                if w:
+                    back = r.back
+                    if back[0] != w:
+                        angle = -0.5 * w * self.physics_dt
+                        back = r.back = (w, cos(angle), sin(angle))
+                    c, s = back[1], back[2]
+                    vx, vy = vx * c - vy * s, vx * s + vy * c
+                out.append(_new(RobotState, (r.id, r.team, f[a + _POS], f[a + _POS + 1],
+                                             f[a + _ANGLE], vx, vy, w)))
+            states = self._states = tuple(out)
+        return states
 
     def ball_state(self) -> BallState:
         """The ball's state now."""
@@ -412,7 +512,7 @@ class World:
         models) changes nothing the world reads.
         """
         robot = self._robot(robot_id)
-        robots = tuple(self.robot_state(r.id) for r in self._robots)
+        robots = self.robot_states()
         views = self._views.get(robot_id)
         if views is None:
             views = (self.field.model_copy(deep=True), robot.spec.model_copy(deep=True))
@@ -456,36 +556,59 @@ class World:
         if command.kick > 0:
             robot.kick_request = command.kick
 
+    def hold(self, commands: Sequence[Command]) -> None:
+        """Hold ``commands[i]`` for robot ``i``, every robot at once, *unchecked*: for
+        callers that have already checked each one is a finite :class:`Command` with a
+        kick >= 0 (a match's controller answers, via the guard). Anything else goes
+        through :meth:`set_command`."""
+        for robot, command in zip(self._robots, commands, strict=True):
+            robot.target = command
+            kick = command[2]
+            if kick > 0:
+                robot.kick_request = kick
+
     def _drive(self, f: list[float]) -> None:
         """Ramp each robot's (v, ω) toward its command and aim its control body.
 
-        ``f`` is the flat snapshot, edited in place before it is written back.
+        ``f`` is the flat snapshot; every change goes into it and into the native
+        buffer (``view``) that :meth:`step` then writes back.
         """
+        view = self._io.view
         dt = self.physics_dt
         ramp_dt = self.control_dt
-        cos, sin = math.cos, math.sin
+        share = TURN_GRIP_SHARE  # as RobotSpec.turn_limit, inline: hot loop
+        cos, sin, sqrt = math.cos, math.sin, math.sqrt
         for robot in self._robots:
             target = robot.target
-            v_max, w_max, dv, dw = robot.limits
             v_old, w_old = robot.v, robot.omega
-            # clamp the command to the limits, then ramp toward it (hot loop: no min/max)
-            goal = target.v
-            goal = v_max if goal > v_max else (-v_max if goal < -v_max else goal)
-            v = goal if -dv <= goal - v_old <= dv else (v_old + dv if goal > v_old else v_old - dv)
-            goal = target.omega
-            goal = w_max if goal > w_max else (-w_max if goal < -w_max else goal)
-            w = goal if -dw <= goal - w_old <= dw else (w_old + dw if goal > w_old else w_old - dw)
-            # The wheels' grip holds the robot on its arc and speeds it up, within one
-            # friction circle: (v·ω)² + (dv/dt)² ≤ (F/m)². Past it the robot would skid
-            # sideways, so the turn rate is capped below that instead.
-            grip = robot.grip_accel
-            if v != v_old:
-                along = (v - v_old) / ramp_dt
-                grip = math.sqrt(max(grip * grip - along * along, 0.0))
-            grip *= TURN_GRIP_SHARE  # as RobotSpec.turn_limit, inline: hot loop
-            if v * w > grip or v * w < -grip:
-                w = grip / abs(v) if w > 0 else -grip / abs(v)
-            robot.v, robot.omega = v, w
+            if target is robot.settled:
+                # Last tick this same command left (v, ω) where they were: the ramp is a
+                # function of the command and (v, ω) alone, so it would again.
+                v, w = v_old, w_old
+            else:
+                v_max, w_max, dv, dw = robot.limits
+                # clamp the command to the limits, then ramp toward it (hot loop: no min/max)
+                goal = target[0]
+                goal = v_max if goal > v_max else (-v_max if goal < -v_max else goal)
+                v = goal if -dv <= goal - v_old <= dv \
+                    else (v_old + dv if goal > v_old else v_old - dv)
+                goal = target[1]
+                goal = w_max if goal > w_max else (-w_max if goal < -w_max else goal)
+                w = goal if -dw <= goal - w_old <= dw \
+                    else (w_old + dw if goal > w_old else w_old - dw)
+                # The wheels' grip holds the robot on its arc and speeds it up, within one
+                # friction circle: (v·ω)² + (dv/dt)² ≤ (F/m)². Past it the robot would skid
+                # sideways, so the turn rate is capped below that instead.
+                grip = robot.grip_accel
+                if v != v_old:
+                    along = (v - v_old) / ramp_dt
+                    grip = sqrt(max(grip * grip - along * along, 0.0))
+                grip *= share
+                if v * w > grip or v * w < -grip:
+                    w = grip / abs(v) if w > 0 else -grip / abs(v)
+                robot.v, robot.omega = v, w
+                # (a change of sign of a zero alone changes nothing above: -0.0 == 0.0)
+                robot.settled = target if v == v_old and w == w_old else None
             a, c = robot.rows
             theta = f[a + _ANGLE]
             if v != v_old or w != w_old:
@@ -499,18 +622,21 @@ class World:
                 if ex * ex + ey * ey <= _FREE_TOLERANCE**2 \
                         and abs(f[a + _ANGVEL] - w_old) <= _FREE_TOLERANCE:
                     lead = 0.5 * w * dt
-                    f[a + _VEL], f[a + _VEL + 1] = v * cos(theta + lead), v * sin(theta + lead)
-                    f[a + _ANGVEL] = w
+                    f[a + _VEL] = view[a + _VEL] = v * cos(theta + lead)
+                    f[a + _VEL + 1] = view[a + _VEL + 1] = v * sin(theta + lead)
+                    f[a + _ANGVEL] = view[a + _ANGVEL] = w
             # Build this tick's arc from the pose the robot will have after the first
             # physics step, which runs on the body's velocities as they are now.
             x = f[a + _POS] + f[a + _VEL] * dt
             y = f[a + _POS + 1] + f[a + _VEL + 1] * dt
             theta += f[a + _ANGVEL] * dt
             if -_STRAIGHT_OMEGA < w < _STRAIGHT_OMEGA:
-                f[c + _ANGLE] = 0.0
-                f[c + _POS], f[c + _POS + 1] = x, y
-                f[c + _VEL], f[c + _VEL + 1] = v * cos(theta), v * sin(theta)
-                f[c + _ANGVEL] = 0.0
+                view[c + _ANGLE] = 0.0
+                view[c + _POS] = x
+                view[c + _POS + 1] = y
+                view[c + _VEL] = v * cos(theta)
+                view[c + _VEL + 1] = v * sin(theta)
+                view[c + _ANGVEL] = 0.0
                 if robot.anchored:
                     robot.set_anchor((0.0, 0.0))
                     robot.anchored = False
@@ -521,12 +647,17 @@ class World:
             # semi-implicit step moves along the chord of the exact arc.
             radius = v / w
             dx, dy = radius * sin(theta), -radius * cos(theta)  # centre -> robot
-            lead = -0.5 * w * dt
-            cl, sl = cos(lead), sin(lead)
-            f[c + _ANGLE] = 0.0
-            f[c + _POS], f[c + _POS + 1] = x - dx, y - dy
-            f[c + _VEL], f[c + _VEL + 1] = 0.0, 0.0
-            f[c + _ANGVEL] = w
+            turn = robot.turn
+            if turn[0] != w:  # the lead's rotation depends on ω alone: reuse it
+                lead = -0.5 * w * dt
+                turn = robot.turn = (w, cos(lead), sin(lead))
+            cl, sl = turn[1], turn[2]
+            view[c + _ANGLE] = 0.0
+            view[c + _POS] = x - dx
+            view[c + _POS + 1] = y - dy
+            view[c + _VEL] = 0.0
+            view[c + _VEL + 1] = 0.0
+            view[c + _ANGVEL] = w
             robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
             robot.anchored = True
 
@@ -537,7 +668,9 @@ class World:
         limit = self._ball_speed_max
         if speed_sq > limit * limit:
             scale = limit / math.sqrt(speed_sq)
-            f[a], f[a + 1] = vx * scale, vy * scale
+            view = self._io.view
+            f[a] = view[a] = vx * scale
+            f[a + 1] = view[a + 1] = vy * scale
 
     def _kick(self, f: list[float]) -> None:
         for robot in self._robots:
@@ -560,8 +693,9 @@ class World:
                 and abs(side) <= half):
             return False
         speed = min(speed, kicker.max_speed)
-        f[b + _VEL] = f[r + _VEL] + speed * fx
-        f[b + _VEL + 1] = f[r + _VEL + 1] + speed * fy
+        view = self._io.view
+        f[b + _VEL] = view[b + _VEL] = f[r + _VEL] + speed * fx
+        f[b + _VEL + 1] = view[b + _VEL + 1] = f[r + _VEL + 1] + speed * fy
         self.events.append(Event(self.time, "kick", robot=robot.id))
         return True
 
@@ -570,11 +704,11 @@ class World:
         if not (math.isfinite(speed) and speed >= 0):
             raise SimulationError(f"robot {robot_id}: kick speed must be finite and >= 0, "
                                   f"got {speed}")
-        flat = list(self._snapshot)
+        flat = self._snapshot
         kicked = self._kick_from(self._robot(robot_id), speed, flat)
         if kicked:
             self._clamp_ball(flat)
-            self._write_bodies(flat)
+            self._io.write(self.space)
         return kicked
 
     def place_ball(self, position: tuple[float, float],
@@ -587,9 +721,9 @@ class World:
         self.ball_body.velocity = velocity
         self.ball_body.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(self.ball_body)
-        flat = self._read_bodies()
+        flat = self._snapshot = self._read_bodies()
         self._clamp_ball(flat)
-        self._write_bodies(flat)
+        self._io.write(self.space)
 
     def kick_ball(self, velocity: tuple[float, float]) -> None:
         """Set the ball's velocity (m/s), as a kick would; clamped to the ball's max speed."""
@@ -611,13 +745,6 @@ class World:
         robot.target = Command(robot.v, 0.0)
         self._snapshot = self._read_bodies()
 
-    def _write_bodies(self, flat: list[float]) -> None:
-        # Dynamic bodies get back the exact values just read; only control bodies
-        # (and a kicked or clamped ball) change.
-        self._write.set_float_buf(array.array("d", flat))
-        batch.set_space_bodies(self.space, _FIELDS, self._write)
-        self._snapshot = flat
-
     # ----------------------------------------------------------------- step
     def _on_goal_sensor(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         sensor = arbiter.shapes[1] if arbiter.shapes[0].collision_type == BALL \
@@ -634,7 +761,7 @@ class World:
             for robot_id, command in commands.items():
                 self.set_command(robot_id, command)
         first_event = len(self.events)
-        if len(self.space.bodies) != self._n_bodies:
+        if len(self._bodies) != self._n_bodies:
             # bodies were added to world.space directly: re-map the records, or
             # set_space_bodies would read past the end of the buffer
             self.sync()
@@ -642,18 +769,58 @@ class World:
         self._kick(flat)
         self._drive(flat)
         self._clamp_ball(flat)
-        self._write_bodies(flat)
+        space = self.space
+        self._io.write(space)
         self._tick_start = self.time
-        step = self.space.step
         dt = self.physics_dt
-        for substep in range(self.substeps):
-            self._substep = substep  # read by the goal-sensor callback to time events
-            step(dt)
+        if self._native and "step" not in space.__dict__ and not space._bodies_to_check:
+            self._native_steps(space, dt)
+        else:  # space.step wrapped (a probe), or new bodies pymunk checks first
+            step = space.step
+            for substep in range(self.substeps):
+                self._substep = substep  # read by the goal-sensor callback to time events
+                step(dt)
         self.tick += 1
         self.time = self.tick * self.control_dt
-        self._snapshot = self._read_bodies()
-        self._check_finite(self._snapshot)
+        flat = self._snapshot = self._read_bodies()
+        # NaN and inf survive a sum, so one sum checks every number at once.
+        if not math.isfinite(sum(flat)):
+            self._check_finite(flat)
         return self.events[first_event:]
+
+    def _native_steps(self, space: pymunk.Space, dt: float) -> None:
+        """This tick's physics steps as pymunk's ``Space.step`` takes them, but calling
+        Chipmunk's step directly: pymunk's own work around it (deferred adds and
+        removes, post-step callbacks) is done only when a callback asked for it."""
+        cp_step, cspace = self._cp_step, self._cspace
+        space._locked = True  # as Space.step: callbacks defer changes to the space
+        try:
+            for substep in range(self.substeps):
+                self._substep = substep  # read by the goal-sensor callback to time events
+                cp_step(cspace, dt)
+                if space._add_later or space._remove_later or space._post_step_callbacks \
+                        or space._removed_shapes:
+                    space._locked = False
+                    self._after_step(space)
+                    space._locked = True
+        finally:
+            space._locked = False
+
+    @staticmethod
+    def _after_step(space: pymunk.Space) -> None:
+        """The end of pymunk's ``Space.step``, for steps taken natively."""
+        space._removed_shapes.clear()
+        space.add(*space._add_later)
+        space._add_later.clear()
+        removed: set[object] = set()
+        while space._remove_later:
+            to_remove, _ = space._remove_later.popitem()
+            if to_remove not in removed:
+                removed.add(to_remove)
+                space._remove(to_remove)
+        for key in space._post_step_callbacks:
+            space._post_step_callbacks[key](space)
+        space._post_step_callbacks.clear()
 
     def run(self, duration: float, commands: Mapping[int, Command] | None = None) -> None:
         """Step for ``duration`` seconds holding ``commands``."""
