@@ -581,9 +581,11 @@ class World:
         for robot in self._robots:
             target = robot.target
             v_old, w_old = robot.v, robot.omega
-            if target is robot.settled:
-                # Last tick this same command left (v, ω) where they were: the ramp is a
-                # function of the command and (v, ω) alone, so it would again.
+            settled = robot.settled
+            if target is settled or (target == settled and target[0] and target[1]):
+                # Last tick this command left (v, ω) where they were: the ramp is a function
+                # of the command and (v, ω) alone, so it would again. (An equal command
+                # counts only without zeros: -0.0 == 0.0, yet it would drive -0.0.)
                 v, w = v_old, w_old
             else:
                 v_max, w_max, dv, dw = robot.limits

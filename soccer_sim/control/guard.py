@@ -27,6 +27,12 @@ class BadCommand(ValueError):
 
 def checked_command(value: Any) -> Command:
     """``value`` as a finite :class:`Command` of floats with a kick >= 0, else BadCommand."""
+    if type(value) is Command:  # the common answer, checked in one go (runs every tick)
+        v, omega, kick = value
+        if type(v) is float and type(omega) is float and type(kick) is float \
+                and math.isfinite(v) and math.isfinite(omega) and math.isfinite(kick) \
+                and kick >= 0:
+            return value
     if not isinstance(value, Command):
         raise BadCommand(f"act returned {short_repr(value)}, not a Command")
     # Read the tuple's own slots: a subclass cannot answer one thing here and
@@ -51,7 +57,7 @@ def checked_command(value: Any) -> Command:
 
 def checked_team_commands(value: Any, team_ids: Sequence[int]) -> dict[int, Command]:
     """A team controller's answer as robot id -> Command, for its own robots only."""
-    if isinstance(value, Mapping):
+    if type(value) is dict or isinstance(value, Mapping):
         out: dict[int, Command] = {}
         for robot_id, command in value.items():
             if isinstance(robot_id, bool) or robot_id not in team_ids:
