@@ -23,10 +23,12 @@ import json
 import math
 import os
 import platform
+import struct
 import tempfile
 import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from itertools import chain
 from pathlib import Path
 from typing import Any
 
@@ -85,28 +87,60 @@ class Recorder:
         if match.world.tick != 0:
             raise ValueError("attach the recorder before the first tick")
         self.match = match
-        self._commands: list[list[tuple[float, float, float]]] = []
-        self._robots: list[np.ndarray] = []
-        self._balls: list[np.ndarray] = []
-        self._times: list[float] = []
-        self._hashes: list[bytes] = []
-        self._add_state(match.world.state())
+        world = match.world
+        self._n = n = len(world.robot_ids)
+        # One row per state, laid out as the hash reads it: time, every robot's
+        # x, y, θ, vx, vy, ω, the ball's x, y, vx, vy. Rows are preallocated for the
+        # whole match (growing only if it runs longer) and filled straight from the
+        # world's flat state, so a tick costs one pack, one hash and no allocation.
+        self._width = 1 + 6 * n + 4
+        self._row = struct.Struct(f"={self._width}d")
+        self._command_row = struct.Struct(f"={3 * n}d")
+        capacity = round(match.spec.duration / match.spec.control_dt) + 1
+        self._states = np.zeros((capacity + 1, self._width), dtype=np.float64)
+        self._commands = np.zeros((capacity, n, 3), dtype=np.float64)
+        self._hashes = np.zeros((capacity + 1, 32), dtype=np.uint8)
+        self._ticks = 0
+        self._bytes()
+        self._add_state(world.time, world.state_values())
         match.listeners.append(self._on_tick)
 
-    def _add_state(self, state: WorldState) -> None:
-        self._robots.append(state.robots)
-        self._balls.append(state.ball)
-        self._times.append(state.time)
-        self._hashes.append(bytes.fromhex(state.digest()))
+    def _bytes(self) -> None:
+        """Byte views of the arrays, to pack into."""
+        self._states_b = self._states.data.cast("B")
+        self._commands_b = self._commands.data.cast("B")
+        self._hashes_b = self._hashes.data.cast("B")
+
+    def _grow(self) -> None:
+        """Double the room (a match stepped past its planned length)."""
+        self._states = np.concatenate([self._states, np.zeros_like(self._states)])
+        self._commands = np.concatenate([self._commands, np.zeros_like(self._commands)])
+        self._hashes = np.concatenate([self._hashes, np.zeros_like(self._hashes)])
+        self._bytes()
+
+    def _add_state(self, time: float, values: tuple[float, ...]) -> None:
+        k = self._ticks  # the state after tick k (0: before the first)
+        size = self._row.size
+        at = k * size
+        self._row.pack_into(self._states_b, at, time, *values)
+        # the raw bytes just packed are WorldState.digest()'s input
+        self._hashes_b[32 * k:32 * k + 32] = hashlib.sha256(
+            self._states_b[at:at + size]).digest()
 
     def _on_tick(self, match: Match, record: TickRecord) -> None:
-        self._commands.append([(c.v, c.omega, c.kick) for c in record.commands])
-        self._add_state(match.world.state())
+        if self._ticks + 1 >= self._commands.shape[0]:
+            self._grow()
+        k = self._ticks
+        self._command_row.pack_into(self._commands_b, k * self._command_row.size,
+                                    *chain.from_iterable(record.commands))
+        self._ticks = k + 1
+        world = match.world
+        self._add_state(world.time, world.state_values())
 
     @property
     def ticks(self) -> int:
         """Ticks recorded so far."""
-        return len(self._commands)
+        return self._ticks
 
     def metadata(self) -> dict[str, Any]:
         """The JSON metadata of the recording."""
@@ -136,13 +170,14 @@ class Recorder:
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The recorded arrays (see the module docstring)."""
-        n = len(self.match.world.robot_ids)
+        n, t = self._n, self._ticks
+        states = self._states[:t + 1]
         return {
-            "commands": np.array(self._commands, dtype=np.float64).reshape(-1, n, 3),
-            "robots": np.array(self._robots, dtype=np.float64).reshape(-1, n, 6),
-            "ball": np.array(self._balls, dtype=np.float64).reshape(-1, 4),
-            "times": np.array(self._times, dtype=np.float64),
-            "hashes": np.frombuffer(b"".join(self._hashes), dtype=np.uint8).reshape(-1, 32),
+            "commands": self._commands[:t],
+            "robots": np.ascontiguousarray(states[:, 1:1 + 6 * n]).reshape(-1, n, 6),
+            "ball": np.ascontiguousarray(states[:, 1 + 6 * n:]),
+            "times": np.ascontiguousarray(states[:, 0]),
+            "hashes": self._hashes[:t + 1],
         }
 
     def save(self, path: str | Path) -> Path:

@@ -21,9 +21,10 @@ import array
 import functools
 import hashlib
 import math
+import struct
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 import pymunk
@@ -93,6 +94,18 @@ class WorldState:
         return h.hexdigest()
 
 
+def state_digest(time: float, values: Sequence[float]) -> bytes:
+    """SHA-256 of a state's exact bits: its time then :meth:`World.state_values`, as
+    float64 in native byte order (the same bytes :meth:`WorldState.digest` hashes)."""
+    return hashlib.sha256(_float64s(1 + len(values)).pack(time, *values)).digest()
+
+
+@functools.lru_cache(maxsize=64)
+def _float64s(n: int) -> struct.Struct:
+    """A packer of ``n`` float64 in native byte order."""
+    return struct.Struct(f"={n}d")
+
+
 class _BodyIO:
     """Every body's record, read from and written to pymunk through one persistent
     native buffer: no allocation per tick (``pymunk.batch`` makes new cffi objects
@@ -110,7 +123,7 @@ class _BodyIO:
         # pymunk's push grows its array when within 3 floats of the end; growing would
         # realloc memory Python owns, so keep 4 spare floats past the records.
         self.buf = array.array("d", bytes(8 * (self.size + 4)))
-        self.view = memoryview(self.buf)
+        self.view: Any = memoryview(self.buf)  # float items (typeshed knows only ints)
         self._cspace = space._space if _ffi is not None else None
         if _ffi is not None:
             self._arr = _ffi.from_buffer("cpFloat[]", self.buf)  # keeps the export alive
@@ -245,6 +258,7 @@ class World:
 
         self._bodies = space.bodies  # a live view: its length tells of direct additions
         self._states: tuple[RobotState, ...] | None = None  # robot states of this snapshot
+        self._values: tuple[float, ...] = ()  # state_values() of this snapshot
         self._index_bodies()
         self._snapshot = self._read_bodies()
 
@@ -443,16 +457,21 @@ class World:
 
     def state(self) -> WorldState:
         """A copy of every body's state now."""
-        f = self._snapshot
-        robots = np.array([self._robot_row(a) for a in self._at_robot],
-                          dtype=np.float64).reshape(-1, 6)
-        a = self._at_ball
-        ball = np.array([f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1]])
-        return WorldState(self.time, robots, ball)
+        values = self.state_values()
+        n = 6 * len(self._robots)
+        robots = np.array(values[:n], dtype=np.float64).reshape(-1, 6)
+        return WorldState(self.time, robots, np.array(values[n:], dtype=np.float64))
+
+    def state_values(self) -> tuple[float, ...]:
+        """The numbers of :meth:`state` as one flat tuple: x, y, θ, vx, vy, ω of every
+        robot by id, then the ball's x, y, vx, vy (no numpy: cheap every tick; built
+        with :meth:`robot_states`, once per snapshot)."""
+        self.robot_states()
+        return self._values
 
     def state_hash(self) -> str:
         """Digest of the current state (see :meth:`WorldState.digest`)."""
-        return self.state().digest()
+        return state_digest(self.time, self.state_values()).hex()
 
     def _robot_row(self, a: int) -> tuple[float, float, float, float, float, float]:
         """x, y, θ, vx, vy, ω of the robot record at offset ``a``.
@@ -483,6 +502,7 @@ class World:
             f = self._snapshot
             cos, sin = math.cos, math.sin
             out = []
+            values: list[float] = []  # state_values(), built in the same pass
             for r in self._robots:
                 a = r.rows[0]
                 vx, vy, w = f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL]
@@ -493,8 +513,12 @@ class World:
                         back = r.back = (w, cos(angle), sin(angle))
                     c, s = back[1], back[2]
                     vx, vy = vx * c - vy * s, vx * s + vy * c
-                out.append(_new(RobotState, (r.id, r.team, f[a + _POS], f[a + _POS + 1],
-                                             f[a + _ANGLE], vx, vy, w)))
+                row = (f[a + _POS], f[a + _POS + 1], f[a + _ANGLE], vx, vy, w)
+                values += row
+                out.append(_new(RobotState, (r.id, r.team, *row)))
+            a = self._at_ball
+            values += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+            self._values = tuple(values)
             states = self._states = tuple(out)
         return states
 
