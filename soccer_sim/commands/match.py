@@ -38,7 +38,9 @@ def register(sub: Any) -> None:
     p.add_argument("--record", metavar="FILE", help="record the match to FILE (.npz)")
     p.add_argument("--gif", metavar="FILE", help="write an animated GIF of the match")
     p.add_argument("--gif-fps", type=float, default=15.0, metavar="FPS",
-                   help="GIF frame rate (default 15)")
+                   help="GIF (and MP4) frame rate in frames per match second; frames fall "
+                        "on whole control ticks (default 15)")
+    add_video_options(p)
     p.add_argument("--stuck-time", type=float, default=10.0, metavar="S",
                    help="seconds without ball progress before a free ball (default 10)")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
@@ -75,6 +77,56 @@ def _spec(args: argparse.Namespace) -> MatchSpec:
     return spec
 
 
+def add_video_options(p: argparse.ArgumentParser) -> None:
+    """--gif-size and --mp4, shared by ``match`` and ``replay``."""
+    p.add_argument("--gif-size", default="480x400", metavar="WxH",
+                   help="GIF (and MP4) frame size in pixels (default 480x400)")
+    p.add_argument("--mp4", metavar="FILE",
+                   help="write an H.264 MP4 video (needs the video extra: "
+                        "pip install 'soccer_sim[video]')")
+
+
+def video_size(text: str) -> tuple[int, int]:
+    """``"640x480"`` -> (640, 480); anything else is a ConfigError naming --gif-size."""
+    width, sep, height = text.lower().partition("x")
+    try:
+        size = (int(width), int(height)) if sep else None
+    except ValueError:
+        size = None
+    if size is None or not all(16 <= v <= 4096 for v in size):
+        raise ConfigError(f"--gif-size {text!r}: give WxH in pixels, each 16..4096 "
+                          "(e.g. 640x480)", key_path="gif_size")
+    return size
+
+
+def check_video(args: argparse.Namespace) -> tuple[int, int]:
+    """Check the video flags before anything runs; returns the frame size."""
+    size = video_size(args.gif_size)
+    check_output("gif", args.gif)
+    check_output("mp4", args.mp4)
+    if (args.gif or args.mp4) and not 0 < args.gif_fps < math.inf:
+        raise ConfigError("--gif-fps must be a positive number", key_path="gif_fps")
+    if args.mp4:
+        from ..render.video import VideoExtraMissing, _imageio_ffmpeg
+
+        try:
+            _imageio_ffmpeg()
+        except VideoExtraMissing as exc:
+            raise ConfigError(str(exc), key_path="mp4") from None
+    return size
+
+
+def print_videos(args: argparse.Namespace, control_dt: float) -> None:
+    """``wrote FILE (N fps)`` for each video written: the real rate, frames being
+    taken on whole control ticks (a GIF's at least 20 ms apart)."""
+    from ..render.match_window import frame_ticks
+
+    for out, gif in ((args.gif, True), (args.mp4, False)):
+        if out:
+            fps = 1.0 / (frame_ticks(args.gif_fps, control_dt, gif=gif) * control_dt)
+            print(f"wrote {out} ({fps:.4g} fps)", file=sys.stderr)
+
+
 def check_output(flag: str, path: str | None) -> None:
     """Fail before the match, not after it, when its output cannot be written."""
     if path is None:
@@ -83,8 +135,9 @@ def check_output(flag: str, path: str | None) -> None:
 
     target = Path(path)
     parent = target.parent if str(target.parent) else Path(".")
-    if flag == "gif" and target.suffix.lower() != ".gif":
-        raise ConfigError(f"--gif {path}: the file name must end in .gif", key_path=flag)
+    if flag in ("gif", "mp4") and target.suffix.lower() != f".{flag}":
+        raise ConfigError(f"--{flag} {path}: the file name must end in .{flag}",
+                          key_path=flag)
     if target.is_dir():
         raise ConfigError(f"--{flag} {path}: is a directory", key_path=flag)
     if not parent.is_dir():
@@ -110,8 +163,8 @@ def run(args: argparse.Namespace) -> int:
     if not 0 < args.gif_fps < math.inf:
         raise ConfigError("--gif-fps must be a positive number", key_path="gif_fps")
     human = parse_robot_ref(args.human, spec.team_size) if args.human else None
-    for flag, path in (("record", args.record), ("gif", args.gif)):
-        check_output(flag, path)
+    check_output("record", args.record)
+    args.video_size = check_video(args)
     if _use_window(args):
         result = _run_window(spec, args, human)
     else:
@@ -133,11 +186,12 @@ def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
 
     match = Match(spec, strict=args.strict)
     recorder = Recorder(match) if args.record else None
-    if args.gif:
+    if args.gif or args.mp4:
         from ..render.match_window import record_gif_of_match
-        result, gif = record_gif_of_match(match, args.gif, fps=args.gif_fps)
+        result, _ = record_gif_of_match(match, args.gif, fps=args.gif_fps,
+                                        size=args.video_size, mp4=args.mp4)
         if not args.json:
-            print(f"wrote {gif}", file=sys.stderr)
+            print_videos(args, spec.control_dt)
     else:
         result = match.run()
     if recorder is not None:
@@ -161,14 +215,18 @@ def _run_window(spec: MatchSpec, args: argparse.Namespace,
 
     def gif_factory(match: Match) -> GifWriter:
         world = match.world
+        for old in gifs:  # R restarted the match: only the last one is kept
+            old.abort()
         gifs.append(GifWriter(match.field, [world.robot_team(i) for i in world.robot_ids],
                               [world.robot_spec(i) for i in world.robot_ids],
-                              fps=args.gif_fps, control_dt=world.control_dt))
+                              fps=args.gif_fps, control_dt=world.control_dt,
+                              size=args.video_size, path=args.gif, mp4=args.mp4,
+                              gif=args.gif is not None))
         return gifs[-1]
 
     window = MatchWindow(lambda: Match(spec, strict=args.strict), human=human, speed=args.speed,
                          record=record if args.record else None,
-                         gif_factory=gif_factory if args.gif else None)
+                         gif_factory=gif_factory if args.gif or args.mp4 else None)
     try:
         match = window.run()
     finally:
@@ -178,5 +236,6 @@ def _run_window(spec: MatchSpec, args: argparse.Namespace,
         path = recorders[-1].save(args.record)
         print(f"recorded {recorders[-1].ticks} ticks to {path}", file=sys.stderr)
     if gifs and gifs[-1].frames:
-        print(f"wrote {gifs[-1].save(args.gif)}", file=sys.stderr)
+        gifs[-1].save()
+        print_videos(args, spec.control_dt)
     return match.result()

@@ -9,6 +9,7 @@ import sys
 from typing import Any
 
 from ..errors import ConfigError
+from .match import add_video_options, print_videos
 
 
 def register(sub: Any) -> None:
@@ -21,7 +22,8 @@ def register(sub: Any) -> None:
     p.add_argument("--verify", action="store_true", help="re-simulate and compare hashes")
     p.add_argument("--gif", metavar="OUT", help="write an animated GIF of the recording")
     p.add_argument("--gif-fps", type=float, default=15.0, metavar="FPS",
-                   help="GIF frame rate (default 15)")
+                   help="GIF (and MP4) frame rate (default 15)")
+    add_video_options(p)
     p.add_argument("--speed", type=float, default=1.0, metavar="X",
                    help="playback speed in the window (default 1)")
     p.add_argument("--headless", action="store_true", help="never open a window")
@@ -32,9 +34,9 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     """Verify, export and/or play back."""
     from ..replay import ReplayFormatError, load, verify
-    from .match import check_output
+    from .match import check_video
 
-    check_output("gif", args.gif)  # before the work, not after it
+    size = check_video(args)  # before the work, not after it
     try:
         rec = load(args.file)
     except ReplayFormatError as exc:
@@ -77,10 +79,12 @@ def run(args: argparse.Namespace) -> int:
                 print("verify: the recording comes from a different version or config "
                       "(see the notes above); that may be why", file=sys.stderr)
         status = 0 if result.ok else 1
-    if args.gif:
+    if args.gif or args.mp4:
         from ..render.match_window import gif_of_recording
-        print(f"wrote {gif_of_recording(rec, args.gif, fps=args.gif_fps)}", file=sys.stderr)
-    if not args.verify and not args.gif and not args.headless:
+        gif_of_recording(rec, args.gif, fps=args.gif_fps, size=size, mp4=args.mp4)
+        dt = float(rec.times[1] - rec.times[0]) if rec.ticks else spec.control_dt
+        print_videos(args, dt)
+    if not args.verify and not args.gif and not args.mp4 and not args.headless:
         from ..render import display_available
         if not display_available():
             print("soccer-sim: no display: nothing to show (use --verify or --gif)",

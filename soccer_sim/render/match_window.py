@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import math
 import os
+import shutil
+import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -29,6 +31,7 @@ from .playback import frame_loop
 from .playback import speed_step as _speed_step
 from .renderer import Renderer
 from .transform import field_extent
+from .video import MIN_FRAME_INTERVAL, GifStream, Mp4Stream
 
 if TYPE_CHECKING:
     from ..match import Match, MatchResult
@@ -71,50 +74,95 @@ def match_hud(score: dict[str, int], time: float, duration: float,
     return lines
 
 
+def frame_ticks(fps: float, control_dt: float, gif: bool = True) -> int:
+    """Whole control ticks between two video frames for a wanted ``fps``: frames are
+    taken on ticks, so the video's real rate is ``1 / (ticks * control_dt)``. A GIF's
+    frames are at least 20 ms apart (players show none faster)."""
+    if not (fps > 0 and math.isfinite(fps)):
+        raise ValueError(f"fps must be a positive number, got {fps}")
+    every = max(1, round(1.0 / (fps * control_dt)))
+    if gif:
+        every = max(every, math.ceil(MIN_FRAME_INTERVAL / control_dt - 1e-9))
+    return every
+
+
 class GifWriter:
-    """Collects frames every ``1/fps`` s of match time and writes an animated GIF."""
+    """Draws a frame every whole number of ticks and streams it to an animated GIF
+    (``path``) and/or an H.264 MP4 (``mp4``, needs the ``video`` extra) as it goes:
+    memory stays flat however long the match. The two share the frame times; the
+    real frame rate is :attr:`fps`.
+
+    Without ``path`` (the older use: ``save(path)`` at the end) the GIF streams to
+    a temporary file that :meth:`save` moves into place.
+    """
 
     def __init__(self, field: FieldSpec, teams: Sequence[str], specs: Sequence[RobotSpec],
-                 *, fps: float, control_dt: float, size: tuple[int, int] = (480, 400)) -> None:
+                 *, fps: float, control_dt: float, size: tuple[int, int] = (480, 400),
+                 path: str | Path | None = None, mp4: str | Path | None = None,
+                 gif: bool = True) -> None:
         if fps <= 0:
             raise ValueError("GIF fps must be positive")
+        gif = gif or path is not None
         # A band above the field for the two HUD lines of a GIF.
         self.renderer = Renderer(field, size=size, mode="rgb_array",
                                  view=window_view(field, top=0.12, bottom=0.0))
         self.teams = list(teams)
         self.specs = list(specs)
-        self.fps = fps
-        self.every = max(1, round(1.0 / (fps * control_dt)))  # ticks between frames
-        self.frames: list[Any] = []
+        self.every = frame_ticks(fps, control_dt, gif=gif)  # ticks between frames
+        self.fps = 1.0 / (self.every * control_dt)  # the real frame rate, per match second
+        self.hud_size = max(10, round(16 * size[1] / 400))  # px, as 16 px at 400 px high
+        self._temporary = gif and path is None
+        if gif:
+            target = Path(path) if path is not None else \
+                Path(tempfile.gettempdir()) / f"soccer_sim-{os.getpid()}-{id(self)}.gif"
+            self.gif: GifStream | None = GifStream(target, self.every * control_dt)
+        else:
+            self.gif = None
+        self.mp4 = Mp4Stream(mp4, self.fps) if mp4 is not None else None
+        self.frames = 0  # frames drawn
 
     def add(self, state: WorldState, hud: Sequence[str] = ()) -> None:
-        """Draw one frame now."""
-        from PIL import Image
-
-        overlays: list[Overlay] = [Hud(list(hud), size=16)] if hud else []
+        """Draw one frame now and write it out."""
+        overlays: list[Overlay] = [Hud(list(hud), size=self.hud_size)] if hud else []
         self.renderer.draw(state, self.teams, specs=self.specs, overlays=overlays)
-        self.frames.append(Image.fromarray(self.renderer.rgb_array(), "RGB"))
+        rgb = self.renderer.rgb_array()
+        if self.gif is not None:
+            self.gif.add(rgb)
+        if self.mp4 is not None:
+            self.mp4.add(rgb)
+        self.frames += 1
 
     def offer(self, tick: int, state: WorldState, hud: Sequence[str] = ()) -> None:
-        """Draw a frame if ``tick`` falls on the GIF's frame rate."""
+        """Draw a frame if ``tick`` falls on the video's frame rate."""
         if tick % self.every == 0:
             self.add(state, hud)
 
-    def save(self, path: str | Path) -> Path:
-        """Write the GIF (one shared palette keeps it small and flicker-free)."""
+    def save(self, path: str | Path | None = None) -> Path:
+        """Finish the files; returns the GIF's path (the MP4's when there is no GIF)."""
         if not self.frames:
             raise ValueError("no frames to write")
-        from PIL import Image
-
-        out = Path(path)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        palette = self.frames[0].quantize(colors=128, method=Image.Quantize.MEDIANCUT)
-        frames = [f.quantize(palette=palette, dither=Image.Dither.NONE) for f in self.frames]
-        # The real frame interval (whole ticks per frame), in GIF's 10 ms units.
-        frame_ms = max(20, round(1000.0 / self.fps / 10) * 10)
-        frames[0].save(out, save_all=True, append_images=frames[1:], duration=frame_ms,
-                       loop=0, optimize=False, disposal=1)
+        out: Path | None = None
+        if self.mp4 is not None:
+            out = self.mp4.close()
+        if self.gif is not None:
+            out = self.gif.close()
+            if self._temporary:
+                if path is None:
+                    raise ValueError("give the GIF's path")
+                final = Path(path)
+                final.parent.mkdir(parents=True, exist_ok=True)
+                shutil.move(out, final)
+                out = final
+        assert out is not None
         return out
+
+    def abort(self) -> None:
+        """Drop the unfinished files (a window restarted the match)."""
+        if self.gif is not None:
+            self.gif.abort()
+        if self.mp4 is not None and self.mp4.frames:
+            self.mp4.close()
+            self.mp4.path.unlink(missing_ok=True)
 
 
 def benched_labels(benched: dict[int, float], teams: dict[str, list[int]] | Sequence[str],
@@ -137,15 +185,18 @@ def benched_labels(benched: dict[int, float], teams: dict[str, list[int]] | Sequ
     return out
 
 
-def record_gif_of_match(match: Match, path: str | Path, fps: float = 15.0,
-                        size: tuple[int, int] = (480, 400)) -> tuple[MatchResult, Path]:
-    """Play ``match`` headless to the end, capturing a GIF; returns (result, path)."""
+def record_gif_of_match(match: Match, path: str | Path | None, fps: float = 15.0,
+                        size: tuple[int, int] = (480, 400), *,
+                        mp4: str | Path | None = None) -> tuple[MatchResult, Path]:
+    """Play ``match`` headless to the end, streaming a GIF to ``path`` and/or an MP4 to
+    ``mp4``; returns (result, the GIF's path or else the MP4's)."""
     import time as _time
 
     world = match.world
     writer = GifWriter(match.field, [world.robot_team(i) for i in world.robot_ids],
                        [world.robot_spec(i) for i in world.robot_ids], fps=fps,
-                       control_dt=world.control_dt, size=size)
+                       control_dt=world.control_dt, size=size, path=path, mp4=mp4,
+                       gif=path is not None)
     names = match.result().controllers
 
     def hud() -> list[str]:
@@ -157,7 +208,7 @@ def record_gif_of_match(match: Match, path: str | Path, fps: float = 15.0,
         match.step()
         writer.offer(world.tick, match.state(), hud())
     match.wall_time += _time.perf_counter() - start
-    return match.result(), writer.save(path)
+    return match.result(), writer.save()
 
 
 class MatchWindow:
@@ -433,14 +484,15 @@ class ReplayWindow:
         self.renderer.close()
 
 
-def gif_of_recording(rec: Recording, path: str | Path, fps: float = 15.0,
-                     size: tuple[int, int] = (480, 400)) -> Path:
-    """Write a GIF of a recording from its stored states."""
+def gif_of_recording(rec: Recording, path: str | Path | None, fps: float = 15.0,
+                     size: tuple[int, int] = (480, 400), *,
+                     mp4: str | Path | None = None) -> Path:
+    """Write a GIF (and/or an MP4) of a recording from its stored states."""
     spec = rec.spec
     field = rec.field_spec
     dt = float(rec.times[1] - rec.times[0]) if rec.ticks else spec.control_dt
     writer = GifWriter(field, rec.teams, [field.robot] * len(rec.teams), fps=fps,
-                       control_dt=dt, size=size)
+                       control_dt=dt, size=size, path=path, mp4=mp4, gif=path is not None)
     names: dict[str, list[str]] = {"blue": [], "yellow": []}
     for r in rec.meta["robots"]:
         names[r["team"]].append(r["controller"])
@@ -448,4 +500,4 @@ def gif_of_recording(rec: Recording, path: str | Path, fps: float = 15.0,
     for k in range(0, rec.ticks + 1, writer.every):
         hud = match_hud(rec.score_at(k), float(rec.times[k]), spec.duration, controllers)[:2]
         writer.add(rec.state(k), hud)
-    return writer.save(path)
+    return writer.save()

@@ -119,6 +119,18 @@ def _downsample(big: pygame.Surface, k: int) -> pygame.Surface:
     return pygame.surfarray.make_surface(mean.astype(np.uint8))
 
 
+def _rgb_surface(size: tuple[int, int]) -> pygame.Surface:
+    """A 24-bit surface laid out R, G, B in memory on a little-endian machine."""
+    return pygame.Surface(size, 0, 24, (0xFF, 0xFF00, 0xFF0000, 0))
+
+
+def _is_rgb_in_memory(surface: pygame.Surface) -> bool:
+    """True when the surface's raw bytes are R, G, B per pixel (checked, not assumed)."""
+    probe = _rgb_surface((1, 1))
+    probe.fill((1, 2, 3))
+    return surface.get_bytesize() == 3 and bytes(probe.get_buffer().raw[:3]) == b"\x01\x02\x03"
+
+
 class Renderer:
     """Draws worlds of one field; the drawing options live here, like pymunk's
     debug-draw options.
@@ -181,8 +193,12 @@ class Renderer:
         self._clock: pygame.time.Clock | None = None
         if mode == "human":
             self._open_window()
-        self.surface = pygame.Surface(self.size)
-        self._background = self._draw_background()
+        # Frames are drawn on a 24-bit surface whose bytes are R, G, B in memory: its
+        # buffer *is* the RGB frame, so rgb_array is one copy, not a per-pixel conversion.
+        self.surface = _rgb_surface(self.size)
+        self._rgb_bytes = _is_rgb_in_memory(self.surface)
+        self._background = self.surface.copy()
+        self._background.blit(self._draw_background(), (0, 0))
         self.surface.blit(self._background, (0, 0))
 
     # ---------------------------------------------------------------- window
@@ -670,8 +686,13 @@ class Renderer:
     # ---------------------------------------------------------------- output
     def rgb_array(self) -> np.ndarray:
         """The last drawn frame as an (H, W, 3) uint8 array (a copy)."""
-        data = pygame.image.tobytes(self.surface, "RGB")
         width, height = self.size
+        if self._rgb_bytes:
+            pitch = self.surface.get_pitch()  # rows may be padded to 4 bytes
+            rows = np.frombuffer(self.surface.get_buffer().raw, dtype=np.uint8)
+            rows = rows.reshape(height, pitch)[:, :3 * width]
+            return rows.reshape(height, width, 3).copy()
+        data = pygame.image.tobytes(self.surface, "RGB")  # pragma: no cover - big-endian
         return np.frombuffer(data, dtype=np.uint8).reshape(height, width, 3).copy()
 
     def save_png(self, path: str | Path) -> Path:

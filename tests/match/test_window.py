@@ -181,7 +181,12 @@ def test_a_human_match_records_verifies_and_exports(tmp_path: Path) -> None:
     assert [r["controller"] for r in rec.meta["robots"]][3] == "human"
     assert rec.commands[10, 3, 0] < 0 and rec.commands[10, 3, 1] < 0  # back and right
     assert verify(rec).ok  # re-simulated from the recorded commands, not the keyboard
-    assert len(gifs[-1].frames) == 31
+    assert gifs[-1].frames == 31  # drawn and streamed out, none held in memory
+    from PIL import Image, ImageSequence
+
+    with Image.open(gifs[-1].save(tmp_path / "human.gif")) as im:
+        # 31 frames 0.1 s apart (repeated pictures merged into longer ones)
+        assert sum(f.info["duration"] for f in ImageSequence.Iterator(im)) == 3100
 
 
 def test_hud_shows_a_benched_robot_live_and_in_replay(tmp_path: Path) -> None:
