@@ -24,7 +24,7 @@ import math
 import struct
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 import pymunk
@@ -113,48 +113,54 @@ class _BodyIO:
 
     :attr:`view` is that buffer; :meth:`read` fills it from the bodies and returns
     it as a list (fast to index), :meth:`write` sends the buffer back. Writers
-    change the list and the view together (``f[i] = view[i] = x``).
+    change the list and the view together (``f[i] = view[i] = x``). The buffer is
+    Chipmunk's own array, so bodies the world did not expect (added in a callback
+    during a step) make it grow safely; :meth:`read` then says so and the world
+    re-indexes.
     """
 
-    __slots__ = ("_arr", "_cspace", "_data", "_floats", "_ints", "buf", "size", "view")
+    __slots__ = ("_cspace", "_data", "_floats", "_ints", "size", "view")
 
     def __init__(self, space: pymunk.Space, rows: int) -> None:
         self.size = rows * _STRIDE
-        # pymunk's push grows its array when within 3 floats of the end; growing would
-        # realloc memory Python owns, so keep 4 spare floats past the records.
-        self.buf = array.array("d", bytes(8 * (self.size + 4)))
-        self.view: Any = memoryview(self.buf)  # float items (typeshed knows only ints)
         self._cspace = space._space if _ffi is not None else None
         if _ffi is not None:
-            self._arr = _ffi.from_buffer("cpFloat[]", self.buf)  # keeps the export alive
-            self._floats = _ffi.new("pmFloatArray *")
-            self._floats.arr = self._arr
-            self._floats.max = len(self.buf)
+            # pymunk's push grows the array when within 3 floats of its end: 4 spare
+            floats = _chipmunk.pmFloatArrayNew(self.size + 4)
+            self._floats = _ffi.gc(floats, _chipmunk.pmFloatArrayFree)
             self._ints = _ffi.new("pmIntArray *")  # unused: no integer fields are asked for
             self._data = _ffi.new("pmBatchedData *")
             self._data.fields = _FIELDS.value
             self._data.floatArray = self._floats
             self._data.intArray = self._ints
+            self.view: Any = memoryview(_ffi.buffer(floats.arr, 8 * (self.size + 4))).cast("d")
+        else:  # pragma: no cover - other pymunk builds
+            self.view = memoryview(array.array("d", bytes(8 * (self.size + 4))))
 
-    def read(self, space: pymunk.Space) -> list[float]:
-        """Fill the buffer from every body (pymunk's native order); returns it as a list."""
+    def read(self, space: pymunk.Space) -> list[float] | None:
+        """Fill the buffer from every body (pymunk's native order); returns it as a
+        list, or None when the bodies no longer match the records (re-index)."""
         if _ffi is None:  # pragma: no cover - other pymunk builds
             out = batch.Buffer()
             batch.get_space_bodies(space, _FIELDS, out)
-            self.view[:self.size] = memoryview(out.float_buf()).cast("d")
-            return self.buf.tolist()
+            got = memoryview(out.float_buf()).cast("d")
+            if len(got) != self.size:
+                return None
+            self.view[:self.size] = got
+            return cast(list[float], self.view.tolist())
         floats = self._floats
         floats.num = 0
         _each_body(self._cspace, _get_bodies, self._data)
-        if floats.num != self.size:
-            raise SimulationError("the space's bodies changed under the world; call sync()")
-        return self.buf.tolist()
+        if floats.num != self.size:  # other bodies: the view may even point to freed memory
+            self.view = None
+            return None
+        return cast(list[float], self.view.tolist())
 
     def write(self, space: pymunk.Space) -> None:
         """Set every body from the buffer."""
         if _ffi is None:  # pragma: no cover - other pymunk builds
             out = batch.Buffer()
-            out.set_float_buf(array.array("d", self.buf[:self.size]))
+            out.set_float_buf(array.array("d", self.view[:self.size].tolist()))
             batch.set_space_bodies(space, _FIELDS, out)
             return
         self._floats.num = 0
@@ -421,7 +427,13 @@ class World:
         """Every body's record, flat, in pymunk's native order (one C call); the caller
         makes it the snapshot."""
         self._states = None
-        return self._io.read(self.space)
+        values = self._io.read(self.space)
+        if values is None:  # bodies came or went during the step (a callback): re-index
+            self._index_bodies()
+            values = self._io.read(self.space)
+            if values is None:  # pragma: no cover - the space changed under the read
+                raise SimulationError("the space's bodies changed while being read")
+        return values
 
     def _check_finite(self, flat: list[float]) -> None:
         # NaN and inf survive a sum, so one sum checks every number at once.

@@ -1,0 +1,159 @@
+"""The fast paths of the World and Match (#11) give the very same bits as the plain ones.
+
+The golden digests below were taken with the engine as it was before these
+fast paths (commit d23adeb); a fast path that changed one bit of one state
+would change them. They are platform-pinned (Chipmunk is compiled code), so
+they are checked only where they were made: pymunk 7.4 on x86-64 Linux.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import platform
+
+import pymunk
+import pytest
+
+from soccer_sim import Command, World, load_field
+from soccer_sim.match import Match, MatchSpec
+from soccer_sim.world import WorldState, state_digest
+
+PINNED = pymunk.version == "7.4.0" and platform.machine() == "x86_64" \
+    and platform.system() == "Linux"
+
+
+def match_digest(**spec: object) -> tuple[str, dict[str, int]]:
+    """Digest of every state hash and of what robot 0 sees, tick by tick."""
+    m = Match(MatchSpec(**spec))  # type: ignore[arg-type]
+    h = hashlib.sha256()
+    while not m.finished:
+        m.step()
+        h.update(bytes.fromhex(m.world.state_hash()))
+        obs = m.observations()[0]
+        h.update(repr((obs.me, obs.ball, obs.robots[-1])).encode())
+    return h.hexdigest()[:16], m.score
+
+
+def scene(field_name: str, per_team: int) -> World:
+    field = load_field(field_name)
+    world = World(field, seed=0)
+    x0, y0, x1, y1 = field.bounds
+    for team, sign in (("blue", -1.0), ("yellow", 1.0)):
+        for i in range(per_team):
+            y = y0 + (i + 1) * (y1 - y0) / (per_team + 1)
+            world.add_robot(team, (sign * 0.3 * (x1 - x0) / 2, y, 0.0 if sign < 0 else math.pi))
+    world.place_ball(field.center, (0.6 * field.ball.max_speed, 0.2 * field.ball.max_speed))
+    return world
+
+
+def plan(world: World, k: int) -> dict[int, Command]:
+    """New commands for two robots in three, a kick now and then: ramps, held commands,
+    settled ones, kicks and collisions all happen."""
+    spec = world.field.robot
+    return {i: Command(spec.max_speed * math.sin(0.01 * k + i),
+                       spec.max_turn_rate * 0.5 * math.sin(0.023 * k + 2 * i),
+                       2.0 if k % 50 == i else 0.0)
+            for i in world.robot_ids if (k + i) % 3}
+
+
+def world_digest(field_name: str, per_team: int) -> str:
+    world = scene(field_name, per_team)
+    h = hashlib.sha256()
+    for k in range(600):
+        events = world.step(plan(world, k))
+        h.update(bytes.fromhex(world.state_hash()))
+        h.update(repr(events).encode())
+        h.update(repr(world.robot_state(0)).encode())
+    return h.hexdigest()[:16]
+
+
+@pytest.mark.skipif(not PINNED, reason="golden digests were taken with pymunk 7.4 on x86-64")
+def test_matches_and_worlds_give_the_bits_they_gave_before_the_fast_paths() -> None:
+    assert match_digest(duration=20, seed=0) == ("5304d6996bc28c44", {"blue": 0, "yellow": 0})
+    assert match_digest(team_size=1, duration=10, seed=2) == ("eb2aad3ecf67e868",
+                                                               {"blue": 0, "yellow": 1})
+    assert world_digest("vss", 3) == "75f557742c6e7b62"
+    assert world_digest("ssl", 6) == "8af542d11d6c61be"
+
+
+def test_hold_and_step_with_commands_are_the_same_physics() -> None:
+    a, b = scene("vss", 3), scene("vss", 3)
+    for k in range(300):
+        commands = plan(a, k)
+        a.step(commands)
+        held = [b._robots[i].target for i in b.robot_ids]
+        for i, command in commands.items():
+            held[i] = command
+        b.hold(held)
+        b.step()
+        assert a.state_hash() == b.state_hash()
+
+
+def test_state_hash_is_the_digest_of_the_numpy_state() -> None:
+    world = scene("ssl", 4)
+    for k in range(60):
+        world.step(plan(world, k))
+    state = world.state()
+    assert world.state_hash() == state.digest()
+    assert state_digest(world.time, world.state_values()).hex() == state.digest()
+    # and state_values are the numbers of state(), robot rows then the ball
+    n = len(world.robot_ids)
+    values = world.state_values()
+    assert list(values[:6 * n]) == state.robots.ravel().tolist()
+    assert list(values[6 * n:]) == state.ball.tolist()
+    assert isinstance(state, WorldState)
+
+
+def test_a_wrapped_space_step_is_still_called_every_physics_step() -> None:
+    # Probes (tests/core/conftest.py) wrap world.space.step; the native fast path must
+    # step aside for them or they would measure nothing.
+    world = scene("vss", 1)
+    calls = []
+    inner = world.space.step
+
+    def step(dt: float) -> None:
+        calls.append(dt)
+        inner(dt)
+
+    world.space.step = step  # type: ignore[method-assign]
+    world.step({0: Command(0.5, 1.0)})
+    world.step()
+    assert calls == [world.physics_dt] * (2 * world.substeps)
+
+
+def test_callbacks_that_change_the_space_still_run_after_their_step() -> None:
+    # Space.step defers changes made in collision callbacks and runs post-step
+    # callbacks; the native loop does that work too, in the same physics step.
+    world = scene("vss", 1)
+    world.place_ball((0.6, 0.0), velocity=(2.0, 0.3))  # towards the right wall
+    ran: list[int] = []
+    extra = pymunk.Body(1.0, 1.0)
+    extra.position = (0.0, -0.5)
+
+    def begin(arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        if not ran:
+            space.add_post_step_callback(lambda s, key: ran.append(world._substep), "once")
+            space.add(extra, pymunk.Circle(extra, 0.01))  # deferred: the space is locked
+
+    world.space.on_collision(4, 1, begin=begin)  # BALL, WALL
+    for _ in range(60):
+        world.step()
+        if ran:
+            break
+    assert ran, "the post-step callback never ran"
+    assert extra in world.space.bodies
+    world.step()  # the body added in the callback is stepped, not corrupted
+    assert math.isfinite(world.ball_state().x)
+
+
+def test_a_settled_command_is_recomputed_when_it_changes() -> None:
+    # The ramp is skipped for a settled command; a new (even equal-valued) command with
+    # a zero is run through it again, so -0.0 vs 0.0 drives the same as before.
+    world = scene("vss", 1)
+    for command in (Command(0.4, 2.0), Command(0.4, 2.0), Command(0.0, 0.0),
+                    Command(-0.0, 0.0), Command(0.4, -2.0)):
+        for _ in range(30):
+            world.step({0: command})
+        v, w = world.driven(0)
+        assert (v, w) == pytest.approx((command.v, command.omega), abs=1e-12)
