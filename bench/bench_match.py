@@ -148,7 +148,7 @@ def _hook_physics(world: Any) -> list[float]:
             def __getattr__(self, name: str) -> Any:
                 return getattr(self._lib, name)
 
-            def cpSpaceStep(self, space: Any, dt: float) -> None:  # noqa: N802
+            def cpSpaceStep(self, space: Any, dt: float) -> None:
                 t = CPU()
                 self._lib.cpSpaceStep(space, dt)
                 spent[0] += CPU() - t
