@@ -60,21 +60,35 @@ def time_bare(world: World, first: dict[int, Command], physics_steps: int) -> fl
 
 
 def time_physics_inside(world: World, plan: list[dict[int, Command]]) -> float:
-    """Seconds spent in ``space.step`` while the World runs ``plan``: the same scene's
-    physics, contacts and all, without the World's Python work around it."""
-    inner = world.space.step
+    """Seconds spent in Chipmunk's step while the World runs ``plan``: the same scene's
+    physics, contacts and all, without the World's Python work around it (the timer's
+    own cost, calibrated, taken off)."""
+    inner = world._cp_step
     spent = 0.0
 
-    def timed_step(dt: float) -> None:
+    def timed_step(space: object, dt: float) -> None:
         nonlocal spent
         start = time.perf_counter()
-        inner(dt)
+        inner(space, dt)
         spent += time.perf_counter() - start
 
-    world.space.step = timed_step  # type: ignore[method-assign]
+    world._cp_step = timed_step
     for tick_commands in plan:
         world.step(tick_commands)
-    return spent
+    return spent - timer_cost() * len(plan) * world.substeps
+
+
+def timer_cost() -> float:
+    """Seconds one pair of timer reads around a call costs."""
+    def noop(space: object, dt: float) -> None:
+        pass
+
+    spent, n = 0.0, 20000
+    for _ in range(n):
+        start = time.perf_counter()
+        noop(None, 0.0)
+        spent += time.perf_counter() - start
+    return spent / n
 
 
 def main() -> None:
@@ -101,7 +115,7 @@ def main() -> None:
               f"{x['physics']:>9.0f}{x['bare']:>8.0f}"
               f"{best['world'] / best['physics']:>14.2f}{best['world'] / best['bare']:>11.2f}"
               f"{best['world'] / ticks * 1e6:>9.1f}")
-    print("physics: space.step time inside the same World run (same contacts);"
+    print("physics: Chipmunk's step time inside the same World run (same contacts);"
           " bare: the same scene stepped alone, robots on arcs set once")
 
 

@@ -89,53 +89,49 @@ class Recorder:
         self.match = match
         world = match.world
         self._n = n = len(world.robot_ids)
-        # One row per state, laid out as the hash reads it: time, every robot's
-        # x, y, θ, vx, vy, ω, the ball's x, y, vx, vy. Rows are preallocated for the
-        # whole match (growing only if it runs longer) and filled straight from the
-        # world's flat state, so a tick costs one pack, one hash and no allocation.
-        self._width = 1 + 6 * n + 4
-        self._row = struct.Struct(f"={self._width}d")
-        self._command_row = struct.Struct(f"={3 * n}d")
-        capacity = round(match.spec.duration / match.spec.control_dt) + 1
-        self._states = np.zeros((capacity + 1, self._width), dtype=np.float64)
-        self._commands = np.zeros((capacity, n, 3), dtype=np.float64)
-        self._hashes = np.zeros((capacity + 1, 32), dtype=np.uint8)
+        # One row per state, laid out as its hash reads it: time, every robot's
+        # x, y, θ, vx, vy, ω, the ball's x, y, vx, vy; then the commands of the tick
+        # that led to it (none in row 0). Rows are preallocated for the whole match
+        # (doubled if it runs longer) and filled by one pack of the world's flat state
+        # values, which it builds anyway for the observations: a tick costs one pack
+        # and one hash of the packed bytes, and allocates nothing.
+        self._state_width = 1 + 6 * n + 4
+        self._width = self._state_width + 3 * n
+        capacity = round(match.spec.duration / match.spec.control_dt) + 2
+        self._rows = np.zeros((capacity, self._width), dtype=np.float64)
+        self._hashes = np.zeros((capacity, 32), dtype=np.uint8)
         self._ticks = 0
-        self._bytes()
-        self._add_state(world.time, world.state_values())
-        match.listeners.append(self._on_tick)
+        pack = struct.Struct(f"={self._width}d").pack_into
+        row_size = 8 * self._width
+        state_size = 8 * self._state_width
+        sha256 = hashlib.sha256
+        rows_b = self._rows.data.cast("B")
+        hashes_b = self._hashes.data.cast("B")
+        room = capacity - 1  # the last tick that fits
+        chained = chain.from_iterable
 
-    def _bytes(self) -> None:
-        """Byte views of the arrays, to pack into."""
-        self._states_b = self._states.data.cast("B")
-        self._commands_b = self._commands.data.cast("B")
-        self._hashes_b = self._hashes.data.cast("B")
+        def on_tick(match: Match, record: TickRecord) -> None:
+            # hot: once per tick, so everything it needs is bound here
+            nonlocal rows_b, hashes_b, room
+            k = self._ticks = self._ticks + 1
+            if k > room:
+                self._grow()
+                rows_b, hashes_b = self._rows.data.cast("B"), self._hashes.data.cast("B")
+                room = self._rows.shape[0] - 1
+            at = k * row_size
+            pack(rows_b, at, world.time, *world.state_values(),
+                 *chained(record.commands))
+            hashes_b[32 * k:32 * k + 32] = sha256(rows_b[at:at + state_size]).digest()
+
+        pack(rows_b, 0, world.time, *world.state_values(), *([0.0] * (3 * n)))
+        hashes_b[0:32] = sha256(rows_b[0:state_size]).digest()
+        self._on_tick = on_tick
+        match.listeners.append(on_tick)
 
     def _grow(self) -> None:
         """Double the room (a match stepped past its planned length)."""
-        self._states = np.concatenate([self._states, np.zeros_like(self._states)])
-        self._commands = np.concatenate([self._commands, np.zeros_like(self._commands)])
+        self._rows = np.concatenate([self._rows, np.zeros_like(self._rows)])
         self._hashes = np.concatenate([self._hashes, np.zeros_like(self._hashes)])
-        self._bytes()
-
-    def _add_state(self, time: float, values: tuple[float, ...]) -> None:
-        k = self._ticks  # the state after tick k (0: before the first)
-        size = self._row.size
-        at = k * size
-        self._row.pack_into(self._states_b, at, time, *values)
-        # the raw bytes just packed are WorldState.digest()'s input
-        self._hashes_b[32 * k:32 * k + 32] = hashlib.sha256(
-            self._states_b[at:at + size]).digest()
-
-    def _on_tick(self, match: Match, record: TickRecord) -> None:
-        if self._ticks + 1 >= self._commands.shape[0]:
-            self._grow()
-        k = self._ticks
-        self._command_row.pack_into(self._commands_b, k * self._command_row.size,
-                                    *chain.from_iterable(record.commands))
-        self._ticks = k + 1
-        world = match.world
-        self._add_state(world.time, world.state_values())
 
     @property
     def ticks(self) -> int:
@@ -171,12 +167,13 @@ class Recorder:
     def arrays(self) -> dict[str, np.ndarray]:
         """The recorded arrays (see the module docstring)."""
         n, t = self._n, self._ticks
-        states = self._states[:t + 1]
+        rows = self._rows[:t + 1]
+        w = self._state_width
         return {
-            "commands": self._commands[:t],
-            "robots": np.ascontiguousarray(states[:, 1:1 + 6 * n]).reshape(-1, n, 6),
-            "ball": np.ascontiguousarray(states[:, 1 + 6 * n:]),
-            "times": np.ascontiguousarray(states[:, 0]),
+            "commands": np.ascontiguousarray(rows[1:, w:]).reshape(-1, n, 3),
+            "robots": np.ascontiguousarray(rows[:, 1:1 + 6 * n]).reshape(-1, n, 6),
+            "ball": np.ascontiguousarray(rows[:, 1 + 6 * n:w]),
+            "times": np.ascontiguousarray(rows[:, 0]),
             "hashes": self._hashes[:t + 1],
         }
 

@@ -36,16 +36,18 @@ def test_recorded_arrays_are_the_states_and_commands_of_every_tick() -> None:
 
 def test_the_recorder_grows_past_its_planned_length() -> None:
     match = Match(MatchSpec(duration=2.0, seed=1))
-    recorder = Recorder(match)
-    reference = Recorder(match)
-    for _ in range(30):
+    recorder = Recorder(match)  # room for the 2 s the spec plans
+    planned = recorder._rows.shape[0]
+    match.referee.duration = 5.0  # the match runs on past that
+    states = [match.world.state_hash()]
+    while not match.finished:
         match.step()
-    recorder._grow()  # as when a match is stepped past its planned length
-    match.run()
-    a, b = recorder.arrays(), reference.arrays()
-    assert recorder._states.shape[0] > reference._states.shape[0]
-    for key in a:
-        assert np.array_equal(a[key], b[key]), key
+        states.append(match.world.state_hash())
+    assert recorder.ticks == 300 and recorder._rows.shape[0] > planned
+    a = recorder.arrays()
+    assert a["robots"].shape == (301, 6, 6) and a["commands"].shape == (300, 6, 3)
+    assert [bytes(h).hex() for h in a["hashes"]] == states
+    assert np.array_equal(a["commands"][-1], np.array([tuple(c) for c in match.commands]))
 
 
 def _held_after_match(spec: MatchSpec, record: bool) -> tuple[int, Recorder | None]:
