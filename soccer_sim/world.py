@@ -263,6 +263,7 @@ class World:
         space.on_collision(BALL, GOAL_SENSOR, begin=self._on_goal_sensor)
 
         self._bodies = space.bodies  # a live view: its length tells of direct additions
+        self._kicks = False  # a robot has a kick request (see _kick)
         self._states: tuple[RobotState, ...] | None = None  # robot states of this snapshot
         self._values: tuple[float, ...] = ()  # state_values() of this snapshot
         self._index_bodies()
@@ -591,6 +592,7 @@ class World:
         robot.target = command
         if command.kick > 0:
             robot.kick_request = command.kick
+            self._kicks = True
 
     def hold(self, commands: Sequence[Command]) -> None:
         """Hold ``commands[i]`` for robot ``i``, every robot at once, *unchecked*: for
@@ -602,6 +604,7 @@ class World:
             kick = command[2]
             if kick > 0:
                 robot.kick_request = kick
+                self._kicks = True
 
     def _drive(self, f: list[float]) -> None:
         """Ramp each robot's (v, ω) toward its command and aim its control body.
@@ -668,14 +671,16 @@ class World:
             x = f[a + _POS] + f[a + _VEL] * dt
             y = f[a + _POS + 1] + f[a + _VEL + 1] * dt
             theta += f[a + _ANGVEL] * dt
+            # (The buffer holds the control body as just read: a value that must stay
+            # what it is, as a kinematic body's velocity does, needs no write.)
             if -_STRAIGHT_OMEGA < w < _STRAIGHT_OMEGA:
-                view[c + _ANGLE] = 0.0
                 view[c + _POS] = x
                 view[c + _POS + 1] = y
                 view[c + _VEL] = v * cos(theta)
                 view[c + _VEL + 1] = v * sin(theta)
-                view[c + _ANGVEL] = 0.0
-                if robot.anchored:
+                if robot.anchored:  # off an arc: stop the spin, unpin the anchor
+                    view[c + _ANGLE] = 0.0
+                    view[c + _ANGVEL] = 0.0
                     robot.set_anchor((0.0, 0.0))
                     robot.anchored = False
                 continue
@@ -693,11 +698,14 @@ class World:
             view[c + _ANGLE] = 0.0
             view[c + _POS] = x - dx
             view[c + _POS + 1] = y - dy
-            view[c + _VEL] = 0.0
-            view[c + _VEL + 1] = 0.0
-            view[c + _ANGVEL] = w
+            if not robot.anchored:  # onto an arc: the centre stands still from now on
+                view[c + _VEL] = 0.0
+                view[c + _VEL + 1] = 0.0
+                view[c + _ANGVEL] = w
+                robot.anchored = True
+            elif w != w_old:
+                view[c + _ANGVEL] = w
             robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
-            robot.anchored = True
 
     def _clamp_ball(self, f: list[float]) -> None:
         a = self._at_ball + _VEL
@@ -711,6 +719,7 @@ class World:
             f[a + 1] = view[a + 1] = vy * scale
 
     def _kick(self, f: list[float]) -> None:
+        self._kicks = False
         for robot in self._robots:
             if robot.kick_request > 0:
                 speed, robot.kick_request = robot.kick_request, 0.0
@@ -804,7 +813,8 @@ class World:
             # set_space_bodies would read past the end of the buffer
             self.sync()
         flat = self._snapshot  # replaced by a fresh read after the step
-        self._kick(flat)
+        if self._kicks:
+            self._kick(flat)
         self._drive(flat)
         self._clamp_ball(flat)
         space = self.space
@@ -831,13 +841,15 @@ class World:
         Chipmunk's step directly: pymunk's own work around it (deferred adds and
         removes, post-step callbacks) is done only when a callback asked for it."""
         cp_step, cspace = self._cp_step, self._cspace
+        # the containers Space.step empties after each step (emptied in place: bound once)
+        add, remove = space._add_later, space._remove_later
+        post, removed = space._post_step_callbacks, space._removed_shapes
         space._locked = True  # as Space.step: callbacks defer changes to the space
         try:
             for substep in range(self.substeps):
                 self._substep = substep  # read by the goal-sensor callback to time events
                 cp_step(cspace, dt)
-                if space._add_later or space._remove_later or space._post_step_callbacks \
-                        or space._removed_shapes:
+                if add or remove or post or removed:
                     space._locked = False
                     self._after_step(space)
                     space._locked = True
