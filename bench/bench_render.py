@@ -2,7 +2,9 @@
 
     python bench/bench_render.py [--size 640x480] [--frames 2000]
 
-Rows (wall time, best of three, off-screen pygame surface):
+Rows (CPU time of this process, best of three, off-screen pygame surface; CPU
+time, because the machine these run on is shared and wall time there counts
+other jobs' turns):
 
 - ``draw``: :meth:`Renderer.draw` of a match state (field, 6 robots, ball);
 - ``rgb_array``: the frame as an (H, W, 3) uint8 array, as this renderer does it
@@ -33,10 +35,10 @@ from soccer_sim.render.video import GifStream
 def fps(fn: Callable[[], object], frames: int) -> float:
     best = float("inf")
     for _ in range(3):
-        start = time.perf_counter()
+        start = time.process_time()
         for _ in range(frames):
             fn()
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.process_time() - start)
     return frames / best
 
 
@@ -95,7 +97,7 @@ def main() -> None:
 
         rows["gif frame (quantise, diff, encode)"] = fps(add, max(50, args.frames // 20))
         gif.close()
-    print(f"{width} x {height}, frames per second (wall time, best of 3; shared machine)")
+    print(f"{width} x {height}, frames per second (CPU time, best of 3; shared machine)")
     for label, value in rows.items():
         print(f"  {label:<36}{value:>10.0f}")
     print(f"  draw + rgb_array target >= 1000: "

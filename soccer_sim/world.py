@@ -583,6 +583,17 @@ class World:
 
     def set_command(self, robot_id: int, command: Command) -> None:
         """Hold ``command`` for a robot from the next control tick on."""
+        robots = self._robots
+        if type(robot_id) is int and 0 <= robot_id < len(robots) and type(command) is Command:
+            # the common case, checked in one go (what follows gives the errors)
+            v, w, kick = command
+            if math.isfinite(v) and math.isfinite(w) and math.isfinite(kick) and kick >= 0:
+                robot = robots[robot_id]
+                robot.target = command
+                if kick > 0:
+                    robot.kick_request = kick
+                    self._kicks = True
+                return
         robot = self._robot(robot_id)
         if not isinstance(command, Command):
             raise SimulationError(f"robot {robot_id}: expected a Command, got {command!r}")
