@@ -167,6 +167,7 @@ class _BodyIO:
         _each_body(self._cspace, _set_bodies, self._data)
 
 
+_SPACE_STEP = pymunk.Space.step  # a Space whose step is this has not been wrapped
 _new = tuple.__new__  # what a NamedTuple's generated __new__ calls, without its Python frame
 
 
@@ -832,7 +833,10 @@ class World:
         self._io.write(space)
         self._tick_start = self.time
         dt = self.physics_dt
-        if self._native and "step" not in space.__dict__ and not space._bodies_to_check:
+        # (not ``space.__dict__``: reading it makes CPython give the Space a real dict,
+        # and every attribute of it, in pymunk too, gets slower to read)
+        if self._native and getattr(space.step, "__func__", None) is _SPACE_STEP \
+                and not space._bodies_to_check:
             self._native_steps(space, dt)
         else:  # space.step wrapped (a probe), or new bodies pymunk checks first
             step = space.step
