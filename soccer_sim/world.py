@@ -57,6 +57,7 @@ _WALL_THICKNESS = 1.0  # m; thick walls keep a fast ball from tunnelling through
 _COLLISION_SLOP = 0.001  # m; pymunk's default 0.1 assumes pixels
 _STRAIGHT_OMEGA = 1e-6  # rad/s; below this an arc is driven as a straight line
 _FREE_TOLERANCE = 1e-6  # m/s and rad/s; a robot this close to its command moves freely
+_FREE_TOLERANCE_SQ = _FREE_TOLERANCE**2
 _FIELDS = (batch.BodyFields.POSITION | batch.BodyFields.ANGLE
            | batch.BodyFields.VELOCITY | batch.BodyFields.ANGULAR_VELOCITY)
 _LAYOUT = batch.get_body_layout(_FIELDS)
@@ -176,7 +177,7 @@ class _Robot:
 
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
                  "v", "omega", "target", "kick_request", "limits", "rows", "anchored",
-                 "set_anchor", "grip_accel", "turn", "settled", "back")
+                 "set_anchor", "grip_accel", "turn", "settled", "back", "at")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
@@ -195,6 +196,8 @@ class _Robot:
         self.limits = (spec.max_speed, spec.max_turn_rate, 0.0, 0.0)
         self.grip_accel = math.inf  # m/s², the most sideways acceleration the wheels hold
         self.rows = (0, 0)  # offsets of (robot, control body) records in the snapshot
+        # snapshot indices of x, y, θ, vx, vy, ω of the robot, then of its control body
+        self.at: tuple[int, ...] = ()
         self.anchored = False  # pivot anchor away from the control body's centre
         self.turn = (0.0, 1.0, 0.0)  # (ω, cos, sin) of the last arc's lead rotation
         self.settled: Command | None = None  # a command whose ramp has settled (see _drive)
@@ -423,6 +426,8 @@ class World:
         for robot, at, at_control in zip(self._robots, self._at_robot, self._at_control,
                                          strict=True):
             robot.rows = (at, at_control)
+            robot.at = tuple(base + offset for base in (at, at_control)
+                             for offset in (_POS, _POS + 1, _ANGLE, _VEL, _VEL + 1, _ANGVEL))
 
     # ------------------------------------------------------------------ state
     def _read_bodies(self) -> list[float]:
@@ -662,37 +667,38 @@ class World:
                 robot.v, robot.omega = v, w
                 # (a change of sign of a zero alone changes nothing above: -0.0 == 0.0)
                 robot.settled = target if v == v_old and w == w_old else None
-            a, c = robot.rows
-            theta = f[a + _ANGLE]
+            # where the robot's and its control body's numbers are in the snapshot
+            i_x, i_y, i_theta, i_vx, i_vy, i_w, c_x, c_y, c_theta, c_vx, c_vy, c_w = robot.at
+            theta, vx, vy = f[i_theta], f[i_vx], f[i_vy]
+            spin = f[i_w]
             if v != v_old or w != w_old:
                 # pymunk moves bodies before it solves joints, so a changed command would
                 # act one physics step late. A robot that was following its old command
                 # freely gets the new velocity now: the ramp above already keeps the
                 # change within what its motors give over a tick (see add_robot).
                 lead_old = 0.5 * w_old * dt
-                ex = f[a + _VEL] - v_old * cos(theta + lead_old)
-                ey = f[a + _VEL + 1] - v_old * sin(theta + lead_old)
-                if ex * ex + ey * ey <= _FREE_TOLERANCE**2 \
-                        and abs(f[a + _ANGVEL] - w_old) <= _FREE_TOLERANCE:
+                ex = vx - v_old * cos(theta + lead_old)
+                ey = vy - v_old * sin(theta + lead_old)
+                if ex * ex + ey * ey <= _FREE_TOLERANCE_SQ and abs(spin - w_old) <= _FREE_TOLERANCE:
                     lead = 0.5 * w * dt
-                    f[a + _VEL] = view[a + _VEL] = v * cos(theta + lead)
-                    f[a + _VEL + 1] = view[a + _VEL + 1] = v * sin(theta + lead)
-                    f[a + _ANGVEL] = view[a + _ANGVEL] = w
+                    vx = f[i_vx] = view[i_vx] = v * cos(theta + lead)
+                    vy = f[i_vy] = view[i_vy] = v * sin(theta + lead)
+                    spin = f[i_w] = view[i_w] = w
             # Build this tick's arc from the pose the robot will have after the first
             # physics step, which runs on the body's velocities as they are now.
-            x = f[a + _POS] + f[a + _VEL] * dt
-            y = f[a + _POS + 1] + f[a + _VEL + 1] * dt
-            theta += f[a + _ANGVEL] * dt
+            x = f[i_x] + vx * dt
+            y = f[i_y] + vy * dt
+            theta += spin * dt
             # (The buffer holds the control body as just read: a value that must stay
             # what it is, as a kinematic body's velocity does, needs no write.)
             if -_STRAIGHT_OMEGA < w < _STRAIGHT_OMEGA:
-                view[c + _POS] = x
-                view[c + _POS + 1] = y
-                view[c + _VEL] = v * cos(theta)
-                view[c + _VEL + 1] = v * sin(theta)
+                view[c_x] = x
+                view[c_y] = y
+                view[c_vx] = v * cos(theta)
+                view[c_vy] = v * sin(theta)
                 if robot.anchored:  # off an arc: stop the spin, unpin the anchor
-                    view[c + _ANGLE] = 0.0
-                    view[c + _ANGVEL] = 0.0
+                    view[c_theta] = 0.0
+                    view[c_w] = 0.0
                     robot.set_anchor((0.0, 0.0))
                     robot.anchored = False
                 continue
@@ -707,16 +713,16 @@ class World:
                 lead = -0.5 * w * dt
                 turn = robot.turn = (w, cos(lead), sin(lead))
             cl, sl = turn[1], turn[2]
-            view[c + _ANGLE] = 0.0
-            view[c + _POS] = x - dx
-            view[c + _POS + 1] = y - dy
+            view[c_theta] = 0.0
+            view[c_x] = x - dx
+            view[c_y] = y - dy
             if not robot.anchored:  # onto an arc: the centre stands still from now on
-                view[c + _VEL] = 0.0
-                view[c + _VEL + 1] = 0.0
-                view[c + _ANGVEL] = w
+                view[c_vx] = 0.0
+                view[c_vy] = 0.0
+                view[c_w] = w
                 robot.anchored = True
             elif w != w_old:
-                view[c + _ANGVEL] = w
+                view[c_w] = w
             robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
 
     def _clamp_ball(self, f: list[float]) -> None:
