@@ -21,8 +21,9 @@ loaded machine moves the x-real-time figures more than the ratios. Rows:
 - ``per robot``: a least-squares line through the CPU time per simulated
   second of default-AI (and fixed-command) matches on ``ssl`` with 1 … 11
   robots a side; its slope is the cost of one more robot;
-- ``record``: the CPU cost of ``--record`` (a Recorder attached) as a share
-  of the match without it.
+- ``record``: the CPU cost of ``--record`` (a Recorder attached, its arrays
+  taken at the end; not the file's compression) as a share of the match
+  without it, from 2 x ``--repeats`` interleaved runs of each.
 
 ``--before REF`` also runs this script on the sources of git revision REF
 (exported to a temporary directory) and prints both columns side by side.
@@ -55,12 +56,14 @@ def best(fn: Callable[[], float], repeats: int) -> float:
 
 
 def match_cpu(spec: MatchSpec, record: bool = False) -> float:
-    """CPU seconds per simulated second of one match."""
+    """CPU seconds per simulated second of one match (with ``record``: a Recorder
+    attached, and its arrays taken at the end, as a save does before compressing)."""
     match = Match(spec)
-    if record:
-        Recorder(match)
+    recorder = Recorder(match) if record else None
     start = CPU()
     match.run()
+    if recorder is not None:
+        recorder.arrays()
     return (CPU() - start) / spec.duration
 
 
@@ -196,14 +199,18 @@ def measure(seconds: float, repeats: int) -> dict[str, float]:
         key = f"{field}{n}"
         spec = MatchSpec(field=field, team_size=n, duration=seconds)
         fixed = MatchSpec(field=field, team_size=n, duration=seconds, blue=FIXED, yellow=FIXED)
-        out[f"{key}_match"] = best(lambda s=spec: match_cpu(s), repeats)
+        # plain and recorded matches interleaved, so that load changes hit both alike
+        plain, recorded = [], []
+        for _ in range(2 * repeats):
+            plain.append(match_cpu(spec))
+            recorded.append(match_cpu(spec, record=True))
+        out[f"{key}_match"], out[f"{key}_record"] = min(plain), min(recorded)
         out[f"{key}_fixed"] = best(lambda s=fixed: match_cpu(s), repeats)
         out[f"{key}_bare"] = best(lambda s=spec: bare_cpu(s), repeats)
         out[f"{key}_ai"] = ai_share(spec)
         for kind, held in (("world", True), ("plan", False)):
             w, p = min(world_vs_physics(spec, held) for _ in range(repeats))
             out[f"{key}_{kind}"], out[f"{key}_{kind}_physics"] = w / seconds, p / seconds
-        out[f"{key}_record"] = best(lambda s=spec: match_cpu(s, record=True), repeats)
     big = MatchSpec(field="ssl", team_size=11, duration=seconds)
     out["ssl11_match"] = best(lambda: match_cpu(big), repeats)
     sizes = list(range(1, 12))

@@ -6,7 +6,8 @@ For ``vss`` 3 v 3 and ``ssl`` 6 v 6, robots get a new (v, ω) every control tick
 (60 Hz) and physics runs at 240 Hz. The bare loop steps the same Space, robots
 driving on arcs set once, with no Python work between steps: that is the floor
 this simulator is measured against.
-Prints simulated seconds per wall second for both and their cost ratio.
+Prints simulated seconds per CPU second of this process (the machine is shared:
+wall time would count other jobs) for both and their cost ratio.
 """
 
 from __future__ import annotations
@@ -42,10 +43,10 @@ def commands(world: World, ticks: int) -> list[dict[int, Command]]:
 
 def time_world(world: World, plan: list[dict[int, Command]]) -> float:
     step = world.step
-    start = time.perf_counter()
+    start = time.process_time()
     for tick_commands in plan:
         step(tick_commands)
-    return time.perf_counter() - start
+    return time.process_time() - start
 
 
 def time_bare(world: World, first: dict[int, Command], physics_steps: int) -> float:
@@ -53,10 +54,10 @@ def time_bare(world: World, first: dict[int, Command], physics_steps: int) -> fl
     # keeps the robots driving, so the bare loop carries the same physics load.
     world.step(first)
     step, dt = world.space.step, world.physics_dt
-    start = time.perf_counter()
+    start = time.process_time()
     for _ in range(physics_steps):
         step(dt)
-    return time.perf_counter() - start
+    return time.process_time() - start
 
 
 def time_physics_inside(world: World, plan: list[dict[int, Command]]) -> float:
@@ -68,9 +69,9 @@ def time_physics_inside(world: World, plan: list[dict[int, Command]]) -> float:
 
     def timed_step(space: object, dt: float) -> None:
         nonlocal spent
-        start = time.perf_counter()
+        start = time.process_time()
         inner(space, dt)
-        spent += time.perf_counter() - start
+        spent += time.process_time() - start
 
     world._cp_step = timed_step
     for tick_commands in plan:
@@ -85,9 +86,9 @@ def timer_cost() -> float:
 
     spent, n = 0.0, 20000
     for _ in range(n):
-        start = time.perf_counter()
+        start = time.process_time()
         noop(None, 0.0)
-        spent += time.perf_counter() - start
+        spent += time.process_time() - start
     return spent / n
 
 
@@ -96,7 +97,7 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per run")
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
-    print("x real = simulated seconds per wall second (higher is faster); cost = world/baseline")
+    print("x real = simulated seconds per CPU second (higher is faster); cost = world/baseline")
     print(f"{'scene':<10}{'world':>8}{'physics':>9}{'bare':>8}{'cost/physics':>14}"
           f"{'cost/bare':>11}{'us/tick':>9}")
     for field_name, per_team in (("vss", 3), ("ssl", 6)):
