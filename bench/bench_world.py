@@ -6,7 +6,8 @@ For ``vss`` 3 v 3 and ``ssl`` 6 v 6, robots get a new (v, ω) every control tick
 (60 Hz) and physics runs at 240 Hz. The bare loop steps the same Space, robots
 driving on arcs set once, with no Python work between steps: that is the floor
 this simulator is measured against.
-Prints simulated seconds per wall second for both and their cost ratio.
+Prints simulated seconds per CPU second of this process (the machine is shared:
+wall time would count other jobs) for both and their cost ratio.
 """
 
 from __future__ import annotations
@@ -42,10 +43,10 @@ def commands(world: World, ticks: int) -> list[dict[int, Command]]:
 
 def time_world(world: World, plan: list[dict[int, Command]]) -> float:
     step = world.step
-    start = time.perf_counter()
+    start = time.process_time()
     for tick_commands in plan:
         step(tick_commands)
-    return time.perf_counter() - start
+    return time.process_time() - start
 
 
 def time_bare(world: World, first: dict[int, Command], physics_steps: int) -> float:
@@ -53,28 +54,42 @@ def time_bare(world: World, first: dict[int, Command], physics_steps: int) -> fl
     # keeps the robots driving, so the bare loop carries the same physics load.
     world.step(first)
     step, dt = world.space.step, world.physics_dt
-    start = time.perf_counter()
+    start = time.process_time()
     for _ in range(physics_steps):
         step(dt)
-    return time.perf_counter() - start
+    return time.process_time() - start
 
 
 def time_physics_inside(world: World, plan: list[dict[int, Command]]) -> float:
-    """Seconds spent in ``space.step`` while the World runs ``plan``: the same scene's
-    physics, contacts and all, without the World's Python work around it."""
-    inner = world.space.step
+    """Seconds spent in Chipmunk's step while the World runs ``plan``: the same scene's
+    physics, contacts and all, without the World's Python work around it (the timer's
+    own cost, calibrated, taken off)."""
+    inner = world._cp_step
     spent = 0.0
 
-    def timed_step(dt: float) -> None:
+    def timed_step(space: object, dt: float) -> None:
         nonlocal spent
-        start = time.perf_counter()
-        inner(dt)
-        spent += time.perf_counter() - start
+        start = time.process_time()
+        inner(space, dt)
+        spent += time.process_time() - start
 
-    world.space.step = timed_step  # type: ignore[method-assign]
+    world._cp_step = timed_step
     for tick_commands in plan:
         world.step(tick_commands)
-    return spent
+    return spent - timer_cost() * len(plan) * world.substeps
+
+
+def timer_cost() -> float:
+    """Seconds one pair of timer reads around a call costs."""
+    def noop(space: object, dt: float) -> None:
+        pass
+
+    spent, n = 0.0, 20000
+    for _ in range(n):
+        start = time.process_time()
+        noop(None, 0.0)
+        spent += time.process_time() - start
+    return spent / n
 
 
 def main() -> None:
@@ -82,7 +97,7 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per run")
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
-    print("x real = simulated seconds per wall second (higher is faster); cost = world/baseline")
+    print("x real = simulated seconds per CPU second (higher is faster); cost = world/baseline")
     print(f"{'scene':<10}{'world':>8}{'physics':>9}{'bare':>8}{'cost/physics':>14}"
           f"{'cost/bare':>11}{'us/tick':>9}")
     for field_name, per_team in (("vss", 3), ("ssl", 6)):
@@ -101,7 +116,7 @@ def main() -> None:
               f"{x['physics']:>9.0f}{x['bare']:>8.0f}"
               f"{best['world'] / best['physics']:>14.2f}{best['world'] / best['bare']:>11.2f}"
               f"{best['world'] / ticks * 1e6:>9.1f}")
-    print("physics: space.step time inside the same World run (same contacts);"
+    print("physics: Chipmunk's step time inside the same World run (same contacts);"
           " bare: the same scene stepped alone, robots on arcs set once")
 
 

@@ -24,10 +24,12 @@ import json
 import math
 import os
 import platform
+import struct
 import tempfile
 import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from itertools import chain
 from pathlib import Path
 from typing import Any, Literal
 
@@ -89,28 +91,56 @@ class Recorder:
         if match.world.tick != 0:
             raise ValueError("attach the recorder before the first tick")
         self.match = match
-        self._commands: list[list[tuple[float, float, float]]] = []
-        self._robots: list[np.ndarray] = []
-        self._balls: list[np.ndarray] = []
-        self._times: list[float] = []
-        self._hashes: list[bytes] = []
-        self._add_state(match.world.state())
-        match.listeners.append(self._on_tick)
+        world = match.world
+        self._n = n = len(world.robot_ids)
+        # One row per state, laid out as its hash reads it: time, every robot's
+        # x, y, θ, vx, vy, ω, the ball's x, y, vx, vy; then the commands of the tick
+        # that led to it (none in row 0). Rows are preallocated for the whole match
+        # (doubled if it runs longer) and filled by one pack of the world's flat state
+        # values, which it builds anyway for the observations: a tick costs one pack
+        # and one hash of the packed bytes, and allocates nothing.
+        self._state_width = 1 + 6 * n + 4
+        self._width = self._state_width + 3 * n
+        capacity = round(match.spec.duration / match.spec.control_dt) + 2
+        self._rows = np.zeros((capacity, self._width), dtype=np.float64)
+        self._hashes = np.zeros((capacity, 32), dtype=np.uint8)
+        self._ticks = 0
+        pack = struct.Struct(f"={self._width}d").pack_into
+        row_size = 8 * self._width
+        state_size = 8 * self._state_width
+        sha256 = hashlib.sha256
+        rows_b = self._rows.data.cast("B")
+        hashes_b = self._hashes.data.cast("B")
+        room = capacity - 1  # the last tick that fits
+        chained = chain.from_iterable
 
-    def _add_state(self, state: WorldState) -> None:
-        self._robots.append(state.robots)
-        self._balls.append(state.ball)
-        self._times.append(state.time)
-        self._hashes.append(bytes.fromhex(state.digest()))
+        def on_tick(match: Match, record: TickRecord) -> None:
+            # hot: once per tick, so everything it needs is bound here
+            nonlocal rows_b, hashes_b, room
+            k = self._ticks = self._ticks + 1
+            if k > room:
+                self._grow()
+                rows_b, hashes_b = self._rows.data.cast("B"), self._hashes.data.cast("B")
+                room = self._rows.shape[0] - 1
+            at = k * row_size
+            pack(rows_b, at, world.time, *world.state_values(),
+                 *chained(record.commands))
+            hashes_b[32 * k:32 * k + 32] = sha256(rows_b[at:at + state_size]).digest()
 
-    def _on_tick(self, match: Match, record: TickRecord) -> None:
-        self._commands.append([(c.v, c.omega, c.kick) for c in record.commands])
-        self._add_state(match.world.state())
+        pack(rows_b, 0, world.time, *world.state_values(), *([0.0] * (3 * n)))
+        hashes_b[0:32] = sha256(rows_b[0:state_size]).digest()
+        self._on_tick = on_tick
+        match.listeners.append(on_tick)
+
+    def _grow(self) -> None:
+        """Double the room (a match stepped past its planned length)."""
+        self._rows = np.concatenate([self._rows, np.zeros_like(self._rows)])
+        self._hashes = np.concatenate([self._hashes, np.zeros_like(self._hashes)])
 
     @property
     def ticks(self) -> int:
         """Ticks recorded so far."""
-        return len(self._commands)
+        return self._ticks
 
     def metadata(self) -> dict[str, Any]:
         """The JSON metadata of the recording."""
@@ -140,13 +170,15 @@ class Recorder:
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The recorded arrays (see the module docstring)."""
-        n = len(self.match.world.robot_ids)
+        n, t = self._n, self._ticks
+        rows = self._rows[:t + 1]
+        w = self._state_width
         return {
-            "commands": np.array(self._commands, dtype=np.float64).reshape(-1, n, 3),
-            "robots": np.array(self._robots, dtype=np.float64).reshape(-1, n, 6),
-            "ball": np.array(self._balls, dtype=np.float64).reshape(-1, 4),
-            "times": np.array(self._times, dtype=np.float64),
-            "hashes": np.frombuffer(b"".join(self._hashes), dtype=np.uint8).reshape(-1, 32),
+            "commands": np.ascontiguousarray(rows[1:, w:]).reshape(-1, n, 3),
+            "robots": np.ascontiguousarray(rows[:, 1:1 + 6 * n]).reshape(-1, n, 6),
+            "ball": np.ascontiguousarray(rows[:, 1 + 6 * n:w]),
+            "times": np.ascontiguousarray(rows[:, 0]),
+            "hashes": self._hashes[:t + 1],
         }
 
     def save(self, path: str | Path) -> Path:

@@ -21,19 +21,26 @@ import array
 import functools
 import hashlib
 import math
-from collections.abc import Callable, Mapping
+import struct
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Literal, cast
+from typing import Any, Literal, cast
 
 import numpy as np
 import pymunk
 import pymunk.batch as batch
 
-try:  # pymunk's own setter is this one C call behind Python checks; call it directly
+try:  # pymunk's setters and steps are one C call behind Python checks; call them directly
+    from pymunk._chipmunk_cffi import ffi as _ffi
     from pymunk._chipmunk_cffi import lib as _chipmunk
 
     _set_pivot_anchor_a = _chipmunk.cpPivotJointSetAnchorA
+    _space_step = _chipmunk.cpSpaceStep
+    _each_body = _chipmunk.cpSpaceEachBody
+    _get_bodies = _ffi.addressof(_chipmunk, "pmSpaceBodyGetIteratorFuncBatched")
+    _set_bodies = _ffi.addressof(_chipmunk, "pmSpaceBodySetIteratorFuncBatched")
 except (ImportError, AttributeError):  # pragma: no cover - other pymunk builds
+    _ffi = None
     _set_pivot_anchor_a = None
 
 from .errors import SimulationError
@@ -50,6 +57,7 @@ _WALL_THICKNESS = 1.0  # m; thick walls keep a fast ball from tunnelling through
 _COLLISION_SLOP = 0.001  # m; pymunk's default 0.1 assumes pixels
 _STRAIGHT_OMEGA = 1e-6  # rad/s; below this an arc is driven as a straight line
 _FREE_TOLERANCE = 1e-6  # m/s and rad/s; a robot this close to its command moves freely
+_FREE_TOLERANCE_SQ = _FREE_TOLERANCE**2
 _FIELDS = (batch.BodyFields.POSITION | batch.BodyFields.ANGLE
            | batch.BodyFields.VELOCITY | batch.BodyFields.ANGULAR_VELOCITY)
 _LAYOUT = batch.get_body_layout(_FIELDS)
@@ -87,12 +95,89 @@ class WorldState:
         return h.hexdigest()
 
 
+def state_digest(time: float, values: Sequence[float]) -> bytes:
+    """SHA-256 of a state's exact bits: its time then :meth:`World.state_values`, as
+    float64 in native byte order (the same bytes :meth:`WorldState.digest` hashes)."""
+    return hashlib.sha256(_float64s(1 + len(values)).pack(time, *values)).digest()
+
+
+@functools.lru_cache(maxsize=64)
+def _float64s(n: int) -> struct.Struct:
+    """A packer of ``n`` float64 in native byte order."""
+    return struct.Struct(f"={n}d")
+
+
+class _BodyIO:
+    """Every body's record, read from and written to pymunk through one persistent
+    native buffer: no allocation per tick (``pymunk.batch`` makes new cffi objects
+    on every call).
+
+    :attr:`view` is that buffer; :meth:`read` fills it from the bodies and returns
+    it as a list (fast to index), :meth:`write` sends the buffer back. Writers
+    change the list and the view together (``f[i] = view[i] = x``). The buffer is
+    Chipmunk's own array, so bodies the world did not expect (added in a callback
+    during a step) make it grow safely; :meth:`read` then says so and the world
+    re-indexes.
+    """
+
+    __slots__ = ("_cspace", "_data", "_floats", "_ints", "size", "view")
+
+    def __init__(self, space: pymunk.Space, rows: int) -> None:
+        self.size = rows * _STRIDE
+        self._cspace = space._space if _ffi is not None else None
+        if _ffi is not None:
+            # pymunk's push grows the array when within 3 floats of its end: 4 spare
+            floats = _chipmunk.pmFloatArrayNew(self.size + 4)
+            self._floats = _ffi.gc(floats, _chipmunk.pmFloatArrayFree)
+            self._ints = _ffi.new("pmIntArray *")  # unused: no integer fields are asked for
+            self._data = _ffi.new("pmBatchedData *")
+            self._data.fields = _FIELDS.value
+            self._data.floatArray = self._floats
+            self._data.intArray = self._ints
+            self.view: Any = memoryview(_ffi.buffer(floats.arr, 8 * (self.size + 4))).cast("d")
+        else:  # pragma: no cover - other pymunk builds
+            self.view = memoryview(array.array("d", bytes(8 * (self.size + 4))))
+
+    def read(self, space: pymunk.Space) -> list[float] | None:
+        """Fill the buffer from every body (pymunk's native order); returns it as a
+        list, or None when the bodies no longer match the records (re-index)."""
+        if _ffi is None:  # pragma: no cover - other pymunk builds
+            out = batch.Buffer()
+            batch.get_space_bodies(space, _FIELDS, out)
+            got = memoryview(out.float_buf()).cast("d")
+            if len(got) != self.size:
+                return None
+            self.view[:self.size] = got
+            return cast(list[float], self.view.tolist())
+        floats = self._floats
+        floats.num = 0
+        _each_body(self._cspace, _get_bodies, self._data)
+        if floats.num != self.size:  # other bodies: the view may even point to freed memory
+            self.view = None
+            return None
+        return cast(list[float], self.view.tolist())
+
+    def write(self, space: pymunk.Space) -> None:
+        """Set every body from the buffer."""
+        if _ffi is None:  # pragma: no cover - other pymunk builds
+            out = batch.Buffer()
+            out.set_float_buf(array.array("d", self.view[:self.size].tolist()))
+            batch.set_space_bodies(space, _FIELDS, out)
+            return
+        self._floats.num = 0
+        _each_body(self._cspace, _set_bodies, self._data)
+
+
+_SPACE_STEP = pymunk.Space.step  # a Space whose step is this has not been wrapped
+_new = tuple.__new__  # what a NamedTuple's generated __new__ calls, without its Python frame
+
+
 class _Robot:
     """A robot's bodies, joints and drive state (internal to World)."""
 
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
                  "v", "omega", "target", "kick_request", "limits", "rows", "anchored",
-                 "set_anchor", "grip_accel")
+                 "set_anchor", "grip_accel", "turn", "settled", "back", "at")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
@@ -111,7 +196,12 @@ class _Robot:
         self.limits = (spec.max_speed, spec.max_turn_rate, 0.0, 0.0)
         self.grip_accel = math.inf  # m/s², the most sideways acceleration the wheels hold
         self.rows = (0, 0)  # offsets of (robot, control body) records in the snapshot
+        # snapshot indices of x, y, θ, vx, vy, ω of the robot, then of its control body
+        self.at: tuple[int, ...] = ()
         self.anchored = False  # pivot anchor away from the control body's centre
+        self.turn = (0.0, 1.0, 0.0)  # (ω, cos, sin) of the last arc's lead rotation
+        self.settled: Command | None = None  # a command whose ramp has settled (see _drive)
+        self.back = (0.0, 1.0, 0.0)  # (ω, cos, sin) turning pymunk's velocity back (state)
         self.set_anchor: Callable[[tuple[float, float]], None]
         if _set_pivot_anchor_a is not None:
             self.set_anchor = functools.partial(_set_pivot_anchor_a, pivot._constraint)
@@ -161,14 +251,25 @@ class World:
         space.collision_slop = _COLLISION_SLOP
         space.sleep_time_threshold = math.inf
         self.space = space
+        # Chipmunk's step called directly (see _native_steps) when pymunk's Space has
+        # the internals that Space.step looks after.
+        self._native = _ffi is not None and all(
+            hasattr(space, name) for name in ("_space", "_locked", "_add_later", "_remove_later",
+                                              "_post_step_callbacks", "_removed_shapes",
+                                              "_bodies_to_check", "_remove"))
+        if self._native:
+            self._cp_step = _space_step
+            self._cspace = space._space
         self._build_walls()
         self._build_obstacles()
         self._build_goals()
         self.ball_body, self.ball_shape = self._build_ball()
         space.on_collision(BALL, GOAL_SENSOR, begin=self._on_goal_sensor)
 
-        self._read = batch.Buffer()
-        self._write = batch.Buffer()
+        self._bodies = space.bodies  # a live view: its length tells of direct additions
+        self._kicks = False  # a robot has a kick request (see _kick)
+        self._states: tuple[RobotState, ...] | None = None  # robot states of this snapshot
+        self._values: tuple[float, ...] = ()  # state_values() of this snapshot
         self._index_bodies()
         self._snapshot = self._read_bodies()
 
@@ -317,6 +418,7 @@ class World:
         self._n_bodies = len(self.space.bodies)
         order = list(memoryview(ids.int_buf()).cast("P"))
         row_of = {body_id: row for row, body_id in enumerate(order)}
+        self._io = _BodyIO(self.space, len(order))
         # Offsets of each body's record in the flat snapshot list.
         self._at_ball = row_of[self.ball_body.id] * _STRIDE
         self._at_robot = [row_of[r.body.id] * _STRIDE for r in self._robots]
@@ -324,14 +426,21 @@ class World:
         for robot, at, at_control in zip(self._robots, self._at_robot, self._at_control,
                                          strict=True):
             robot.rows = (at, at_control)
+            robot.at = tuple(base + offset for base in (at, at_control)
+                             for offset in (_POS, _POS + 1, _ANGLE, _VEL, _VEL + 1, _ANGVEL))
 
     # ------------------------------------------------------------------ state
     def _read_bodies(self) -> list[float]:
-        """Every body's record, flat, in pymunk's native order (one C call)."""
-        self._read.clear()
-        batch.get_space_bodies(self.space, _FIELDS, self._read)
-        values = memoryview(self._read.float_buf()).cast("d").tolist()
-        return cast(list[float], values)
+        """Every body's record, flat, in pymunk's native order (one C call); the caller
+        makes it the snapshot."""
+        self._states = None
+        values = self._io.read(self.space)
+        if values is None:  # bodies came or went during the step (a callback): re-index
+            self._index_bodies()
+            values = self._io.read(self.space)
+            if values is None:  # pragma: no cover - the space changed under the read
+                raise SimulationError("the space's bodies changed while being read")
+        return values
 
     def _check_finite(self, flat: list[float]) -> None:
         # NaN and inf survive a sum, so one sum checks every number at once.
@@ -367,16 +476,21 @@ class World:
 
     def state(self) -> WorldState:
         """A copy of every body's state now."""
-        f = self._snapshot
-        robots = np.array([self._robot_row(a) for a in self._at_robot],
-                          dtype=np.float64).reshape(-1, 6)
-        a = self._at_ball
-        ball = np.array([f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1]])
-        return WorldState(self.time, robots, ball)
+        values = self.state_values()
+        n = 6 * len(self._robots)
+        robots = np.array(values[:n], dtype=np.float64).reshape(-1, 6)
+        return WorldState(self.time, robots, np.array(values[n:], dtype=np.float64))
+
+    def state_values(self) -> tuple[float, ...]:
+        """The numbers of :meth:`state` as one flat tuple: x, y, θ, vx, vy, ω of every
+        robot by id, then the ball's x, y, vx, vy (no numpy: cheap every tick; built
+        with :meth:`robot_states`, once per snapshot)."""
+        self.robot_states()
+        return self._values
 
     def state_hash(self) -> str:
         """Digest of the current state (see :meth:`WorldState.digest`)."""
-        return self.state().digest()
+        return state_digest(self.time, self.state_values()).hex()
 
     def _robot_row(self, a: int) -> tuple[float, float, float, float, float, float]:
         """x, y, θ, vx, vy, ω of the robot record at offset ``a``.
@@ -395,8 +509,37 @@ class World:
 
     def robot_state(self, robot_id: int) -> RobotState:
         """One robot's state now (velocity as the unicycle's, see :meth:`_robot_row`)."""
-        x, y, theta, vx, vy, w = self._robot_row(self._at_robot[robot_id])
-        return RobotState(robot_id, self._robots[robot_id].team, x, y, theta, vx, vy, w)
+        return self.robot_states()[robot_id]
+
+    def robot_states(self) -> tuple[RobotState, ...]:
+        """Every robot's state now, by id (built once per snapshot and shared: they are
+        immutable)."""
+        states = self._states
+        if states is None:
+            # _robot_row inlined, with each robot's turn-back rotation kept while its ω
+            # stays the same (it depends on ω alone): this runs every tick of a match
+            f = self._snapshot
+            cos, sin = math.cos, math.sin
+            out = []
+            values: list[float] = []  # state_values(), built in the same pass
+            for r in self._robots:
+                a = r.rows[0]
+                vx, vy, w = f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL]
+                if w:
+                    back = r.back
+                    if back[0] != w:
+                        angle = -0.5 * w * self.physics_dt
+                        back = r.back = (w, cos(angle), sin(angle))
+                    c, s = back[1], back[2]
+                    vx, vy = vx * c - vy * s, vx * s + vy * c
+                row = (f[a + _POS], f[a + _POS + 1], f[a + _ANGLE], vx, vy, w)
+                values += row
+                out.append(_new(RobotState, (r.id, r.team, *row)))
+            a = self._at_ball
+            values += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+            self._values = tuple(values)
+            states = self._states = tuple(out)
+        return states
 
     def ball_state(self) -> BallState:
         """The ball's state now."""
@@ -412,7 +555,7 @@ class World:
         models) changes nothing the world reads.
         """
         robot = self._robot(robot_id)
-        robots = tuple(self.robot_state(r.id) for r in self._robots)
+        robots = self.robot_states()
         views = self._views.get(robot_id)
         if views is None:
             views = (self.field.model_copy(deep=True), robot.spec.model_copy(deep=True))
@@ -446,6 +589,17 @@ class World:
 
     def set_command(self, robot_id: int, command: Command) -> None:
         """Hold ``command`` for a robot from the next control tick on."""
+        robots = self._robots
+        if type(robot_id) is int and 0 <= robot_id < len(robots) and type(command) is Command:
+            # the common case, checked in one go (what follows gives the errors)
+            v, w, kick = command
+            if math.isfinite(v) and math.isfinite(w) and math.isfinite(kick) and kick >= 0:
+                robot = robots[robot_id]
+                robot.target = command
+                if kick > 0:
+                    robot.kick_request = kick
+                    self._kicks = True
+                return
         robot = self._robot(robot_id)
         if not isinstance(command, Command):
             raise SimulationError(f"robot {robot_id}: expected a Command, got {command!r}")
@@ -455,63 +609,96 @@ class World:
         robot.target = command
         if command.kick > 0:
             robot.kick_request = command.kick
+            self._kicks = True
+
+    def hold(self, commands: Sequence[Command]) -> None:
+        """Hold ``commands[i]`` for robot ``i``, every robot at once, *unchecked*: for
+        callers that have already checked each one is a finite :class:`Command` with a
+        kick >= 0 (a match's controller answers, via the guard). Anything else goes
+        through :meth:`set_command`."""
+        for robot, command in zip(self._robots, commands, strict=True):
+            robot.target = command
+            kick = command[2]
+            if kick > 0:
+                robot.kick_request = kick
+                self._kicks = True
 
     def _drive(self, f: list[float]) -> None:
         """Ramp each robot's (v, ω) toward its command and aim its control body.
 
-        ``f`` is the flat snapshot, edited in place before it is written back.
+        ``f`` is the flat snapshot; every change goes into it and into the native
+        buffer (``view``) that :meth:`step` then writes back.
         """
+        view = self._io.view
         dt = self.physics_dt
         ramp_dt = self.control_dt
-        cos, sin = math.cos, math.sin
+        share = TURN_GRIP_SHARE  # as RobotSpec.turn_limit, inline: hot loop
+        cos, sin, sqrt = math.cos, math.sin, math.sqrt
         for robot in self._robots:
             target = robot.target
-            v_max, w_max, dv, dw = robot.limits
             v_old, w_old = robot.v, robot.omega
-            # clamp the command to the limits, then ramp toward it (hot loop: no min/max)
-            goal = target.v
-            goal = v_max if goal > v_max else (-v_max if goal < -v_max else goal)
-            v = goal if -dv <= goal - v_old <= dv else (v_old + dv if goal > v_old else v_old - dv)
-            goal = target.omega
-            goal = w_max if goal > w_max else (-w_max if goal < -w_max else goal)
-            w = goal if -dw <= goal - w_old <= dw else (w_old + dw if goal > w_old else w_old - dw)
-            # The wheels' grip holds the robot on its arc and speeds it up, within one
-            # friction circle: (v·ω)² + (dv/dt)² ≤ (F/m)². Past it the robot would skid
-            # sideways, so the turn rate is capped below that instead.
-            grip = robot.grip_accel
-            if v != v_old:
-                along = (v - v_old) / ramp_dt
-                grip = math.sqrt(max(grip * grip - along * along, 0.0))
-            grip *= TURN_GRIP_SHARE  # as RobotSpec.turn_limit, inline: hot loop
-            if v * w > grip or v * w < -grip:
-                w = grip / abs(v) if w > 0 else -grip / abs(v)
-            robot.v, robot.omega = v, w
-            a, c = robot.rows
-            theta = f[a + _ANGLE]
+            settled = robot.settled
+            if target is settled or (target == settled and target[0] and target[1]):
+                # Last tick this command left (v, ω) where they were: the ramp is a function
+                # of the command and (v, ω) alone, so it would again. (An equal command
+                # counts only without zeros: -0.0 == 0.0, yet it would drive -0.0.)
+                v, w = v_old, w_old
+            else:
+                v_max, w_max, dv, dw = robot.limits
+                # clamp the command to the limits, then ramp toward it (hot loop: no min/max)
+                goal = target[0]
+                goal = v_max if goal > v_max else (-v_max if goal < -v_max else goal)
+                v = goal if -dv <= goal - v_old <= dv \
+                    else (v_old + dv if goal > v_old else v_old - dv)
+                goal = target[1]
+                goal = w_max if goal > w_max else (-w_max if goal < -w_max else goal)
+                w = goal if -dw <= goal - w_old <= dw \
+                    else (w_old + dw if goal > w_old else w_old - dw)
+                # The wheels' grip holds the robot on its arc and speeds it up, within one
+                # friction circle: (v·ω)² + (dv/dt)² ≤ (F/m)². Past it the robot would skid
+                # sideways, so the turn rate is capped below that instead.
+                grip = robot.grip_accel
+                if v != v_old:
+                    along = (v - v_old) / ramp_dt
+                    grip = sqrt(max(grip * grip - along * along, 0.0))
+                grip *= share
+                if v * w > grip or v * w < -grip:
+                    w = grip / abs(v) if w > 0 else -grip / abs(v)
+                robot.v, robot.omega = v, w
+                # (a change of sign of a zero alone changes nothing above: -0.0 == 0.0)
+                robot.settled = target if v == v_old and w == w_old else None
+            # where the robot's and its control body's numbers are in the snapshot
+            i_x, i_y, i_theta, i_vx, i_vy, i_w, c_x, c_y, c_theta, c_vx, c_vy, c_w = robot.at
+            theta, vx, vy = f[i_theta], f[i_vx], f[i_vy]
+            spin = f[i_w]
             if v != v_old or w != w_old:
                 # pymunk moves bodies before it solves joints, so a changed command would
                 # act one physics step late. A robot that was following its old command
                 # freely gets the new velocity now: the ramp above already keeps the
                 # change within what its motors give over a tick (see add_robot).
                 lead_old = 0.5 * w_old * dt
-                ex = f[a + _VEL] - v_old * cos(theta + lead_old)
-                ey = f[a + _VEL + 1] - v_old * sin(theta + lead_old)
-                if ex * ex + ey * ey <= _FREE_TOLERANCE**2 \
-                        and abs(f[a + _ANGVEL] - w_old) <= _FREE_TOLERANCE:
+                ex = vx - v_old * cos(theta + lead_old)
+                ey = vy - v_old * sin(theta + lead_old)
+                if ex * ex + ey * ey <= _FREE_TOLERANCE_SQ and abs(spin - w_old) <= _FREE_TOLERANCE:
                     lead = 0.5 * w * dt
-                    f[a + _VEL], f[a + _VEL + 1] = v * cos(theta + lead), v * sin(theta + lead)
-                    f[a + _ANGVEL] = w
+                    vx = f[i_vx] = view[i_vx] = v * cos(theta + lead)
+                    vy = f[i_vy] = view[i_vy] = v * sin(theta + lead)
+                    spin = f[i_w] = view[i_w] = w
             # Build this tick's arc from the pose the robot will have after the first
             # physics step, which runs on the body's velocities as they are now.
-            x = f[a + _POS] + f[a + _VEL] * dt
-            y = f[a + _POS + 1] + f[a + _VEL + 1] * dt
-            theta += f[a + _ANGVEL] * dt
+            x = f[i_x] + vx * dt
+            y = f[i_y] + vy * dt
+            theta += spin * dt
+            # (The buffer holds the control body as just read: a value that must stay
+            # what it is, as a kinematic body's velocity does, needs no write.)
             if -_STRAIGHT_OMEGA < w < _STRAIGHT_OMEGA:
-                f[c + _ANGLE] = 0.0
-                f[c + _POS], f[c + _POS + 1] = x, y
-                f[c + _VEL], f[c + _VEL + 1] = v * cos(theta), v * sin(theta)
-                f[c + _ANGVEL] = 0.0
-                if robot.anchored:
+                view[c_x] = x
+                view[c_y] = y
+                view[c_vx] = v * cos(theta)
+                view[c_vy] = v * sin(theta)
+                if robot.anchored:  # off an arc: stop the spin, unpin the anchor
+                    view[c_theta] = 0.0
+                    view[c_w] = 0.0
                     robot.set_anchor((0.0, 0.0))
                     robot.anchored = False
                 continue
@@ -521,14 +708,22 @@ class World:
             # semi-implicit step moves along the chord of the exact arc.
             radius = v / w
             dx, dy = radius * sin(theta), -radius * cos(theta)  # centre -> robot
-            lead = -0.5 * w * dt
-            cl, sl = cos(lead), sin(lead)
-            f[c + _ANGLE] = 0.0
-            f[c + _POS], f[c + _POS + 1] = x - dx, y - dy
-            f[c + _VEL], f[c + _VEL + 1] = 0.0, 0.0
-            f[c + _ANGVEL] = w
+            turn = robot.turn
+            if turn[0] != w:  # the lead's rotation depends on ω alone: reuse it
+                lead = -0.5 * w * dt
+                turn = robot.turn = (w, cos(lead), sin(lead))
+            cl, sl = turn[1], turn[2]
+            view[c_theta] = 0.0
+            view[c_x] = x - dx
+            view[c_y] = y - dy
+            if not robot.anchored:  # onto an arc: the centre stands still from now on
+                view[c_vx] = 0.0
+                view[c_vy] = 0.0
+                view[c_w] = w
+                robot.anchored = True
+            elif w != w_old:
+                view[c_w] = w
             robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
-            robot.anchored = True
 
     def _clamp_ball(self, f: list[float]) -> None:
         a = self._at_ball + _VEL
@@ -537,9 +732,12 @@ class World:
         limit = self._ball_speed_max
         if speed_sq > limit * limit:
             scale = limit / math.sqrt(speed_sq)
-            f[a], f[a + 1] = vx * scale, vy * scale
+            view = self._io.view
+            f[a] = view[a] = vx * scale
+            f[a + 1] = view[a + 1] = vy * scale
 
     def _kick(self, f: list[float]) -> None:
+        self._kicks = False
         for robot in self._robots:
             if robot.kick_request > 0:
                 speed, robot.kick_request = robot.kick_request, 0.0
@@ -560,8 +758,9 @@ class World:
                 and abs(side) <= half):
             return False
         speed = min(speed, kicker.max_speed)
-        f[b + _VEL] = f[r + _VEL] + speed * fx
-        f[b + _VEL + 1] = f[r + _VEL + 1] + speed * fy
+        view = self._io.view
+        f[b + _VEL] = view[b + _VEL] = f[r + _VEL] + speed * fx
+        f[b + _VEL + 1] = view[b + _VEL + 1] = f[r + _VEL + 1] + speed * fy
         self.events.append(Event(self.time, "kick", robot=robot.id))
         return True
 
@@ -570,11 +769,11 @@ class World:
         if not (math.isfinite(speed) and speed >= 0):
             raise SimulationError(f"robot {robot_id}: kick speed must be finite and >= 0, "
                                   f"got {speed}")
-        flat = list(self._snapshot)
+        flat = self._snapshot
         kicked = self._kick_from(self._robot(robot_id), speed, flat)
         if kicked:
             self._clamp_ball(flat)
-            self._write_bodies(flat)
+            self._io.write(self.space)
         return kicked
 
     def place_ball(self, position: tuple[float, float],
@@ -587,9 +786,9 @@ class World:
         self.ball_body.velocity = velocity
         self.ball_body.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(self.ball_body)
-        flat = self._read_bodies()
+        flat = self._snapshot = self._read_bodies()
         self._clamp_ball(flat)
-        self._write_bodies(flat)
+        self._io.write(self.space)
 
     def kick_ball(self, velocity: tuple[float, float]) -> None:
         """Set the ball's velocity (m/s), as a kick would; clamped to the ball's max speed."""
@@ -609,14 +808,10 @@ class World:
         self.space.reindex_shapes_for_body(robot.body)
         robot.v, robot.omega = self._clamp(robot.spec, speed, 0.0)
         robot.target = Command(robot.v, 0.0)
+        # (v, ω) were set here, not by the ramp: a command equal to the one that had
+        # settled before the teleport must ramp again from the new (v, ω)
+        robot.settled = None
         self._snapshot = self._read_bodies()
-
-    def _write_bodies(self, flat: list[float]) -> None:
-        # Dynamic bodies get back the exact values just read; only control bodies
-        # (and a kicked or clamped ball) change.
-        self._write.set_float_buf(array.array("d", flat))
-        batch.set_space_bodies(self.space, _FIELDS, self._write)
-        self._snapshot = flat
 
     # ----------------------------------------------------------------- step
     def _on_goal_sensor(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
@@ -634,26 +829,72 @@ class World:
             for robot_id, command in commands.items():
                 self.set_command(robot_id, command)
         first_event = len(self.events)
-        if len(self.space.bodies) != self._n_bodies:
+        if len(self._bodies) != self._n_bodies:
             # bodies were added to world.space directly: re-map the records, or
             # set_space_bodies would read past the end of the buffer
             self.sync()
         flat = self._snapshot  # replaced by a fresh read after the step
-        self._kick(flat)
+        if self._kicks:
+            self._kick(flat)
         self._drive(flat)
         self._clamp_ball(flat)
-        self._write_bodies(flat)
+        space = self.space
+        self._io.write(space)
         self._tick_start = self.time
-        step = self.space.step
         dt = self.physics_dt
-        for substep in range(self.substeps):
-            self._substep = substep  # read by the goal-sensor callback to time events
-            step(dt)
+        # (not ``space.__dict__``: reading it makes CPython give the Space a real dict,
+        # and every attribute of it, in pymunk too, gets slower to read)
+        if self._native and getattr(space.step, "__func__", None) is _SPACE_STEP \
+                and not space._bodies_to_check:
+            self._native_steps(space, dt)
+        else:  # space.step wrapped (a probe), or new bodies pymunk checks first
+            step = space.step
+            for substep in range(self.substeps):
+                self._substep = substep  # read by the goal-sensor callback to time events
+                step(dt)
         self.tick += 1
         self.time = self.tick * self.control_dt
-        self._snapshot = self._read_bodies()
-        self._check_finite(self._snapshot)
+        flat = self._snapshot = self._read_bodies()
+        # NaN and inf survive a sum, so one sum checks every number at once.
+        if not math.isfinite(sum(flat)):
+            self._check_finite(flat)
         return self.events[first_event:]
+
+    def _native_steps(self, space: pymunk.Space, dt: float) -> None:
+        """This tick's physics steps as pymunk's ``Space.step`` takes them, but calling
+        Chipmunk's step directly: pymunk's own work around it (deferred adds and
+        removes, post-step callbacks) is done only when a callback asked for it."""
+        cp_step, cspace = self._cp_step, self._cspace
+        # the containers Space.step empties after each step (emptied in place: bound once)
+        add, remove = space._add_later, space._remove_later
+        post, removed = space._post_step_callbacks, space._removed_shapes
+        space._locked = True  # as Space.step: callbacks defer changes to the space
+        try:
+            for substep in range(self.substeps):
+                self._substep = substep  # read by the goal-sensor callback to time events
+                cp_step(cspace, dt)
+                if add or remove or post or removed:
+                    space._locked = False
+                    self._after_step(space)
+                    space._locked = True
+        finally:
+            space._locked = False
+
+    @staticmethod
+    def _after_step(space: pymunk.Space) -> None:
+        """The end of pymunk's ``Space.step``, for steps taken natively."""
+        space._removed_shapes.clear()
+        space.add(*space._add_later)
+        space._add_later.clear()
+        removed: set[object] = set()
+        while space._remove_later:
+            to_remove, _ = space._remove_later.popitem()
+            if to_remove not in removed:
+                removed.add(to_remove)
+                space._remove(to_remove)
+        for key in space._post_step_callbacks:
+            space._post_step_callbacks[key](space)
+        space._post_step_callbacks.clear()
 
     def run(self, duration: float, commands: Mapping[int, Command] | None = None) -> None:
         """Step for ``duration`` seconds holding ``commands``."""
