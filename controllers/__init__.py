@@ -12,9 +12,14 @@ from typing import Any
 
 from soccer_sim.control import REGISTRY
 
+from .augmented_pn import AugmentedPN
 from .avoidance import PursuitAvoid
+from .constant_bearing import ConstantBearing
+from .deviated_pursuit import DeviatedPursuit
 from .heading import HeadingRegulation
 from .keyboard import KeyboardController
+from .predictive_intercept import PredictiveIntercept
+from .proportional_navigation import ProportionalNavigation
 from .pure_pursuit import PurePursuit
 from .simple import Constant, Idle
 from .team_ai import DefaultAI, RoleAI
@@ -23,6 +28,11 @@ BUILTINS: dict[str, Callable[..., Any]] = {
     "idle": Idle,
     "constant": Constant,
     "pure_pursuit": PurePursuit,
+    "proportional_navigation": ProportionalNavigation,
+    "augmented_pn": AugmentedPN,
+    "deviated_pursuit": DeviatedPursuit,
+    "constant_bearing": ConstantBearing,
+    "predictive_intercept": PredictiveIntercept,
     "heading_regulation": HeadingRegulation,
     "pursuit_avoid": PursuitAvoid,
     "default_ai": DefaultAI,

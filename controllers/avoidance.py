@@ -37,17 +37,43 @@ from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
 
 from .cells import CellGrid, segment_hits_circles
-from .pure_pursuit import check_param, drive_speed, los_of
-from .pursuit_law import pursuit_turn_rate, wrap_angle
+from .pure_pursuit import PurePursuit, los_of
+from .pursuit_law import (
+    SteeringLaw,
+    check_param,
+    drive_speed,
+    heading_velocity,
+    is_law,
+    target_of,
+    wrap_angle,
+)
+
+
+def build_law(law: str | None, gain: float, speed: float | None) -> SteeringLaw:
+    """The steering law a wrapper uses: ``law`` (a controller spec such as
+    ``proportional_navigation[n=4]``) built with ``speed`` unless it sets its own, or
+    pure pursuit with ``gain`` when None. ValueError when it is not a steering law."""
+    if law is None:
+        return PurePursuit(gain=gain, speed=speed)
+    from soccer_sim.control import build
+
+    built = build(law, defaults={} if speed is None else {"speed": speed})
+    if not is_law(built):
+        raise ValueError(f"law {law!r} is not a steering law (it has no steer method)")
+    return built  # type: ignore[return-value]
 
 
 class PursuitAvoid:
-    """Pure pursuit with the paper's obstacle-avoidance mode on a cell decomposition.
+    """A pursuit law with the paper's obstacle-avoidance mode on a cell decomposition.
 
     Parameters: ``gain`` (1/s) and ``speed`` (m/s, None: the robot's limit) as
     in pure pursuit; ``cell_size`` (m); ``lookahead`` h (s) of eq. 24, the
     look-ahead distance being v·h; ``angle_step`` Δ (rad) between candidate
-    λ~; ``margin`` (m) added to the robot radius when growing obstacles.
+    λ~; ``margin`` (m) added to the robot radius when growing obstacles;
+    ``law``: the tracking-mode law (any steering law by its controller spec,
+    ``pursuit_avoid[law=proportional_navigation]``), pure pursuit with
+    ``gain`` by default, as in the paper. The look-ahead step and the
+    avoidance angles are the paper's, along λ, whatever the law.
     Obstacles are the field's (``observation.field.obstacles``).
     """
 
@@ -67,13 +93,17 @@ class PursuitAvoid:
                      le=math.pi)] = math.radians(3.0),
                  margin: Annotated[float, Param(
                      "m", "added to the robot radius when growing obstacles", ge=0.0,
-                     le=100.0)] = 0.0) -> None:
+                     le=100.0)] = 0.0,
+                 law: Annotated[str | None, Param(
+                     "", "tracking-mode law, a controller spec (e.g. proportional_navigation); "
+                     "null: pure pursuit with gain")] = None) -> None:
         self.gain = check_param("gain", gain)  # 1/s
         self.speed = None if speed is None else check_param("speed", speed)  # m/s or None
         self.cell_size = check_param("cell_size", cell_size, strict=True)  # m
         self.lookahead = check_param("lookahead", lookahead, strict=True)  # s
         self.angle_step = check_param("angle_step", angle_step, strict=True)  # rad
         self.margin = check_param("margin", margin)  # m
+        self.law = build_law(law, self.gain, self.speed)
         self.grid: CellGrid | None = None
         self._grid_key: tuple[Any, ...] | None = None
         self.last_telemetry: dict[str, Any] = {}
@@ -87,6 +117,7 @@ class PursuitAvoid:
             circles = [(o.center[0], o.center[1], o.radius + grow) for o in field.obstacles]
             self.grid = CellGrid.build(field.bounds, circles, self.cell_size, wall_margin=grow)
             self._grid_key = key
+        self.law.reset(observation, seed=seed)
         self.last_telemetry = {}
 
     def _clear(self, x: float, y: float, nx: float, ny: float) -> bool:
@@ -112,14 +143,23 @@ class PursuitAvoid:
         if not tracking and los.distance <= reach:
             tx, ty = x + los.distance * cos(lam), y + los.distance * sin(lam)
             tracking = not segment_hits_circles(x, y, tx, ty, grid.circles)
+        # The law sees every tick (a scripted target's acceleration is estimated
+        # from consecutive ones), not only the tracking ticks.
+        target = target_of(observation)
+        ball = observation.target is None
+        self.law.note_target(observation, target, ball)
         if tracking:
-            omega, saturated = pursuit_turn_rate(me.theta, los, self.gain, limit)
-            self.last_telemetry = {"mode": "pursuit", "los": lam, "los_rate": los.rate,
-                                   "distance": los.distance, "saturated": saturated}
-            return Command(v, omega)
+            out = self.law.steer(observation, me.theta, heading_velocity(observation), v,
+                                 target, limit, ball)
+            self.last_telemetry = {"mode": "pursuit", "law_mode": out.mode, "los": lam,
+                                   "los_rate": los.rate, "distance": los.distance,
+                                   "saturated": out.saturated}
+            return Command(v, out.omega)
         chosen = self._avoid_angle(x, y, lam, me.theta, reach)
         if chosen is None:
-            omega, saturated = pursuit_turn_rate(me.theta, los, self.gain, limit)
+            out = self.law.steer(observation, me.theta, heading_velocity(observation), v,
+                                 target, limit, ball)
+            omega, saturated = out.omega, out.saturated
             self.last_telemetry = {"mode": "blocked", "los": lam, "los_rate": los.rate,
                                    "distance": los.distance, "saturated": saturated}
             return Command(v, omega)

@@ -15,8 +15,8 @@ from typing import Annotated, Any
 from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
 
-from .pure_pursuit import PurePursuit, check_param, drive_speed, los_of
-from .pursuit_law import wrap_angle
+from .pure_pursuit import PurePursuit, los_of
+from .pursuit_law import check_param, drive_speed, wrap_angle
 
 
 class HeadingRegulation:

@@ -2,65 +2,46 @@
 
 λ' comes from the relative kinematics (no angle differencing). A sampled
 controller holds ω for a whole control tick, so a small feedback on the
-wrapped heading error keeps θ from drifting off λ between ticks.
+wrapped heading error keeps θ from drifting off λ between ticks:
+
+    ω = λ' + k·wrap(λ − θ)
+
+Against a straight-line target its terminal turn rate grows without bound
+when v_r/v_b > 2 (λ' ∝ φ^(2−v_r/v_b) as the chase angle φ → 0); see
+docs/laws.md.
 """
 
 from __future__ import annotations
 
-import math
-from typing import Annotated, Any
+from typing import Annotated
 
 from soccer_sim.control import Param
-from soccer_sim.observation import Command, Observation
+from soccer_sim.geometry import LineOfSight
+from soccer_sim.observation import Observation
 
-from .pursuit_law import LineOfSight, line_of_sight, pursuit_turn_rate
-
-
-def target_of(observation: Observation) -> tuple[float, float, float, float]:
-    """(x, y, vx, vy) of what to pursue: the scripted target if set, else the ball."""
-    t = observation.target
-    if t is not None:
-        return t.x, t.y, t.vx, t.vy
-    b = observation.ball
-    return b.x, b.y, b.vx, b.vy
+from .pursuit_law import (
+    Steer,
+    SteeringLaw,
+    Target,
+    check_param,
+    drive_speed,
+    heading_velocity,
+    line_of_sight,
+    los_to,
+    pursuit_turn_rate,
+    target_of,
+)
 
 
 def los_of(observation: Observation) -> LineOfSight:
-    """The line of sight from this robot to its target (see :func:`target_of`).
-
-    The robot's velocity in λ' is its forward speed along its heading θ: a
-    unicycle moves along θ. The body's velocity vector itself points along the
-    chord of the next physics step, ω·dt/2 ahead of θ, and that lead (ω/480 rad
-    at 240 Hz physics) would make λ' depend on the physics rate near capture.
-    """
+    """The line of sight from this robot to its target (see :func:`target_of`), the
+    robot's velocity taken along its heading (:func:`heading_velocity`)."""
     me = observation.me
     x, y, vx, vy = target_of(observation)
-    c, s = math.cos(me.theta), math.sin(me.theta)
-    speed = me.vx * c + me.vy * s
-    return line_of_sight((me.x, me.y), (speed * c, speed * s), (x, y), (vx, vy))
+    return line_of_sight((me.x, me.y), heading_velocity(observation), (x, y), (vx, vy))
 
 
-def drive_speed(speed: float | None, observation: Observation) -> float:
-    """The constant forward speed to hold (m/s): ``speed`` or the robot's limit, clamped."""
-    limit = observation.robot_spec.max_speed
-    return limit if speed is None else min(speed, limit)
-
-
-def check_param(name: str, value: Any, *, minimum: float = 0.0, strict: bool = False) -> float:
-    """``value`` as a finite float >= ``minimum`` (> if ``strict``), or a ValueError.
-
-    Controller parameters come from YAML drill files; a bool, a string, NaN or
-    infinity must fail with a message naming the parameter, not deep in ``act``.
-    """
-    if isinstance(value, bool) or not isinstance(value, int | float) \
-            or not math.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {value!r}")
-    if value < minimum or (strict and value == minimum):
-        raise ValueError(f"{name} must be {'>' if strict else '>='} {minimum:g}, got {value!r}")
-    return float(value)
-
-
-class PurePursuit:
+class PurePursuit(SteeringLaw):
     """The paper's pure pursuit: ω = λ' + k·wrap(λ − θ) at constant speed (θ → λ).
 
     ``gain`` (1/s) is the heading-error feedback k in ω = λ' + k·wrap(λ − θ);
@@ -78,20 +59,14 @@ class PurePursuit:
                  speed: Annotated[float | None, Param(
                      "m/s", "forward speed; null: the robot's max speed", ge=0.0)] = None,
                  ) -> None:
-        self.gain = check_param("gain", gain)  # 1/s
-        self.speed = None if speed is None else check_param("speed", speed)  # m/s or None
-        self.last_telemetry: dict[str, Any] = {}
+        super().__init__(gain, speed)
 
-    def reset(self, observation: Observation, *, seed: int = 0) -> None:
-        """Nothing to prepare: pure pursuit has no memory."""
-        self.last_telemetry = {}
+    def steer(self, observation: Observation, heading: float, velocity: tuple[float, float],
+              speed: float, target: Target, limit: float, ball: bool) -> Steer:
+        """ω = λ' + k·wrap(λ − θ), clamped."""
+        los = los_to(observation, velocity, target)
+        omega, saturated = pursuit_turn_rate(heading, los, self.gain, limit)
+        return Steer(omega, saturated, los, "pursuit")
 
-    def act(self, observation: Observation) -> Command:
-        """ω = λ' + k·wrap(λ − θ), clamped; v constant."""
-        los = los_of(observation)
-        v = drive_speed(self.speed, observation)
-        omega, saturated = pursuit_turn_rate(observation.me.theta, los, self.gain,
-                                             observation.robot_spec.turn_limit(v))
-        self.last_telemetry = {"mode": "pursuit", "los": los.angle, "los_rate": los.rate,
-                               "distance": los.distance, "saturated": saturated}
-        return Command(v, omega)
+
+__all__ = ["PurePursuit", "check_param", "drive_speed", "los_of", "target_of"]
