@@ -49,8 +49,8 @@ from .pursuit_law import (
     wrap_angle,
 )
 
-_SAMPLES = 14  # samples of T on [0, H]
-_BISECTIONS = 8  # halvings of the bracketing interval
+_SAMPLES = 12  # samples of T on [0, H]
+_BISECTIONS = 7  # halvings of the bracketing interval
 _MAX_BOUNCES = 3
 _BALL_HORIZON = 10.0  # s, the longest ball prediction
 _MOVING = 1e-4  # m/s, slower than this a target counts as still
@@ -158,6 +158,7 @@ class PredictiveIntercept(SteeringLaw):
         inv_v, inv_w = 1.0 / speed, 1.0 / limit
         atan2, hypot = math.atan2, math.hypot
         cos, sin = math.cos, math.sin
+        pi, two_pi = math.pi, 2.0 * math.pi
 
         if ball:
             field = observation.field
@@ -177,11 +178,21 @@ class PredictiveIntercept(SteeringLaw):
                                  _BALL_HORIZON)
             horizon = segments[-1][6] if segments else 0.0
 
-            def where(at: float) -> tuple[float, float]:
-                if not segments:
-                    return b.x + ox, b.y + oy
-                px, py = _on_path(segments, decel, at)
-                return px + ox, py + oy
+            if len(segments) == 1:  # no bounce: inline the one piece
+                _, sx, sy, sdx, sdy, su, s1 = segments[0]
+                sx, sy = sx + ox, sy + oy
+                half = 0.5 * decel
+
+                def where(at: float) -> tuple[float, float]:
+                    tau = at if at < s1 else s1
+                    d = su * tau - half * tau * tau
+                    return sx + sdx * d, sy + sdy * d
+            else:
+                def where(at: float) -> tuple[float, float]:
+                    if not segments:
+                        return b.x + ox, b.y + oy
+                    px, py = _on_path(segments, decel, at)
+                    return px + ox, py + oy
         else:
             vb = hypot(tvx, tvy)
             ax, ay = self.target_accel(observation, target, ball)
@@ -200,7 +211,7 @@ class PredictiveIntercept(SteeringLaw):
             """g(p(T)) − T, and p(T)."""
             px, py = where(at)
             dx, dy = px - rx, py - ry
-            turn_by = abs(wrap_angle(atan2(dy, dx) - heading)) if dx or dy else 0.0
+            turn_by = abs((atan2(dy, dx) - heading + pi) % two_pi - pi)  # |wrap(ψ − θ)|
             return turn_by * inv_w + hypot(dx, dy) * inv_v - at, px, py
 
         found: tuple[float, float, float] | None = None
