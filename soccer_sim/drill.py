@@ -19,7 +19,7 @@ scripted point target it is centre distance <= ``capture_radius``.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -626,3 +626,64 @@ def _first_contact(x: float, y: float, theta: float, v: float, w: float,
     _, rx, ry, bx, by = _distances(x, y, theta, v, w, motion, t, start, end, dt,
                                    np.array([hi]))
     return hi, (float(bx[0]), float(by[0])), (float(rx[0]), float(ry[0]))
+
+
+# ---------------------------------------------------------------- comparison
+@dataclass(frozen=True)
+class Comparison:
+    """One controller's runs of a drill, summed up for a side-by-side table."""
+
+    controller: str  # its label
+    seeds: tuple[int, ...]
+    successes: int  # runs that intercepted
+    mean_time: float | None  # s, over the runs that intercepted
+    worst_time: float | None  # s, the slowest interception
+    path_length: float  # m, mean over the runs
+    peak_omega: float  # rad/s, the largest |ω| of any run
+    omega_sq_integral: float  # rad²/s, mean ∫ω² dt
+    saturated_time: float  # s, mean time with ω clamped
+    failures: int  # runs the controller failed in (an exception or a bad command)
+    results: tuple[DrillResult, ...]
+
+    @property
+    def runs(self) -> int:
+        """How many runs."""
+        return len(self.seeds)
+
+    def row(self) -> dict[str, Any]:
+        """The JSON-ready row (what ``soccer-sim drill --controller a,b --json`` prints)."""
+        first = self.results[0]
+        return {
+            "drill": first.drill, "controller": self.controller, "runs": self.runs,
+            "seeds": list(self.seeds), "successes": self.successes,
+            "success_rate": self.successes / self.runs, "mean_intercept_time": self.mean_time,
+            "worst_intercept_time": self.worst_time, "path_length": self.path_length,
+            "peak_omega": self.peak_omega, "omega_sq_integral": self.omega_sq_integral,
+            "saturated_time": self.saturated_time, "failures": self.failures,
+            "intercept_times": [r.intercept_time for r in self.results],
+        }
+
+
+def summarize(results: Sequence[DrillResult]) -> Comparison:
+    """The :class:`Comparison` of one controller's runs (at least one)."""
+    if not results:
+        raise ValueError("no runs to summarize")
+    n = len(results)
+    times = [r.intercept_time for r in results if r.success and r.intercept_time is not None]
+    return Comparison(
+        controller=results[0].controller, seeds=tuple(r.seed for r in results),
+        successes=len(times), mean_time=sum(times) / len(times) if times else None,
+        worst_time=max(times) if times else None,
+        path_length=sum(r.path_length for r in results) / n,
+        peak_omega=max(r.peak_omega for r in results),
+        omega_sq_integral=sum(r.omega_sq_integral for r in results) / n,
+        saturated_time=sum(r.saturated_time for r in results) / n,
+        failures=sum(r.controller_error is not None for r in results),
+        results=tuple(results))
+
+
+def compare(drill: Drill, controllers: Sequence[ControllerSpec | str], seeds: Sequence[int],
+            *, strict: bool = False) -> list[Comparison]:
+    """Run every controller on the same ``seeds`` of ``drill``; one row per controller."""
+    return [summarize([run_drill(drill, seed=s, controller=c, strict=strict) for s in seeds])
+            for c in controllers]

@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Any
 
 from ..control import ControllerSpec, check_buildable
-from ..drill import Drill, DrillResult, Trace, load_drill, run_drill
+from ..control.names import split_top_level
+from ..drill import Comparison, Drill, DrillResult, Trace, compare, load_drill, run_drill
 from ..observation import PointTarget
 from ..world import World, WorldState
 
@@ -32,12 +33,15 @@ def register(sub: Any) -> None:
     p.add_argument("drill", metavar="FILE_OR_NAME", help="a bundled drill name or a YAML path")
     p.add_argument("--controller", metavar="CTRL",
                    help="override the drill's controller: NAME or 'NAME[key=value,...]' "
-                        "(see soccer-sim controllers)")
+                        "(see soccer-sim controllers); several, comma-separated "
+                        "('a,b[k=1],c'), run on the same seeds and print one table side "
+                        "by side (--json: one row per controller; --png: every path)")
     p.add_argument("--seed", type=int, help="seed of the first run, >= 0 (default: the drill's)")
     p.add_argument("--runs", type=int, default=1, metavar="K",
                    help="run K times with seeds seed, seed+1, …")
     p.add_argument("--json", action="store_true", help="one JSON object per run on stdout")
-    p.add_argument("--png", metavar="OUT", help="picture of the (first run's) final frame")
+    p.add_argument("--png", metavar="OUT", help="picture of the (first run's) final frame; "
+                   "with several controllers, every controller's first run on one picture")
     p.add_argument("--gif", metavar="OUT", help="animated GIF of the first run")
     p.add_argument("--headless", action="store_true",
                    help="no window, even with a display (--json implies it)")
@@ -125,11 +129,13 @@ class _View:
     at a scale where it is about ``px`` wide.
     """
 
-    def __init__(self, drill: Drill, result: DrillResult, px: int = _VIEW_PX) -> None:
+    def __init__(self, drill: Drill, result: DrillResult | Sequence[DrillResult],
+                 px: int = _VIEW_PX) -> None:
         from ..render import Renderer, field_extent
 
-        xs = [p[0] for p in result.trace.robot] + [p[0] for p in result.trace.target]
-        ys = [p[1] for p in result.trace.robot] + [p[1] for p in result.trace.target]
+        results = [result] if isinstance(result, DrillResult) else list(result)
+        xs = [p[0] for r in results for p in (*r.trace.robot, *r.trace.target)]
+        ys = [p[1] for r in results for p in (*r.trace.robot, *r.trace.target)]
         for o in drill.field.obstacles:
             r = o.radius + drill.robot.radius
             xs += [o.center[0] - r, o.center[0] + r]
@@ -296,10 +302,21 @@ def run(args: argparse.Namespace) -> int:
     """Run the drill ``--runs`` times; exit 0 (a missed interception is a result, not an error)."""
     drill = load_drill(args.drill)
     controller: ControllerSpec | None = None
+    several: list[ControllerSpec] = []
     if args.controller:
         # an unknown name, a bad parameter or a failing __init__ fails before any run
         speed = {"speed": drill.spec.robot.speed} if drill.spec.robot.speed else {}
-        controller = check_buildable(args.controller, key_path="controller", defaults=speed)
+        parts = [p.strip() for p in split_top_level(args.controller)]
+        if len(parts) > 1:
+            if not all(parts):
+                print(f"soccer-sim drill: error: --controller {args.controller!r}: an empty "
+                      "name in the list", file=sys.stderr)
+                return 2
+            several = [check_buildable(p, key_path="controller", defaults=speed)
+                       for p in parts]
+        else:
+            controller = check_buildable(args.controller, key_path="controller",
+                                         defaults=speed)
     if args.runs < 1:
         print("soccer-sim drill: error: --runs must be >= 1", file=sys.stderr)
         return 2
@@ -315,10 +332,16 @@ def run(args: argparse.Namespace) -> int:
         if problem:
             print(f"soccer-sim drill: error: {problem}", file=sys.stderr)
             return 2
+    first = drill.spec.seed if args.seed is None else args.seed
+    if several:
+        if args.gif:
+            print("soccer-sim drill: error: --gif draws one controller; with several, use "
+                  "--png", file=sys.stderr)
+            return 2
+        return run_side_by_side(args, drill, several, range(first, first + args.runs))
     first_result: DrillResult | None = None
     results: list[DrillResult] = []
     failed = False
-    first = drill.spec.seed if args.seed is None else args.seed
     seeds: Sequence[int] = range(first, first + args.runs)
     for k, seed in enumerate(seeds):
         draw = k == 0 and (args.png or args.gif)
@@ -353,4 +376,122 @@ def run(args: argparse.Namespace) -> int:
     if first_result is not None and _use_window(args):
         sys.stdout.flush()  # the metrics are on the terminal while the window plays
         watch(drill, first_result, speed=args.speed)
+    return 1 if failed else 0
+
+
+# ------------------------------------------------------------------ side by side
+# One colour per controller (then again), each readable on the green floor (the
+# legend strip has the floor's colour too); orange is the target's.
+_PALETTE = ((255, 255, 255), (255, 70, 70), (255, 230, 0), (20, 20, 20), (0, 220, 255),
+            (255, 110, 255), (120, 160, 255), (150, 255, 120))
+_LEGEND_BG = (45, 110, 55)
+_TARGET = (230, 140, 20)
+_COLUMNS = ("success", "mean T", "worst T", "path", "peak |ω|", "∫ω² dt", "saturated")
+_UNITS = ("", "s", "s", "m", "rad/s", "rad²/s", "s")
+
+
+def table(rows: Sequence[Comparison]) -> str:
+    """The side-by-side table: one line per controller (means over its runs; peak |ω|
+    is the largest of any run; intercept times over the runs that intercepted)."""
+    def num(value: float | None, fmt: str) -> str:
+        return "-" if value is None else format(value, fmt)
+
+    cells = [[r.controller, f"{r.successes}/{r.runs}", num(r.mean_time, ".4f"),
+              num(r.worst_time, ".4f"), f"{r.path_length:.3f}", f"{r.peak_omega:.3f}",
+              f"{r.omega_sq_integral:.3f}", f"{r.saturated_time:.3f}"] for r in rows]
+    head = ["controller", *(f"{c} [{u}]" if u else c for c, u in zip(_COLUMNS, _UNITS,
+                                                                     strict=True))]
+    widths = [max(len(h), *(len(c[k]) for c in cells)) for k, h in enumerate(head)]
+    lines = ["  ".join(h.ljust(w) if k == 0 else h.rjust(w)
+                       for k, (h, w) in enumerate(zip(head, widths, strict=True)))]
+    for c in cells:
+        lines.append("  ".join(v.ljust(w) if k == 0 else v.rjust(w)
+                               for k, (v, w) in enumerate(zip(c, widths, strict=True))))
+    return "\n".join(lines)
+
+
+def side_by_side_png(drill: Drill, rows: Sequence[Comparison], out: str) -> None:
+    """Every controller's first run on one picture: its path in its own colour, the
+    target's path (orange), the robots where they end, and a legend strip under the
+    scene naming each controller in its colour with its intercept time."""
+    import numpy as np
+    from PIL import Image, ImageDraw, ImageFont
+
+    from ..render import Circle, Cross, Polyline
+
+    firsts = [r.results[0] for r in rows]
+    view = _View(drill, firsts)
+    items: list[Any] = []
+    grow = drill.robot.radius
+    for o in drill.field.obstacles:
+        items.append(Circle(o.center, o.radius + grow, colour=(200, 60, 60), width=1))
+    longest = max(firsts, key=lambda r: len(r.trace.target))
+    target = [(float(p[0]), float(p[1])) for p in longest.trace.target]
+    if len(target) >= 2:
+        items.append(Polyline(target, colour=_TARGET, width=2))
+    poses = []
+    for k, result in enumerate(firsts):
+        colour = _PALETTE[k % len(_PALETTE)]
+        pts = [(x, y) for x, y, _ in result.trace.robot]
+        if len(pts) >= 2:
+            # each path narrower than the one before: laws that drive the same path
+            # show as stripes instead of hiding each other
+            width = max(2, 2 * (len(firsts) - k))
+            items.append(Polyline(pts, colour=colour, width=width))
+        poses.append(result.trace.robot[-1])
+        if result.success:
+            items.append(Cross(result.trace.target[-1], colour=colour, size=10, width=2))
+    robots = np.array([[x, y, th, 0.0, 0.0, 0.0] for x, y, th in poses])
+    tx, ty = longest.trace.target[-1]
+    state = WorldState(longest.trace.time[-1], robots, np.array([tx, ty, 0.0, 0.0]))
+    view.renderer.draw(state, ["blue"] * len(poses), specs=[drill.robot] * len(poses),
+                       overlays=items, show_ball=view.show_ball)
+    scene = Image.fromarray(view.renderer.rgb_array(), "RGB")
+    # The legend goes in a strip of its own, where it hides no path.
+    font = ImageFont.load_default(size=16)
+    line_h = 22
+    lines = [(f"{drill.name}, seed {firsts[0].seed}; target path orange", _TARGET)]
+    lines += [(f"{r.controller}: " + (f"t_f = {r.intercept_time:.3f} s" if r.success
+                                      else "no interception"),
+               _PALETTE[k % len(_PALETTE)]) for k, r in enumerate(firsts)]
+    width = max(scene.width, 16 + max(int(font.getlength(t)) for t, _ in lines) + 30)
+    picture = Image.new("RGB", (width, scene.height + 10 + line_h * len(lines)),
+                        _LEGEND_BG)
+    picture.paste(scene, ((width - scene.width) // 2, 0))
+    draw = ImageDraw.Draw(picture)
+    for k, (text, colour) in enumerate(lines):
+        y = scene.height + 6 + k * line_h
+        if k:
+            draw.line([(8, y + 10), (30, y + 10)], fill=colour, width=4)
+        draw.text((38 if k else 8, y), text, fill=colour, font=font)
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    picture.save(out, format="PNG")
+
+
+def run_side_by_side(args: argparse.Namespace, drill: Drill,
+                     controllers: Sequence[ControllerSpec], seeds: Sequence[int]) -> int:
+    """Every controller on the same seeds: one table (or JSON rows), one picture."""
+    rows = compare(drill, controllers, seeds, strict=args.strict)
+    failed = False
+    for row in rows:
+        for r in row.results:
+            if r.controller_error is not None:
+                failed = True
+                print(f"soccer-sim drill: controller_error: {r.controller} (seed {r.seed}): "
+                      f"{r.controller_error}", file=sys.stderr, flush=True)
+    if args.json:
+        for row in rows:
+            print(json.dumps({k: _clean(v) for k, v in row.row().items()}), flush=True)
+    else:
+        span = f"seed {seeds[0]}" if len(seeds) == 1 else f"seeds {seeds[0]}..{seeds[-1]}"
+        print(f"{drill.name}: {len(rows)} controllers, {len(seeds)} run(s) each, {span}")
+        print(table(rows))
+    if args.png:
+        try:
+            side_by_side_png(drill, rows, args.png)
+        except OSError as exc:
+            print(f"soccer-sim drill: error: cannot write a picture: {exc}", file=sys.stderr)
+            return 2
+        if not args.json:
+            print(f"wrote {args.png}")
     return 1 if failed else 0
