@@ -37,30 +37,14 @@ from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
 
 from .cells import CellGrid, segment_hits_circles
-from .pure_pursuit import PurePursuit, los_of
+from .pure_pursuit import build_law, los_of
 from .pursuit_law import (
-    SteeringLaw,
     check_param,
     drive_speed,
     heading_velocity,
-    is_law,
     target_of,
     wrap_angle,
 )
-
-
-def build_law(law: str | None, gain: float, speed: float | None) -> SteeringLaw:
-    """The steering law a wrapper uses: ``law`` (a controller spec such as
-    ``proportional_navigation[n=4]``) built with ``speed`` unless it sets its own, or
-    pure pursuit with ``gain`` when None. ValueError when it is not a steering law."""
-    if law is None:
-        return PurePursuit(gain=gain, speed=speed)
-    from soccer_sim.control import build
-
-    built = build(law, defaults={} if speed is None else {"speed": speed})
-    if not is_law(built):
-        raise ValueError(f"law {law!r} is not a steering law (it has no steer method)")
-    return built  # type: ignore[return-value]
 
 
 class PursuitAvoid:
@@ -103,7 +87,7 @@ class PursuitAvoid:
         self.lookahead = check_param("lookahead", lookahead, strict=True)  # s
         self.angle_step = check_param("angle_step", angle_step, strict=True)  # rad
         self.margin = check_param("margin", margin)  # m
-        self.law = build_law(law, self.gain, self.speed)
+        self.law = build_law(law, gain=self.gain, speed=self.speed)
         self.grid: CellGrid | None = None
         self._grid_key: tuple[Any, ...] | None = None
         self.last_telemetry: dict[str, Any] = {}

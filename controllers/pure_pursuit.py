@@ -26,6 +26,7 @@ from .pursuit_law import (
     check_param,
     drive_speed,
     heading_velocity,
+    is_law,
     line_of_sight,
     los_to,
     pursuit_turn_rate,
@@ -69,4 +70,21 @@ class PurePursuit(SteeringLaw):
         return Steer(omega, saturated, los, "pursuit")
 
 
-__all__ = ["PurePursuit", "check_param", "drive_speed", "los_of", "target_of"]
+def build_law(law: str | None, *, gain: float, speed: float | None = None) -> SteeringLaw:
+    """The steering law a wrapper uses: ``law`` (a controller spec such as
+    ``proportional_navigation[n=4]``), given ``gain`` and ``speed`` unless the spec
+    sets them, or pure pursuit with them when None. ValueError when it is not a law."""
+    if law is None:
+        return PurePursuit(gain=gain, speed=speed)
+    from soccer_sim.control import build
+
+    defaults: dict[str, float] = {"gain": gain}
+    if speed is not None:
+        defaults["speed"] = speed
+    built = build(law, defaults=defaults)
+    if not is_law(built):
+        raise ValueError(f"law {law!r} is not a steering law (it has no steer method)")
+    return built  # type: ignore[return-value]
+
+
+__all__ = ["PurePursuit", "build_law", "check_param", "drive_speed", "los_of", "target_of"]

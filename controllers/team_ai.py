@@ -43,11 +43,13 @@ from typing import Annotated, Literal
 import numpy as np
 
 from soccer_sim.control import Param
-from soccer_sim.observation import Command, Observation
+from soccer_sim.observation import Command, Observation, RobotState
 
-from .pursuit_law import line_of_sight, pursuit_turn_rate
+from .pure_pursuit import build_law
+from .pursuit_law import SteeringLaw, line_of_sight, pursuit_turn_rate
 
 ROLES = ("striker", "goalkeeper", "defender", "support")
+DEFAULT_LAW = "pure_pursuit"  # the default AI's ball-interception law
 Role = Literal["striker", "goalkeeper", "defender", "support"]
 
 _PI = math.pi
@@ -60,6 +62,22 @@ _BACKOFF_TIME = 0.3  # s
 _SCRUM_TIME = 1.5  # s the ball may sit still next to a field player before it steps back
 _STRIKER_HYST = 0.15  # s a new striker must be sooner on the ball by to take over
 _WRONG_SIDE = 0.3  # s added to the attack cost of a robot on the far side of the ball
+_KEEPER_GAP = 0.003  # m between the goal line and the keeper's back: no ball slips behind
+_END_ZONE = 0.12  # m from our goal line within which a spin kick sweeps toward the corner
+_END_WALL_GAP = 0.03  # m: a ball this close to our end wall is not cleared by the keeper
+_LEAD_CAP = 0.5  # s, the longest the striker leads the ball by
+_PUSH_PERP = 0.6  # × half size: how far off the ball–aim line the striker may push
+_PUSH_FACING = 0.85  # cos of the largest heading error the striker pushes with
+_SLOW_MIN = 0.35  # share of full speed the striker slows to at its waypoint
+_KEEPER_FOLLOW = 0.85  # share of the ball's y offset the keeper follows
+_KEEPER_LIM = 1.0  # × half size: the keeper's centre stays this far inside the posts
+# cos of the widest bearing (ball seen from the striker, against the ball–aim line) at
+# which the striker hits the ball at once instead of lining up behind it first
+_DIRECT_COS = 0.5
+_RIVAL_SPEED = 0.2  # m/s: an opponent moving faster than this races for the ball
+_RIVAL_MARGIN = 0.4  # m: a rival this much farther from the ball than us still contests it
+_CELL = 0.35  # m, side of the grid cells robots are bucketed in (>= the avoidance reach)
+_AVOID_REACH = 0.3  # m, how far ahead on its way a robot looks for blockers
 
 
 def role_for_index(index: int) -> str:
@@ -73,6 +91,62 @@ def _wrap(a: float) -> float:
     return (a + _PI) % _TWO_PI - _PI
 
 
+class TeamView:
+    """What a team's robots share on one tick, computed once per team (not per robot).
+
+    Robots are bucketed in a grid of ``_CELL`` m cells, so a robot looking for
+    blockers near its path reads the few cells around it instead of every robot
+    (the team's scans stay linear in the number of robots); the teammate nearest
+    the ball among some roles is found once per tick and role set.
+    """
+
+    def __init__(self, observation: Observation, roles: Mapping[int, str]) -> None:
+        self.time = observation.time  # s, the tick this view is of
+        self.roles = roles  # robot id -> role, this team's
+        self.robots = observation.robots
+        ball = observation.ball
+        self.ball_xy = (ball.x, ball.y)
+        grid: dict[tuple[int, int], list[RobotState]] = {}
+        for r in observation.robots:
+            grid.setdefault((int(r.x // _CELL), int(r.y // _CELL)), []).append(r)
+        self.grid = grid
+        self._nearest: dict[tuple[str, ...], int | None] = {}
+        self._by_id = {r.id: r for r in observation.robots if r.id in roles}
+        # m, the nearest opponent that is moving (a rival for the ball) to the ball
+        team = observation.me.team
+        self.rival_distance = min(
+            (math.hypot(r.x - ball.x, r.y - ball.y) for r in observation.robots
+             if r.team != team and r.vx * r.vx + r.vy * r.vy > _RIVAL_SPEED ** 2),
+            default=math.inf)
+
+    def near(self, x: float, y: float) -> list[RobotState]:
+        """The robots in the 3 × 3 cells around (x, y): every robot within ``_CELL`` m."""
+        i, j = int(x // _CELL), int(y // _CELL)
+        grid = self.grid
+        found: list[RobotState] = []
+        for a in (i - 1, i, i + 1):
+            for b in (j - 1, j, j + 1):
+                cell = grid.get((a, b))
+                if cell:
+                    found.extend(cell)
+        return found
+
+    def nearest(self, roles: tuple[str, ...]) -> int | None:
+        """The id of this team's robot nearest the ball among those playing ``roles``."""
+        if roles not in self._nearest:
+            bx, by = self.ball_xy
+            best, best_d = None, math.inf
+            for rid, role in self.roles.items():
+                r = self._by_id.get(rid)
+                if r is None or role not in roles:
+                    continue
+                d = (r.x - bx) ** 2 + (r.y - by) ** 2
+                if d < best_d or (d == best_d and best is not None and rid < best):
+                    best, best_d = rid, d
+            self._nearest[roles] = best
+        return self._nearest[roles]
+
+
 class RoleAI:
     """One robot of the default AI, playing a fixed role (or its team index's role)."""
 
@@ -81,12 +155,19 @@ class RoleAI:
     def __init__(self, role: Annotated[Role | None, Param(
                      "", "the role to play; null: by team index")] = None,
                  gain: Annotated[float, Param("1/s", "heading feedback k of the pursuit law",
-                                              ge=0.0, le=1000.0)] = _GAIN) -> None:
+                                              ge=0.0, le=1000.0)] = _GAIN,
+                 law: Annotated[str, Param(
+                     "", "ball-interception law, a controller spec (pure_pursuit, "
+                     "proportional_navigation[n=4], ...), given gain unless it sets its "
+                     "own")] = DEFAULT_LAW) -> None:
         if role is not None and role not in ROLES:
             raise ValueError(f"unknown role {role!r} (known: {', '.join(ROLES)})")
         self.fixed_role = role
         self.role: str = role or "striker"
         self.gain = gain  # 1/s, heading feedback of the pursuit law
+        self.law_spec = law
+        self.law: SteeringLaw = build_law(law, gain=gain)
+        self.view: TeamView | None = None  # this tick's shared view (DefaultAI sets it)
         self.last_telemetry: dict[str, object] = {}
         self._rng = np.random.default_rng(0)
         self.team_roles: dict[int, str] = {}
@@ -142,13 +223,24 @@ class RoleAI:
         return float(self._rng.uniform(-0.25, 0.25)) * self.goal_w
 
     # ------------------------------------------------------------ primitives
+    def _view(self, obs: Observation) -> TeamView:
+        """This tick's team view: the one the team controller shared, or our own."""
+        view = self.view
+        if view is None or view.time != obs.time:
+            view = TeamView(obs, self.team_roles)
+            self.view = view
+        return view
+
     def _drive_to(self, me_x: float, me_y: float, me_vx: float, me_vy: float, theta: float,
                   tx: float, ty: float, tvx: float, tvy: float, v_cap: float,
-                  reverse_ok: bool = True, stop: bool = True) -> tuple[float, float]:
+                  reverse_ok: bool = True, stop: bool = True,
+                  ball: Observation | None = None) -> tuple[float, float]:
         """Pursuit-law drive toward a moving point; returns (v, ω).
 
         With ``stop`` the speed falls off so the robot arrives at rest; otherwise
-        it drives through at ``v_cap``.
+        it drives through at ``v_cap``. With ``ball`` (this tick's observation) the
+        point moves with the ball and the team's interception law steers (see
+        :class:`~controllers.pursuit_law.SteeringLaw`); otherwise pure pursuit does.
         """
         los = line_of_sight((me_x, me_y), (me_vx, me_vy), (tx, ty), (tvx, tvy))
         err = _wrap(los.angle - theta)
@@ -161,7 +253,11 @@ class RoleAI:
         if self.reverse:
             err = _wrap(err + _PI)
             heading = theta + _PI  # the back is the front when driving backwards
-        omega, _ = pursuit_turn_rate(heading, los, self.gain, self.w_max)
+        if ball is not None:
+            omega = self.law.steer(ball, heading, (me_vx, me_vy), v_cap, (tx, ty, tvx, tvy),
+                                   self.w_max, True).omega
+        else:
+            omega, _ = pursuit_turn_rate(heading, los, self.gain, self.w_max)
         c = math.cos(err)
         align = c * c if c > 0 else 0.0
         if stop:
@@ -185,11 +281,14 @@ class RoleAI:
         if dist < 1e-6:
             return tx, ty
         ux, uy = dx / dist, dy / dist
-        reach = min(dist, 0.3)
+        reach = min(dist, _AVOID_REACH)
         grown = 2.0 * self.radius + 0.01
         best_t = math.inf
         way = (tx, ty)
-        for r in obs.robots:
+        # A blocker counts if it is within reach ahead and within ``grown`` of the
+        # path: within _CELL of the point halfway along it.
+        view = self._view(obs)
+        for r in view.near(x + 0.5 * reach * ux, y + 0.5 * reach * uy):
             if r.id == me.id:
                 continue
             ox, oy = r.x - x, r.y - y
@@ -223,7 +322,7 @@ class RoleAI:
         bx, by, bvx, bvy = ball.x, ball.y, ball.vx, ball.vy
         d_ball = math.hypot(bx - x, by - y)
         # Lead the ball by the time it takes to get there (capped): where it will be.
-        lead = min(d_ball / self.v_max, 0.5)
+        lead = min(d_ball / self.v_max, _LEAD_CAP)
         px, py = self._clamp_in(bx + bvx * lead, by + bvy * lead, self.ball_r)
         ux, uy = aim_x - px, aim_y - py
         n = math.hypot(ux, uy) or 1.0
@@ -241,17 +340,32 @@ class RoleAI:
             # The ball is against our side by a wall, where we cannot get behind it:
             # spin so that our corner sweeps it toward the aim (the VSS "spin kick").
             cx, cy = bx - x, by - y
-            turn = 1.0 if cx * uy - cy * ux > 0 else -1.0
+            sx, sy = ux, uy
+            if (bx - self.own_x) * self.dir < _END_ZONE:
+                # By our own goal line the sweep must go away from the goal mouth,
+                # along the wall toward the corner, not toward the aim.
+                sx, sy = 0.0, (1.0 if by >= self.cy else -1.0)
+            turn = 1.0 if cx * sy - cy * sx > 0 else -1.0
             self.last_telemetry = {"mode": "spin"}
             return 0.0, turn * self.w_max, 0.0
-        if along < -0.5 * self.half and abs(perp) < 0.6 * self.half and facing > 0.85:
+        if along < -0.5 * self.half and abs(perp) < _PUSH_PERP * self.half \
+                and facing > _PUSH_FACING:
             # Lined up behind the ball: push through it toward the aim.
             tx, ty = px + ux * 0.2, py + uy * 0.2
-            v, w = self._drive_to(x, y, me.vx, me.vy, th, tx, ty, bvx, bvy, self.v_max,
-                                  reverse_ok=not kicker, stop=False)
+            v, w = self._drive_to(x, y, me.vx, me.vy, th, tx, ty, bvx, bvy,
+                                  self.v_max, reverse_ok=not kicker, stop=False, ball=obs)
             if kicker and d_ball < self.half + self.ball_r + 0.03 and facing > 0.95:
                 kick = self.kick_speed
             self.last_telemetry = {"mode": "push"}
+            return v, w, kick
+        if along < 0.0 and -along > _DIRECT_COS * math.hypot(along, perp) \
+                and self._view(obs).rival_distance < d_ball + _RIVAL_MARGIN:
+            # On the good side with the ball roughly between us and the aim, and a
+            # rival about as near it: hit it now, at full speed (a push from this
+            # side sends it forward; lining up first would give the ball away).
+            v, w = self._drive_to(x, y, me.vx, me.vy, th, bx, by, bvx, bvy, self.v_max,
+                                  reverse_ok=not kicker, stop=False, ball=obs)
+            self.last_telemetry = {"mode": "hit"}
             return v, w, kick
         if along < -0.3 * behind or (abs(perp) > behind + self.radius + 0.02 and along < behind):
             tx, ty = px - ux * behind, py - uy * behind
@@ -266,11 +380,11 @@ class RoleAI:
         tx, ty = self._clamp_in(tx, ty, self.half + 0.005)
         tx, ty = self._avoid(obs, tx, ty)
         v, w = self._drive_to(x, y, me.vx, me.vy, th, tx, ty, bvx, bvy, self.v_max,
-                              reverse_ok=True, stop=False)
+                              reverse_ok=True, stop=False, ball=obs)
         d_t = math.hypot(tx - x, ty - y)
         if d_t < 0.12:
             # Slow down near the waypoint so the turn onto the ball–goal line is tight.
-            v *= max(0.35, d_t / 0.12)
+            v *= max(_SLOW_MIN, d_t / 0.12)
         self.last_telemetry = {"mode": mode}
         return v, w, kick
 
@@ -343,13 +457,15 @@ class RoleAI:
     def _goalkeeper(self, obs: Observation) -> tuple[float, float, float]:
         me, ball = obs.me, obs.ball
         d = self.dir
-        x_line = self.own_x + d * (self.half + 0.02)
+        x_line = self.own_x + d * (self.half + _KEEPER_GAP)
         bx, by, bvx, bvy = ball.x, ball.y, ball.vx, ball.vy
         depth, width = self.area
         in_area = ((bx - self.own_x) * d < depth + self.ball_r
                    and abs(by - self.cy) < width / 2)
         slow = bvx * bvx + bvy * bvy < 0.5 * 0.5
-        if in_area and (slow or self._clearing) and (bx - x_line) * d > -self.ball_r:
+        on_end_wall = (bx - self.own_x) * d < self.ball_r + _END_WALL_GAP
+        if in_area and (slow or self._clearing) and (bx - x_line) * d > -self.ball_r \
+                and not on_end_wall:
             # A loose ball in the area: clear it out, away from the goal mouth.
             self._clearing = True
             self._keeper_on_line = False
@@ -367,8 +483,8 @@ class RoleAI:
             m = (y_hit - y0) % (2 * span)
             y_t = y0 + (m if m <= span else 2 * span - m)
         else:
-            y_t = self.cy + 0.85 * (by - self.cy)
-        lim = self.goal_w / 2 - 1.0 * self.half
+            y_t = self.cy + _KEEPER_FOLLOW * (by - self.cy)
+        lim = self.goal_w / 2 - _KEEPER_LIM * self.half
         y_t = min(max(y_t, self.cy - lim), self.cy + lim)
         x, y, th = me.x, me.y, me.theta
         off = abs(x - x_line)
@@ -392,14 +508,16 @@ class RoleAI:
 
     def _nearest_is_me(self, obs: Observation, roles: tuple[str, ...]) -> bool:
         """Am I nearer the ball than every teammate playing one of ``roles``?"""
-        bx, by = obs.ball.x, obs.ball.y
-        me = obs.me
-        mine = math.hypot(me.x - bx, me.y - by)
-        for r in obs.robots:
-            if r.id != me.id and self.team_roles.get(r.id) in roles \
-                    and math.hypot(r.x - bx, r.y - by) < mine:
-                return False
-        return True
+        view = self._view(obs)
+        if self.role not in roles:
+            nearest = view.nearest(roles)
+            if nearest is None:
+                return True
+            # Am I nearer than the nearest of them?
+            me, bx, by = obs.me, obs.ball.x, obs.ball.y
+            other = view._by_id[nearest]
+            return (me.x - bx) ** 2 + (me.y - by) ** 2 < (other.x - bx) ** 2 + (other.y - by) ** 2
+        return view.nearest(roles) == obs.me.id
 
     def _defender(self, obs: Observation) -> tuple[float, float, float]:
         ball = obs.ball
@@ -510,8 +628,14 @@ class DefaultAI:
     kind = "team"
 
     def __init__(self, gain: Annotated[float, Param(
-            "1/s", "heading feedback k of the pursuit law", ge=0.0, le=1000.0)] = _GAIN) -> None:
+            "1/s", "heading feedback k of the pursuit law", ge=0.0, le=1000.0)] = _GAIN,
+                 law: Annotated[str, Param(
+                     "", "ball-interception law, a controller spec (pure_pursuit, "
+                     "proportional_navigation[n=4], ...), given gain unless it sets its "
+                     "own")] = DEFAULT_LAW) -> None:
         self.gain = gain  # 1/s
+        self.law = law
+        build_law(law, gain=gain)  # a bad law fails here, not in reset
         self.players: dict[int, RoleAI] = {}
         self.striker: int | None = None
         self.last_telemetry: dict[str, object] = {}
@@ -520,7 +644,7 @@ class DefaultAI:
         """One :class:`RoleAI` per robot, seeded apart, roles by team index to start."""
         self.players = {}
         for k, obs in enumerate(observations):
-            player = RoleAI(gain=self.gain)
+            player = RoleAI(gain=self.gain, law=self.law)
             player.reset(obs, seed=seed * 1000 + k)
             self.players[obs.me.id] = player
         self.striker = None
@@ -546,7 +670,9 @@ class DefaultAI:
         self.striker = best
         roles[best] = "striker"
         rest = [o for o in field if o.me.id != best]
-        if len(field) >= 3:
+        ball_x = first.ball.x
+        own_half = (ball_x - any_player.cx) * dir_x < 0.0
+        if len(field) >= 3 or (rest and own_half):
             own_x = any_player.own_x
             back = min(rest, key=lambda o: (abs(o.me.x - own_x), o.me.id))
             roles[back.me.id] = "defender"
@@ -559,6 +685,7 @@ class DefaultAI:
         roles = self.assign_roles(observations)
         self.roles = roles
         commands: dict[int, Command] = {}
+        view = TeamView(observations[0], roles) if observations else None
         for obs in observations:
             player = self.players[obs.me.id]
             role = roles.get(obs.me.id, player.role)
@@ -567,6 +694,7 @@ class DefaultAI:
                 player._aim_until = -1.0
                 player._clearing = False
             player.team_roles = roles
+            player.view = view
             commands[obs.me.id] = player.act(obs)
         self.last_telemetry = {"roles": dict(roles)}
         return commands
