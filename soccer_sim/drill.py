@@ -687,3 +687,53 @@ def compare(drill: Drill, controllers: Sequence[ControllerSpec | str], seeds: Se
     """Run every controller on the same ``seeds`` of ``drill``; one row per controller."""
     return [summarize([run_drill(drill, seed=s, controller=c, strict=strict) for s in seeds])
             for c in controllers]
+
+
+# -------------------------------------------------------- seeded drill families
+# Ideal-unicycle robot limits: pure pursuit's terminal λ' is unbounded (v_r/v_b > 2),
+# so a real turn limit would make it miss a millimetre capture radius and loop back.
+IDEAL_ROBOT = {"max_turn_rate": 400.0, "max_angular_accel": 1.0e6, "wheel_grip": 400.0}
+
+
+def straight_line_chase(seed: int) -> dict[str, Any]:
+    """A seeded straight-line chase on the arena as drill data (for :func:`build_drill`):
+    r0 2–9 m, v_r 3–9 m/s, v_b 10–70 % of v_r in any direction, the robot on the line of
+    sight with :data:`IDEAL_ROBOT` limits, pure pursuit's capture point well inside the
+    walls; 5 mm capture radius. The same family as tests/drill/test_closed_form.py."""
+    from .paper import closed_form_time
+
+    rng = np.random.default_rng(seed)
+    while True:
+        r0 = float(rng.uniform(2.0, 9.0))
+        los = float(rng.uniform(-math.pi, math.pi))
+        v_r = float(rng.uniform(3.0, 9.0))
+        v_b = float(rng.uniform(0.1, 0.7)) * v_r
+        heading = float(rng.uniform(-math.pi, math.pi))
+        target = (10.0 + r0 * math.cos(los), 10.0 + r0 * math.sin(los))
+        t = closed_form_time(r0, v_r, v_b, heading - los)
+        end = (target[0] + v_b * t * math.cos(heading), target[1] + v_b * t * math.sin(heading))
+        if max(abs(end[0] - 10.0), abs(end[1] - 10.0)) < 15.0:
+            break
+    return {
+        "field": "arena", "duration": 6.0, "capture_radius": 0.005,
+        "robot": {"pose": [10.0, 10.0, los], "speed": v_r, **IDEAL_ROBOT},
+        "target": {"kind": "scripted", "motion": "line", "position": list(target),
+                   "speed": v_b, "heading": heading},
+    }
+
+
+def fast_kick(seed: int) -> dict[str, Any]:
+    """A seeded ball kicked faster than the robot on the arena, as drill data: the ball
+    anywhere in [0, 20]² m at 2.5–4 m/s in any direction, a 2 m/s robot 3–8 m away facing
+    anywhere; 20 s, 1 cm capture radius, 60 Hz control."""
+    rng = np.random.default_rng(seed)
+    bx, by = (float(v) for v in rng.uniform(0.0, 20.0, 2))
+    d, a = float(rng.uniform(3.0, 8.0)), float(rng.uniform(-math.pi, math.pi))
+    speed, h = float(rng.uniform(2.5, 4.0)), float(rng.uniform(-math.pi, math.pi))
+    return {"field": "arena", "duration": 20.0, "capture_radius": 0.01,
+            "control_rate": 60, "physics_rate": 240,
+            "robot": {"pose": [bx + d * math.cos(a), by + d * math.sin(a),
+                               float(rng.uniform(-math.pi, math.pi))],
+                      "speed": 2.0, "max_speed": 2.0},
+            "target": {"kind": "ball", "position": [bx, by],
+                       "velocity": [speed * math.cos(h), speed * math.sin(h)]}}

@@ -9,13 +9,20 @@ import numpy as np
 import pytest
 
 from soccer_sim.control import make_controller
-from soccer_sim.drill import Drill, build_drill, load_drill, run_drill
-from soccer_sim.paper import closed_form_drill, closed_form_time
+from soccer_sim.drill import (
+    IDEAL_ROBOT,
+    Drill,
+    build_drill,
+    fast_kick,
+    load_drill,
+    run_drill,
+    straight_line_chase,
+)
+from soccer_sim.paper import closed_form_drill
 
 LAWS = ("pure_pursuit", "proportional_navigation", "augmented_pn", "deviated_pursuit",
         "constant_bearing", "predictive_intercept")
-# Ideal-unicycle limits (pure pursuit's terminal λ' is unbounded, see test_closed_form).
-IDEAL = {"max_turn_rate": 400.0, "max_angular_accel": 1.0e6, "wheel_grip": 400.0}
+IDEAL = IDEAL_ROBOT  # ideal-unicycle limits (pure pursuit's terminal λ' is unbounded)
 
 
 def example_a(capture_radius: float = 0.01, **robot: Any) -> Drill:
@@ -29,26 +36,7 @@ def example_a(capture_radius: float = 0.01, **robot: Any) -> Drill:
 
 
 def straight_line(seed: int) -> dict[str, Any]:
-    """A seeded straight-line chase, robot on the LOS, v_r > v_b, the capture point well
-    inside the arena's walls (as in test_closed_form)."""
-    rng = np.random.default_rng(seed)  # the geometries of test_closed_form
-    while True:
-        r0 = float(rng.uniform(2.0, 9.0))
-        los = float(rng.uniform(-math.pi, math.pi))
-        v_r = float(rng.uniform(3.0, 9.0))
-        v_b = float(rng.uniform(0.1, 0.7)) * v_r
-        heading = float(rng.uniform(-math.pi, math.pi))
-        target = (10.0 + r0 * math.cos(los), 10.0 + r0 * math.sin(los))
-        t = closed_form_time(r0, v_r, v_b, heading - los)
-        end = (target[0] + v_b * t * math.cos(heading), target[1] + v_b * t * math.sin(heading))
-        if max(abs(end[0] - 10.0), abs(end[1] - 10.0)) < 15.0:
-            break
-    return {
-        "field": "arena", "duration": 6.0, "capture_radius": 0.005,
-        "robot": {"pose": [10.0, 10.0, los], "speed": v_r, **IDEAL},
-        "target": {"kind": "scripted", "motion": "line", "position": list(target),
-                   "speed": v_b, "heading": heading},
-    }
+    return straight_line_chase(seed)
 
 
 def collision_time(drill: Drill) -> float:
@@ -136,28 +124,18 @@ def test_every_law_captures_50_straight_line_chases(law: str) -> None:
         closed = closed_form_drill(drill)
         assert closed is not None and result.intercept_time is not None
         ratios.append(result.intercept_time / closed[0])
-    # pure pursuit matches its closed form; the laws that lead the target are at least
-    # as fast; deviated pursuit's fixed lead can cost time in tail chases (measured:
-    # worst 1.16 with δ = 0.15 rad), but it captures every one
-    worst = 1.2 if law == "deviated_pursuit" else 1.01
-    assert max(ratios) < worst, max(ratios)
+    # pure pursuit matches its closed form; the laws that lead the target are faster
+    # on average and never more than 1 % slower (measured worst: deviated pursuit's
+    # 1.0085, its fixed lead costs a little in near tail chases)
+    assert max(ratios) < 1.01, max(ratios)
+    if law != "pure_pursuit":
+        assert float(np.mean(ratios)) < 0.98, float(np.mean(ratios))
     if law == "pure_pursuit":
         assert min(ratios) > 0.98
 
 
 def seeded_kick(seed: int) -> dict[str, Any]:
-    """A ball kicked faster than the robot (2.5–4 m/s against 2 m/s) on the arena."""
-    rng = np.random.default_rng(seed)
-    bx, by = rng.uniform(0.0, 20.0, 2)
-    d, a = rng.uniform(3.0, 8.0), rng.uniform(-math.pi, math.pi)
-    speed, h = rng.uniform(2.5, 4.0), rng.uniform(-math.pi, math.pi)
-    return {"field": "arena", "duration": 20.0, "capture_radius": 0.01,
-            "control_rate": 60, "physics_rate": 240,
-            "robot": {"pose": [float(bx + d * math.cos(a)), float(by + d * math.sin(a)),
-                               float(rng.uniform(-math.pi, math.pi))],
-                      "speed": 2.0, "max_speed": 2.0},
-            "target": {"kind": "ball", "position": [float(bx), float(by)],
-                       "velocity": [float(speed * math.cos(h)), float(speed * math.sin(h))]}}
+    return fast_kick(seed)
 
 
 def test_predictive_intercept_catches_rolling_balls_sooner_than_pure_pursuit() -> None:
@@ -170,7 +148,7 @@ def test_predictive_intercept_catches_rolling_balls_sooner_than_pure_pursuit() -
         assert pp.success and pi.success, drill.name
         assert pi.intercept_time < pp.intercept_time, drill.name  # type: ignore[operator]
         ratios.append(pp.intercept_time / pi.intercept_time)  # type: ignore[operator]
-    # measured: pure pursuit takes 1.40 times as long on average over the 50 kicks
+    # measured: pure pursuit takes 1.37 times as long on average over the 50 kicks
     assert float(np.mean(ratios)) > 1.2
 
 
