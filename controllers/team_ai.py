@@ -76,6 +76,7 @@ _KEEPER_LIM = 1.0  # × half size: the keeper's centre stays this far inside the
 _DIRECT_COS = 0.5
 _RIVAL_SPEED = 0.2  # m/s: an opponent moving faster than this races for the ball
 _RIVAL_MARGIN = 0.4  # m: a rival this much farther from the ball than us still contests it
+_GRID_MIN = 16  # robots on the field from which TeamView.near reads a grid
 _CELL = 0.35  # m, side of the grid cells robots are bucketed in (>= the avoidance reach)
 _AVOID_REACH = 0.3  # m, how far ahead on its way a robot looks for blockers
 
@@ -104,25 +105,49 @@ class TeamView:
         self.time = observation.time  # s, the tick this view is of
         self.roles = roles  # robot id -> role, this team's
         self.robots = observation.robots
+        self.team = observation.me.team
         ball = observation.ball
         self.ball_xy = (ball.x, ball.y)
-        grid: dict[tuple[int, int], list[RobotState]] = {}
-        for r in observation.robots:
-            grid.setdefault((int(r.x // _CELL), int(r.y // _CELL)), []).append(r)
-        self.grid = grid
         self._nearest: dict[tuple[str, ...], int | None] = {}
-        self._by_id = {r.id: r for r in observation.robots if r.id in roles}
-        # m, the nearest opponent that is moving (a rival for the ball) to the ball
-        team = observation.me.team
-        self.rival_distance = min(
-            (math.hypot(r.x - ball.x, r.y - ball.y) for r in observation.robots
-             if r.team != team and r.vx * r.vx + r.vy * r.vy > _RIVAL_SPEED ** 2),
-            default=math.inf)
+        # Built on first use: most ticks need only some of them.
+        self._grid: dict[tuple[int, int], list[RobotState]] | None = None
+        self._by_id_map: dict[int, RobotState] | None = None
+        self._rival: float | None = None
+
+    @property
+    def _by_id(self) -> dict[int, RobotState]:
+        """This team's robots by id."""
+        if self._by_id_map is None:
+            roles = self.roles
+            self._by_id_map = {r.id: r for r in self.robots if r.id in roles}
+        return self._by_id_map
+
+    @property
+    def rival_distance(self) -> float:
+        """Distance (m) from the ball to the nearest opponent moving faster than
+        ``_RIVAL_SPEED`` (a rival for the ball); infinity when none is."""
+        if self._rival is None:
+            bx, by = self.ball_xy
+            team, fast = self.team, _RIVAL_SPEED * _RIVAL_SPEED
+            self._rival = min((math.hypot(r.x - bx, r.y - by) for r in self.robots
+                               if r.team != team and r.vx * r.vx + r.vy * r.vy > fast),
+                              default=math.inf)
+        return self._rival
 
     def near(self, x: float, y: float) -> list[RobotState]:
-        """The robots in the 3 × 3 cells around (x, y): every robot within ``_CELL`` m."""
+        """Robots that may be within ``_CELL`` m of (x, y): those in the 3 × 3 grid
+        cells around it (every robot, when there are fewer than ``_GRID_MIN``)."""
+        if len(self.robots) < _GRID_MIN:
+            # A few robots are read faster one by one than through the grid; the
+            # grid keeps the team's scans linear on fields with many robots.
+            return list(self.robots)
+        grid = self._grid
+        if grid is None:
+            grid = {}
+            for r in self.robots:
+                grid.setdefault((int(r.x // _CELL), int(r.y // _CELL)), []).append(r)
+            self._grid = grid
         i, j = int(x // _CELL), int(y // _CELL)
-        grid = self.grid
         found: list[RobotState] = []
         for a in (i - 1, i, i + 1):
             for b in (j - 1, j, j + 1):
