@@ -95,3 +95,26 @@ def test_team_view_near_finds_every_robot_within_a_cell() -> None:
         found = {r.id for r in view.near(x, y)}
         within = {r.id for r in robots if math.hypot(r.x - x, r.y - y) <= _CELL}
         assert within <= found
+
+
+def test_a_law_match_and_a_side_by_side_run_are_the_same_in_another_process() -> None:
+    import json
+    import subprocess
+    import sys
+
+    code = (
+        "import json\n"
+        "from soccer_sim.match import MatchSpec, play\n"
+        "from soccer_sim.drill import compare, load_drill\n"
+        "r = play(MatchSpec(blue='default_ai[law=predictive_intercept]', "
+        "yellow='proportional_navigation', duration=10.0, seed=3))\n"
+        "rows = compare(load_drill('ball_bounce'), ['augmented_pn', 'predictive_intercept'], [0])\n"
+        "print(json.dumps([r.final_hash, [x.row() for x in rows]]))\n")
+    here = json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True,
+                                     text=True, check=True, timeout=120).stdout)
+    from soccer_sim.drill import compare, load_drill
+    from soccer_sim.match import play
+    r = play(MatchSpec(blue="default_ai[law=predictive_intercept]",
+                       yellow="proportional_navigation", duration=10.0, seed=3))
+    rows = compare(load_drill("ball_bounce"), ["augmented_pn", "predictive_intercept"], [0])
+    assert here == [r.final_hash, [x.row() for x in rows]]
