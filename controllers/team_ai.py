@@ -77,6 +77,11 @@ _DIRECT_COS = 0.5
 _RIVAL_SPEED = 0.2  # m/s: an opponent moving faster than this races for the ball
 _RIVAL_MARGIN = 0.4  # m: a rival this much farther from the ball than us still contests it
 _GRID_MIN = 16  # robots on the field from which TeamView.near reads a grid
+_KEEPER_CLEAR_SPEED = 0.5  # m/s: the keeper clears a ball in its area slower than this
+# The defender's guard point on the ball–goal line: its share of the ball–goal distance,
+# and its least and largest distance from the goal in field lengths. (0.3, 0.06, 0.12),
+# close to the mouth, won 4-5 more of 50 against chasers but jams self-play.
+_GUARD = (0.4, 0.17, 0.3)
 _CELL = 0.35  # m, side of the grid cells robots are bucketed in (>= the avoidance reach)
 _AVOID_REACH = 0.3  # m, how far ahead on its way a robot looks for blockers
 
@@ -487,7 +492,7 @@ class RoleAI:
         depth, width = self.area
         in_area = ((bx - self.own_x) * d < depth + self.ball_r
                    and abs(by - self.cy) < width / 2)
-        slow = bvx * bvx + bvy * bvy < 0.5 * 0.5
+        slow = bvx * bvx + bvy * bvy < _KEEPER_CLEAR_SPEED ** 2
         on_end_wall = (bx - self.own_x) * d < self.ball_r + _END_WALL_GAP
         if in_area and (slow or self._clearing) and (bx - x_line) * d > -self.ball_r \
                 and not on_end_wall:
@@ -555,7 +560,7 @@ class RoleAI:
         ox = self.own_x
         gx, gy = ball.x - ox, ball.y - self.cy
         dist = math.hypot(gx, gy) or 1.0
-        keep = min(max(0.4 * dist, 0.17 * self.length), 0.3 * self.length)
+        keep = min(max(_GUARD[0] * dist, _GUARD[1] * self.length), _GUARD[2] * self.length)
         tx, ty = ox + gx / dist * keep, self.cy + gy / dist * keep
         tx, ty = self._clamp_in(tx, ty, self.radius + 0.01)
         v, w = self._hold(obs, tx, ty)
