@@ -19,7 +19,7 @@ scripted point target it is centre distance <= ``capture_radius``.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -663,3 +663,114 @@ def _first_contact(x: float, y: float, theta: float, v: float, w: float,
     _, rx, ry, bx, by = _distances(x, y, theta, v, w, motion, t, start, end, dt,
                                    np.array([hi]))
     return hi, (float(bx[0]), float(by[0])), (float(rx[0]), float(ry[0]))
+
+
+# ---------------------------------------------------------------- comparison
+@dataclass(frozen=True)
+class Comparison:
+    """One controller's runs of a drill, summed up for a side-by-side table."""
+
+    controller: str  # its label
+    seeds: tuple[int, ...]
+    successes: int  # runs that intercepted
+    mean_time: float | None  # s, over the runs that intercepted
+    worst_time: float | None  # s, the slowest interception
+    path_length: float  # m, mean over the runs
+    peak_omega: float  # rad/s, the largest |ω| of any run
+    omega_sq_integral: float  # rad²/s, mean ∫ω² dt
+    saturated_time: float  # s, mean time with ω clamped
+    failures: int  # runs the controller failed in (an exception or a bad command)
+    results: tuple[DrillResult, ...]
+
+    @property
+    def runs(self) -> int:
+        """How many runs."""
+        return len(self.seeds)
+
+    def row(self) -> dict[str, Any]:
+        """The JSON-ready row (what ``soccer-sim drill --controller a,b --json`` prints)."""
+        first = self.results[0]
+        return {
+            "drill": first.drill, "controller": self.controller, "runs": self.runs,
+            "seeds": list(self.seeds), "successes": self.successes,
+            "success_rate": self.successes / self.runs, "mean_intercept_time": self.mean_time,
+            "worst_intercept_time": self.worst_time, "path_length": self.path_length,
+            "peak_omega": self.peak_omega, "omega_sq_integral": self.omega_sq_integral,
+            "saturated_time": self.saturated_time, "failures": self.failures,
+            "intercept_times": [r.intercept_time for r in self.results],
+        }
+
+
+def summarize(results: Sequence[DrillResult]) -> Comparison:
+    """The :class:`Comparison` of one controller's runs (at least one)."""
+    if not results:
+        raise ValueError("no runs to summarize")
+    n = len(results)
+    times = [r.intercept_time for r in results if r.success and r.intercept_time is not None]
+    return Comparison(
+        controller=results[0].controller, seeds=tuple(r.seed for r in results),
+        successes=len(times), mean_time=sum(times) / len(times) if times else None,
+        worst_time=max(times) if times else None,
+        path_length=sum(r.path_length for r in results) / n,
+        peak_omega=max(r.peak_omega for r in results),
+        omega_sq_integral=sum(r.omega_sq_integral for r in results) / n,
+        saturated_time=sum(r.saturated_time for r in results) / n,
+        failures=sum(r.controller_error is not None for r in results),
+        results=tuple(results))
+
+
+def compare(drill: Drill, controllers: Sequence[ControllerSpec | str], seeds: Sequence[int],
+            *, strict: bool = False) -> list[Comparison]:
+    """Run every controller on the same ``seeds`` of ``drill``; one row per controller."""
+    return [summarize([run_drill(drill, seed=s, controller=c, strict=strict) for s in seeds])
+            for c in controllers]
+
+
+# -------------------------------------------------------- seeded drill families
+# Ideal-unicycle robot limits: pure pursuit's terminal λ' is unbounded (v_r/v_b > 2),
+# so a real turn limit would make it miss a millimetre capture radius and loop back.
+IDEAL_ROBOT = {"max_turn_rate": 400.0, "max_angular_accel": 1.0e6, "wheel_grip": 400.0}
+
+
+def straight_line_chase(seed: int) -> dict[str, Any]:
+    """A seeded straight-line chase on the arena as drill data (for :func:`build_drill`):
+    r0 2–9 m, v_r 3–9 m/s, v_b 10–70 % of v_r in any direction, the robot on the line of
+    sight with :data:`IDEAL_ROBOT` limits, pure pursuit's capture point well inside the
+    walls; 5 mm capture radius. The same family as tests/drill/test_closed_form.py."""
+    from .paper import closed_form_time
+
+    rng = np.random.default_rng(seed)
+    while True:
+        r0 = float(rng.uniform(2.0, 9.0))
+        los = float(rng.uniform(-math.pi, math.pi))
+        v_r = float(rng.uniform(3.0, 9.0))
+        v_b = float(rng.uniform(0.1, 0.7)) * v_r
+        heading = float(rng.uniform(-math.pi, math.pi))
+        target = (10.0 + r0 * math.cos(los), 10.0 + r0 * math.sin(los))
+        t = closed_form_time(r0, v_r, v_b, heading - los)
+        end = (target[0] + v_b * t * math.cos(heading), target[1] + v_b * t * math.sin(heading))
+        if max(abs(end[0] - 10.0), abs(end[1] - 10.0)) < 15.0:
+            break
+    return {
+        "field": "arena", "duration": 6.0, "capture_radius": 0.005,
+        "robot": {"pose": [10.0, 10.0, los], "speed": v_r, **IDEAL_ROBOT},
+        "target": {"kind": "scripted", "motion": "line", "position": list(target),
+                   "speed": v_b, "heading": heading},
+    }
+
+
+def fast_kick(seed: int) -> dict[str, Any]:
+    """A seeded ball kicked faster than the robot on the arena, as drill data: the ball
+    anywhere in [0, 20]² m at 2.5–4 m/s in any direction, a 2 m/s robot 3–8 m away facing
+    anywhere; 20 s, 1 cm capture radius, 60 Hz control."""
+    rng = np.random.default_rng(seed)
+    bx, by = (float(v) for v in rng.uniform(0.0, 20.0, 2))
+    d, a = float(rng.uniform(3.0, 8.0)), float(rng.uniform(-math.pi, math.pi))
+    speed, h = float(rng.uniform(2.5, 4.0)), float(rng.uniform(-math.pi, math.pi))
+    return {"field": "arena", "duration": 20.0, "capture_radius": 0.01,
+            "control_rate": 60, "physics_rate": 240,
+            "robot": {"pose": [bx + d * math.cos(a), by + d * math.sin(a),
+                               float(rng.uniform(-math.pi, math.pi))],
+                      "speed": 2.0, "max_speed": 2.0},
+            "target": {"kind": "ball", "position": [bx, by],
+                       "velocity": [speed * math.cos(h), speed * math.sin(h)]}}

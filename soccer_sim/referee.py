@@ -203,8 +203,8 @@ def kickoff_formation(field: FieldSpec, team_size: int, defends: Side,
     r = field.robot.radius
     circle = field.markings.center_circle_radius
     # Keep every robot a whole robot away from the halfway line and, unless it is
-    # the kicker, out of the centre circle.
-    outside = max(circle + r + 0.01, r + 0.01)
+    # the kicker, out of the centre circle and clear of the ball on its spot.
+    outside = max(circle + r + 0.01, r + field.ball.radius + 0.01)
     poses: list[Pose] = []
     for i in range(team_size):
         if i == 0:

@@ -17,6 +17,7 @@ import pytest
 
 from soccer_sim import Command, World, load_field
 from soccer_sim.match import Match, MatchSpec
+from soccer_sim.rules import RulesSpec
 from soccer_sim.world import WorldState, state_digest
 
 PINNED = pymunk.version == "7.4.0" and platform.machine() == "x86_64" \
@@ -24,8 +25,12 @@ PINNED = pymunk.version == "7.4.0" and platform.machine() == "x86_64" \
 
 
 def match_digest(**spec: object) -> tuple[str, dict[str, int]]:
-    """Digest of every state hash and of what robot 0 sees, tick by tick."""
-    m = Match(MatchSpec(**spec))  # type: ignore[arg-type]
+    """Digest of every state hash and of what robot 0 sees, tick by tick, on the field
+    without its rules (the fouls came later than these goldens), with the paper's laws
+    as controllers (the reference, unchanged since): what is pinned is the engine."""
+    field = load_field(str(spec.get("field", "vss")))
+    field = field.model_copy(update={"rules": RulesSpec()})
+    m = Match(MatchSpec(**spec), field_spec=field)  # type: ignore[arg-type]
     h = hashlib.sha256()
     while not m.finished:
         m.step()
@@ -70,9 +75,14 @@ def world_digest(field_name: str, per_team: int) -> str:
 
 @pytest.mark.skipif(not PINNED, reason="golden digests were taken with pymunk 7.4 on x86-64")
 def test_matches_and_worlds_give_the_bits_they_gave_before_the_fast_paths() -> None:
-    assert match_digest(duration=20, seed=0) == ("5304d6996bc28c44", {"blue": 0, "yellow": 0})
-    assert match_digest(team_size=1, duration=10, seed=2) == ("eb2aad3ecf67e868",
-                                                               {"blue": 0, "yellow": 1})
+    # Taken with d23adeb's engine (world, match, referee) driving today's controllers.
+    laws = {"blue": "pure_pursuit", "yellow": "heading_regulation"}
+    assert match_digest(duration=20, seed=0, **laws) == ("6bba59d41ed58171",
+                                                         {"blue": 0, "yellow": 0})
+    assert match_digest(team_size=1, duration=10, seed=2, **laws) == (
+        "422c927b6e8d06d2", {"blue": 0, "yellow": 0})
+    assert match_digest(field="ssl", team_size=4, duration=10, seed=1, **laws) == (
+        "5bdc165f8f3a31b0", {"blue": 0, "yellow": 0})
     # Robot controllers on 2 v 2 with a goal and its kickoff at 2.18 s: the first tick
     # after the teleport must ramp again (a settled command once skipped it; the state
     # hashes of all 480 ticks were compared with d23adeb's one by one).

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from soccer_sim.match import Match, MatchSpec
+from soccer_sim.observation import Command
 from soccer_sim.replay import Recorder, load, verify
 
 DATA = Path(__file__).parent / "data"
@@ -79,9 +80,12 @@ def test_a_recording_made_before_the_preallocated_recorder_still_verifies() -> N
     result = verify(rec)
     assert result.ok, result.reason
     assert result.ticks == rec.ticks + 1 == 181
-    # and this engine records the same match into the same arrays
-    match = Match(rec.spec)
+    # and this engine and recorder record the same match into the same arrays, given
+    # the recorded commands (the controllers are not what this pins: the default AI
+    # has changed since)
+    match = Match(rec.spec, scripted=True, field_spec=rec.field_spec)
     recorder = Recorder(match)
-    match.run()
+    for k in range(rec.ticks):
+        match.step({i: Command(*map(float, c)) for i, c in enumerate(rec.commands[k])})
     for key, value in recorder.arrays().items():
         assert np.array_equal(value, getattr(rec, key)), key
