@@ -720,9 +720,11 @@ def summarize(results: Sequence[DrillResult]) -> Comparison:
 
 
 def compare(drill: Drill, controllers: Sequence[ControllerSpec | str], seeds: Sequence[int],
-            *, strict: bool = False) -> list[Comparison]:
+            *, strict: bool = False, act_timeout: float | None = None,
+            act_wall: float | None = None) -> list[Comparison]:
     """Run every controller on the same ``seeds`` of ``drill``; one row per controller."""
-    return [summarize([run_drill(drill, seed=s, controller=c, strict=strict) for s in seeds])
+    return [summarize([run_drill(drill, seed=s, controller=c, strict=strict,
+                                 act_timeout=act_timeout, act_wall=act_wall) for s in seeds])
             for c in controllers]
 
 

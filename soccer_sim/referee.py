@@ -650,12 +650,19 @@ class Referee:
         x0, _, x1, _ = f.bounds
         limit = self.rules.fouls.robot_in_goal.time
         spec = f.robot
+        reach = clearance(f)
         for s in robots:
             lo, hi = footprint_x(spec.shape, spec.size, s.x, s.theta)
             side: Side | None = "left" if hi < x0 else "right" if lo > x1 else None
-            if not self._held(("in_goal", s.id), side is not None, limit) or side is None:
-                continue
             team = self.team_of[s.id]
+            # A robot an opponent is pushing (a goalkeeper shoved in with the ball) is
+            # not at fault: the call is for a robot that stays in on its own.
+            pushed = side is not None and any(
+                self.team_of[o.id] != team and math.hypot(o.x - s.x, o.y - s.y) <= reach
+                for o in robots)
+            inside = side is not None and not pushed
+            if not self._held(("in_goal", s.id), inside, limit) or side is None:
+                continue
             own = self.defends[team] == side
             self._call("foul", "robot_in_goal", team, s.id,
                        f"robot {s.id} ({team}) wholly inside the {side} goal")

@@ -15,6 +15,14 @@ from ..control.names import split_top_level
 from ..drill import Comparison, Drill, DrillResult, Trace, compare, load_drill, run_drill
 from ..observation import PointTarget
 from ..world import World, WorldState
+from .common import (
+    check_count,
+    check_number,
+    check_output,
+    check_seed,
+    use_window,
+    write_failed,
+)
 
 _GIF_FPS = 25  # frames per second of simulated time in a GIF
 _VIEW_PX = 800  # px, the scene's longer side in a picture
@@ -22,6 +30,10 @@ _GIF_PX = 480  # px, the same in an animation (frames are drawn one by one)
 _MAX_PPM = 400.0  # px/m, zoom limit for tiny scenes
 _LIVE_PX = 640  # px, the same in the live window (with its strip, fits a 768 px screen)
 _LIVE_FPS = 60.0  # window refreshes per second: every 4th tick of a 240 Hz drill
+MAX_RUNS = 100_000  # --runs: a family of seeds, not an unbounded loop
+DEFAULT_ACT_TIMEOUT = 1.0  # s per act, as for matches
+_LONG_RUNS = 3600.0  # s of simulated time past which the command says how long it takes
+_RUNS_PACE = 1000.0  # x real time, about what a drill runs at here
 
 
 def register(sub: Any) -> None:
@@ -47,6 +59,9 @@ def register(sub: Any) -> None:
                    help="no window, even with a display (--json implies it)")
     p.add_argument("--speed", type=float, default=1.0, metavar="X",
                    help="playback speed in the window (default 1: real time)")
+    p.add_argument("--act-timeout", type=float, default=DEFAULT_ACT_TIMEOUT, metavar="S",
+                   help="an act that takes longer than S seconds (CPU or wall time) is "
+                        f"interrupted and fails the run (default {DEFAULT_ACT_TIMEOUT:g})")
     p.add_argument("--strict", action="store_true",
                    help="a failing controller stops the run with its traceback (exit 1)")
     p.add_argument("--sensing", metavar="K=V,...",
@@ -179,7 +194,8 @@ def _hud(result: DrillResult) -> list[str]:
 
 
 def run_with_pictures(drill: Drill, *, seed: int | None, controller: ControllerSpec | None,
-                      png: str | None, gif: str | None, strict: bool = False) -> DrillResult:
+                      png: str | None, gif: str | None, strict: bool = False,
+                      **limits: Any) -> DrillResult:
     """One run, then its final frame and/or an animation (the run is repeated, bit
     for bit, with a frame hook, so the view can be fitted to the whole path)."""
     from PIL import Image
@@ -188,7 +204,8 @@ def run_with_pictures(drill: Drill, *, seed: int | None, controller: ControllerS
     def keep(world: World, point: PointTarget | None, trace: Trace) -> None:
         last["world"] = world
 
-    result = run_drill(drill, seed=seed, controller=controller, on_tick=keep, strict=strict)
+    result = run_drill(drill, seed=seed, controller=controller, on_tick=keep, strict=strict,
+                       **limits)
     world = last.get("world")
     if world is None:
         return result
@@ -203,7 +220,7 @@ def run_with_pictures(drill: Drill, *, seed: int | None, controller: ControllerS
                 frames.append(view.frame(w, overlays(drill, trace), [f"t = {w.time:.2f} s"]))
 
         result = run_drill(drill, seed=seed, controller=controller, on_tick=on_tick,
-                           strict=strict)
+                           strict=strict, **limits)
         world = last["world"]
         _place_final(world, result)
         final = view.frame(world, overlays(drill, result.trace), _hud(result))
@@ -268,38 +285,24 @@ def watch(drill: Drill, result: DrillResult, *, speed: float = 1.0,
 
 
 def _use_window(args: argparse.Namespace) -> bool:
-    """The rule ``soccer-sim match`` uses: a window when a display exists, unless
+    """The rule ``soccer-sim match`` uses: a window when a display answers, unless
     --headless (or --json, whose stdout is for machines)."""
-    if args.headless or args.json:
-        return False
-    from ..render import display_available
-    return display_available()
+    return use_window(args.headless or args.json)
+
+
+def _say_how_long(drill: Drill, runs: int, quiet: bool) -> None:
+    """Many runs asked for: say up front about how long they take (from the time limit
+    and this machine's usual pace, 1,000x real time and more)."""
+    longest = runs * drill.spec.duration  # s of simulated time, if no run ends early
+    if not quiet and longest > _LONG_RUNS:
+        print(f"soccer-sim drill: {runs} runs of up to {drill.spec.duration:g} s each: "
+              f"up to about {longest / _RUNS_PACE:.0f} s here", file=sys.stderr, flush=True)
 
 
 def _clean(value: Any) -> Any:
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value
-
-
-def _output_problem(flag: str, path: str | None) -> str | None:
-    """Why a picture cannot be written at ``path``, None if it can (checked before the
-    runs, not after them; missing parent directories are created)."""
-    if path is None:
-        return None
-    import os
-
-    target = Path(path)
-    if target.is_dir():
-        return f"--{flag} {path}: is a directory"
-    if target.suffix.lower() != f".{flag}":
-        return f"--{flag} {path}: the file name must end in .{flag}"
-    parent = target.parent
-    while not parent.exists() and parent != parent.parent:
-        parent = parent.parent
-    if not parent.is_dir() or not os.access(parent, os.W_OK):
-        return f"--{flag} {path}: cannot write in {str(parent)!r}"
-    return None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -327,22 +330,17 @@ def run(args: argparse.Namespace) -> int:
         else:
             controller = check_buildable(args.controller, key_path="controller",
                                          defaults=speed)
-    if args.runs < 1:
-        print("soccer-sim drill: error: --runs must be >= 1", file=sys.stderr)
-        return 2
-    if args.seed is not None and args.seed < 0:
-        # numpy's generators take only non-negative seeds
-        print("soccer-sim drill: error: --seed must be >= 0", file=sys.stderr)
-        return 2
-    if not args.speed > 0:
-        print("soccer-sim drill: error: --speed must be positive", file=sys.stderr)
-        return 2
+    check_count("runs", args.runs, MAX_RUNS)
+    check_seed("seed", args.seed)
+    if args.seed is not None:
+        check_seed("seed", args.seed + args.runs - 1)  # the last run's seed
+    check_number("speed", args.speed, high=1000.0)
+    check_number("act-timeout", args.act_timeout, high=3600.0)
     for flag in ("png", "gif"):
-        problem = _output_problem(flag, getattr(args, flag))
-        if problem:
-            print(f"soccer-sim drill: error: {problem}", file=sys.stderr)
-            return 2
+        check_output(flag, getattr(args, flag), f".{flag}")
     first = drill.spec.seed if args.seed is None else args.seed
+    timeout = {"act_timeout": args.act_timeout, "act_wall": args.act_timeout}
+    _say_how_long(drill, args.runs * max(len(several), 1), args.json)
     if several:
         if args.gif:
             print("soccer-sim drill: error: --gif draws one controller; with several, use "
@@ -358,13 +356,14 @@ def run(args: argparse.Namespace) -> int:
         if draw:
             try:
                 result = run_with_pictures(drill, seed=seed, controller=controller,
-                                           png=args.png, gif=args.gif, strict=args.strict)
-            except OSError as exc:  # e.g. a file system that refuses the file
-                print(f"soccer-sim drill: error: cannot write a picture: {exc}",
-                      file=sys.stderr)
-                return 2
+                                           png=args.png, gif=args.gif, strict=args.strict,
+                                           **timeout)
+            except OSError as exc:  # e.g. a file system that refuses the file (disk full)
+                print(write_failed("a picture", args.png or args.gif, exc), file=sys.stderr)
+                return 1
         else:
-            result = run_drill(drill, seed=seed, controller=controller, strict=args.strict)
+            result = run_drill(drill, seed=seed, controller=controller, strict=args.strict,
+                               **timeout)
         if first_result is None:
             first_result = result
         results.append(result)
@@ -481,7 +480,8 @@ def side_by_side_png(drill: Drill, rows: Sequence[Comparison], out: str) -> None
 def run_side_by_side(args: argparse.Namespace, drill: Drill,
                      controllers: Sequence[ControllerSpec], seeds: Sequence[int]) -> int:
     """Every controller on the same seeds: one table (or JSON rows), one picture."""
-    rows = compare(drill, controllers, seeds, strict=args.strict)
+    rows = compare(drill, controllers, seeds, strict=args.strict,
+                   act_timeout=args.act_timeout, act_wall=args.act_timeout)
     failed = False
     for row in rows:
         for r in row.results:

@@ -4,13 +4,26 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
-import os
 import sys
 from typing import Any
 
 from ..errors import ConfigError
-from ..match import DEFAULT_DURATION, Match, MatchSpec, parse_robot_ref
+from ..match import DEFAULT_DURATION, MAX_DURATION, Match, MatchSpec, parse_robot_ref
+from .common import (
+    check_number,
+    check_seed,
+    flag_error,
+    use_window,
+    write_failed,
+)
+from .common import check_output as _check_output
+
+DEFAULT_ACT_TIMEOUT = 1.0  # s per act: generous (a default-AI act takes about 10 µs)
+MAX_GIF_FPS = 60.0  # frames per match second: a frame falls on a whole 60 Hz tick
+# A headless run this long says how long it will take (measured on its first seconds).
+LONG_RUN = 600.0  # s of match time
+_FLAGS = {"seed": "--seed", "duration": "--duration", "team_size": "--team-size",
+          "stuck_time": "--stuck-time"}
 
 
 def register(sub: Any) -> None:
@@ -54,6 +67,10 @@ def register(sub: Any) -> None:
     p.add_argument("--strict", action="store_true",
                    help="a failing controller stops the match with its traceback (exit 1) "
                         "instead of being benched")
+    p.add_argument("--act-timeout", type=float, default=DEFAULT_ACT_TIMEOUT, metavar="S",
+                   help="a controller's act that takes longer than S seconds (CPU or wall "
+                        f"time) is interrupted and its robots benched (default "
+                        f"{DEFAULT_ACT_TIMEOUT:g})")
     p.set_defaults(handler=run)
 
 
@@ -79,14 +96,14 @@ def _spec(args: argparse.Namespace) -> MatchSpec:
     if args.rules is not None:
         from ..rules import load_rules
         extra["rules"] = load_rules(args.rules)
+    check_seed("seed", args.seed)
+    check_number("duration", args.duration, high=MAX_DURATION)
     try:
         spec = MatchSpec(field=args.field, team_size=args.team_size, blue=refs["blue"],
                          yellow=refs["yellow"], duration=args.duration, seed=args.seed,
                          stuck_time=args.stuck_time, **extra)
     except ValidationError as exc:
-        err = exc.errors()[0]
-        key = ".".join(str(p) for p in err["loc"])
-        raise ConfigError(err["msg"], key_path=key) from None
+        raise flag_error(exc, _FLAGS) from None
     field_spec = spec.load_field()  # a bad field name fails here, as a ConfigError
     if spec.rules is not None:
         from ..field import rules_problem
@@ -124,8 +141,8 @@ def check_video(args: argparse.Namespace) -> tuple[int, int]:
     size = video_size(args.gif_size)
     check_output("gif", args.gif)
     check_output("mp4", args.mp4)
-    if (args.gif or args.mp4) and not 0 < args.gif_fps < math.inf:
-        raise ConfigError("--gif-fps must be a positive number", key_path="gif_fps")
+    if args.gif or args.mp4:
+        check_number("gif-fps", args.gif_fps, high=MAX_GIF_FPS)
     if args.mp4:
         from ..render.video import VideoExtraMissing, _imageio_ffmpeg
 
@@ -148,44 +165,20 @@ def print_videos(args: argparse.Namespace, control_dt: float) -> None:
 
 
 def check_output(flag: str, path: str | None) -> None:
-    """Fail before the match, not after it, when its output cannot be written."""
-    if path is None:
-        return
-    from pathlib import Path
-
-    target = Path(path)
-    parent = target.parent if str(target.parent) else Path(".")
-    if flag in ("gif", "mp4") and target.suffix.lower() != f".{flag}":
-        raise ConfigError(f"--{flag} {path}: the file name must end in .{flag}",
-                          key_path=flag)
-    if target.is_dir():
-        raise ConfigError(f"--{flag} {path}: is a directory", key_path=flag)
-    if not parent.is_dir():
-        raise ConfigError(f"--{flag} {path}: directory {str(parent)!r} does not exist",
-                          key_path=flag)
-    if not os.access(parent, os.W_OK):
-        raise ConfigError(f"--{flag} {path}: directory {str(parent)!r} is not writable",
-                          key_path=flag)
-
-
-def _use_window(args: argparse.Namespace) -> bool:
-    if args.headless:
-        return False
-    from ..render import display_available
-    return display_available()
+    """Fail before the match, not after it, when its output cannot be written (see
+    :func:`soccer_sim.commands.common.check_output`); videos need their suffix."""
+    _check_output(flag, path, f".{flag}" if flag in ("gif", "mp4") else None)
 
 
 def run(args: argparse.Namespace) -> int:
     """Play the match; print its result."""
     spec = _spec(args)
-    if not 0 < args.speed < math.inf:  # NaN fails too
-        raise ConfigError("--speed must be a positive number", key_path="speed")
-    if not 0 < args.gif_fps < math.inf:
-        raise ConfigError("--gif-fps must be a positive number", key_path="gif_fps")
+    check_number("speed", args.speed, high=1000.0)
+    check_number("act-timeout", args.act_timeout, high=3600.0)
     human = parse_robot_ref(args.human, spec.team_size) if args.human else None
     check_output("record", args.record)
     args.video_size = check_video(args)
-    if _use_window(args):
+    if use_window(args.headless):
         result = _run_window(spec, args, human)
     else:
         if human is not None:
@@ -204,8 +197,11 @@ def run(args: argparse.Namespace) -> int:
 def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
     from ..replay import Recorder
 
-    match = Match(spec, strict=args.strict)
+    match = Match(spec, strict=args.strict, act_timeout=args.act_timeout,
+                  act_wall=args.act_timeout)
     recorder = Recorder(match) if args.record else None
+    if spec.duration > LONG_RUN and not args.json and not (args.gif or args.mp4):
+        _say_how_long(match)
     if args.gif or args.mp4:
         from ..render.match_window import record_gif_of_match
         result, _ = record_gif_of_match(match, args.gif, fps=args.gif_fps,
@@ -215,10 +211,36 @@ def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
     else:
         result = match.run()
     if recorder is not None:
-        path = recorder.save(args.record)
-        if not args.json:
-            print(f"recorded {recorder.ticks} ticks to {path}", file=sys.stderr)
+        _save_recording(recorder, args)
     return result
+
+
+def _save_recording(recorder: Any, args: argparse.Namespace) -> None:
+    try:
+        path = recorder.save(args.record)
+    except OSError as exc:  # disk full, a read-only mount: the result is still printed
+        print(write_failed("the recording", args.record, exc), file=sys.stderr)
+        return
+    if not args.json:
+        print(f"recorded {recorder.ticks} ticks to {path}", file=sys.stderr)
+
+
+def _say_how_long(match: Match) -> None:
+    """Play the first 10 s of match time, then say on stderr how long the rest takes."""
+    import time
+
+    start = time.perf_counter()
+    ticks = round(10.0 / match.spec.control_dt)
+    for _ in range(ticks):
+        if match.finished:
+            return
+        match.step()
+    elapsed = time.perf_counter() - start
+    match.wall_time += elapsed  # the result's real-time factor counts these seconds too
+    rate = 10.0 / max(elapsed, 1e-9)  # match s per real s
+    left = (match.spec.duration - match.time) / rate
+    print(f"soccer-sim: a {match.spec.duration:g} s match: about {left:.0f} s more here "
+          f"({rate:.0f}x real time)", file=sys.stderr, flush=True)
 
 
 def _run_window(spec: MatchSpec, args: argparse.Namespace,
@@ -244,7 +266,9 @@ def _run_window(spec: MatchSpec, args: argparse.Namespace,
                               gif=args.gif is not None))
         return gifs[-1]
 
-    window = MatchWindow(lambda: Match(spec, strict=args.strict), human=human, speed=args.speed,
+    window = MatchWindow(lambda: Match(spec, strict=args.strict, act_timeout=args.act_timeout,
+                                       act_wall=args.act_timeout),
+                         human=human, speed=args.speed,
                          record=record if args.record else None,
                          gif_factory=gif_factory if args.gif or args.mp4 else None)
     try:
@@ -253,8 +277,7 @@ def _run_window(spec: MatchSpec, args: argparse.Namespace,
         window.close()
     # Only the last match (after any R restarts) is kept.
     if recorders:
-        path = recorders[-1].save(args.record)
-        print(f"recorded {recorders[-1].ticks} ticks to {path}", file=sys.stderr)
+        _save_recording(recorders[-1], args)
     if gifs and gifs[-1].frames:
         gifs[-1].save()
         print_videos(args, spec.control_dt)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from typing import Any
 
@@ -36,6 +35,8 @@ def run(args: argparse.Namespace) -> int:
     from ..replay import ReplayFormatError, load, verify
     from .match import check_video
 
+    if not args.file.strip():
+        raise ConfigError("the recording file name is empty", key_path="file")
     size = check_video(args)  # before the work, not after it
     try:
         rec = load(args.file)
@@ -54,10 +55,8 @@ def run(args: argparse.Namespace) -> int:
     for note in notes:
         print(f"note: {note}", file=sys.stderr)
     status = 0
-    if args.gif and not 0 < args.gif_fps < math.inf:
-        raise ConfigError("--gif-fps must be a positive number", key_path="gif_fps")
-    if not 0 < args.speed < math.inf:  # NaN fails too
-        raise ConfigError("--speed must be a positive number", key_path="speed")
+    from .common import check_number
+    check_number("speed", args.speed, high=1000.0)
     if args.json and not args.verify:
         # what the file holds, for scripts (verify adds its own object instead)
         print(json.dumps({"file": args.file, "field": spec.field, "team_size": spec.team_size,
@@ -85,8 +84,8 @@ def run(args: argparse.Namespace) -> int:
         dt = float(rec.times[1] - rec.times[0]) if rec.ticks else spec.control_dt
         print_videos(args, dt)
     if not args.verify and not args.gif and not args.mp4 and not args.headless:
-        from ..render import display_available
-        if not display_available():
+        from .common import use_window
+        if not use_window(False):
             print("soccer-sim: no display: nothing to show (use --verify or --gif)",
                   file=sys.stderr)
             return status

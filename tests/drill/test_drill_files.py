@@ -292,11 +292,21 @@ def test_json_schema_and_determinism_across_processes(tmp_path: Path) -> None:
             assert all(isinstance(c, float) for c in point)
 
 
-@pytest.mark.parametrize("flags, message", [(["--runs", "0"], "--runs must be >= 1"),
-                                            (["--seed", "-1"], "--seed must be >= 0"),
-                                            (["--png", "."], "is a directory")])
-def test_cli_bad_run_flags_exit_2(flags: list[str], message: str,
+@pytest.mark.parametrize("flags, message", [
+    (["--runs", "0"], "--runs must be between 1 and 100000"),
+    (["--runs", "100001"], "--runs must be between 1 and 100000"),
+    (["--seed", "-1"], "--seed must be between 0 and 2**63 - 1"),
+    (["--seed", str(2**63 - 1), "--runs", "2"], "--seed must be between 0 and 2**63 - 1"),
+    (["--speed", "inf"], "--speed must be a finite number > 0"),
+    (["--act-timeout", "-1"], "--act-timeout must be a finite number > 0"),
+    (["--png", "."], "the file name must end in .png"),
+    (["--png", "{tmp}/a.png"], "is a directory"),
+    (["--gif", "{tmp}/no/such/dir/a.gif"], "does not exist"),
+])
+def test_cli_bad_run_flags_exit_2(flags: list[str], message: str, tmp_path: Path,
                                   capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "a.png").mkdir()
+    flags = [f.replace("{tmp}", str(tmp_path)) for f in flags]
     assert main(["drill", "paper_line", *flags]) == 2
     captured = capsys.readouterr()
     assert captured.out == ""

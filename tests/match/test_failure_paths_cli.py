@@ -4,6 +4,8 @@ the drill is a result, with a controller_error, never a traceback or an abort.""
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -32,6 +34,21 @@ class Exits:
         pass
     def act(self, observation):
         raise SystemExit(0)
+
+class Sleeps:
+    def reset(self, observation, *, seed=0):
+        pass
+    def act(self, observation):
+        import time
+        time.sleep(30)
+        return Command()
+
+class Spins:
+    def reset(self, observation, *, seed=0):
+        pass
+    def act(self, observation):
+        while True:
+            pass
 
 class NegativeKick:
     def reset(self, observation, *, seed=0):
@@ -82,3 +99,18 @@ def test_strict_stops_at_a_failing_init_with_its_traceback(
                  "--blue", "bots.py:InitRaises"]) == 1
     err = capsys.readouterr().err
     assert "Traceback" in err and "init boom" in err
+
+
+@pytest.mark.parametrize("name, why", [("Sleeps", "of wall time"), ("Spins", "BudgetExceeded")])
+def test_a_controller_over_its_act_timeout_is_benched(name: str, why: str, bots: Path) -> None:
+    # in a subprocess with a timeout: a hang would fail this test, not stall the suite
+    result = subprocess.run([sys.executable, "-m", "soccer_sim", "match", "--headless",
+                             "--json", "--duration", "1", "--team-size", "1",
+                             "--act-timeout", "0.2", "--blue", f"bots.py:{name}"],
+                            capture_output=True, text=True, timeout=60, cwd=bots.parent)
+    assert result.returncode == 0, result.stderr
+    out = json.loads(result.stdout)
+    errors = [e for e in out["events"] if e["kind"] == "controller_error"]
+    assert [e["robot"] for e in errors] == [0] and errors[0]["time"] == 0.0
+    assert "200 ms" in errors[0]["detail"] and why in errors[0]["detail"]
+    assert out["ticks"] == 60  # the match went on without the robot
