@@ -25,7 +25,6 @@ import math
 import os
 import platform
 import struct
-import tempfile
 import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -41,6 +40,7 @@ from pydantic import Field as PField
 from . import __version__
 from .errors import one_line
 from .field import FieldSpec
+from .files import open_partial
 from .match import Match, MatchSpec, TickRecord
 from .observation import Command
 from .world import WorldState
@@ -188,9 +188,7 @@ class Recorder:
         # Write beside the target and rename: a run killed mid-write never leaves a
         # truncated recording where a good one (or nothing) was.
         # The temporary name is unique, so two runs saving to one path never mix.
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial",
-                                   dir=path.parent)
-        partial = Path(tmp)
+        fd, partial = open_partial(path)
         try:
             with os.fdopen(fd, "wb") as fh:
                 arrays = {"meta": np.array(meta), **self.arrays()}

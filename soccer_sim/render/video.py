@@ -19,11 +19,12 @@ from __future__ import annotations
 import io
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from ..files import open_partial
 
 PALETTE_COLOURS = 128  # enough for the field, two teams, the ball, the HUD and their edges
 MIN_FRAME_INTERVAL = 0.02  # s; GIF players show frames no faster than 50 per second
@@ -74,9 +75,7 @@ class GifStream:
         self.frames = 0  # frames added (repeated ones included)
         self.size: tuple[int, int] | None = None  # (W, H) px, from the first frame
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".partial",
-                                   dir=self.path.parent)
-        self._tmp = Path(tmp)
+        fd, self._tmp = open_partial(self.path)
         self._file = os.fdopen(fd, "wb")
         self._palette: Any = None  # a Pillow "P" image holding the shared palette
         self._table = b""
