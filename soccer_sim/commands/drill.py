@@ -335,7 +335,7 @@ def run(args: argparse.Namespace) -> int:
     if args.seed is not None:
         check_seed("seed", args.seed + args.runs - 1)  # the last run's seed
     check_number("speed", args.speed, high=1000.0)
-    check_number("act-timeout", args.act_timeout, high=3600.0)
+    check_number("act-timeout", args.act_timeout, low=0.001, low_open=False, high=3600.0)
     for flag in ("png", "gif"):
         check_output(flag, getattr(args, flag), f".{flag}")
     first = drill.spec.seed if args.seed is None else args.seed

@@ -174,7 +174,7 @@ def run(args: argparse.Namespace) -> int:
     """Play the match; print its result."""
     spec = _spec(args)
     check_number("speed", args.speed, high=1000.0)
-    check_number("act-timeout", args.act_timeout, high=3600.0)
+    check_number("act-timeout", args.act_timeout, low=0.001, low_open=False, high=3600.0)
     human = parse_robot_ref(args.human, spec.team_size) if args.human else None
     check_output("record", args.record)
     args.video_size = check_video(args)

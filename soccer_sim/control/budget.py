@@ -91,15 +91,18 @@ class CallBudget:
         if not self._installed:  # checked once per budget (getsignal is not cheap)
             _install()
             self._installed = True
-        _armed = self
-        signal.setitimer(signal.ITIMER_PROF, self.seconds)
-        signal.setitimer(signal.ITIMER_REAL, self.wall)
+        # Armed inside the try and disarmed first thing in the finally: a timer that
+        # fires at once (a tiny budget) or while disarming raises only while armed,
+        # and never leaves a budget armed for code outside the call.
         try:
+            _armed = self
+            signal.setitimer(signal.ITIMER_PROF, self.seconds)
+            signal.setitimer(signal.ITIMER_REAL, self.wall)
             return fn(*args, **kwargs)
         finally:
+            _armed = None
             signal.setitimer(signal.ITIMER_REAL, 0.0)
             signal.setitimer(signal.ITIMER_PROF, 0.0)
-            _armed = None
 
     def close(self) -> None:
         """Stop the watchdog thread, if one was started."""

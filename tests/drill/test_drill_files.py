@@ -298,7 +298,7 @@ def test_json_schema_and_determinism_across_processes(tmp_path: Path) -> None:
     (["--seed", "-1"], "--seed must be between 0 and 2**63 - 1"),
     (["--seed", str(2**63 - 1), "--runs", "2"], "--seed must be between 0 and 2**63 - 1"),
     (["--speed", "inf"], "--speed must be a finite number > 0"),
-    (["--act-timeout", "-1"], "--act-timeout must be a finite number > 0"),
+    (["--act-timeout", "-1"], "--act-timeout must be a finite number >= 0.001"),
     (["--png", "."], "the file name must end in .png"),
     (["--png", "{tmp}/a.png"], "is a directory"),
     (["--gif", "{tmp}/no/such/dir/a.gif"], "does not exist"),
