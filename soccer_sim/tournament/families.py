@@ -62,10 +62,21 @@ def _draw(family: DrillFamily, field: FieldSpec, field_file: str,
         ox = cx + u * (tx - cx) - side * math.sin(direction)
         oy = cy + u * (ty - cy) + side * math.cos(direction)
         obstacles.append({"center": [ox, oy], "radius": radius})
-    return {"name": "", "field": field_file, "duration": family.duration,
-            "capture_radius": family.capture_radius, "control_rate": family.control_rate,
-            "physics_rate": family.physics_rate, "robot": robot, "target": target,
-            "obstacles": obstacles}
+    data: dict[str, Any] = {
+        "name": "", "field": field_file, "duration": family.duration,
+        "capture_radius": family.capture_radius, "control_rate": family.control_rate,
+        "physics_rate": family.physics_rate, "robot": robot, "target": target,
+        "obstacles": obstacles}
+    ranges = family.sensing
+    if not ranges.exact:  # drawn last: a family without sensing draws as before
+        lo_k, hi_k = ranges.latency_ticks
+        data["sensing"] = {
+            "position_noise": _uniform(rng, ranges.position_noise),
+            "heading_noise": _uniform(rng, ranges.heading_noise),
+            "velocity_noise": _uniform(rng, ranges.velocity_noise),
+            "latency_ticks": int(rng.integers(lo_k, hi_k + 1)) if hi_k > lo_k else lo_k,
+            "drop_probability": _uniform(rng, ranges.drop_probability)}
+    return data
 
 
 def family_drill(tournament: Tournament, event: int, seed: int) -> Drill:

@@ -43,6 +43,33 @@ def _check_range(value: Range, key: str, lo: float | None = None) -> None:
         raise SpecValueError((key,), f"must be >= {lo:g}, got {value[0]:g}")
 
 
+class SensingRanges(Spec):
+    """Imperfect sensing drawn per drill (see :mod:`soccer_sim.sensing`): a family that
+    sweeps noise ranks laws by robustness. Each value is drawn uniformly in its range;
+    all zero (the default) is exact sensing."""
+
+    position_noise: Range = (0.0, 0.0)  # m, σ of each coordinate
+    heading_noise: Range = (0.0, 0.0)  # rad, σ of each heading
+    velocity_noise: Range = (0.0, 0.0)  # m/s, σ of each velocity component
+    latency_ticks: tuple[int, int] = (0, 0)  # control ticks, drawn uniformly in [low, high]
+    drop_probability: Range = (0.0, 0.0)  # [-], chance a frame is lost
+
+    @model_validator(mode="after")
+    def _ranges(self) -> SensingRanges:
+        _check_range(self.position_noise, "position_noise", 0.0)
+        _check_range(self.heading_noise, "heading_noise", 0.0)
+        _check_range(self.velocity_noise, "velocity_noise", 0.0)
+        _check_range((float(self.latency_ticks[0]), float(self.latency_ticks[1])),
+                     "latency_ticks", 0.0)
+        _check_range(self.drop_probability, "drop_probability", 0.0)
+        return self
+
+    @property
+    def exact(self) -> bool:
+        """True when every range is zero: no sensing key is drawn."""
+        return self == SensingRanges()
+
+
 class DrillFamily(Spec):
     """A random drill family: each seed draws one drill from these ranges.
 
@@ -64,6 +91,7 @@ class DrillFamily(Spec):
     capture_radius: float = Field(0.05, ge=0.0)  # m
     control_rate: float = Field(60.0, gt=0.0)  # Hz
     physics_rate: float = Field(240.0, gt=0.0)  # Hz
+    sensing: SensingRanges = SensingRanges()  # what the robot's controller sees
 
     @model_validator(mode="after")
     def _ranges(self) -> DrillFamily:
