@@ -10,7 +10,19 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-from .overlays import Circle, Cross, Hud, Overlay, Points, Polyline, Rect, Text, Trails
+from .overlays import (
+    Banner,
+    Circle,
+    Cross,
+    Hud,
+    Overlay,
+    Points,
+    Polyline,
+    Rect,
+    ScoreBand,
+    Text,
+    Trails,
+)
 from .style import Style
 from .transform import Transform, field_extent, wall_thickness
 
@@ -27,7 +39,8 @@ _LAZY = {"Renderer", "display_available", "display_warning", "render_field_png",
          "render_world_png"}
 
 __all__ = [
-    "Circle", "Cross", "Hud", "Overlay", "Points", "Polyline", "Rect", "Renderer", "Style",
+    "Banner", "Circle", "Cross", "Hud", "Overlay", "Points", "Polyline", "Rect", "Renderer",
+    "ScoreBand", "Style",
     "Text", "Trails", "Transform", "display_available", "display_warning", "field_extent",
     "render_field_png",
     "render_world_png", "wall_thickness",

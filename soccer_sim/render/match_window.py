@@ -17,7 +17,7 @@ import math
 import os
 import shutil
 import tempfile
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -25,11 +25,12 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import pygame
 
 from ..field import FieldSpec, RobotSpec
+from ..referee import MatchEvent
 from ..world import WorldState
-from .overlays import Circle, Hud, Overlay
+from .overlays import Banner, Circle, Hud, Overlay, ScoreBand
 from .playback import frame_loop
 from .playback import speed_step as _speed_step
-from .renderer import Renderer
+from .renderer import Renderer, score_band_height
 from .transform import field_extent
 from .video import MIN_FRAME_INTERVAL, GifStream, Mp4Stream
 
@@ -39,6 +40,14 @@ if TYPE_CHECKING:
 
 DEFAULT_SIZE = (900, 820)  # px, window (room for the HUD above the field)
 _MAX_TICKS_PER_FRAME = 64  # a slow frame never makes the sim run away
+
+GOAL_PAUSE = 1.5  # s of real time the window holds "GOAL!" before the kickoff
+CALL_HOLD = 3.0  # s of match time a referee call stays on the HUD
+WINDOW_BAND_ROWS = 3  # under the score: controllers, you / state, the referee's call
+GIF_BAND_ROWS = 1  # under the score: the referee's call
+_HELP_SIZE = 16  # px, font of the key help line at the bottom of a window
+_CALL_KINDS = frozenset({"goal", "foul", "ball_out", "free_kick", "goal_kick",
+                         "penalty_kick", "free_ball", "half_time"})
 
 HELP_MATCH = "arrows drive  Tab robot  Space pause  N step  R restart  +/- speed  Esc quit"
 HELP_REPLAY = "Space pause  Left/Right seek  , . step  Home/End  +/- speed  Esc quit"
@@ -52,6 +61,90 @@ def window_view(field: FieldSpec, top: float = 0.24,
     x0, y0, x1, y1 = field_extent(field)
     h = y1 - y0
     return (x0, y0 - bottom * h, x1, y1 + top * h)
+
+
+def band_view(field: FieldSpec, size: tuple[int, int], top_px: int, bottom_px: int = 0,
+              margin: int = 16, gap: int = 4) -> tuple[float, float, float, float]:
+    """The view box that puts the field, as large as fits, right under a band of
+    ``top_px`` px at the top of a ``size`` picture (``gap`` px between them), with
+    ``bottom_px`` px kept free at the bottom (a help line). Room to spare is split
+    above and below the field: the band stays only as tall as its content."""
+    x0, y0, x1, y1 = field_extent(field)
+    width, height = size
+    top = max(0, top_px + gap - margin)  # the band replaces the top margin
+    scale = min((width - 2 * margin) / (x1 - x0),
+                (height - 2 * margin - top - bottom_px) / (y1 - y0))
+    if scale <= 0:
+        raise ValueError(f"size {size} leaves no room for the field under the HUD")
+    spare = height - 2 * margin - top - bottom_px - scale * (y1 - y0)
+    return (x0, y0 - (bottom_px + spare / 2) / scale, x1, y1 + (top + spare / 2) / scale)
+
+
+def clock_text(time: float, duration: float, *, half: int = 1, halves: int = 1,
+               speed: float | None = None) -> str:
+    """The clock on the score row: match time / the match's duration (the referee's:
+    halves × their length when the rules set one), the half when there are several,
+    the speed in a window."""
+    text = f"{time:5.1f} / {duration:.0f} s"
+    if halves > 1:
+        text = f"half {half}/{halves}   " + text
+    if speed is not None:
+        text += f"   x{speed:g}"
+    return text
+
+
+def _field(event: MatchEvent | Mapping[str, Any], name: str) -> Any:
+    return event.get(name) if isinstance(event, Mapping) else getattr(event, name)
+
+
+def _team_ids(teams: Mapping[str, Sequence[int]] | Sequence[str]) -> dict[str, list[int]]:
+    if isinstance(teams, Mapping):
+        return {team: list(ids) for team, ids in teams.items()}
+    ids: dict[str, list[int]] = {}
+    for robot_id, team in enumerate(teams):
+        ids.setdefault(team, []).append(robot_id)
+    return ids
+
+
+def call_label(event: MatchEvent | Mapping[str, Any],
+               teams: Mapping[str, Sequence[int]] | Sequence[str]) -> str:
+    """One referee call in words: ``"FOUL yellow 1: robot in goal"``, ``"FREE KICK
+    blue"``. Robots are named by team index, as on the HUD."""
+    kind = str(_field(event, "kind"))
+    team = _field(event, "team")
+    reason = _field(event, "reason")
+    words = kind.replace("_", " ").upper()
+    if kind == "foul":
+        robot = _field(event, "robot")
+        who = team or ""
+        if robot is not None and team is not None:
+            members = _team_ids(teams).get(team, [])
+            who = f"{team} {members.index(robot)}" if robot in members else team
+        return f"FOUL {who}: {str(reason or '?').replace('_', ' ')}".replace("  ", " ")
+    if kind == "ball_out":
+        return f"OUT over the {str(reason or '?').replace('_', ' ')}"
+    if kind == "penalty_kick":
+        words = "PENALTY"
+    return f"{words} {team}" if team else words
+
+
+def call_text(events: Sequence[MatchEvent | Mapping[str, Any]], now: float,
+              teams: Mapping[str, Sequence[int]] | Sequence[str],
+              hold: float = CALL_HOLD) -> str | None:
+    """The referee's latest calls (fouls, ball out, restarts, goals, half time) of the
+    last ``hold`` s before ``now``, at most three, oldest first; None when there is none."""
+    found: list[str] = []
+    for event in reversed(events):
+        t = float(_field(event, "time"))
+        if t > now + 1e-9:
+            continue  # a replay's later events
+        if t < now - hold - 1e-9:
+            break
+        if _field(event, "kind") in _CALL_KINDS:
+            found.append(call_label(event, teams))
+            if len(found) == 3:
+                break
+    return "  >  ".join(reversed(found)) if found else None
 
 
 def match_hud(score: dict[str, int], time: float, duration: float,
@@ -103,14 +196,15 @@ class GifWriter:
         if fps <= 0:
             raise ValueError("GIF fps must be positive")
         gif = gif or path is not None
-        # A band above the field for the two HUD lines of a GIF.
+        self.hud_size = max(10, round(16 * size[1] / 400))  # px, as 16 px at 400 px high
+        # A band above the field for the score, the clock and the referee's call.
+        band = score_band_height(GIF_BAND_ROWS, self.hud_size)
         self.renderer = Renderer(field, size=size, mode="rgb_array",
-                                 view=window_view(field, top=0.12, bottom=0.0))
+                                 view=band_view(field, size, band))
         self.teams = list(teams)
         self.specs = list(specs)
         self.every = frame_ticks(fps, control_dt, gif=gif)  # ticks between frames
         self.fps = 1.0 / (self.every * control_dt)  # the real frame rate, per match second
-        self.hud_size = max(10, round(16 * size[1] / 400))  # px, as 16 px at 400 px high
         self._temporary = gif and path is None
         if gif:
             target = Path(path) if path is not None else \
@@ -121,9 +215,18 @@ class GifWriter:
         self.mp4 = Mp4Stream(mp4, self.fps) if mp4 is not None else None
         self.frames = 0  # frames drawn
 
-    def add(self, state: WorldState, hud: Sequence[str] = ()) -> None:
-        """Draw one frame now and write it out."""
-        overlays: list[Overlay] = [Hud(list(hud), size=self.hud_size)] if hud else []
+    def band(self, score: Mapping[str, int], clock: str, call: str | None) -> ScoreBand:
+        """The HUD band of a frame: the score in the team colours, the clock, a call."""
+        return ScoreBand(list(score.items()), clock, call=call, rows=GIF_BAND_ROWS,
+                         size=self.hud_size)
+
+    def add(self, state: WorldState, hud: Sequence[str] | ScoreBand = ()) -> None:
+        """Draw one frame now and write it out (``hud``: a band, or lines in a corner)."""
+        overlays: list[Overlay] = []
+        if isinstance(hud, ScoreBand):
+            overlays.append(hud)
+        elif hud:
+            overlays.append(Hud(list(hud), size=self.hud_size))
         self.renderer.draw(state, self.teams, specs=self.specs, overlays=overlays)
         rgb = self.renderer.rgb_array()
         if self.gif is not None:
@@ -132,10 +235,12 @@ class GifWriter:
             self.mp4.add(rgb)
         self.frames += 1
 
-    def offer(self, tick: int, state: WorldState, hud: Sequence[str] = ()) -> None:
-        """Draw a frame if ``tick`` falls on the video's frame rate."""
+    def offer(self, tick: int, state: WorldState,
+              hud: Sequence[str] | ScoreBand | Callable[[], ScoreBand] = ()) -> None:
+        """Draw a frame if ``tick`` falls on the video's frame rate (``hud`` may be a
+        function, called only then)."""
         if tick % self.every == 0:
-            self.add(state, hud)
+            self.add(state, hud() if callable(hud) else hud)
 
     def save(self, path: str | Path | None = None) -> Path:
         """Finish the files; returns the GIF's path (the MP4's when there is no GIF)."""
@@ -197,18 +302,47 @@ def record_gif_of_match(match: Match, path: str | Path | None, fps: float = 15.0
                        [world.robot_spec(i) for i in world.robot_ids], fps=fps,
                        control_dt=world.control_dt, size=size, path=path, mp4=mp4,
                        gif=path is not None)
-    names = match.result().controllers
-
-    def hud() -> list[str]:
-        return match_hud(match.score, match.time, match.spec.duration, names)[:2]
+    def hud() -> ScoreBand:
+        return writer.band(match.score, _match_clock(match), call_text(
+            match.events, match.time, match.teams))
 
     writer.add(match.state(), hud())
     start = _time.perf_counter()
     while not match.finished:
         match.step()
-        writer.offer(world.tick, match.state(), hud())
+        writer.offer(world.tick, match.state(), hud)
     match.wall_time += _time.perf_counter() - start
     return match.result(), writer.save()
+
+
+def _match_clock(match: Match, speed: float | None = None) -> str:
+    ref = match.referee
+    return clock_text(match.time, ref.duration, half=ref.half,
+                      halves=ref.rules.halves.count, speed=speed)
+
+
+def _recording_clock(rec: Recording, k: int, speed: float | None = None) -> str:
+    """The clock of a recording at tick ``k``: its rules' duration and half."""
+    halves = rec.spec.rules_for(rec.field_spec).halves
+    duration = halves.count * halves.length if halves.length is not None \
+        else rec.spec.duration
+    now = float(rec.times[k])
+    half = 1 + sum(1 for e in rec.meta.get("events", [])
+                   if e.get("kind") == "half_time" and float(e["time"]) <= now + 1e-9)
+    return clock_text(now, duration, half=min(half, halves.count), halves=halves.count,
+                      speed=speed)
+
+
+_WINDOW_HUD_SIZE = 20  # px, font of the window's HUD lines
+
+
+def _window_band_view(field: FieldSpec, size: tuple[int, int]) -> tuple[float, float,
+                                                                       float, float]:
+    pygame.font.init()
+    # the key help: one line of a Hud (padding 5 px above and below, 6 px from the edge)
+    help_px = pygame.font.Font(None, _HELP_SIZE).get_linesize() + 2 * 5 + 6
+    return band_view(field, size, score_band_height(WINDOW_BAND_ROWS, _WINDOW_HUD_SIZE),
+                     help_px)
 
 
 class MatchWindow:
@@ -236,10 +370,13 @@ class MatchWindow:
         self.paused = False
         self.quit = False
         self.frames = 0
+        self.celebration: tuple[Banner, float] | None = None  # banner, real s left
+        self._frozen: WorldState | None = None  # the moment of the goal, under the banner
         pygame.display.init()  # the event queue needs it even without a window
         self.match = self._new_match()
         self.renderer = Renderer(self.match.field, size=size, mode="human",
-                                 title="soccer-sim match", view=window_view(self.match.field))
+                                 title="soccer-sim match", view=_window_band_view(
+                                     self.match.field, size))
 
     # ----------------------------------------------------------------- setup
     def _new_match(self) -> Match:
@@ -247,8 +384,10 @@ class MatchWindow:
         self.recorder = self.record(match) if self.record else None
         self.gif = self.gif_factory(match) if self.gif_factory else None
         if self.gif is not None:
-            self.gif.add(match.state(), self._hud(match)[:2])
+            self.gif.add(match.state(), self._gif_band(match))
         self.selected: int | None = None
+        self.celebration = None
+        self._frozen = None
         if self.human is not None:
             team, index = self.human
             self.selected = match.teams[team][index]
@@ -308,9 +447,36 @@ class MatchWindow:
         if match.finished:
             return
         self.keyboard.set_keys(self.held)
-        match.step()
+        before = match.state()
+        events = match.step()
         if self.gif is not None:
-            self.gif.offer(match.world.tick, match.state(), self._hud(match)[:2])
+            self.gif.offer(match.world.tick, match.state(), lambda: self._gif_band(match))
+        goal = next((e for e in events if e.kind == "goal"), None)
+        if goal is not None and goal.team is not None:
+            # Hold the picture of the goal under a banner before the kickoff: real time
+            # only; the match (and its recording, GIF and result) does not tick meanwhile.
+            blue, yellow = match.score["blue"], match.score["yellow"]
+            banner = Banner("GOAL!", f"{goal.team} scores   {blue} - {yellow}",
+                            self.renderer.team_colour(goal.team)
+                            if hasattr(self, "renderer") else None)
+            self.celebration = (banner, GOAL_PAUSE)
+            self._frozen = before
+
+    def _gif_band(self, match: Match) -> ScoreBand:
+        assert self.gif is not None
+        return self.gif.band(match.score, _match_clock(match),
+                             call_text(match.events, match.time, match.teams))
+
+    def band(self, match: Match | None = None) -> ScoreBand:
+        """The HUD band: score in the team colours, clock, controllers (with the
+        human's robot), the selected robot and state, and the referee's latest call."""
+        match = match or self.match
+        lines = self._hud(match)
+        status = "   ".join(lines[3:])
+        call = call_text(match.events, match.time, match.teams)
+        return ScoreBand(list(match.score.items()), _match_clock(match, self.speed),
+                         [lines[2], status], call=call, rows=WINDOW_BAND_ROWS,
+                         size=_WINDOW_HUD_SIZE)
 
     def _hud(self, match: Match) -> list[str]:
         selected = None
@@ -318,7 +484,7 @@ class MatchWindow:
             team = self.human[0]
             k = match.teams[team].index(self.selected)  # type: ignore[arg-type]
             selected = f"{team} robot {k} (id {self.selected})"
-        return match_hud(match.score, match.time, match.spec.duration,
+        return match_hud(match.score, match.time, match.referee.duration,
                          match.result().controllers, selected=selected, speed=self.speed,
                          paused=self.paused, finished=match.finished,
                          benched=benched_labels(match.benched, match.teams, match.time))
@@ -326,15 +492,24 @@ class MatchWindow:
     def advance(self, dt: float) -> int:
         """Play the ticks due after ``dt`` s of real time; returns how many ran."""
         match = self.match
+        if self.celebration is not None:
+            banner, left = self.celebration
+            self.celebration = (banner, left - dt) if left - dt > 1e-9 else None
+            if self.celebration is None:
+                self._frozen = None
+            self._sim_due = match.time
+            return 0
         if self.paused or match.finished:
             self._sim_due = match.time
             return 0
         self._sim_due += dt * self.speed
         ran = 0
         while match.time + 1e-9 < self._sim_due and not match.finished \
-                and ran < _MAX_TICKS_PER_FRAME:
+                and ran < _MAX_TICKS_PER_FRAME and self.celebration is None:
             self._tick()
             ran += 1
+        if self.celebration is not None:
+            self._sim_due = match.time  # the ticks due after the goal wait for the kickoff
         if ran == _MAX_TICKS_PER_FRAME:
             self._sim_due = match.time  # we cannot keep up: slow down, don't queue up
         return ran
@@ -344,13 +519,16 @@ class MatchWindow:
         match = self.match
         world = match.world
         overlays: list[Overlay] = []
+        state = self._frozen if self._frozen is not None else match.state()
         if self.selected is not None:
-            s = world.robot_state(self.selected)
-            overlays.append(Circle((s.x, s.y), world.robot_spec(self.selected).radius * 1.6,
+            x, y = (float(v) for v in state.robots[self.selected][:2])
+            overlays.append(Circle((x, y), world.robot_spec(self.selected).radius * 1.6,
                                    (255, 255, 255), 2))
-        overlays.append(Hud(self._hud(match), size=20))
-        overlays.append(Hud([HELP_MATCH], corner="bottomleft", size=16))
-        self.renderer.draw(match.state(), [world.robot_team(i) for i in world.robot_ids],
+        overlays.append(self.band(match))
+        overlays.append(Hud([HELP_MATCH], corner="bottomleft", size=_HELP_SIZE))
+        if self.celebration is not None:
+            overlays.append(self.celebration[0])
+        self.renderer.draw(state, [world.robot_team(i) for i in world.robot_ids],
                            specs=[world.robot_spec(i) for i in world.robot_ids],
                            overlays=overlays)
         self.renderer.present()
@@ -402,7 +580,7 @@ class ReplayWindow:
         self.controllers = {team: ",".join(sorted(set(v))) or "?" for team, v in names.items()}
         pygame.display.init()
         self.renderer = Renderer(self.field, size=size, mode="human", title="soccer-sim replay",
-                                 view=window_view(self.field))
+                                 view=_window_band_view(self.field, size))
 
     @property
     def tick(self) -> int:
@@ -451,7 +629,10 @@ class ReplayWindow:
         """The HUD's lines."""
         k = self.tick
         now = float(self.rec.times[k])
-        lines = match_hud(self.rec.score_at(k), now, self.spec.duration,
+        halves = self.spec.rules_for(self.field).halves
+        duration = halves.count * halves.length if halves.length is not None \
+            else self.spec.duration
+        lines = match_hud(self.rec.score_at(k), now, duration,
                           self.controllers, speed=self.speed, paused=self.paused,
                           benched=benched_labels(self.rec.benched(), self.teams, now))
         lines.insert(2, f"replay tick {k} / {self.rec.ticks}")
@@ -459,12 +640,23 @@ class ReplayWindow:
         return [("PAUSED  (, . step, Space resume)" if line.startswith("PAUSED") else line)
                 for line in lines]
 
+    def band(self) -> ScoreBand:
+        """The HUD band: score in the team colours, clock, tick, the latest call."""
+        k = self.tick
+        lines = self.hud()
+        now = float(self.rec.times[k])
+        return ScoreBand(list(self.rec.score_at(k).items()),
+                         _recording_clock(self.rec, k, self.speed),
+                         [lines[3], "   ".join([lines[2], *lines[4:]])],
+                         call=call_text(self.rec.meta.get("events", []), now, self.teams),
+                         rows=WINDOW_BAND_ROWS, size=_WINDOW_HUD_SIZE)
+
     def draw(self) -> None:
         """Draw the current frame."""
         state = self.rec.state(self.tick)
         self.renderer.draw(state, self.teams,
-                           overlays=[Hud(self.hud(), size=20),
-                                     Hud([HELP_REPLAY], corner="bottomleft", size=16)])
+                           overlays=[self.band(),
+                                     Hud([HELP_REPLAY], corner="bottomleft", size=_HELP_SIZE)])
         self.renderer.present()
 
     def run(self, max_frames: int | None = None, realtime: bool = True) -> None:
@@ -493,11 +685,9 @@ def gif_of_recording(rec: Recording, path: str | Path | None, fps: float = 15.0,
     dt = float(rec.times[1] - rec.times[0]) if rec.ticks else spec.control_dt
     writer = GifWriter(field, rec.teams, [field.robot] * len(rec.teams), fps=fps,
                        control_dt=dt, size=size, path=path, mp4=mp4, gif=path is not None)
-    names: dict[str, list[str]] = {"blue": [], "yellow": []}
-    for r in rec.meta["robots"]:
-        names[r["team"]].append(r["controller"])
-    controllers = {team: ",".join(sorted(set(v))) for team, v in names.items()}
+    events = rec.meta.get("events", [])
     for k in range(0, rec.ticks + 1, writer.every):
-        hud = match_hud(rec.score_at(k), float(rec.times[k]), spec.duration, controllers)[:2]
-        writer.add(rec.state(k), hud)
+        now = float(rec.times[k])
+        writer.add(rec.state(k), writer.band(rec.score_at(k), _recording_clock(rec, k),
+                                             call_text(events, now, rec.teams)))
     return writer.save()

@@ -92,7 +92,33 @@ class Hud:
     size: int = 18  # px, font height
 
 
-Overlay = Polyline | Points | Cross | Circle | Rect | Text | Hud
+@dataclass(frozen=True)
+class ScoreBand:
+    """A band across the top of the screen, as tall as its rows: the score in the
+    team colours with ``clock`` at the right on the first row, then ``lines``, then
+    ``call`` (a referee call, in the style's call colour). ``rows`` reserves at least
+    that many rows under the score, so the band keeps its height as lines come and go
+    (the field is laid out under it once)."""
+
+    score: Sequence[tuple[str, int]]  # (team, goals), left to right
+    clock: str = ""
+    lines: Sequence[str] = ()
+    call: str | None = None
+    rows: int = 0  # rows under the score row to reserve at least
+    size: int = 18  # px, font height of the lines; the score row is larger
+
+
+@dataclass(frozen=True)
+class Banner:
+    """Big text across the middle of the screen (e.g. "GOAL!"), with a smaller
+    line under it; ``colour`` None is the style's HUD text colour."""
+
+    text: str
+    sub: str = ""
+    colour: ColourLike = None
+
+
+Overlay = Polyline | Points | Cross | Circle | Rect | Text | Hud | ScoreBand | Banner
 
 
 class Trails:

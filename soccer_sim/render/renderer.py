@@ -28,6 +28,7 @@ import pygame.gfxdraw
 from ..field import FieldSpec, RobotSpec, load_field
 from ..world import WorldState
 from .overlays import (
+    Banner,
     Circle,
     ColourLike,
     Cross,
@@ -36,6 +37,7 @@ from .overlays import (
     Points,
     Polyline,
     Rect,
+    ScoreBand,
     Text,
     Trails,
 )
@@ -51,6 +53,12 @@ TrailsLike = Trails | Mapping[int | str, Sequence[Point]]
 _SUPERSAMPLE = 3  # the static background is drawn this many times larger, then shrunk
 _DEFAULT_LONG_SIDE = 900  # px, picture size when neither size nor scale is given
 _LABEL_MIN_HALF = 9.0  # px; a robot smaller than this gets its id beside it, not on it
+_LABEL_MAX_PX = 17  # px, font of an id beside a robot in a large picture
+# Where an id beside a robot may go, tried in order: (anchor of the label's rect,
+# direction from the robot's centre). Up-right first, as before.
+_LABEL_SPOTS = (("bottomleft", (1, -1)), ("bottomright", (-1, -1)), ("topleft", (1, 1)),
+                ("topright", (-1, 1)), ("midleft", (1, 0)), ("midright", (-1, 0)),
+                ("midbottom", (0, -1)), ("midtop", (0, 1)))
 
 
 def display_available() -> bool:
@@ -143,6 +151,40 @@ def blit_hud(surface: pygame.Surface, hud: Hud, font: pygame.font.Font, style: S
     x = gap if hud.corner.endswith("left") else width - w - gap
     y = gap if hud.corner.startswith("top") else height - h - gap
     surface.blit(panel, (x, y))
+
+
+def _band_pad(size: int) -> int:
+    return max(3, size // 4)  # px, above and below a score band's rows
+
+
+def _score_px(size: int) -> int:
+    return round(1.4 * size)  # px, the score row's font
+
+
+def _field_centre(field: FieldSpec) -> Point:
+    x0, y0, x1, y1 = field.bounds
+    return ((x0 + x1) / 2, (y0 + y1) / 2)
+
+
+def score_band_height(rows: int, size: int = 18) -> int:
+    """Height (px) of a :class:`ScoreBand` with ``rows`` rows under its score row:
+    the rows' line heights and a padding above and below, nothing more."""
+    pygame.font.init()
+    pad = _band_pad(size)
+    return (2 * pad + _font(_score_px(size)).get_linesize()
+            + rows * _font(size).get_linesize())
+
+
+_FONTS: dict[int, pygame.font.Font] = {}
+
+
+def _font(size: int) -> pygame.font.Font:
+    """pygame's default font at ``size`` px (cached per process)."""
+    size = max(6, int(size))
+    font = _FONTS.get(size)
+    if font is None:
+        font = _FONTS[size] = pygame.font.Font(None, size)
+    return font
 
 
 def _ipt(p: Point) -> tuple[int, int]:
@@ -247,6 +289,16 @@ class Renderer:
         pygame.font.init()
         self._fonts: dict[int, pygame.font.Font] = {}
         self._team_colours: dict[str, RGB] = {}
+        self._label_cache: dict[tuple[str, int], tuple[pygame.Surface, pygame.Surface]] = {}
+        self._pending_labels: list[tuple[int, Point, float]] = []
+        self._bodies: list[pygame.Rect] = []
+        self._ball_rect: pygame.Rect | None = None
+        # Where the last frame put things (px), for tests and callers that lay out
+        # around them: ids beside robots, the score band, each team's score, a banner.
+        self.labels: list[tuple[int, pygame.Rect]] = []
+        self.band_rect: pygame.Rect | None = None
+        self.score_rects: dict[str, pygame.Rect] = {}
+        self.banner_rect: pygame.Rect | None = None
         self._window: pygame.Surface | None = None
         self._clock: pygame.time.Clock | None = None
         if mode == "human":
@@ -533,6 +585,12 @@ class Renderer:
         """
         surf = self.surface
         surf.blit(self._background, (0, 0))
+        self._pending_labels = []
+        self._ball_rect = None
+        self._bodies = []
+        self.labels = []
+        self.band_rect = None
+        self.banner_rect = None
         overlays = list(overlays)
         for overlay in overlays:
             if isinstance(overlay, Rect | Circle):
@@ -557,12 +615,14 @@ class Renderer:
                 self._draw_robot(i, teams[i], spec, float(x), float(y), float(theta))
             if show_ball:
                 self._draw_ball(float(state.ball[0]), float(state.ball[1]))
+            if self._pending_labels:
+                self._place_labels()
         for overlay in overlays:
-            if not isinstance(overlay, Rect | Circle | Hud):
+            if not isinstance(overlay, Rect | Circle | Hud | ScoreBand | Banner):
                 self._draw_overlay(overlay)
         for overlay in overlays:
-            if isinstance(overlay, Hud):
-                self._draw_hud(overlay)
+            if isinstance(overlay, Hud | ScoreBand | Banner):
+                self._draw_overlay(overlay)
         return surf
 
     def draw_world(self, world: World, *, trails: TrailsLike | None = None,
@@ -585,6 +645,8 @@ class Renderer:
         cu, cv = self.transform.to_screen(x, y)
         h = self._robot_half(spec)
         c, sn = math.cos(theta), math.sin(theta)
+        self._bodies.append(pygame.Rect(round(cu - h - 1), round(cv - h - 1),
+                                        round(2 * h + 2), round(2 * h + 2)))
 
         def local(lx: float, ly: float) -> Point:
             # robot frame (x forward, y left) in px -> screen, whose v axis points down
@@ -626,19 +688,74 @@ class Renderer:
             # Centred on the back half, clear of the front patch.
             self.surface.blit(img, img.get_rect(center=_ipt(local(-0.2 * h, 0.0))))
             return
-        # Too small to write on: a label up and to the right, with a shadow.
-        font = self.font(17)
-        u, v = local(0.0, 0.0)
-        shadow = font.render(text, True, s.label_dark)
-        img = font.render(text, True, s.label_light)
-        at = (round(u + h + 1), round(v - h - 1))
-        self.surface.blit(shadow, shadow.get_rect(bottomleft=(at[0] + 1, at[1] + 1)))
-        self.surface.blit(img, img.get_rect(bottomleft=at))
+        # Too small to write on: beside it, once every robot is drawn (see _place_labels).
+        self._pending_labels.append((robot_id, local(0.0, 0.0), h))
+
+    def label_px(self) -> int:
+        """Font size (px) of the ids written beside small robots: scaled with the
+        picture, so a small GIF's labels do not cover half the field."""
+        return min(_LABEL_MAX_PX, round(min(self.size) / 26))
+
+    def _label_images(self, text: str, size: int) -> tuple[pygame.Surface, pygame.Surface]:
+        key = (text, size)
+        cache = self._label_cache
+        images = cache.get(key)
+        if images is None:
+            font = self.font(size)
+            images = cache[key] = (font.render(text, True, self.style.label_light),
+                                   font.render(text, True, self.style.label_dark))
+        return images
+
+    def _place_labels(self) -> None:
+        """Write each small robot's id beside it where it covers no other label, no
+        robot and not the ball: the first free spot around it, else one farther out
+        with a leader line, else none. Ids are not drawn at all when their font would
+        be smaller than the style's ``label_min_px`` (unreadable)."""
+        size = self.label_px()
+        if size < self.style.label_min_px:
+            return
+        bounds = self.surface.get_rect()
+        blocked = list(self._bodies)
+        if self._ball_rect is not None:
+            blocked.append(self._ball_rect)
+        placed: list[pygame.Rect] = []
+        for robot_id, (u, v), h in self._pending_labels:
+            img, shadow = self._label_images(str(robot_id), size)
+            rect = img.get_rect()
+            near = h + 2
+            far = h + 3 + max(rect.width, rect.height)
+            spot: pygame.Rect | None = None
+            leader = False
+            for reach in (near, far):
+                for anchor, (dx, dy) in _LABEL_SPOTS:
+                    k = reach if dx and dy else reach + 1
+                    trial = img.get_rect(**{anchor: (round(u + dx * k), round(v + dy * k))})
+                    if (bounds.contains(trial) and trial.collidelist(placed) < 0
+                            and trial.collidelist(blocked) < 0):
+                        spot, leader = trial, reach == far
+                        break
+                if spot is not None:
+                    break
+            if spot is None:
+                continue  # crowded: no id rather than ids over each other
+            if leader:
+                clipped = spot.clipline((u, v), spot.center)
+                end = clipped[0] if clipped else spot.center
+                length = math.hypot(end[0] - u, end[1] - v)
+                if length > h:
+                    start = (u + (end[0] - u) * h / length, v + (end[1] - v) * h / length)
+                    pygame.draw.aaline(self.surface, self.style.label_light, start, end)
+            self.surface.blit(shadow, spot.move(1, 1))
+            self.surface.blit(img, spot)
+            placed.append(spot)
+            self.labels.append((robot_id, spot))
 
     def _draw_ball(self, x: float, y: float) -> None:
         s = self.style
         centre = self.transform.to_screen(x, y)
         r = max(self.transform.length(self.field.ball.radius), s.min_ball_radius)
+        self._ball_rect = pygame.Rect(round(centre[0] - r - 2), round(centre[1] - r - 2),
+                                      round(2 * r + 4), round(2 * r + 4))
         if r < s.halo_below:
             pygame.draw.aacircle(self.surface, s.ball_halo, centre, r + 1.5)
         pygame.draw.aacircle(self.surface, s.ball_edge, centre, r)
@@ -735,11 +852,78 @@ class Renderer:
             surf.blit(img, img.get_rect(**{overlay.anchor: at}))
         elif isinstance(overlay, Hud):
             self._draw_hud(overlay)
+        elif isinstance(overlay, ScoreBand):
+            self._draw_band(overlay)
+        elif isinstance(overlay, Banner):
+            self._draw_banner(overlay)
         else:
             raise TypeError(f"not an overlay: {overlay!r}")
 
     def _draw_hud(self, hud: Hud) -> None:
         blit_hud(self.surface, hud, self.font(hud.size), self.style)
+
+    def band_height(self, rows: int, size: int = 18) -> int:
+        """Height (px) of a :class:`ScoreBand` with ``rows`` rows under its score row."""
+        return score_band_height(rows, size)
+
+    def _draw_band(self, band: ScoreBand) -> None:
+        s = self.style
+        surf = self.surface
+        lines = list(band.lines) + ([band.call] if band.call else [])
+        height = self.band_height(max(band.rows, len(lines)), band.size)
+        width = surf.get_width()
+        self.band_rect = pygame.Rect(0, 0, width, height)
+        surf.fill(s.band_back, self.band_rect)
+        pygame.draw.line(surf, s.wall_edge, (0, height - 1), (width, height - 1))
+        pad = _band_pad(band.size)
+        big = self.font(_score_px(band.size))
+        small = self.font(band.size)
+        x, y = 2 * pad, pad
+        self.score_rects = {}
+        for k, (team, goals) in enumerate(band.score):
+            if k:
+                dash = big.render(" - ", True, s.hud_text)
+                surf.blit(dash, (x, y))
+                x += dash.get_width()
+            text = f"{team.upper()} {goals}" if k == 0 else f"{goals} {team.upper()}"
+            img = big.render(text, True, self.team_colour(team))
+            self.score_rects[team] = surf.blit(img, (x, y))
+            x += img.get_width()
+        if band.clock:
+            img = small.render(band.clock, True, s.hud_text)
+            surf.blit(img, img.get_rect(midright=(width - 2 * pad,
+                                                  y + big.get_linesize() // 2)))
+        y += big.get_linesize()
+        for k, line in enumerate(lines):
+            is_call = band.call is not None and k == len(lines) - 1
+            img = small.render(line, True, s.call_text if is_call else s.hud_text)
+            surf.blit(img, (2 * pad, y))
+            y += small.get_linesize()
+
+    def _draw_banner(self, banner: Banner) -> None:
+        s = self.style
+        width, height = self.surface.get_size()
+        big = self.font(round(min(width, height) / 5))
+        colour = self._colour(banner.colour, s.hud_text)
+        text = big.render(banner.text, True, colour)
+        shadow = big.render(banner.text, True, s.label_dark)
+        sub = (self.font(round(min(width, height) / 16)).render(banner.sub, True, s.hud_text)
+               if banner.sub else None)
+        pad = max(6, big.get_height() // 5)
+        w = max(text.get_width(), sub.get_width() if sub else 0) + 2 * pad
+        h = text.get_height() + (sub.get_height() if sub else 0) + 2 * pad
+        centre = _ipt(self.transform.to_screen(*_field_centre(self.field)))
+        box = pygame.Rect(0, 0, w, h)
+        box.center = centre
+        panel = pygame.Surface(box.size, pygame.SRCALPHA)
+        panel.fill(s.banner_back)
+        self.surface.blit(panel, box)
+        at = text.get_rect(midtop=(box.centerx, box.top + pad))
+        self.surface.blit(shadow, at.move(2, 2))
+        self.surface.blit(text, at)
+        if sub is not None:
+            self.surface.blit(sub, sub.get_rect(midtop=(box.centerx, at.bottom)))
+        self.banner_rect = box
 
     # ---------------------------------------------------------------- output
     def rgb_array(self) -> np.ndarray:

@@ -62,7 +62,11 @@ class Style:
     label_light: RGB = (250, 250, 250)
     hud_text: RGB = (240, 240, 240)
     hud_back: tuple[int, int, int, int] = (10, 12, 16, 170)  # RGBA, alpha 0..255
+    band_back: RGB = (14, 16, 20)  # the score band across the top (opaque)
+    call_text: RGB = (255, 196, 70)  # a referee call on the band: amber, apart from both teams
+    banner_back: tuple[int, int, int, int] = (8, 10, 14, 190)  # RGBA, behind "GOAL!"
     overlay: RGB = (255, 60, 220)  # default colour of overlays (a magenta that shows)
+    label_min_px: int = 10  # px; robot ids are drawn only when their font is this large
     min_robot_radius: float = 6.0  # px; robots never shrink below this
     min_ball_radius: float = 3.5  # px
     halo_below: float = 6.0  # px; a ball drawn smaller than this gets a halo

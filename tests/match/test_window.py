@@ -172,7 +172,8 @@ def test_a_human_match_records_verifies_and_exports(tmp_path: Path) -> None:
     try:
         key(pygame.KEYDOWN, pygame.K_DOWN)
         key(pygame.KEYDOWN, pygame.K_RIGHT)
-        window.run(max_frames=200, realtime=False)  # past the end: the clock stops at 3 s
+        # past the end (3 s, plus 1.5 s under a goal's banner): the clock stops at 3 s
+        window.run(max_frames=300, realtime=False)
     finally:
         window.close()
     assert window.match.finished and window.match.time == pytest.approx(3.0)
