@@ -522,8 +522,12 @@ class MatchWindow:
         state = self._frozen if self._frozen is not None else match.state()
         if self.selected is not None:
             x, y = (float(v) for v in state.robots[self.selected][:2])
-            overlays.append(Circle((x, y), world.robot_spec(self.selected).radius * 1.6,
-                                   (255, 255, 255), 2))
+            spec = world.robot_spec(self.selected)
+            # Clear of the robot however small it is drawn (robots have a minimum size).
+            drawn = max(spec.size / 2 * self.renderer.transform.scale,
+                        self.renderer.style.min_robot_radius)
+            ring = max(spec.radius * 1.6, (drawn + 4) / self.renderer.transform.scale)
+            overlays.append(Circle((x, y), ring, (255, 255, 255), 2))
         overlays.append(self.band(match))
         overlays.append(Hud([HELP_MATCH], corner="bottomleft", size=_HELP_SIZE))
         if self.celebration is not None:

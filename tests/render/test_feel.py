@@ -239,9 +239,10 @@ def test_ids_are_left_out_when_too_small_to_read() -> None:
     assert len(big.labels) == 12
 
 
-def test_the_human_marker_survives_tab() -> None:
-    window = MatchWindow(lambda: Match(MatchSpec(duration=30.0, seed=1)), human=("blue", 0),
-                         size=(480, 420))
+@pytest.mark.parametrize("field", ["vss", "ssl"])  # big robots, and robots of 6 px
+def test_the_human_marker_survives_tab(field: str) -> None:
+    window = MatchWindow(lambda: Match(MatchSpec(field=field, duration=30.0, seed=1)),
+                         human=("blue", 0), size=(480, 420))
     try:
         for expected in (1, 2, 0, 1):
             window.handle(pygame.event.Event(pygame.KEYDOWN, key=pygame.K_TAB, mod=0))
@@ -254,11 +255,15 @@ def test_the_human_marker_survives_tab() -> None:
             # The white ring around the human's robot.
             s = window.match.world.robot_state(rid)
             u, v = window.renderer.transform.to_screen(s.x, s.y)
-            ring = window.renderer.transform.length(
-                window.match.world.robot_spec(rid).radius * 1.6)
             rgb = window.renderer.rgb_array()
             ys, xs = np.nonzero(near(rgb, (255, 255, 255), 0))
             d = np.hypot(xs - u, ys - v)
-            assert np.sum(np.abs(d - ring) < 2.0) > 20
+            drawn = max(window.renderer.transform.length(
+                window.match.world.robot_spec(rid).size / 2),
+                window.renderer.style.min_robot_radius)
+            # a ring of white pixels outside the drawn robot, all round it
+            ring = (d > drawn + 2) & (d < drawn + 12)
+            angles = np.arctan2(ys[ring] - v, xs[ring] - u)
+            assert len(np.unique(np.floor((angles + np.pi) / (np.pi / 4)))) >= 7
     finally:
         window.close()
