@@ -299,6 +299,11 @@ class ReplayFormatError(ValueError):
 # the metadata are checked against each other and against these caps before anything
 # is decompressed, so a crafted file costs at most what its declared sizes allow.
 MAX_RECORDING_BYTES = 2 * 1024**3  # uncompressed, all arrays: a day of 3 v 3 at 60 Hz
+# Every tick stores a 32-byte SHA-256, which does not compress: a genuine recording of
+# up to 22 robots expands at most about 52 times. A file that declares far more than
+# that is a zip bomb, refused from its sizes (a 1 MB file may hold at most 164 MB).
+MAX_EXPANSION = 100
+MIN_ALLOWANCE = 64 * 1024**2  # bytes any recording may expand to, whatever its size
 MAX_META_BYTES = 64 * 1024**2  # the JSON metadata, uncompressed
 MAX_STATE_VALUE = 1e6  # m, m/s, rad: anything larger is not a state of any valid field
 _MEMBERS = {"meta.npy", *(f"{k}.npy" for k in _ARRAYS)}
@@ -384,7 +389,7 @@ def load(path: str | Path) -> Recording:
                           else f"unexpected members {', '.join(extra)[:200]}")
             headers = {name.removesuffix(".npy"): _npy_header(zf, info)
                        for name, info in infos.items()}
-            _check_sizes(headers, infos, bad)
+            _check_sizes(headers, infos, bad, path.stat().st_size)
             with zf.open(infos["meta.npy"]) as member:
                 meta_arr = np.lib.format.read_array(member, allow_pickle=False)
             arrays = {}
@@ -417,12 +422,18 @@ def load(path: str | Path) -> Recording:
 
 
 def _check_sizes(headers: dict[str, tuple[tuple[int, ...], np.dtype]],
-                 infos: dict[str, zipfile.ZipInfo], bad: Callable[[str], Exception]) -> None:
+                 infos: dict[str, zipfile.ZipInfo], bad: Callable[[str], Exception],
+                 file_size: int) -> None:
     meta_shape, meta_dtype = headers["meta"]
     if meta_dtype.kind != "U" or meta_shape != ():
         raise bad("meta is not a JSON string")
     if infos["meta.npy"].file_size > MAX_META_BYTES:
         raise bad(f"meta is larger than {MAX_META_BYTES} bytes")
+    total = sum(info.file_size for info in infos.values())
+    allowance = MIN_ALLOWANCE + MAX_EXPANSION * file_size
+    if total > allowance and total > 0:
+        raise bad(f"its members declare {total} bytes, {total / max(file_size, 1):.0f} times "
+                  "the file: more than any recording expands to")
     total = sum(infos[f"{k}.npy"].file_size for k in _ARRAYS)
     if total > MAX_RECORDING_BYTES:
         raise bad(f"its arrays declare {total} bytes, more than the {MAX_RECORDING_BYTES} "

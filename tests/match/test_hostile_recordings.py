@@ -179,6 +179,18 @@ def test_a_zip_bomb_is_refused_from_its_declared_sizes(good: Path, tmp_path: Pat
         load(path)
 
 
+def test_a_small_file_that_expands_past_any_recording_is_refused(good: Path,
+                                                               tmp_path: Path) -> None:
+    # 200 MB of zeros in a file of about 200 kB: under the 2 GiB cap, but no recording
+    # (a 32-byte hash per tick does not compress) expands 1000 times
+    members = _members(good)
+    members["commands"] = np.zeros((4_000_000, 2, 3))
+    path = _write(tmp_path / "bomb.npz", members)
+    assert path.stat().st_size < 1024**2
+    with pytest.raises(ReplayFormatError, match="times the file"):
+        load(path)
+
+
 def test_the_cli_says_one_line_with_status_2(good: Path, tmp_path: Path) -> None:
     path = _with_meta(good, tmp_path / "bad.npz", META_CHANGES["robots is a number"])
     result = subprocess.run([sys.executable, "-m", "soccer_sim", "replay", str(path),
