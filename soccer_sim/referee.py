@@ -317,6 +317,7 @@ class Referee:
         self._anchor = (0.0, 0.0)
         self._anchor_time = 0.0
         self._since: dict[tuple[Any, ...], float] = {}  # condition -> time it began
+        self._boxes: dict[str, tuple[float, float, float, float]] = {}  # goal-area boxes
         self._prev_ball: tuple[float, float, float, float] | None = None
         fouls = self.rules.fouls
         self._judging = (self.rules.restarts.ball_out or fouls.defenders_in_area.enabled
@@ -556,7 +557,7 @@ class Referee:
         world = self.world
         rules = self.rules
         fouls = rules.fouls
-        robots = [world.robot_state(i) for i in world.robot_ids]
+        robots = world.robot_states()  # by id, built once per tick
         ball = world.ball_state()
         r, br = f.robot.radius, f.ball.radius
         touch = r + br + 0.005
@@ -651,7 +652,15 @@ class Referee:
         limit = self.rules.fouls.robot_in_goal.time
         spec = f.robot
         reach = clearance(f)
+        since = self._since
+        # A body is within its enclosing circle: a robot whose centre is more than that
+        # radius inside both goal lines cannot be in a goal (its timer, if any, resets).
+        inner_lo, inner_hi = x0 + spec.radius, x1 - spec.radius
         for s in robots:
+            if inner_lo < s.x < inner_hi:
+                if ("in_goal", s.id) in since:
+                    del since[("in_goal", s.id)]
+                continue
             lo, hi = footprint_x(spec.shape, spec.size, s.x, s.theta)
             side: Side | None = "left" if hi < x0 else "right" if lo > x1 else None
             team = self.team_of[s.id]
@@ -676,7 +685,12 @@ class Referee:
         return False
 
     def _area_box(self, side: Side) -> tuple[float, float, float, float]:
-        return goal_area_box(self.field.bounds, self.field.center[1], self._area(), side)
+        # the field does not change during a match: one box per goal, made once
+        box = self._boxes.get(side)
+        if box is None:
+            box = self._boxes[side] = goal_area_box(self.field.bounds, self.field.center[1],
+                                                    self._area(), side)
+        return box
 
     def _defenders_in_area(self, robots: Sequence[Any]) -> bool:
         rule = self.rules.fouls.defenders_in_area
@@ -710,6 +724,8 @@ class Referee:
             gk = robots[ids[min(self.rules.goalkeeper, len(ids) - 1)]]
             side = self.defends[team]
             in_area = in_box(self._area_box(side), gk.x, gk.y)
+            if not in_area and not self._since:
+                continue  # no push can start, and none is being timed
             for s in robots:
                 if self.team_of[s.id] == team:
                     continue
