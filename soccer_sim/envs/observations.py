@@ -33,9 +33,12 @@ import numpy as np
 from ..field import FieldSpec, RobotSpec
 from ..observation import Observation, RobotState
 
-# The referee phases, in the order of the one-hot block of a match observation. A
-# phase not in this list (a later rule's restart) leaves the block all zeros.
-PHASES = ("kickoff", "free_ball", "play", "end")
+# The referee phases, in the order of the one-hot block of a match observation: the
+# restarts (the rules' set pieces included), play and the end. A phase not in this
+# list (a later rule's) leaves the block all zeros.
+PHASES = ("kickoff", "free_ball", "free_kick", "goal_kick", "penalty_kick", "play", "end")
+# Restarts taken by one team: the flag after the one-hot says whose it is.
+TEAM_RESTARTS = frozenset({"kickoff", "free_kick", "goal_kick", "penalty_kick"})
 OWN_FEATURES = 6  # x, y (team frame), cos θ, sin θ (team frame), v, ω
 BALL_FEATURES = 4  # relative x, y; velocity x, y (robot frame)
 GOAL_FEATURES = 4  # opponent goal x, y; own goal x, y (robot frame)
@@ -175,7 +178,7 @@ class MatchEncoder:
                     -1.0 if u < -1.0 else (1.0 if u > 1.0 else u),
                     -1.0 if v < -1.0 else (1.0 if v > 1.0 else v))
         out += _PHASE_ROWS.get(phase, _NO_PHASE)
-        if phase == "kickoff" and kickoff_team is not None:
+        if phase in TEAM_RESTARTS and kickoff_team is not None:
             out.append(1.0 if kickoff_team == self.team else -1.0)
         else:
             out.append(0.0)
@@ -213,7 +216,7 @@ class MatchEncoder:
         if info is None:
             return self.row(robots, ball, "play", None, 1.0, {})
         restart = info.last_restart
-        kicking = restart.team if restart is not None and restart.kind == "kickoff" else None
+        kicking = restart.team if restart is not None and restart.kind == info.phase else None
         other = "yellow" if info.team == "blue" else "blue"
         score = {info.team: info.score[0], other: info.score[1]}
         return self.row(robots, ball, info.phase, kicking,

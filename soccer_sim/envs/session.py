@@ -196,7 +196,7 @@ class MatchSession:
         assert match is not None
         ref = match.referee
         restart = ref.last_restart
-        kicking = restart.team if restart is not None and restart.kind == "kickoff" else None
+        kicking = restart.team if restart is not None and restart.kind == ref.phase else None
         return ref.phase, kicking, share_left(self._duration, match.world.time), ref.score
 
     def rows(self) -> list[Row]:

@@ -71,13 +71,13 @@ def test_spaces_are_cached_per_agent() -> None:
     for agent in env.possible_agents:
         assert env.observation_space(agent) is env.observation_space(agent)
         assert env.action_space(agent) is env.action_space(agent)
-        assert env.observation_space(agent).shape == (51,)
+        assert env.observation_space(agent).shape == (54,)
 
 
 def test_eleven_a_side_is_one_argument() -> None:
     env = envs.match_parallel_env(field="ssl", team_size=11)
     observations, _ = env.reset(seed=0)
-    assert len(env.agents) == 22 and observations["yellow_10"].shape == (21 + 6 * 21,)
+    assert len(env.agents) == 22 and observations["yellow_10"].shape == (24 + 6 * 21,)
     for _ in range(10):
         observations, *_ = env.step({a: env.action_space(a).sample() for a in env.agents})
     assert env.match.world.field.name == "ssl" and len(env.match.world.robot_ids) == 22

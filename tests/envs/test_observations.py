@@ -65,11 +65,12 @@ def test_yellow_sees_the_same_numbers_in_the_mirrored_scene() -> None:
 def test_game_block_phase_kickoff_time_and_score() -> None:
     env = envs.MatchEnv(duration=10.0)
     obs, _ = env.reset(seed=0)
-    game = obs[-7:]
-    assert list(game[:4]) == [1.0 if p == "kickoff" else 0.0 for p in PHASES]
+    n = len(PHASES)
+    game = obs[-(n + 3):]
+    assert list(game[:n]) == [1.0 if p == "kickoff" else 0.0 for p in PHASES]
     kicker = env.match.referee.last_restart.team
-    assert game[4] == (1.0 if kicker == "blue" else -1.0)
-    assert game[5] == 1.0 and game[6] == 0.0
+    assert game[n] == (1.0 if kicker == "blue" else -1.0)
+    assert game[n + 1] == 1.0 and game[n + 2] == 0.0
     env.match.referee.score["blue"] = 2  # as if blue had scored twice
     for _ in range(60):
         obs, *_ = env.step(np.zeros(2))

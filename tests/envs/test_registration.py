@@ -33,7 +33,7 @@ def test_module_prefix_imports_the_package_in_a_fresh_process() -> None:
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           timeout=120)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == ["MatchEnv", "(39,)", "InterceptEnv"]
+    assert done.stdout.split() == ["MatchEnv", "(42,)", "InterceptEnv"]
 
 
 def test_metadata_carries_render_modes_fps_and_autoreset_mode() -> None:

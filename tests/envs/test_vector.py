@@ -14,12 +14,12 @@ def test_make_vec_async_with_two_workers() -> None:
     try:
         assert isinstance(vec, gym.vector.AsyncVectorEnv)
         obs, infos = vec.reset(seed=3)
-        assert obs.shape == (2, 51)
+        assert obs.shape == (2, 54)
         vec.action_space.seed(0)
         ended = False
         for _ in range(35):
             obs, rewards, terminated, _, infos = vec.step(vec.action_space.sample())
-            assert obs.shape == (2, 51) and rewards.shape == (2,)
+            assert obs.shape == (2, 54) and rewards.shape == (2,)
             ended = ended or bool(terminated.all())
         assert ended  # 0.5 s matches: 30 steps, then autoreset
         assert "reward_components" in infos
@@ -31,9 +31,9 @@ def test_make_vec_default_builds_the_native_vector_env() -> None:
     vec = gym.make_vec("soccer_sim/Match-v0", num_envs=3)
     assert isinstance(vec, envs.MatchVectorEnv)
     assert vec.metadata["autoreset_mode"] == gym.vector.AutoresetMode.NEXT_STEP
-    assert vec.observation_space.shape == (3, 51) and vec.action_space.shape == (3, 2)
+    assert vec.observation_space.shape == (3, 54) and vec.action_space.shape == (3, 2)
     team = gym.make_vec("soccer_sim/Match-v0", num_envs=2, learn="team")
-    assert team.observation_space.shape == (2, 3, 51)
+    assert team.observation_space.shape == (2, 3, 54)
     assert team.action_space.shape == (2, 3, 2)
 
 
@@ -56,7 +56,7 @@ def test_native_vector_env_steps_exactly_like_single_envs() -> None:
     obs, rewards, terminated, truncated, _ = vec.step(np.ones((n, 2), np.float32))
     assert not terminated.any() and (rewards == 0).all()
     assert all(e.match.time == 0.0 for e in vec.envs)  # new matches, not yet stepped
-    assert obs.shape == (n, 51)
+    assert obs.shape == (n, 54)
 
 
 def test_native_vector_env_truncates_at_max_episode_steps() -> None:
