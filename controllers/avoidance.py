@@ -38,13 +38,7 @@ from soccer_sim.observation import Command, Observation
 
 from .cells import CellGrid, segment_hits_circles
 from .pure_pursuit import build_law, los_of
-from .pursuit_law import (
-    check_param,
-    drive_speed,
-    heading_velocity,
-    target_of,
-    wrap_angle,
-)
+from .pursuit_law import Speed, check_param, drive_speed, heading_velocity, target_of, wrap_angle
 
 
 class PursuitAvoid:
@@ -66,8 +60,7 @@ class PursuitAvoid:
     def __init__(self,
                  gain: Annotated[float, Param("1/s", "pursuit heading-error feedback k",
                                               ge=0.0, le=1e4)] = 30.0,
-                 speed: Annotated[float | None, Param(
-                     "m/s", "forward speed; null: the robot's max speed", ge=0.0)] = None,
+                 speed: Speed = None,
                  cell_size: Annotated[float, Param(
                      "m", "side of a cell of the decomposition", ge=0.005, le=100.0)] = 0.2,
                  lookahead: Annotated[float, Param(

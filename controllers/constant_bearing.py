@@ -18,12 +18,10 @@ to pure pursuit, θ* = λ ("pursuit" mode).
 from __future__ import annotations
 
 import math
-from typing import Annotated
 
-from soccer_sim.control import Param
 from soccer_sim.observation import Observation
 
-from .pursuit_law import Steer, SteeringLaw, Target, clamp, los_to, wrap_angle
+from .pursuit_law import Gain, Speed, Steer, SteeringLaw, Target, clamp, los_to, wrap_angle
 
 
 class ConstantBearing(SteeringLaw):
@@ -32,10 +30,8 @@ class ConstantBearing(SteeringLaw):
     name = "constant_bearing"
 
     def __init__(self,
-                 gain: Annotated[float, Param("1/s", "heading-error feedback k",
-                                              ge=0.0, le=1e4)] = 30.0,
-                 speed: Annotated[float | None, Param(
-                     "m/s", "forward speed; null: the robot's max speed", ge=0.0)] = None,
+                 gain: Gain = 30.0,
+                 speed: Speed = None,
                  ) -> None:
         super().__init__(gain, speed)
 

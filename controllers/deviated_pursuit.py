@@ -17,7 +17,17 @@ from typing import Annotated
 from soccer_sim.control import Param
 from soccer_sim.observation import Observation
 
-from .pursuit_law import Steer, SteeringLaw, Target, check_param, clamp, los_to, wrap_angle
+from .pursuit_law import (
+    Gain,
+    Speed,
+    Steer,
+    SteeringLaw,
+    Target,
+    check_param,
+    clamp,
+    los_to,
+    wrap_angle,
+)
 
 _CROSSING = 1e-3  # m/s, normal speed below which the target counts as moving along the LOS
 
@@ -30,10 +40,8 @@ class DeviatedPursuit(SteeringLaw):
     def __init__(self,
                  lead: Annotated[float, Param("rad", "lead angle δ ahead of the LOS",
                                               ge=0.0, le=1.2)] = 0.15,
-                 gain: Annotated[float, Param("1/s", "heading-error feedback k",
-                                              ge=0.0, le=1e4)] = 30.0,
-                 speed: Annotated[float | None, Param(
-                     "m/s", "forward speed; null: the robot's max speed", ge=0.0)] = None,
+                 gain: Gain = 30.0,
+                 speed: Speed = None,
                  ) -> None:
         super().__init__(gain, speed)
         self.lead = check_param("lead", lead)  # rad

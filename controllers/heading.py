@@ -16,7 +16,7 @@ from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
 
 from .pure_pursuit import PurePursuit, los_of
-from .pursuit_law import check_param, drive_speed, wrap_angle
+from .pursuit_law import Speed, check_param, drive_speed, wrap_angle
 
 
 class HeadingRegulation:
@@ -41,8 +41,7 @@ class HeadingRegulation:
                      "rad/s", "the arc's |ω|; null: the robot's max turn rate", gt=0.0)] = None,
                  gain: Annotated[float, Param("1/s", "pursuit heading-error feedback k",
                                               ge=0.0, le=1e4)] = 30.0,
-                 speed: Annotated[float | None, Param(
-                     "m/s", "forward speed; null: the robot's max speed", ge=0.0)] = None,
+                 speed: Speed = None,
                  ) -> None:
         self.tolerance = check_param("tolerance", tolerance)  # rad
         # rad/s or None

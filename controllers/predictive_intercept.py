@@ -37,6 +37,8 @@ from soccer_sim.control import Param
 from soccer_sim.observation import Observation
 
 from .pursuit_law import (
+    Gain,
+    Speed,
     Steer,
     SteeringLaw,
     Target,
@@ -133,13 +135,11 @@ class PredictiveIntercept(SteeringLaw):
     name = "predictive_intercept"
 
     def __init__(self,
-                 gain: Annotated[float, Param("1/s", "heading-error feedback k",
-                                              ge=0.0, le=1e4)] = 30.0,
+                 gain: Gain = 30.0,
                  horizon: Annotated[float, Param(
                      "s", "how far ahead a scripted target is predicted", gt=0.0,
                      le=100.0)] = 10.0,
-                 speed: Annotated[float | None, Param(
-                     "m/s", "forward speed; null: the robot's max speed", ge=0.0)] = None,
+                 speed: Speed = None,
                  ) -> None:
         super().__init__(gain, speed)
         self.horizon = check_param("horizon", horizon, strict=True)  # s

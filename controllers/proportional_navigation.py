@@ -23,6 +23,7 @@ from soccer_sim.control import Param
 from soccer_sim.observation import Observation
 
 from .pursuit_law import (
+    Speed,
     Steer,
     SteeringLaw,
     Target,
@@ -51,8 +52,7 @@ class ProportionalNavigation(SteeringLaw):
                      "first", gt=0.0, le=math.pi)] = math.pi / 2,
                  gain: Annotated[float, Param("1/s", "feedback k of the acquire turn",
                                               ge=0.0, le=1e4)] = 30.0,
-                 speed: Annotated[float | None, Param(
-                     "m/s", "forward speed; null: the robot's max speed", ge=0.0)] = None,
+                 speed: Speed = None,
                  ) -> None:
         super().__init__(gain, speed)
         self.n = check_param("n", n, minimum=1.0)  # [-]

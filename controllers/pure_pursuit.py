@@ -13,13 +13,12 @@ docs/laws.md.
 
 from __future__ import annotations
 
-from typing import Annotated
-
-from soccer_sim.control import Param
 from soccer_sim.geometry import LineOfSight
 from soccer_sim.observation import Observation
 
 from .pursuit_law import (
+    Gain,
+    Speed,
     Steer,
     SteeringLaw,
     Target,
@@ -55,10 +54,8 @@ class PurePursuit(SteeringLaw):
     name = "pure_pursuit"
 
     def __init__(self,
-                 gain: Annotated[float, Param("1/s", "heading-error feedback k",
-                                              ge=0.0, le=1e4)] = 30.0,
-                 speed: Annotated[float | None, Param(
-                     "m/s", "forward speed; null: the robot's max speed", ge=0.0)] = None,
+                 gain: Gain = 30.0,
+                 speed: Speed = None,
                  ) -> None:
         super().__init__(gain, speed)
 

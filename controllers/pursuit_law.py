@@ -14,13 +14,19 @@ the AI's interception law.
 from __future__ import annotations
 
 import math
-from typing import Any, NamedTuple
+from typing import Annotated, Any, NamedTuple
 
+from soccer_sim.control import Param
 from soccer_sim.field import GRAVITY
 from soccer_sim.geometry import LineOfSight, line_of_sight, wrap_angle
 from soccer_sim.observation import Command, Observation
 
 Target = tuple[float, float, float, float]  # x m, y m, vx m/s, vy m/s
+
+# The two parameters every steering law takes, declared once (units, help, range).
+Gain = Annotated[float, Param("1/s", "heading-error feedback k", ge=0.0, le=1e4)]
+Speed = Annotated[float | None, Param("m/s", "forward speed; null: the robot's max speed",
+                                      ge=0.0, le=100.0)]
 
 
 def pursuit_turn_rate(heading: float, los: LineOfSight, gain: float,

@@ -42,7 +42,7 @@ CASES = {
                                  "expected a finite number"),
     "negative controller speed": (GOOD + "controller_params: {speed: -3}\n",
                                   "controller_params", "controller_params.speed",
-                                  "speed=-3 is out of range (>= 0)"),
+                                  "speed=-3 is out of range (>= 0, <= 100)"),
     "zero cell size": (GOOD.replace("controller: pure_pursuit", "controller: pursuit_avoid")
                        + "controller_params: {cell_size: 0}\n", "controller_params",
                        "controller_params.cell_size",
