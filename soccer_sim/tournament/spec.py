@@ -18,7 +18,7 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
@@ -30,7 +30,11 @@ from ..field import FieldSpec
 from ..resources import data_dir
 from ..resources import resolve as resolve_file
 
-Range = tuple[float, float]
+# A [low, high] range of a family; each end bounded so that every draw stays finite
+# (what a value means, and its own limits, is checked where the drill is built).
+Bound = Annotated[float, Field(ge=-10_000.0, le=10_000.0)]
+Range = tuple[Bound, Bound]
+Count = Annotated[int, Field(ge=0, le=600)]  # obstacles, latency ticks
 DEFAULT_ACT_TIMEOUT = 0.05  # s of CPU time per act call
 _NAME = re.compile(r"^[A-Za-z0-9_.+-]{1,40}$")
 
@@ -51,7 +55,7 @@ class SensingRanges(Spec):
     position_noise: Range = (0.0, 0.0)  # m, σ of each coordinate
     heading_noise: Range = (0.0, 0.0)  # rad, σ of each heading
     velocity_noise: Range = (0.0, 0.0)  # m/s, σ of each velocity component
-    latency_ticks: tuple[int, int] = (0, 0)  # control ticks, drawn uniformly in [low, high]
+    latency_ticks: tuple[Count, Count] = (0, 0)  # control ticks, uniform in [low, high]
     drop_probability: Range = (0.0, 0.0)  # [-], chance a frame is lost
 
     @model_validator(mode="after")
@@ -84,13 +88,14 @@ class DrillFamily(Spec):
     manoeuvre: tuple[Literal["line", "circle", "random"], ...] = ("line",)  # drawn uniformly
     turn_rate: Range = (0.2, 1.0)  # rad/s, |ω| of a circle, or the largest of a random one
     kick_speed: Range = (0.5, 3.0)  # m/s, a ball target's initial speed
-    obstacles: tuple[int, int] = (0, 0)  # how many obstacles, drawn uniformly in [low, high]
+    obstacles: tuple[Count, Count] = (0, 0)  # how many obstacles, uniform in [low, high]
     obstacle_radius: Range = (0.2, 0.6)  # m
-    robot_max_speed: float | None = Field(None, gt=0.0)  # m/s, overrides the field's robot
-    duration: float = Field(10.0, gt=0.0)  # s, time limit
-    capture_radius: float = Field(0.05, ge=0.0)  # m
-    control_rate: float = Field(60.0, gt=0.0)  # Hz
-    physics_rate: float = Field(240.0, gt=0.0)  # Hz
+    # m/s, overrides the field's robot
+    robot_max_speed: float | None = Field(None, gt=0.0, le=20.0)
+    duration: float = Field(10.0, gt=0.0, le=3600.0)  # s, time limit
+    capture_radius: float = Field(0.05, ge=0.0, le=100.0)  # m
+    control_rate: float = Field(60.0, ge=1.0, le=2000.0)  # Hz
+    physics_rate: float = Field(240.0, ge=60.0, le=2000.0)  # Hz
     sensing: SensingRanges = SensingRanges()  # what the robot's controller sees
 
     @model_validator(mode="after")
@@ -125,7 +130,7 @@ class MatchEvent(Spec):
 
     field: str = "vss"  # a bundled field name or a YAML path (relative to the spec)
     team_size: int = Field(3, ge=1, le=11)  # robots per team
-    duration: float = Field(10.0, gt=0.0)  # s of match time
+    duration: float = Field(10.0, gt=0.0, le=86_400.0)  # s of match time
     pairs: int = Field(1, ge=1, le=100_000)  # game pairs per pairing
 
 
@@ -147,7 +152,7 @@ class TournamentSpec(Spec):
     gauntlet: str | None = None  # gauntlet: the entrant that plays all the others
     events: Events
     # s of CPU time per act call, else a forfeit (and a wall-time backstop, see budget.py)
-    act_timeout: float = Field(DEFAULT_ACT_TIMEOUT, gt=0.0)
+    act_timeout: float = Field(DEFAULT_ACT_TIMEOUT, ge=0.001, le=3600.0)
     isolation: Literal["in_process", "process"] = "in_process"  # process: untrusted entrants
     bootstrap: int = Field(1000, ge=100, le=100_000)  # resamples of every bootstrap interval
 

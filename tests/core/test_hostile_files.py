@@ -41,6 +41,13 @@ from soccer_sim.rules import (
     RulesSpec,
 )
 from soccer_sim.sensing import SensingSpec
+from soccer_sim.tournament.spec import (
+    DrillEvent,
+    DrillFamily,
+    MatchEvent,
+    SensingRanges,
+    TournamentSpec,
+)
 
 RULE_SPECS: list[type[BaseModel]] = [RulesSpec, HalvesSpec, RestartsSpec, FoulsSpec,
                                      DefendersInAreaSpec, PushingSpec, InGoalSpec,
@@ -140,7 +147,9 @@ def test_a_fifo_is_refused_without_blocking(tmp_path: Path) -> None:
 # ----------------------------------------------------------------- documented ranges
 SPECS: list[type[BaseModel]] = [FieldSpec, WallSpec, GoalSpec, BallSpec, KickerSpec, RobotSpec,
                                 ObstacleSpec, MarkingsSpec, DrillSpec, DrillRobot,
-                                ScriptedTarget, MatchSpec, *RULE_SPECS, SensingSpec]
+                                ScriptedTarget, MatchSpec, *RULE_SPECS, SensingSpec,
+                                TournamentSpec, DrillFamily, DrillEvent, MatchEvent,
+                                SensingRanges]
 
 
 def _numbers(annotation: typing.Any, metadata: list[typing.Any]) -> list[list[typing.Any]]:
