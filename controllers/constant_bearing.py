@@ -21,19 +21,13 @@ import math
 
 from soccer_sim.observation import Observation
 
-from .pursuit_law import Gain, Speed, Steer, SteeringLaw, Target, clamp, los_to, wrap_angle
+from .pursuit_law import Steer, SteeringLaw, Target, clamp, los_to, wrap_angle
 
 
 class ConstantBearing(SteeringLaw):
     """The collision-course heading at constant speed: ``gain`` k (1/s), ``speed`` (m/s)."""
 
     name = "constant_bearing"
-
-    def __init__(self,
-                 gain: Gain = 30.0,
-                 speed: Speed = None,
-                 ) -> None:
-        super().__init__(gain, speed)
 
     def steer(self, observation: Observation, heading: float, velocity: tuple[float, float],
               speed: float, target: Target, limit: float, ball: bool) -> Steer:

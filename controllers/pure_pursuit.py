@@ -17,8 +17,6 @@ from soccer_sim.geometry import LineOfSight
 from soccer_sim.observation import Observation
 
 from .pursuit_law import (
-    Gain,
-    Speed,
     Steer,
     SteeringLaw,
     Target,
@@ -52,12 +50,6 @@ class PurePursuit(SteeringLaw):
     """
 
     name = "pure_pursuit"
-
-    def __init__(self,
-                 gain: Gain = 30.0,
-                 speed: Speed = None,
-                 ) -> None:
-        super().__init__(gain, speed)
 
     def steer(self, observation: Observation, heading: float, velocity: tuple[float, float],
               speed: float, target: Target, limit: float, ball: bool) -> Steer:

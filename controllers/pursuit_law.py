@@ -117,7 +117,7 @@ class SteeringLaw:
 
     name = ""
 
-    def __init__(self, gain: float = 30.0, speed: float | None = None) -> None:
+    def __init__(self, gain: Gain = 30.0, speed: Speed = None) -> None:
         self.gain = check_param("gain", gain)  # 1/s
         self.speed = None if speed is None else check_param("speed", speed)  # m/s or None
         self.last_telemetry: dict[str, Any] = {}
