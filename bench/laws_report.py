@@ -17,6 +17,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from soccer_sim.controllers import LAWS
 from soccer_sim.drill import (
     Comparison,
     build_drill,
@@ -28,8 +29,6 @@ from soccer_sim.drill import (
 )
 from soccer_sim.paper import closed_form_drill
 
-LAWS = ("pure_pursuit", "proportional_navigation", "augmented_pn", "deviated_pursuit",
-        "constant_bearing", "predictive_intercept")
 DRILLS = ("paper_line", "paper_circle", "ball_bounce", "ball_fast", "ball_slow_roll")
 
 

@@ -21,6 +21,7 @@ from .keyboard import KeyboardController
 from .predictive_intercept import PredictiveIntercept
 from .proportional_navigation import ProportionalNavigation
 from .pure_pursuit import PurePursuit
+from .pursuit_law import SteeringLaw
 from .simple import Constant, Idle
 from .team_ai import DefaultAI, RoleAI
 
@@ -40,4 +41,9 @@ BUILTINS: dict[str, Callable[..., Any]] = {
     "keyboard": KeyboardController,
 }
 
-__all__ = ["BUILTINS", "REGISTRY"]
+# The interception laws (what default_ai[law=...] and pursuit_avoid[law=...] take), in
+# BUILTINS order: every registered SteeringLaw.
+LAWS: tuple[str, ...] = tuple(name for name, factory in BUILTINS.items()
+                              if isinstance(factory, type) and issubclass(factory, SteeringLaw))
+
+__all__ = ["BUILTINS", "LAWS", "REGISTRY"]

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from soccer_sim.control import make_controller
+from soccer_sim.controllers import LAWS
 from soccer_sim.drill import (
     IDEAL_ROBOT,
     Drill,
@@ -20,8 +21,6 @@ from soccer_sim.drill import (
 )
 from soccer_sim.paper import closed_form_drill
 
-LAWS = ("pure_pursuit", "proportional_navigation", "augmented_pn", "deviated_pursuit",
-        "constant_bearing", "predictive_intercept")
 IDEAL = IDEAL_ROBOT  # ideal-unicycle limits (pure pursuit's terminal λ' is unbounded)
 
 
@@ -199,3 +198,9 @@ def test_augmented_pn_uses_the_balls_rolling_friction() -> None:
     apn = make_controller("augmented_pn", speed=1.0).act(obs)
     # a = μ·g = 0.05·9.81 against +y, normal to the LOS (+x): (N/2)·a_⊥/v_r = −0.736
     assert apn.omega - pn.omega == pytest.approx(-1.5 * 0.05 * 9.81 / 1.0, rel=1e-3)
+
+
+def test_the_laws_are_every_registered_steering_law() -> None:
+    # derived from BUILTINS; the six the known-answer tests above are written for
+    assert LAWS == ("pure_pursuit", "proportional_navigation", "augmented_pn",
+                    "deviated_pursuit", "constant_bearing", "predictive_intercept")

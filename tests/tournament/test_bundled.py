@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
+from soccer_sim.controllers import LAWS
 from soccer_sim.tournament import games, load_tournament
-
-LAWS = ("pure_pursuit", "proportional_navigation", "augmented_pn", "deviated_pursuit",
-        "constant_bearing", "predictive_intercept")
 
 
 def test_interception_laws_spec_loads() -> None:
