@@ -13,9 +13,10 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError, ValidationInfo, field_validator
 
-from .errors import ConfigError
+from .errors import ConfigError, short_repr
 
 Model = TypeVar("Model", bound=BaseModel)
+MAX_SEED = 2**63 - 1  # seeds are written to JSON and recordings as 64-bit integers
 KeyPath = tuple[str | int, ...]
 
 
@@ -121,7 +122,7 @@ class _Builder:
             self.count(node, path, 1)
             return self.scalar(node, path)
         if node.tag not in _PLAIN_TAGS:
-            raise self.fail(node, path, f"unsupported tag {_short(node.tag)}")
+            raise self.fail(node, path, f"unsupported tag {short_repr(node.tag)}")
         key = id(node)
         if key in self.active:
             raise self.fail(node, path, "recursive alias")
@@ -148,10 +149,10 @@ class _Builder:
             key = self.scalar(key_node, path) if isinstance(key_node, yaml.ScalarNode) else None
             if not isinstance(key, str):
                 raise self.fail(key_node, path, "keys must be strings, got "
-                                + (_short(key) if key is not None else "a collection"))
+                                + (short_repr(key) if key is not None else "a collection"))
             if index >= merged:
                 if key in seen:
-                    raise self.fail(key_node, (*path, key), f"duplicate key {_short(key)}")
+                    raise self.fail(key_node, (*path, key), f"duplicate key {short_repr(key)}")
                 seen.add(key)
             child = (*path, key)
             self.located.keys[child] = _mark(key_node)
@@ -166,7 +167,7 @@ class _Builder:
             # PyYAML's own constructors raise these for `!!bool maybe`, `!!float abc`,
             # `!!timestamp nope` or an impossible date such as 2024-02-30.
             tag = node.tag.rsplit(":", 1)[-1]
-            raise self.fail(node, path, f"cannot read {_short(node.value)} as a {tag}"
+            raise self.fail(node, path, f"cannot read {short_repr(node.value)} as a {tag}"
                             ) from None
         if isinstance(value, str) and _has_surrogate(value):
             raise self.fail(node, path, "text holds a lone surrogate (\\ud800-\\udfff), "
@@ -180,12 +181,6 @@ def _has_surrogate(text: str) -> bool:
     except UnicodeEncodeError:
         return True
     return False
-
-
-def _short(value: Any, limit: int = 60) -> str:
-    """``repr`` of a scalar, cut so that a message stays one short line."""
-    text = repr(value[:limit]) if isinstance(value, str) else repr(value)
-    return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 def _dotted(path: KeyPath) -> str:

@@ -27,7 +27,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, ValidationError
 
-from .config import Spec, load_yaml, validate
+from .config import MAX_SEED, Spec, load_yaml, validate
 from .control import (
     ControllerCrash,
     ControllerNameError,
@@ -115,7 +115,7 @@ class DrillSpec(Spec):
     capture_radius: float = Field(0.01, ge=0.0, le=100.0)  # m
     control_rate: float = Field(240.0, ge=1.0, le=2000.0)  # Hz
     physics_rate: float = Field(240.0, ge=60.0, le=2000.0)  # Hz, a whole multiple of control
-    seed: int = Field(0, ge=0, le=2**63 - 1)  # default seed (random maneuvers, world rng)
+    seed: int = Field(0, ge=0, le=MAX_SEED)  # default seed (random maneuvers, world rng)
     robot: DrillRobot
     target: ScriptedTarget | BallTarget
     # "NAME", "NAME[key=value,...]" or {name: ..., params: {...}} (see docs/controllers.md)

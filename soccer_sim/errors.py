@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 
 class SoccerSimError(Exception):
     """Base class for every error soccer_sim reports to users."""
@@ -53,6 +55,18 @@ def one_line(text: str, limit: int = MAX_MESSAGE) -> str:
     text = text.translate(_CONTROL)
     text = text.encode("utf-8", "backslashreplace").decode("utf-8")
     return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def short_repr(value: Any, limit: int = 60) -> str:
+    """``repr(value)`` cut to ``limit`` characters, for a message; never walks a huge
+    value (a long collection is named by its size, a long text cut before ``repr``)."""
+    if isinstance(value, (list, tuple, dict, set)) and len(value) > 8:
+        return f"<{type(value).__name__} of {len(value)} items>"
+    try:
+        text = repr(value[:limit + 1] if isinstance(value, str) else value)
+    except Exception:  # a hostile __repr__
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 class SimulationError(SoccerSimError):

@@ -33,7 +33,7 @@ from typing import Any, cast
 
 from pydantic import Field
 
-from .config import Spec
+from .config import MAX_SEED, Spec
 from .control import (
     AnyController,
     Controller,
@@ -57,7 +57,6 @@ from .world import World, WorldState
 
 DEFAULT_DURATION = 60.0  # s of match time; a VSS half is 300 s
 MAX_DURATION = 24 * 3600.0  # s: a day of match time, about 10 minutes of CPU per minute here
-MAX_SEED = 2**63 - 1  # seeds are written to JSON and recordings as 64-bit integers
 DEFENDS: dict[str, Side] = DEFENDS_DEFAULT
 
 

@@ -15,9 +15,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from ..config import MAX_SEED
 from ..errors import ConfigError, one_line
-
-MAX_SEED = 2**63 - 1  # seeds are written to JSON and recordings as 64-bit integers
 
 
 def check_output(flag: str, path: str | None, suffix: str | None = None) -> Path | None:

@@ -29,6 +29,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal, Union
 
+from ..errors import short_repr
+
 REQUIRED = inspect.Parameter.empty
 
 
@@ -89,17 +91,6 @@ class ParamInfo:
         if self.meta.help:
             text += f": {self.meta.help}"
         return text
-
-
-def short_repr(value: Any, limit: int = 60) -> str:
-    """``repr(value)`` cut to ``limit`` characters; never walks a huge value."""
-    if isinstance(value, (list, tuple, dict, set)) and len(value) > 8:
-        return f"<{type(value).__name__} of {len(value)} items>"
-    try:
-        text = repr(value)
-    except Exception:  # a hostile __repr__
-        text = f"<{type(value).__name__}>"
-    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def format_value(value: Any) -> str:
