@@ -13,7 +13,7 @@ import stat
 import sys
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 from ..config import MAX_SEED
 from ..errors import ConfigError, one_line
@@ -60,6 +60,39 @@ def check_number(flag: str, value: float, *, low: float = 0.0, high: float = mat
         upper = "" if high == math.inf else f" and <= {high:g}"
         raise ConfigError(f"{name} must be a finite number {lower}{upper}")
     return value
+
+
+DEFAULT_ACT_TIMEOUT = 1.0  # s per act: generous (a default-AI act takes about 10 µs)
+MAX_PLAYBACK_SPEED = 1000.0  # x real time in a window
+
+
+def add_act_timeout(parser: Any, outcome: str) -> None:
+    """``--act-timeout S``, shared by the commands that run controllers; ``outcome``
+    says what an overrun does ("its robots are benched")."""
+    parser.add_argument("--act-timeout", type=float, default=DEFAULT_ACT_TIMEOUT, metavar="S",
+                        help=f"a controller's act that takes longer than S seconds (CPU or "
+                             f"wall time) is interrupted and {outcome} (default "
+                             f"{DEFAULT_ACT_TIMEOUT:g})")
+
+
+class ActLimits(TypedDict):
+    """The keywords of Match and run_drill that bound a controller's act (s)."""
+
+    act_timeout: float
+    act_wall: float
+
+
+def act_limits(args: Any) -> ActLimits:
+    """The checked ``--act-timeout`` as the keywords Match and run_drill take: the same
+    seconds of CPU and of wall time."""
+    seconds = check_number("act-timeout", args.act_timeout, low=0.001, low_open=False,
+                           high=3600.0)
+    return ActLimits(act_timeout=seconds, act_wall=seconds)
+
+
+def check_playback_speed(value: float) -> float:
+    """``--speed``: a finite factor of real time, > 0."""
+    return check_number("speed", value, high=MAX_PLAYBACK_SPEED)
 
 
 def check_seed(flag: str, value: int | None) -> int | None:

@@ -16,9 +16,11 @@ from ..drill import Comparison, Drill, DrillResult, Trace, compare, load_drill, 
 from ..observation import PointTarget
 from ..world import World, WorldState
 from .common import (
+    act_limits,
+    add_act_timeout,
     check_count,
-    check_number,
     check_output,
+    check_playback_speed,
     check_seed,
     use_window,
     write_failed,
@@ -31,7 +33,6 @@ _MAX_PPM = 400.0  # px/m, zoom limit for tiny scenes
 _LIVE_PX = 640  # px, the same in the live window (with its strip, fits a 768 px screen)
 _LIVE_FPS = 60.0  # window refreshes per second: every 4th tick of a 240 Hz drill
 MAX_RUNS = 100_000  # --runs: a family of seeds, not an unbounded loop
-DEFAULT_ACT_TIMEOUT = 1.0  # s per act, as for matches
 _LONG_RUNS = 3600.0  # s of simulated time past which the command says how long it takes
 _RUNS_PACE = 1000.0  # x real time, about what a drill runs at here
 
@@ -59,9 +60,7 @@ def register(sub: Any) -> None:
                    help="no window, even with a display (--json implies it)")
     p.add_argument("--speed", type=float, default=1.0, metavar="X",
                    help="playback speed in the window (default 1: real time)")
-    p.add_argument("--act-timeout", type=float, default=DEFAULT_ACT_TIMEOUT, metavar="S",
-                   help="an act that takes longer than S seconds (CPU or wall time) is "
-                        f"interrupted and fails the run (default {DEFAULT_ACT_TIMEOUT:g})")
+    add_act_timeout(p, "the run fails")
     p.add_argument("--strict", action="store_true",
                    help="a failing controller stops the run with its traceback (exit 1)")
     p.add_argument("--sensing", metavar="K=V,...",
@@ -334,12 +333,11 @@ def run(args: argparse.Namespace) -> int:
     check_seed("seed", args.seed)
     if args.seed is not None:
         check_seed("seed", args.seed + args.runs - 1)  # the last run's seed
-    check_number("speed", args.speed, high=1000.0)
-    check_number("act-timeout", args.act_timeout, low=0.001, low_open=False, high=3600.0)
+    check_playback_speed(args.speed)
+    timeout = act_limits(args)
     for flag in ("png", "gif"):
         check_output(flag, getattr(args, flag), f".{flag}")
     first = drill.spec.seed if args.seed is None else args.seed
-    timeout = {"act_timeout": args.act_timeout, "act_wall": args.act_timeout}
     _say_how_long(drill, args.runs * max(len(several), 1), args.json)
     if several:
         if args.gif:
@@ -480,8 +478,7 @@ def side_by_side_png(drill: Drill, rows: Sequence[Comparison], out: str) -> None
 def run_side_by_side(args: argparse.Namespace, drill: Drill,
                      controllers: Sequence[ControllerSpec], seeds: Sequence[int]) -> int:
     """Every controller on the same seeds: one table (or JSON rows), one picture."""
-    rows = compare(drill, controllers, seeds, strict=args.strict,
-                   act_timeout=args.act_timeout, act_wall=args.act_timeout)
+    rows = compare(drill, controllers, seeds, strict=args.strict, **act_limits(args))
     failed = False
     for row in rows:
         for r in row.results:

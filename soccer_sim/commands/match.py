@@ -10,7 +10,10 @@ from typing import Any
 from ..errors import ConfigError
 from ..match import DEFAULT_DURATION, MAX_DURATION, Match, MatchSpec, parse_robot_ref
 from .common import (
+    act_limits,
+    add_act_timeout,
     check_number,
+    check_playback_speed,
     check_seed,
     flag_error,
     use_window,
@@ -18,7 +21,6 @@ from .common import (
 )
 from .common import check_output as _check_output
 
-DEFAULT_ACT_TIMEOUT = 1.0  # s per act: generous (a default-AI act takes about 10 µs)
 MAX_GIF_FPS = 60.0  # frames per match second: a frame falls on a whole 60 Hz tick
 # A headless run this long says how long it will take (measured on its first seconds).
 LONG_RUN = 600.0  # s of match time
@@ -67,10 +69,7 @@ def register(sub: Any) -> None:
     p.add_argument("--strict", action="store_true",
                    help="a failing controller stops the match with its traceback (exit 1) "
                         "instead of being benched")
-    p.add_argument("--act-timeout", type=float, default=DEFAULT_ACT_TIMEOUT, metavar="S",
-                   help="a controller's act that takes longer than S seconds (CPU or wall "
-                        f"time) is interrupted and its robots benched (default "
-                        f"{DEFAULT_ACT_TIMEOUT:g})")
+    add_act_timeout(p, "its robots are benched")
     p.set_defaults(handler=run)
 
 
@@ -173,8 +172,8 @@ def check_output(flag: str, path: str | None) -> None:
 def run(args: argparse.Namespace) -> int:
     """Play the match; print its result."""
     spec = _spec(args)
-    check_number("speed", args.speed, high=1000.0)
-    check_number("act-timeout", args.act_timeout, low=0.001, low_open=False, high=3600.0)
+    check_playback_speed(args.speed)
+    args.act_limits = act_limits(args)
     human = parse_robot_ref(args.human, spec.team_size) if args.human else None
     check_output("record", args.record)
     args.video_size = check_video(args)
@@ -197,8 +196,7 @@ def run(args: argparse.Namespace) -> int:
 def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
     from ..replay import Recorder
 
-    match = Match(spec, strict=args.strict, act_timeout=args.act_timeout,
-                  act_wall=args.act_timeout)
+    match = Match(spec, strict=args.strict, **args.act_limits)
     recorder = Recorder(match) if args.record else None
     if spec.duration > LONG_RUN and not args.json and not (args.gif or args.mp4):
         _say_how_long(match)
@@ -266,8 +264,7 @@ def _run_window(spec: MatchSpec, args: argparse.Namespace,
                               gif=args.gif is not None))
         return gifs[-1]
 
-    window = MatchWindow(lambda: Match(spec, strict=args.strict, act_timeout=args.act_timeout,
-                                       act_wall=args.act_timeout),
+    window = MatchWindow(lambda: Match(spec, strict=args.strict, **args.act_limits),
                          human=human, speed=args.speed,
                          record=record if args.record else None,
                          gif_factory=gif_factory if args.gif or args.mp4 else None)

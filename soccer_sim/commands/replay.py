@@ -55,8 +55,8 @@ def run(args: argparse.Namespace) -> int:
     for note in notes:
         print(f"note: {note}", file=sys.stderr)
     status = 0
-    from .common import check_number
-    check_number("speed", args.speed, high=1000.0)
+    from .common import check_playback_speed
+    check_playback_speed(args.speed)
     if args.json and not args.verify:
         # what the file holds, for scripts (verify adds its own object instead)
         print(json.dumps({"file": args.file, "field": spec.field, "team_size": spec.team_size,
