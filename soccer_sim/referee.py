@@ -36,7 +36,7 @@ from typing import Any, Literal
 
 from .field import FieldSpec
 from .observation import Call, Restart
-from .rules import RulesSpec, footprint_x, goal_area_box, in_box
+from .rules import RulesSpec, footprint_x, goal_area_box
 from .world import Event, Pose, World
 
 Side = Literal["left", "right"]
@@ -316,7 +316,25 @@ class Referee:
         self._first_kickoff: str | None = None
         self._anchor = (0.0, 0.0)
         self._anchor_time = 0.0
-        self._since: dict[tuple[Any, ...], float] = {}  # condition -> time it began
+        # When each timed condition began (s), one table per rule: a rule with nothing
+        # timed and nothing that can start skips its work.
+        self._in_goal_since: dict[int, float] = {}  # robot id -> wholly in a goal
+        self._area_since: dict[Any, float] = {}  # robot id -> in its area; team -> too many
+        self._push_since: dict[int, float] = {}  # robot id -> pushing the goalkeeper
+        self._near_since: dict[int, float] = {}  # robot id -> too near a restart's spot
+        self._timers = (self._in_goal_since, self._area_since, self._push_since,
+                        self._near_since)
+        r = self.field.robot.radius
+        self._touch = r + self.field.ball.radius + 0.005  # m, robot centre to ball centre
+        x0, _, x1, _ = self.field.bounds
+        # m: a robot whose centre is between these cannot be wholly in a goal (1 nm
+        # margin: a robot on the gate is judged in full)
+        half = 0.5 * self.field.robot.size
+        self._goal_gate = (x0 - half + 1e-9, x1 + half - 1e-9)
+        self._opponents = {team: sorted(i for i, t in self.team_of.items() if t != team)
+                           for team in TEAMS}
+        self._reach = clearance(self.field)
+        self._reach_slack_sq = (self._reach * (1 + 1e-6)) ** 2
         self._boxes: dict[str, tuple[float, float, float, float]] = {}  # goal-area boxes
         self._prev_ball: tuple[float, float, float, float] | None = None
         fouls = self.rules.fouls
@@ -493,7 +511,8 @@ class Referee:
             self.world.place_robot(robot_id, poses[robot_id])
         self.world.place_ball(ball)
         self._reset_stuck(ball)
-        self._since.clear()
+        for timers in self._timers:
+            timers.clear()
         self._prev_ball = None
         self.restarts += 1
         self.phase = event.kind
@@ -513,12 +532,13 @@ class Referee:
                                       reason=reason))
         self.last_call = Call(kind, t, reason, team, robot)
 
-    def _held(self, key: tuple[Any, ...], now: bool, limit: float) -> bool:
-        """True once condition ``key`` has held for ``limit`` seconds (it must hold now)."""
+    def _held(self, since: dict[Any, float], key: Any, now: bool, limit: float) -> bool:
+        """True once condition ``key`` (timed in ``since``) has held for ``limit``
+        seconds (it must hold now)."""
         if not now:
-            self._since.pop(key, None)
+            since.pop(key, None)
             return False
-        start = self._since.setdefault(key, self.world.time)
+        start = since.setdefault(key, self.world.time)
         return self.world.time - start >= limit - 1e-9
 
     def _goal_kick_spot(self, side: Side, toward_y: float) -> tuple[float, float]:
@@ -552,34 +572,67 @@ class Referee:
         return (x0 + mark if side == "left" else x1 - mark, f.center[1])
 
     def _judge(self, world_events: Sequence[Event]) -> bool:
-        """Apply the configured rules; True when one of them restarted play."""
-        f = self.field
+        """Apply the configured rules; True when one of them restarted play.
+
+        This runs every tick, so it reads the world's flat state once, and each rule
+        first asks, cheaply and exactly, whether the state can produce its foul or
+        whether it is timing one; only then does it do its work.
+        """
         world = self.world
         rules = self.rules
         fouls = rules.fouls
-        robots = world.robot_states()  # by id, built once per tick
-        ball = world.ball_state()
-        r, br = f.robot.radius, f.ball.radius
-        touch = r + br + 0.005
+        values = world.state_values()  # x, y, θ, vx, vy, ω by robot id, then the ball
+        n6 = len(values) - 4
+        xs, ys = values[0:n6:6], values[1:n6:6]
+        bx, by, bvx, bvy = values[n6:]
         for e in world_events:
             if e.kind == "kick" and e.robot is not None:
                 self.last_touch = e.robot
-        near = [(math.hypot(s.x - ball.x, s.y - ball.y), s.id) for s in robots]
-        touching = sorted(i for d, i in near if d <= touch)
-        if touching:
-            self.last_touch = min((d, i) for d, i in near)[1]
-        prev, self._prev_ball = self._prev_ball, (ball.x, ball.y, ball.vx, ball.vy)
-        if rules.restarts.ball_out and self._ball_out(ball, prev):
+        # Touching: the ball's centre within ``touch`` of the robot's (hypot, as ever;
+        # hypot >= |dx| and |dy|, so a robot farther along either axis is not touching).
+        touch = self._touch
+        touching: list[int] = []
+        nearest: tuple[float, int] | None = None
+        for robot_id, (x, y) in enumerate(zip(xs, ys, strict=True)):
+            dx, dy = x - bx, y - by
+            if -touch <= dx <= touch and -touch <= dy <= touch:
+                d = math.hypot(dx, dy)
+                if d <= touch:
+                    touching.append(robot_id)  # ids in order: the list is sorted
+                    if nearest is None or d < nearest[0]:
+                        nearest = (d, robot_id)
+        if nearest is not None:
+            self.last_touch = nearest[1]
+        prev, self._prev_ball = self._prev_ball, (bx, by, bvx, bvy)
+        if rules.restarts.ball_out and self._near_a_wall(bx, by, bvx, bvy, prev) \
+                and self._ball_out(world.ball_state(), prev):
             return True
-        if fouls.robot_in_goal.enabled and self._robot_in_goal(robots):
+        if fouls.robot_in_goal.enabled and (self._in_goal_since or min(xs) < self._goal_gate[0]
+                                            or max(xs) > self._goal_gate[1]) \
+                and self._robot_in_goal(values):
             return True
-        if fouls.defenders_in_area.enabled and self._defenders_in_area(robots):
+        if fouls.defenders_in_area.enabled and self._defenders_in_area(xs, ys):
             return True
-        if fouls.pushing_goalkeeper.enabled and self._pushing(robots):
+        if fouls.pushing_goalkeeper.enabled and self._pushing(values):
             return True
-        if fouls.restart_distance.enabled and self._restart_distance(robots):
+        if fouls.restart_distance.enabled and (self._near_since or self.phase in _RESTART_KINDS) \
+                and self._restart_distance(world.robot_states()):
             return True
-        return bool(fouls.holding.enabled and self._holding(ball, touching))
+        return bool(fouls.holding.enabled and touching
+                    and self._holding(world.ball_state(), touching))
+
+    def _near_a_wall(self, bx: float, by: float, bvx: float, bvy: float,
+                     prev: tuple[float, float, float, float] | None) -> bool:
+        """False when :meth:`_ball_out` cannot call anything: the ball is farther from
+        every wall than it can have bounced off one this tick (its own bound, exactly)."""
+        x0, y0, x1, y1 = self.field.bounds
+        br = self.field.ball.radius
+        dt = self.world.control_dt
+        pvx, pvy = (prev[2], prev[3]) if prev is not None else (bvx, bvy)
+        gap_x = min(bx - br - x0, x1 - bx - br)
+        gap_y = min(by - br - y0, y1 - by - br)
+        return (gap_x <= abs(bvx) * dt + abs(pvx) * dt + 0.003
+                or gap_y <= abs(bvy) * dt + abs(pvy) * dt + 0.003)
 
     def _ball_out(self, ball: Any, prev: tuple[float, float, float, float] | None) -> bool:
         """The ball went over a goal line (outside the goal) or a touch line: it touched
@@ -646,40 +699,47 @@ class Referee:
         else:
             self.set_piece("free_kick", _other(last), spot, "ball_out")
 
-    def _robot_in_goal(self, robots: Sequence[Any]) -> bool:
+    def _robot_in_goal(self, values: Sequence[float]) -> bool:
+        """Robot in a goal, from :meth:`World.state_values` (see :meth:`_judge`)."""
         f = self.field
         x0, _, x1, _ = f.bounds
-        limit = self.rules.fouls.robot_in_goal.time
         spec = f.robot
-        reach = clearance(f)
-        since = self._since
-        # A body is within its enclosing circle: a robot whose centre is more than that
-        # radius inside both goal lines cannot be in a goal (its timer, if any, resets).
-        inner_lo, inner_hi = x0 + spec.radius, x1 - spec.radius
-        for s in robots:
-            if inner_lo < s.x < inner_hi:
-                if ("in_goal", s.id) in since:
-                    del since[("in_goal", s.id)]
-                continue
-            lo, hi = footprint_x(spec.shape, spec.size, s.x, s.theta)
+        since = self._in_goal_since
+        n6 = len(values) - 4
+        xs, ys = values[0:n6:6], values[1:n6:6]
+        # A body reaches at least size/2 from its centre along x: a robot whose centre is
+        # not that far past a goal line cannot be wholly in the goal (its timer resets).
+        gate_lo, gate_hi = self._goal_gate
+        candidates = [i for i, x in enumerate(xs) if x < gate_lo or x > gate_hi]
+        if since:
+            for robot_id in [i for i in since if i not in candidates]:
+                del since[robot_id]
+        if not candidates:
+            return False
+        limit = self.rules.fouls.robot_in_goal.time
+        reach = self._reach
+        team_of = self.team_of
+        for i in candidates:
+            x, y = xs[i], ys[i]
+            lo, hi = footprint_x(spec.shape, spec.size, x, values[6 * i + 2])
             side: Side | None = "left" if hi < x0 else "right" if lo > x1 else None
-            team = self.team_of[s.id]
+            team = team_of[i]
             # A robot an opponent is pushing (a goalkeeper shoved in with the ball) is
             # not at fault: the call is for a robot that stays in on its own.
             pushed = side is not None and any(
-                self.team_of[o.id] != team and math.hypot(o.x - s.x, o.y - s.y) <= reach
-                for o in robots)
+                team_of[o] != team and math.hypot(xs[o] - x, ys[o] - y) <= reach
+                for o in range(len(xs)))
             inside = side is not None and not pushed
-            if not self._held(("in_goal", s.id), inside, limit) or side is None:
+            if not self._held(since, i, inside, limit) or side is None:
                 continue
             own = self.defends[team] == side
-            self._call("foul", "robot_in_goal", team, s.id,
-                       f"robot {s.id} ({team}) wholly inside the {side} goal")
+            self._call("foul", "robot_in_goal", team, i,
+                       f"robot {i} ({team}) wholly inside the {side} goal")
             if own:
                 self.set_piece("penalty_kick", _other(team), self.penalty_spot(side),
                                "robot_in_goal")
             else:
-                self.set_piece("goal_kick", _other(team), self._goal_kick_spot(side, s.y),
+                self.set_piece("goal_kick", _other(team), self._goal_kick_spot(side, y),
                                "robot_in_goal")
             return True
         return False
@@ -692,58 +752,70 @@ class Referee:
                                                     self._area(), side)
         return box
 
-    def _defenders_in_area(self, robots: Sequence[Any]) -> bool:
+    def _defenders_in_area(self, xs: Sequence[float], ys: Sequence[float]) -> bool:
+        """Too many defenders in their goal area, from robot x and y by id."""
         rule = self.rules.fouls.defenders_in_area
+        since = self._area_since  # robot id -> when it went in; team -> too many since
         t = self.world.time
         for team in TEAMS:
-            box = self._area_box(self.defends[team])
-            inside = []
-            for s in robots:
-                if self.team_of[s.id] != team:
-                    continue
-                if in_box(box, s.x, s.y):
-                    inside.append((self._since.setdefault(("area", s.id), t), s.id))
-                else:
-                    self._since.pop(("area", s.id), None)
-            if not self._held(("area", team), len(inside) > rule.max_defenders, rule.time):
+            lo_x, lo_y, hi_x, hi_y = self._area_box(self.defends[team])
+            ids = self.teams[team]
+            inside_ids = [i for i in ids if lo_x <= xs[i] <= hi_x and lo_y <= ys[i] <= hi_y]
+            if inside_ids or since:
+                for i in ids:
+                    if i in inside_ids:
+                        since.setdefault(i, t)
+                    elif i in since:
+                        del since[i]
+            many = len(inside_ids) > rule.max_defenders
+            if not (many or team in since) or not self._held(since, team, many, rule.time):
                 continue
-            robot = max(inside)[1]  # the last one in
+            robot = max((since[i], i) for i in inside_ids)[1]  # the last one in
             self._call("foul", "defenders_in_area", team, robot,
-                       f"{len(inside)} {team} robots in their goal area for {rule.time:g} s "
-                       f"(at most {rule.max_defenders})")
+                       f"{len(inside_ids)} {team} robots in their goal area for "
+                       f"{rule.time:g} s (at most {rule.max_defenders})")
             self.set_piece("penalty_kick", _other(team), self.penalty_spot(self.defends[team]),
                            "defenders_in_area")
             return True
         return False
 
-    def _pushing(self, robots: Sequence[Any]) -> bool:
+    def _pushing(self, values: Sequence[float]) -> bool:
+        """An opponent pushing a goalkeeper in its area, from :meth:`World.state_values`."""
         rule = self.rules.fouls.pushing_goalkeeper
-        reach = clearance(self.field)
+        since = self._push_since  # attacker id -> pushing since
+        reach = self._reach
         for team in TEAMS:
             ids = self.teams[team]
-            gk = robots[ids[min(self.rules.goalkeeper, len(ids) - 1)]]
+            gk = ids[min(self.rules.goalkeeper, len(ids) - 1)]
+            gx, gy = values[6 * gk], values[6 * gk + 1]
             side = self.defends[team]
-            in_area = in_box(self._area_box(side), gk.x, gk.y)
-            if not in_area and not self._since:
+            lo_x, lo_y, hi_x, hi_y = self._area_box(side)
+            in_area = lo_x <= gx <= hi_x and lo_y <= gy <= hi_y
+            if not in_area and not since:
                 continue  # no push can start, and none is being timed
-            for s in robots:
-                if self.team_of[s.id] == team:
+            for o in self._opponents[team]:
+                dx, dy = gx - values[6 * o], gy - values[6 * o + 1]
+                pushing = False
+                # hypot >= |dx|, |dy|: only a robot within reach on both axes can push
+                if in_area and -reach <= dx <= reach and -reach <= dy <= reach:
+                    d = math.hypot(dx, dy)
+                    if 0 < d <= reach:
+                        # What the attacker's wheels drive, not how fast it moves: a robot
+                        # pinning the goalkeeper against its goal hardly moves.
+                        v = self.world.driven(o)[0]
+                        theta = values[6 * o + 2]
+                        toward = v * (math.cos(theta) * dx + math.sin(theta) * dy) / d
+                        pushing = toward > rule.speed
+                if not pushing:
+                    if o in since:
+                        del since[o]
                     continue
-                dx, dy = gk.x - s.x, gk.y - s.y
-                d = math.hypot(dx, dy)
-                pushing = in_area and 0 < d <= reach
-                if pushing:
-                    # What the attacker's wheels drive, not how fast it moves: a robot
-                    # pinning the goalkeeper against its goal hardly moves.
-                    v = self.world.driven(s.id)[0]
-                    toward = v * (math.cos(s.theta) * dx + math.sin(s.theta) * dy) / d
-                    pushing = toward > rule.speed
-                if not self._held(("push", s.id), pushing, rule.time):
+                if not self._held(since, o, True, rule.time):
                     continue
-                self._call("foul", "pushing_goalkeeper", self.team_of[s.id], s.id,
-                           f"robot {s.id} pushed the {team} goalkeeper (robot {gk.id}) in "
+                self._call("foul", "pushing_goalkeeper", self.team_of[o], o,
+                           f"robot {o} pushed the {team} goalkeeper (robot {gk}) in "
                            "its goal area")
-                self.set_piece("free_kick", team, self._goal_kick_spot(side, gk.y),
+                self.set_piece("free_kick", team, self._goal_kick_spot(side, gy),
                                "pushing_goalkeeper")
                 return True
         return False
@@ -751,18 +823,21 @@ class Referee:
     def _restart_distance(self, robots: Sequence[Any]) -> bool:
         rule = self.rules.fouls.restart_distance
         last = self.last_restart
+        since = self._near_since
         active = self.phase in _RESTART_KINDS and last is not None and last.team is not None
+        if not active:
+            since.clear()  # nobody can be too near: every timer resets
+            return False
+        assert last is not None
         for s in robots:
-            close = False
-            if active and last is not None:
-                # Measured to the restart's spot: the ball is at rest there until kicked.
-                bx, by = last.position
-                close = (self.team_of[s.id] != last.team
-                         and math.hypot(s.x - bx, s.y - by) < rule.distance - 0.01)
-                if close and last.kind == "penalty_kick":
-                    ids = self.teams[self.team_of[s.id]]
-                    close = s.id != ids[min(self.rules.goalkeeper, len(ids) - 1)]
-            if not self._held(("near", s.id), close, rule.time) or last is None:
+            # Measured to the restart's spot: the ball is at rest there until kicked.
+            bx, by = last.position
+            close = (self.team_of[s.id] != last.team
+                     and math.hypot(s.x - bx, s.y - by) < rule.distance - 0.01)
+            if close and last.kind == "penalty_kick":
+                ids = self.teams[self.team_of[s.id]]
+                close = s.id != ids[min(self.rules.goalkeeper, len(ids) - 1)]
+            if not self._held(since, s.id, close, rule.time):
                 continue
             team = self.team_of[s.id]
             self._call("foul", "restart_distance", team, s.id,
