@@ -634,6 +634,7 @@ class World:
         ramp_dt = self.control_dt
         share = TURN_GRIP_SHARE  # as RobotSpec.turn_limit, inline: hot loop
         cos, sin, sqrt = math.cos, math.sin, math.sqrt
+        straight, free, free_sq = _STRAIGHT_OMEGA, _FREE_TOLERANCE, _FREE_TOLERANCE_SQ
         for robot in self._robots:
             target = robot.target
             v_old, w_old = robot.v, robot.omega
@@ -679,7 +680,7 @@ class World:
                 lead_old = 0.5 * w_old * dt
                 ex = vx - v_old * cos(theta + lead_old)
                 ey = vy - v_old * sin(theta + lead_old)
-                if ex * ex + ey * ey <= _FREE_TOLERANCE_SQ and abs(spin - w_old) <= _FREE_TOLERANCE:
+                if ex * ex + ey * ey <= free_sq and abs(spin - w_old) <= free:
                     lead = 0.5 * w * dt
                     vx = f[i_vx] = view[i_vx] = v * cos(theta + lead)
                     vy = f[i_vy] = view[i_vy] = v * sin(theta + lead)
@@ -691,7 +692,7 @@ class World:
             theta += spin * dt
             # (The buffer holds the control body as just read: a value that must stay
             # what it is, as a kinematic body's velocity does, needs no write.)
-            if -_STRAIGHT_OMEGA < w < _STRAIGHT_OMEGA:
+            if -straight < w < straight:
                 view[c_x] = x
                 view[c_y] = y
                 view[c_vx] = v * cos(theta)
@@ -837,7 +838,11 @@ class World:
         if self._kicks:
             self._kick(flat)
         self._drive(flat)
-        self._clamp_ball(flat)
+        a = self._at_ball + _VEL
+        vx, vy = flat[a], flat[a + 1]
+        limit = self._ball_speed_max
+        if vx * vx + vy * vy > limit * limit:  # the common case inline: every tick
+            self._clamp_ball(flat)
         space = self.space
         self._io.write(space)
         self._tick_start = self.time
