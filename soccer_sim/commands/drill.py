@@ -209,25 +209,31 @@ def run_with_pictures(drill: Drill, *, seed: int | None, controller: ControllerS
     if world is None:
         return result
     if gif:
+        from ..render.video import GifStream
+
         view = _View(drill, result, _GIF_PX)
-        frames: list[Any] = []
         every = max(1, round(drill.spec.control_rate / _GIF_FPS))
+        # Frames stream to the file as they are drawn (memory stays flat however long
+        # the drill), each shown for exactly the simulated time between two of them.
+        stream = GifStream(gif, every / drill.spec.control_rate)
 
         def on_tick(w: World, point: PointTarget | None, trace: Trace) -> None:
             last["world"] = w
             if (w.tick - 1) % every == 0:
-                frames.append(view.frame(w, overlays(drill, trace), [f"t = {w.time:.2f} s"]))
+                stream.add(view.frame(w, overlays(drill, trace), [f"t = {w.time:.2f} s"]))
 
-        result = run_drill(drill, seed=seed, controller=controller, on_tick=on_tick,
-                           strict=strict, **limits)
-        world = last["world"]
-        _place_final(world, result)
-        final = view.frame(world, overlays(drill, result.trace), _hud(result))
-        frames += [final] * _GIF_FPS  # hold the last frame for a second
-        images = [Image.fromarray(f, "RGB") for f in frames]
-        Path(gif).parent.mkdir(parents=True, exist_ok=True)
-        images[0].save(gif, save_all=True, append_images=images[1:],
-                       duration=round(1000 / _GIF_FPS), loop=0)
+        try:
+            result = run_drill(drill, seed=seed, controller=controller, on_tick=on_tick,
+                               strict=strict, **limits)
+            world = last["world"]
+            _place_final(world, result)
+            final = view.frame(world, overlays(drill, result.trace), _hud(result))
+            for _ in range(max(1, round(1.0 / stream.interval))):  # the end, for a second
+                stream.add(final)
+            stream.close()
+        except BaseException:
+            stream.abort()  # no half-written GIF is left, under its name or beside it
+            raise
     if png:
         view = _View(drill, result)
         _place_final(world, result)

@@ -251,6 +251,27 @@ def test_png_and_gif(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None
     assert count(early) < count(image)
 
 
+def test_gif_plays_the_drill_in_its_own_time_and_leaves_nothing_beside_it(
+        tmp_path: Path) -> None:
+    # An idle robot never captures: the drill runs its whole 8 s, at 240 Hz (9.6 ticks a
+    # frame at 25 fps: 10 ticks, which a fixed 40 ms per frame would play 4 % fast).
+    path = tmp_path / "idle.yaml"
+    text = (data_dir("drills") / "paper_circle.yaml").read_text()
+    text = re.sub(r"(?m)^duration: .*$", "duration: 8.0", text)
+    text = re.sub(r"(?m)^controller: .*$", "controller: idle", text)
+    path.write_text(text)
+    gif = tmp_path / "idle.gif"
+    assert main(["drill", str(path), "--gif", str(gif)]) == 0
+    with Image.open(gif) as anim:
+        shown = 0.0
+        for k in range(anim.n_frames):
+            anim.seek(k)
+            shown += anim.info["duration"] / 1000
+    # the drill's 8 s, then the last frame held for one second
+    assert shown == pytest.approx(9.0, abs=0.05)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["idle.gif", "idle.yaml"]
+
+
 def test_robot_starting_at_rest_accelerates(tmp_path: Path) -> None:
     path = tmp_path / "rest.yaml"
     path.write_text(GOOD.replace("speed: 8.0}", "speed: 0.0, max_accel: 20.0}"))
