@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from soccer_sim.drill import build_drill, load_drill, run_drill
+from soccer_sim.drill import build_drill, load_drill, run_drill, straight_line_chase
 from soccer_sim.paper import closed_form_drill, closed_form_time
 
 
@@ -26,27 +26,10 @@ def geometry(seed: int) -> dict[str, Any]:
     reach r = 0, and reaching r = ρ comes earlier by up to ρ/(v_r − v_b), which
     for a 1 cm radius and the shortest chases here is already 1 % of T.
     """
-    rng = np.random.default_rng(seed)
-    while True:
-        r0 = float(rng.uniform(2.0, 9.0))
-        los = float(rng.uniform(-math.pi, math.pi))
-        v_r = float(rng.uniform(3.0, 9.0))
-        v_b = float(rng.uniform(0.1, 0.7)) * v_r
-        heading = float(rng.uniform(-math.pi, math.pi))
-        robot = (10.0, 10.0)
-        target = (robot[0] + r0 * math.cos(los), robot[1] + r0 * math.sin(los))
-        t = closed_form_time(r0, v_r, v_b, heading - los)
-        end = (target[0] + v_b * t * math.cos(heading), target[1] + v_b * t * math.sin(heading))
-        if max(abs(end[0] - 10.0), abs(end[1] - 10.0)) < 15.0:
-            break
-    return {
-        "field": "arena", "duration": t + 1.0, "capture_radius": 0.005,
-        "robot": {"pose": [*robot, los], "speed": v_r, "max_turn_rate": 400.0,
-                  "max_angular_accel": 1.0e6, "wheel_grip": 400.0},
-        "target": {"kind": "scripted", "motion": "line", "position": list(target),
-                   "speed": v_b, "heading": heading},
-        "controller": "pure_pursuit",
-    }
+    spec = {**straight_line_chase(seed), "controller": "pure_pursuit"}
+    expected = closed_form_drill(build_drill(spec))
+    assert expected is not None
+    return {**spec, "duration": expected[0] + 1.0}  # s: the closed form's time, and room
 
 
 @pytest.mark.parametrize("seed", range(50))
