@@ -10,7 +10,8 @@ loaded machine moves the x-real-time figures more than the ratios. Rows:
   step, referee) on ``vss`` 3 v 3 and ``ssl`` 6 v 6, as a ratio of bare
   physics; ``ai share``: the part of it spent inside the team controllers'
   ``act`` (measured in a separate, instrumented run); ``engine``: the same match
-  with fixed-command controllers (``constant``), i.e. everything but the AI;
+  with fixed-command controllers (``constant``), i.e. everything but the AI, and
+  the referee's share of it (its rules judged after every tick, instrumented);
 - ``bare``: ``space.step`` alone on the same Space (the match's kickoff scene,
   robots on arcs) with no Python work between steps: the floor;
 - ``11 v 11``: a default-AI match on ``ssl`` in x real time;
@@ -82,6 +83,26 @@ def ai_share(spec: MatchSpec) -> float:
             return out
 
         ctrl.act = timed  # type: ignore[method-assign]
+    start = CPU()
+    match.run()
+    return spent / (CPU() - start)
+
+
+def referee_share(spec: MatchSpec) -> float:
+    """Share of a match's CPU time spent in the referee's judging (``Referee.update``)."""
+    match = Match(spec)
+    referee = match.referee
+    inner = referee.update
+    spent = 0.0
+
+    def timed(events: Any) -> Any:
+        nonlocal spent
+        t = CPU()
+        out = inner(events)
+        spent += CPU() - t
+        return out
+
+    referee.update = timed  # type: ignore[method-assign]
     start = CPU()
     match.run()
     return spent / (CPU() - start)
@@ -208,6 +229,7 @@ def measure(seconds: float, repeats: int) -> dict[str, float]:
         out[f"{key}_fixed"] = best(lambda s=fixed: match_cpu(s), repeats)
         out[f"{key}_bare"] = best(lambda s=spec: bare_cpu(s), repeats)
         out[f"{key}_ai"] = ai_share(spec)
+        out[f"{key}_referee"] = referee_share(fixed)
         for kind, held in (("world", True), ("plan", False)):
             w, p = min(world_vs_physics(spec, held) for _ in range(repeats))
             out[f"{key}_{kind}"], out[f"{key}_{kind}_physics"] = w / seconds, p / seconds
@@ -244,6 +266,8 @@ def report(cols: dict[str, dict[str, float]]) -> None:
             lambda c, k=key: f"{100 * c[k + '_ai']:.0f} %")
         row(f"{label}: fixed-command match / bare",
             lambda c, k=key: f"{c[k + '_bare'] / c[k + '_fixed']:.3f}")
+        row(f"{label}: the referee's share of that",
+            lambda c, k=key: f"{100 * c[k + '_referee']:.0f} %" if k + "_referee" in c else "-")
         row(f"{label}: bare physics, x real time",
             lambda c, k=key: f"{1 / c[k + '_bare']:.0f}")
         row(f"{label}: World.step, held commands / physics",
