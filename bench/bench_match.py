@@ -68,44 +68,35 @@ def match_cpu(spec: MatchSpec, record: bool = False) -> float:
     return (CPU() - start) / spec.duration
 
 
-def ai_share(spec: MatchSpec) -> float:
-    """Share of a match's CPU time spent in the team controllers' act."""
+def share(spec: MatchSpec, parts: Callable[[Match], list[Any]], method: str) -> float:
+    """Share of a match's CPU time spent in ``method`` of the objects ``parts(match)``
+    (each call timed, in a separate instrumented run)."""
     match = Match(spec)
     spent = 0.0
-    for ctrl in match.team_controllers.values():
-        inner = ctrl.act
+    for part in parts(match):
+        inner = getattr(part, method)
 
-        def timed(observations: Any, inner: Any = inner) -> Any:
+        def timed(arg: Any, inner: Any = inner) -> Any:
             nonlocal spent
             t = CPU()
-            out = inner(observations)
+            out = inner(arg)
             spent += CPU() - t
             return out
 
-        ctrl.act = timed  # type: ignore[method-assign]
+        setattr(part, method, timed)
     start = CPU()
     match.run()
     return spent / (CPU() - start)
+
+
+def ai_share(spec: MatchSpec) -> float:
+    """Share of a match's CPU time spent in the team controllers' act."""
+    return share(spec, lambda m: list(m.team_controllers.values()), "act")
 
 
 def referee_share(spec: MatchSpec) -> float:
     """Share of a match's CPU time spent in the referee's judging (``Referee.update``)."""
-    match = Match(spec)
-    referee = match.referee
-    inner = referee.update
-    spent = 0.0
-
-    def timed(events: Any) -> Any:
-        nonlocal spent
-        t = CPU()
-        out = inner(events)
-        spent += CPU() - t
-        return out
-
-    referee.update = timed  # type: ignore[method-assign]
-    start = CPU()
-    match.run()
-    return spent / (CPU() - start)
+    return share(spec, lambda m: [m.referee], "update")
 
 
 def _warm(match: Match) -> Any:

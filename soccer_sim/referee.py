@@ -609,7 +609,7 @@ class Referee:
             return True
         if fouls.robot_in_goal.enabled and (self._in_goal_since or min(xs) < self._goal_gate[0]
                                             or max(xs) > self._goal_gate[1]) \
-                and self._robot_in_goal(values):
+                and self._robot_in_goal(values, xs, ys):
             return True
         if fouls.defenders_in_area.enabled and self._defenders_in_area(xs, ys):
             return True
@@ -699,14 +699,14 @@ class Referee:
         else:
             self.set_piece("free_kick", _other(last), spot, "ball_out")
 
-    def _robot_in_goal(self, values: Sequence[float]) -> bool:
-        """Robot in a goal, from :meth:`World.state_values` (see :meth:`_judge`)."""
+    def _robot_in_goal(self, values: Sequence[float], xs: Sequence[float],
+                       ys: Sequence[float]) -> bool:
+        """Robot in a goal, from :meth:`World.state_values` and the robots' x and y in it
+        (see :meth:`_judge`)."""
         f = self.field
         x0, _, x1, _ = f.bounds
         spec = f.robot
         since = self._in_goal_since
-        n6 = len(values) - 4
-        xs, ys = values[0:n6:6], values[1:n6:6]
         # A body reaches at least size/2 from its centre along x: a robot whose centre is
         # not that far past a goal line cannot be wholly in the goal (its timer resets).
         gate_lo, gate_hi = self._goal_gate
@@ -895,7 +895,8 @@ class Referee:
         if self.finished:
             return []
         world = self.world
-        goal = next((e for e in world_events if e.kind == "goal"), None)
+        goal = next((e for e in world_events if e.kind == "goal"), None) if world_events \
+            else None
         if goal is not None and goal.side is not None:
             scorer = self.scorer_of[goal.side]
             self.score[scorer] += 1
@@ -904,10 +905,11 @@ class Referee:
             conceding = next(t for t in TEAMS if t != scorer)
             self.kickoff(conceding)
         elif not (self._judging and self._judge(world_events)):
-            ball = world.ball_state()
+            values = world.state_values()  # the ball's x, y are its last four but two
+            bx, by = values[-4], values[-3]
             ax, ay = self._anchor
-            if math.hypot(ball.x - ax, ball.y - ay) > self.stuck_distance:
-                self._anchor = (ball.x, ball.y)
+            if math.hypot(bx - ax, by - ay) > self.stuck_distance:
+                self._anchor = (bx, by)
                 self._anchor_time = world.time
                 self.phase = "play"
             elif (self.rules.restarts.free_ball.enabled
