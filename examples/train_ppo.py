@@ -15,7 +15,12 @@ import argparse
 
 import gymnasium as gym
 import numpy as np
-from stable_baselines3 import PPO
+
+try:
+    from stable_baselines3 import PPO
+except ImportError:  # not one of soccer_sim's extras: it brings torch
+    raise SystemExit("examples/train_ppo.py needs Stable-Baselines3 (and torch): "
+                     "pip install stable-baselines3") from None
 
 import soccer_sim.envs as envs
 from soccer_sim.control import REGISTRY

@@ -40,6 +40,7 @@ from .control import (
     parse_spec,
     telemetry,
 )
+from .control import resolve as resolve_controller
 from .errors import ConfigError
 from .field import MAX_OBSTACLES, FieldSpec, ObstacleSpec, RobotSpec, load_field
 from .observation import PointTarget
@@ -257,7 +258,7 @@ def _check_controller(spec: DrillSpec, error: Callable[..., ConfigError]) -> Non
         raise error(f"parameter {clash[0]!r} is given in controller and in controller_params",
                     "controller_params")
     try:
-        check_buildable(drill_controller_spec(spec), defaults=_speed_default(spec))
+        check_drill_controller(drill_controller_spec(spec), defaults=_speed_default(spec))
     except ControllerNameError as exc:
         param = exc.param
         if param is not None and param in spec.controller_params:
@@ -265,6 +266,18 @@ def _check_controller(spec: DrillSpec, error: Callable[..., ConfigError]) -> Non
         if param is not None and param in spec.controller.params:
             raise error(exc.message, "controller", "params", param) from None
         raise error(exc.message, "controller") from None
+
+
+def check_drill_controller(spec: ControllerSpec | str, *, key_path: str = "",
+                           defaults: dict[str, Any] | None = None) -> ControllerSpec:
+    """:func:`~soccer_sim.control.check_buildable`, and a robot controller: a drill
+    has one robot, which a team controller cannot drive (ControllerNameError)."""
+    checked = check_buildable(spec, key_path=key_path, defaults=defaults)
+    if resolve_controller(checked.name).kind == "team":
+        raise ControllerNameError(f"{checked.label!r} is a team controller, which cannot run "
+                                  "a drill (one robot): give a robot controller",
+                                  key_path=key_path)
+    return checked
 
 
 def drill_controller_spec(spec: DrillSpec) -> ControllerSpec:

@@ -171,7 +171,9 @@ class MatchResult:
                              f"({e.position[0]:.2f}, {e.position[1]:.2f})"
                              + (f"  ({e.reason.replace('_', ' ')})" if e.reason else ""))
             elif e.kind in ("foul", "ball_out"):
-                who = f"robot {e.robot} ({e.team})" if e.robot is not None else "-"
+                # (a call on both teams, as a ball both hold, names a robot but no team)
+                who = "-" if e.robot is None else f"robot {e.robot}" + \
+                    (f" ({e.team})" if e.team is not None else "")
                 lines.append(f"  {e.time:7.2f} s  {e.kind.replace('_', ' ')}: "
                              f"{(e.reason or '').replace('_', ' ')}, {who}: {e.detail}")
             elif e.kind == "half_time" and e.score:

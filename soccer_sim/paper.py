@@ -230,13 +230,17 @@ def _paths(ax: Any, result: DrillResult, label: str, colour: str = "tab:blue") -
     ax.plot(*target[0], "s", color="tab:orange")
 
 
-def _finish(ax: Any, title: str) -> None:
+def _finish(ax: Any, title: str, legend_beside: bool = False) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    if legend_beside:  # a tall scene: beside it, where "best" covered the robot's start
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                  borderaxespad=0.0)
+    else:
+        ax.legend(fontsize=8, loc="best")
 
 
 def figure3(rep: Reproduction, out: Path, h_paper: float | None) -> Path:
@@ -258,7 +262,7 @@ def figure3(rep: Reproduction, out: Path, h_paper: float | None) -> Path:
             label=f"paper: {PAPER_A[0]} s at ({PAPER_A[1][0]}, {PAPER_A[1][1]:g})")
     ax.set_xlim(0, 5)
     ax.set_ylim(0.5, 10.8)
-    _finish(ax, "Fig. 3: target moving on a horizontal line")
+    _finish(ax, "Fig. 3: target moving on a horizontal line", legend_beside=True)
     return _save(fig, out / "fig3_line.png")
 
 
@@ -362,7 +366,7 @@ def figure7(rep: Reproduction, out: Path) -> Path:
     ax.set_ylim(y_lo, y_hi)
     t = result.intercept_time
     _finish(ax, "Fig. 7: interception among obstacles"
-            + (f" (t_f = {t:.3f} s)" if t is not None else ""))
+            + (f" (t_f = {t:.3f} s)" if t is not None else ""), legend_beside=True)
     return _save(fig, out / "fig7_obstacles.png")
 
 
@@ -386,7 +390,7 @@ def figure_scan(rep: Reproduction, out: Path) -> Path:
 def _save(fig: Any, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")  # (legends beside the axes included)
     _plt().close(fig)
     return path
 

@@ -44,10 +44,31 @@ def check_output(flag: str, path: str | None, suffix: str | None = None) -> Path
             raise ConfigError(f"{name} {path}: exists and is not a regular file")
     parent = target.parent if str(target.parent) else Path(".")
     if not parent.is_dir():
+        if parent.exists():
+            raise ConfigError(f"{name} {path}: {str(parent)!r} is not a directory")
         raise ConfigError(f"{name} {path}: directory {str(parent)!r} does not exist")
     if not os.access(parent, os.W_OK):
         raise ConfigError(f"{name} {path}: directory {str(parent)!r} is not writable")
     return target
+
+
+def check_output_dir(flag: str, path: str | Path) -> Path:
+    """Make the folder ``--flag path`` names (with its parents) now, not after the work;
+    one line naming the flag when it cannot be: a file is in the way, no permission."""
+    name = f"--{flag}"
+    if not str(path).strip():
+        raise ConfigError(f"{name}: the folder name is empty")
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise ConfigError(f"{name} {path}: is not a directory")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"{name} {path}: cannot make the folder: "
+                          f"{exc.strerror or exc}") from None
+    if not os.access(folder, os.W_OK):
+        raise ConfigError(f"{name} {path}: the folder is not writable")
+    return folder
 
 
 def check_number(flag: str, value: float, *, low: float = 0.0, high: float = math.inf,

@@ -10,9 +10,19 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from ..control import ControllerSpec, check_buildable
+from ..control import ControllerSpec
 from ..control.names import split_top_level
-from ..drill import Comparison, Drill, DrillResult, Trace, compare, load_drill, run_drill
+from ..drill import (
+    Comparison,
+    Drill,
+    DrillResult,
+    Trace,
+    check_drill_controller,
+    compare,
+    load_drill,
+    run_drill,
+)
+from ..errors import ConfigError
 from ..observation import PointTarget
 from ..world import World, WorldState
 from .common import (
@@ -324,17 +334,20 @@ def run(args: argparse.Namespace) -> int:
     if args.controller:
         # an unknown name, a bad parameter or a failing __init__ fails before any run
         speed = {"speed": drill.spec.robot.speed} if drill.spec.robot.speed else {}
-        parts = [p.strip() for p in split_top_level(args.controller)]
+        try:
+            parts = [p.strip() for p in split_top_level(args.controller)]
+        except ValueError as exc:  # unbalanced brackets or quotes
+            raise ConfigError(str(exc), key_path="controller") from None
         if len(parts) > 1:
             if not all(parts):
                 print(f"soccer-sim drill: error: --controller {args.controller!r}: an empty "
                       "name in the list", file=sys.stderr)
                 return 2
-            several = [check_buildable(p, key_path="controller", defaults=speed)
+            several = [check_drill_controller(p, key_path="controller", defaults=speed)
                        for p in parts]
         else:
-            controller = check_buildable(args.controller, key_path="controller",
-                                         defaults=speed)
+            controller = check_drill_controller(args.controller, key_path="controller",
+                                                defaults=speed)
     check_count("runs", args.runs, MAX_RUNS)
     check_seed("seed", args.seed)
     if args.seed is not None:

@@ -20,7 +20,9 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run the paper's scenarios, write the figures, print the comparison."""
     from ..paper import reproduce, table, write_figures
+    from .common import check_output_dir
 
+    check_output_dir("out", args.out)  # before the work
     rep = reproduce()
     print(table(rep))
     print()

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ConfigError
+from .common import check_output_dir
 
 
 def register(sub: Any) -> None:
@@ -19,9 +20,9 @@ def register(sub: Any) -> None:
         "DIR/results.jsonl as games finish; the same command again resumes. Standings go "
         "to the terminal and DIR/standings.{md,csv,png}.")
     p.add_argument("spec", metavar="SPEC", help="a tournament YAML file or a bundled name "
-                   "(quick, interception_laws, ai_laws)")
+                   "(quick, interception_laws, ai_laws, ai_vs_chasers)")
     p.add_argument("--workers", type=int, default=0, metavar="N",
-                   help="worker processes (default: every core)")
+                   help="worker processes (default, or 0: every core)")
     p.add_argument("--dask", metavar="ADDRESS|local",
                    help="play on dask.distributed: 'local' starts a LocalCluster on "
                         "127.0.0.1, an address (tcp://host:8786) joins a running scheduler")
@@ -43,6 +44,7 @@ def run(args: argparse.Namespace) -> int:
     from ..tournament import RunOptions, load_tournament, run_tournament
     from ..tournament.executors import StrictStop
     from ..tournament.report import terminal, write_all
+    from ..tournament.runner import check_sprt
 
     if args.workers < 0:
         raise ConfigError("must be >= 0", key_path="--workers")
@@ -50,14 +52,19 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError("ELO0 must be below ELO1", key_path="--sprt")
     tournament = load_tournament(args.spec)
     out = Path(args.out) if args.out else Path(f"tournament-{tournament.name}")
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"{out} is not a directory", key_path="--out")
+    if args.sprt is not None:
+        check_sprt(tournament)  # before the folder is made
+    check_output_dir("out", out)
     options = RunOptions(out=out, workers=args.workers, dask=args.dask, strict=args.strict,
                          restart=args.restart,
                          sprt=tuple(args.sprt) if args.sprt else None,  # type: ignore[arg-type]
                          progress=False if args.no_progress else None)
     try:
         report = run_tournament(tournament, options)
+    except KeyboardInterrupt:
+        print(f"soccer-sim tournament: interrupted; the games played so far are in "
+              f"{out / 'results.jsonl'}, and the same command again resumes", file=sys.stderr)
+        return 130
     except StrictStop as stop:
         print(stop.text, file=sys.stderr, end="")
         print("soccer-sim tournament: stopped at the first controller failure (--strict)",

@@ -309,6 +309,12 @@ def build(spec: ControllerSpec | str, *, defaults: dict[str, Any] | None = None)
             params[key] = value
     try:
         controller = resolved.factory(**params)
+    except (ControllerNameError, ParamError) as exc:
+        # A parameter that is itself a controller (a law) names a bad one, or the
+        # factory refused a value: a mistake in the input, not a crash of the code.
+        message = exc.message if isinstance(exc, ControllerNameError) else str(exc)
+        raise ControllerNameError(f"controller {spec.label!r}: {message}",
+                                  param=exc.param) from None
     except BaseException as exc:
         if is_users_interrupt(exc):
             raise

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from .standings import Standings
 from .stats import PENTANOMIAL
+from .store import STANDINGS
 
 
 def _r(value: float, digits: int) -> float:
@@ -190,6 +191,7 @@ def plot(s: Standings, path: Path) -> None:
                     fmt="o", color="tab:green", capsize=4)
         ax.set_yticks(list(y), [r.entrant for r in drows])
         ax.set_xlim(-0.02, 1.02)
+        ax.set_ylim(-1.2, len(drows) - 0.5)  # rows level with the intercept-time panel's
         ax.set_xlabel("drill success rate, Wilson 95 % CI")
         ax.set_title("Drills: success")
         ax = next(ax_iter)
@@ -202,7 +204,9 @@ def plot(s: Standings, path: Path) -> None:
                         fmt="s", color="tab:orange", capsize=4, label="mean")
             ax.plot([r.median for _, r in timed], [k for k, _ in timed], "x", color="k",
                     label="median")
-            ax.legend(loc="best", fontsize=8)
+            # in a band of its own below the last row ("best" covered a marker)
+            ax.set_ylim(-1.2, len(drows) - 0.5)
+            ax.legend(loc="lower center", fontsize=8, ncol=2)
         ax.set_yticks(list(y), [r.entrant for r in drows])
         ax.set_xlabel("intercept time s (successes), bootstrap 95 % CI")
         ax.set_title("Drills: intercept time")
@@ -214,10 +218,8 @@ def plot(s: Standings, path: Path) -> None:
 
 def write_all(s: Standings, directory: Path) -> list[Path]:
     """Write standings.md, standings.csv and standings.png into ``directory``."""
-    md = directory / "standings.md"
+    md, table, png = (directory / name for name in STANDINGS)
     md.write_text(markdown(s), encoding="utf-8")
-    table = directory / "standings.csv"
     table.write_text(csv_text(s), encoding="utf-8")
-    png = directory / "standings.png"
     plot(s, png)
     return [md, table, png]

@@ -52,14 +52,19 @@ class RunReport:
     replaced_workers: int
 
 
+def check_sprt(tournament: Tournament) -> None:
+    """ConfigError (``--sprt``) unless the SPRT can run: two entrants, matches only."""
+    spec = tournament.spec
+    if len(spec.entrants) != 2 or spec.events.drills or not spec.events.matches:
+        raise ConfigError("needs a tournament of two entrants with match events only",
+                          key_path="--sprt")
+
+
 class _Sprt:
     """The SPRT over pairs in schedule order (see the module docstring)."""
 
     def __init__(self, tournament: Tournament, elo0: float, elo1: float) -> None:
-        spec = tournament.spec
-        if len(spec.entrants) != 2 or spec.events.drills or not spec.events.matches:
-            raise ConfigError("needs a tournament of two entrants with match events only",
-                              key_path="--sprt")
+        check_sprt(tournament)
         self.elo0, self.elo1 = elo0, elo1
         self.first = tournament.entrant_names[0]
         self.order = [g.id.rsplit(".", 1)[0] for g in games(tournament) if g.leg == 0]
@@ -117,7 +122,7 @@ def run_tournament(tournament: Tournament, options: RunOptions,
     """Play what is left of ``tournament`` into ``options.out``; the standings."""
     sprt = None if options.sprt is None else _Sprt(tournament, *options.sprt)
     store = ResultStore(options.out, tournament.digest, restart=options.restart,
-                        name=tournament.name)
+                        name=tournament.name, code=tournament.code)
     scheduled = {g.id for g in games(tournament)}
     drill_tally: dict[str, list[int]] = {n: [0, 0] for n in tournament.entrant_names}
     match_tally: dict[str, list[float]] = {n: [0.0, 0] for n in tournament.entrant_names}

@@ -7,7 +7,10 @@ exit status 2). Every key, with its unit, is documented in ``docs/tournaments.md
 The spec's **digest** (SHA-256) covers the spec itself and the full
 definition of every drill and field it refers to: a game is fully determined
 by (digest, game id), and results written under one digest are refused under
-another.
+another. The entrants' **code** is fingerprinted apart (the SHA-256 of each
+controller class's source file): a resume after an entrant's code changed is
+refused too, while the seeds, which come from the digest alone, stay the same
+for the new code.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import json
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -147,7 +151,7 @@ class TournamentSpec(Spec):
     name: str = ""  # defaults to the file's stem
     description: str = ""
     # entrant name -> controller: "NAME", "NAME[key=value,...]" or {name: ..., params: {...}}
-    entrants: dict[str, ControllerSpec] = Field(min_length=2)
+    entrants: dict[str, ControllerSpec]  # at least two
     format: Literal["round_robin", "gauntlet"] = "round_robin"
     gauntlet: str | None = None  # gauntlet: the entrant that plays all the others
     events: Events
@@ -158,13 +162,16 @@ class TournamentSpec(Spec):
 
     @model_validator(mode="after")
     def _consistent(self) -> TournamentSpec:
+        if len(self.entrants) < 2:
+            raise SpecValueError(("entrants",), f"a tournament needs at least two entrants, "
+                                 f"got {len(self.entrants)}")
         for name in self.entrants:
             if not _NAME.match(name):
                 raise SpecValueError(("entrants", name), "an entrant name is 1-40 letters, "
                                      "digits or _ . + -")
         if self.format == "gauntlet":
-            if self.gauntlet is None:
-                raise SpecValueError(("gauntlet",), "format gauntlet needs gauntlet: "
+            if self.gauntlet is None:  # (reported at format: the missing key has no line)
+                raise SpecValueError(("format",), "format gauntlet needs gauntlet: "
                                      "ENTRANT (the one that plays all the others)")
             if self.gauntlet not in self.entrants:
                 raise SpecValueError(("gauntlet",), f"{self.gauntlet!r} is not an entrant "
@@ -196,6 +203,8 @@ class Tournament:
     drills: Mapping[str, Drill]
     fields: Mapping[str, FieldSpec]
     family_fields: Mapping[str, str]
+    # entrant -> SHA-256 of its controller class's source file ("" when it has none)
+    code: Mapping[str, str] = dataclass_field(default_factory=dict)
 
     @property
     def entrant_names(self) -> list[str]:
@@ -232,6 +241,19 @@ def _digest(spec: TournamentSpec, drills: Mapping[str, Drill],
         "fields": {ref: f.model_dump(mode="json") for ref, f in fields.items()},
     }, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def code_fingerprint(ref: ControllerSpec) -> str:
+    """SHA-256 of the source file that defines the controller ``ref`` names (its class's
+    module: a user's ``file.py``, a plug-in's or a built-in's module); "" when there is
+    none to read. A parameter naming another controller (a ``law``) is not followed."""
+    import inspect
+
+    try:
+        source = inspect.getsourcefile(resolve(ref.name).factory)
+        return hashlib.sha256(Path(source).read_bytes()).hexdigest() if source else ""
+    except (TypeError, OSError, ConfigError):
+        return ""
 
 
 def load_tournament(path: str | Path) -> Tournament:
@@ -305,7 +327,8 @@ def load_tournament(path: str | Path) -> Tournament:
         fields[match_event.field] = field_spec
     tournament = Tournament(spec, spec.name or file_path.stem, file,
                             _digest(spec, drills, fields), drill_files, field_files,
-                            drills, fields, family_fields)
+                            drills, fields, family_fields,
+                            {name: code_fingerprint(ref) for name, ref in spec.entrants.items()})
     from .families import check_families
 
     check_families(tournament, error)

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +22,9 @@ from ..errors import ConfigError
 
 RESULTS = "results.jsonl"
 HEADER = "tournament.json"
+# what the report writes beside the results (standings.md, .csv, .png): a restart drops
+# them with the results, so no old standings sit next to new, partial results
+STANDINGS = ("standings.md", "standings.csv", "standings.png")
 
 
 class SpecChanged(ConfigError):
@@ -43,7 +46,7 @@ class ResultStore:
     """Append-only results of one tournament in one directory."""
 
     def __init__(self, directory: str | Path, digest: str, *, restart: bool = False,
-                 name: str = "") -> None:
+                 name: str = "", code: Mapping[str, str] | None = None) -> None:
         self.dir = Path(directory)
         self.path = self.dir / RESULTS
         self.digest = digest
@@ -51,17 +54,27 @@ class ResultStore:
         self.dir.mkdir(parents=True, exist_ok=True)
         header = self.dir / HEADER
         if restart:
-            for stale in (self.path, header):
+            for stale in (self.path, header, *(self.dir / name for name in STANDINGS)):
                 stale.unlink(missing_ok=True)
+        code = dict(code or {})
         if header.is_file():
             try:
-                old = json.loads(header.read_text(encoding="utf-8")).get("digest")
+                written = json.loads(header.read_text(encoding="utf-8"))
+                old, old_code = written.get("digest"), written.get("code")
             except (ValueError, AttributeError):
-                old = None
+                old, old_code = None, None
             if old != digest:
                 raise SpecChanged(
                     f"the spec changed since {self.path} was written (digest "
                     f"{str(old)[:12]} there, {digest[:12]} now); use --restart to discard "
+                    "those results, or another --out", key_path="--out")
+            # (a header without code fingerprints predates them: nothing to compare)
+            changed = sorted(k for k, v in code.items() if isinstance(old_code, dict)
+                             and old_code.get(k, v) != v)
+            if changed:
+                raise SpecChanged(
+                    f"the code of entrant {changed[0]!r} changed since {self.path} was "
+                    "written; its games would mix two versions: use --restart to discard "
                     "those results, or another --out", key_path="--out")
         elif self.path.is_file() and self.path.stat().st_size:
             raise SpecChanged(f"{self.path} has no {HEADER} beside it: cannot tell which spec "
@@ -69,7 +82,7 @@ class ResultStore:
                               key_path="--out")
         else:
             tmp = header.with_suffix(".tmp")
-            tmp.write_text(json.dumps({"digest": digest, "name": name}) + "\n",
+            tmp.write_text(json.dumps({"digest": digest, "name": name, "code": code}) + "\n",
                            encoding="utf-8")
             os.replace(tmp, header)
             _fsync_dir(self.dir)

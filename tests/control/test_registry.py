@@ -15,6 +15,7 @@ from soccer_sim.control import (
     ControllerNameError,
     build,
     catalog,
+    check_buildable,
     make_controller,
     resolve,
 )
@@ -106,6 +107,21 @@ def test_bad_names_say_what_is_wrong(name: str, message: str) -> None:
         make_controller(name)
     assert message in str(info.value)
     assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize(("spec", "message"), [
+    ("default_ai[law=pure_persuit]",
+     "controller 'default_ai[law=pure_persuit]': unknown controller 'pure_persuit'"),
+    ("pursuit_avoid[law=pure_pursuit[gian=1]]",
+     "controller 'pure_pursuit[gian=1]': unknown parameter 'gian'"),
+    ("default_ai[law=idle]", "law 'idle' is not a steering law"),
+])
+def test_a_bad_controller_inside_a_parameter_is_bad_input_not_a_crash(
+        spec: str, message: str) -> None:
+    # A law names another controller: its mistakes are the input's, found before the run
+    with pytest.raises(ControllerNameError) as info:
+        check_buildable(spec, key_path="blue")
+    assert message in str(info.value) and str(info.value).startswith("blue: ")
 
 
 def test_nothing_but_a_controller_class_is_ever_called(tmp_path: Path) -> None:

@@ -182,8 +182,8 @@ def test_pursuit_avoid_wraps_any_law() -> None:
     pn = run_drill(line, controller="proportional_navigation")
     wrapped = run_drill(line, controller="pursuit_avoid[law=proportional_navigation]")
     assert wrapped.intercept_time == pn.intercept_time  # nothing to avoid: the law itself
-    from soccer_sim.control import ControllerCrash
-    with pytest.raises(ControllerCrash, match="not a steering law"):
+    from soccer_sim.control import ControllerNameError
+    with pytest.raises(ControllerNameError, match="not a steering law"):
         make_controller("pursuit_avoid", law="idle")
 
 

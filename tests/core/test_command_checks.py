@@ -48,6 +48,22 @@ def test_bad_flags_are_one_line_naming_the_flag(argv: list[str], needle: str,
     assert needle in _one_error_line(capsys)
 
 
+def test_output_folders_are_made_or_refused_before_the_work(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    afile = tmp_path / "afile"
+    afile.write_text("in the way")
+    assert main(["paper", "--out", str(afile)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""  # refused before the table was computed
+    assert captured.err.strip() == f"soccer-sim paper: error: --out {afile}: is not a directory"
+    assert main(["paper", "--out", str(afile / "sub")]) == 2
+    assert "cannot make the folder" in _one_error_line(capsys)
+    assert main(["tournament", "quick", "--out", str(afile / "sub"), "--no-progress"]) == 2
+    assert "soccer-sim tournament: error: --out" in _one_error_line(capsys)
+    assert main(["tournament", "quick", "--out", str(afile), "--no-progress"]) == 2
+    assert "is not a directory" in _one_error_line(capsys)
+
+
 def test_outputs_are_checked_before_the_work(tmp_path: Path,
                                              capsys: pytest.CaptureFixture[str]) -> None:
     missing = tmp_path / "no" / "such" / "dir" / "field.png"

@@ -323,11 +323,21 @@ def test_json_schema_and_determinism_across_processes(tmp_path: Path) -> None:
     (["--png", "."], "the file name must end in .png"),
     (["--png", "{tmp}/a.png"], "is a directory"),
     (["--gif", "{tmp}/no/such/dir/a.gif"], "does not exist"),
+    (["--png", "{tmp}/a.txt/x.png"], "'{tmp}/a.txt' is not a directory"),
+    (["--controller", "pure_pursuit[gain=2"], "controller: unclosed [ in"),
+    (["--controller", "idle,pure_pursuit]"], "controller: unbalanced ']'"),
+    (["--controller", 'constant[v=1,omega="a]'], "controller: unclosed quote"),
+    (["--controller", "default_ai"], "'default_ai' is a team controller, which cannot run"),
+    (["--controller", "pure_pursuit,default_ai"], "'default_ai' is a team controller"),
+    (["--controller", "pursuit_avoid[law=pure_pursuit[gian=1]]"],
+     "controller 'pure_pursuit[gian=1]': unknown parameter 'gian'"),
 ])
 def test_cli_bad_run_flags_exit_2(flags: list[str], message: str, tmp_path: Path,
                                   capsys: pytest.CaptureFixture[str]) -> None:
     (tmp_path / "a.png").mkdir()
+    (tmp_path / "a.txt").write_text("a file, not a folder")
     flags = [f.replace("{tmp}", str(tmp_path)) for f in flags]
+    message = message.replace("{tmp}", str(tmp_path))
     assert main(["drill", "paper_line", *flags]) == 2
     captured = capsys.readouterr()
     assert captured.out == ""

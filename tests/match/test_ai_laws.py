@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from soccer_sim.control import ControllerCrash, make_controller
+from soccer_sim.control import ControllerNameError, make_controller
 from soccer_sim.controllers.team_ai import _CELL, DefaultAI, TeamView
 from soccer_sim.match import Match, MatchSpec
 
@@ -55,7 +55,7 @@ def test_default_ai_builds_its_players_with_the_law() -> None:
     # the law keeps the AI's heading gain unless it sets its own
     assert {p.law.gain for p in yellow.players.values()} == {8.0}  # type: ignore[attr-defined]
     assert "law=predictive_intercept" in m.run().controllers["yellow"]
-    with pytest.raises(ControllerCrash, match="not a steering law"):
+    with pytest.raises(ControllerNameError, match="not a steering law"):
         make_controller("default_ai", law="idle")
 
 

@@ -87,6 +87,22 @@ def test_calls_are_in_the_text_and_json_results(played: tuple[Match, Watcher, Pa
     json.dumps(result.to_dict())
 
 
+def test_a_call_on_both_teams_names_the_robot_and_no_team() -> None:
+    # A ball held by both teams is a free ball: the call names a robot but no team, and the
+    # summary says so without a "None" (examples/chaser_match.py printed "robot 2 (None)").
+    from dataclasses import replace
+
+    from soccer_sim.match import play
+    from soccer_sim.referee import MatchEvent
+
+    result = play(MatchSpec(duration=0.5, team_size=1))
+    both = MatchEvent(0.25, "foul", robot=1, reason="holding",
+                      detail="both teams held the ball against the wall for 10 s")
+    text = replace(result, events=[*result.events, both]).summary()
+    line = next(t for t in text.splitlines() if "holding" in t)
+    assert "foul: holding, robot 1: both teams held" in line and "None" not in line
+
+
 def test_the_recording_holds_the_calls_and_verify_compares_them(
         played: tuple[Match, Watcher, Path], tmp_path: Path) -> None:
     match, _, path = played

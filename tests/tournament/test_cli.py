@@ -157,9 +157,41 @@ def test_a_changed_spec_is_refused_unless_restart(tmp_path: Path,
     assert len(results(out)) == 2 * 5 + 2 * 2  # drill runs + match legs
 
 
+def test_a_changed_entrant_code_is_refused_unless_restart(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # The seeds come from the spec alone; resuming with an entrant's edited code would mix
+    # two versions of it in one table.
+    bot = tmp_path / "bot.py"
+    bot.write_text("from soccer_sim.observation import Command\n\n\nclass Bot:\n"
+                   "    def reset(self, observation, *, seed=0):\n        pass\n\n"
+                   "    def act(self, observation):\n        return Command(0.5, 0.0)\n")
+    spec = tmp_path / "t.yaml"
+    spec.write_text("entrants: {a: pure_pursuit, b: 'bot.py:Bot'}\n"
+                    "events: {drills: [{drill: paper_line, seeds: 2}]}\n")
+    out = tmp_path / "out"
+    argv = ["tournament", str(spec), "--out", str(out), "--workers", "1", "--no-progress"]
+    monkeypatch.chdir(tmp_path)  # bot.py is named relative to the working directory
+    assert main(argv) == 0
+    assert main(argv) == 0  # the same code: resumes (nothing left to play)
+    before = (out / "standings.md").read_text()
+    bot.write_text(bot.read_text().replace("0.5", "0.6"))
+    capsys.readouterr()
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "the code of entrant 'b' changed" in err and "--restart" in err
+    assert (out / "standings.md").read_text() == before  # nothing written
+    assert main([*argv, "--restart"]) == 0
+    assert len(results(out)) == 2 * 2
+
+
 @pytest.mark.parametrize(("body", "where"), [
     ("entrants: {a: pure_pursuit}\nevents: {drills: [{drill: paper_line}]}\n",
-     "1:11: entrants: "),
+     "1:11: entrants: a tournament needs at least two entrants, got 1"),
+    ("entrants: {a: pure_pursuit, b: 'default_ai[law=nosuch]'}\n"
+     "events: {matches: [{}]}\n", "1:32: entrants.b: controller 'default_ai[law=nosuch]': "
+     "unknown controller 'nosuch'"),
     ("entrants: {a: pure_pursuit, b: nosuch}\nevents: {drills: [{drill: paper_line}]}\n",
      "1:32: entrants.b: unknown controller"),
     ("entrants: {a: pure_pursuit, b: idle}\nevents:\n  drills:\n    - drill: nosuch\n",
@@ -168,7 +200,7 @@ def test_a_changed_spec_is_refused_unless_restart(tmp_path: Path,
      "    - family: {distance: [5, 2]}\n",
      "4:26: events.drills[0].family.distance: range [5, 2] is empty"),
     ("entrants: {a: pure_pursuit, b: idle}\nformat: gauntlet\n"
-     "events: {drills: [{drill: paper_line}]}\n", "1:1: gauntlet: format gauntlet needs"),
+     "events: {drills: [{drill: paper_line}]}\n", "2:9: format: format gauntlet needs"),
     ("entrants: {a: default_ai, b: idle}\nevents: {drills: [{drill: paper_line}]}\n",
      "1:15: entrants.a: a team controller cannot run drills"),
     ("entrants: {a: idle, b: idle}\nevents: {matches: [{field: arena}]}\n",
