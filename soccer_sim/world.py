@@ -644,6 +644,20 @@ class World:
                 # of the command and (v, ω) alone, so it would again. (An equal command
                 # counts only without zeros: -0.0 == 0.0, yet it would drive -0.0.)
                 v, w = v_old, w_old
+                turn = robot.turn
+                if robot.anchored and turn[0] == w:
+                    # Already on this arc (the common tick of a held command): only the
+                    # centre and the anchor follow the pose, as at the end of this loop.
+                    i_x, i_y, i_theta, i_vx, i_vy, i_w, c_x, c_y, c_theta, _, _, _ = robot.at
+                    theta = f[i_theta] + f[i_w] * dt
+                    radius = v / w
+                    dx, dy = radius * sin(theta), -radius * cos(theta)
+                    cl, sl = turn[1], turn[2]
+                    view[c_theta] = 0.0
+                    view[c_x] = f[i_x] + f[i_vx] * dt - dx
+                    view[c_y] = f[i_y] + f[i_vy] * dt - dy
+                    robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+                    continue
             else:
                 v_max, w_max, dv, dw = robot.limits
                 # clamp the command to the limits, then ramp toward it (hot loop: no min/max)
