@@ -93,6 +93,20 @@ def test_matches_and_worlds_give_the_bits_they_gave_before_the_fast_paths() -> N
     assert world_digest("ssl", 6) == "8af542d11d6c61be"
 
 
+@pytest.mark.skipif(not PINNED, reason="golden digests were taken with pymunk 7.4 on x86-64")
+def test_held_arc_commands_give_the_bits_they_gave_before_the_short_branch() -> None:
+    # Commands held on arcs for a whole match: after the first ticks every robot drives a
+    # settled command on the arc it is already on, World._drive's short branch (about six
+    # times a tick here; the scenes above never take it). Taken with d0b3326, before it.
+    assert match_digest(duration=20, seed=3, blue="constant[v=0.5,omega=1.5]",
+                        yellow="constant[v=0.3,omega=-2.0]") == ("807aa2e037f78754",
+                                                                 {"blue": 0, "yellow": 0})
+    assert match_digest(field="ssl", team_size=6, duration=10, seed=4,
+                        blue="constant[v=1.0,omega=0.8]",
+                        yellow="constant[v=-0.6,omega=1.2]") == ("3921b0188bbf1653",
+                                                                 {"blue": 0, "yellow": 0})
+
+
 def test_hold_and_step_with_commands_are_the_same_physics() -> None:
     a, b = scene("vss", 3), scene("vss", 3)
     for k in range(300):
