@@ -98,6 +98,8 @@ def test_held_arc_commands_give_the_bits_they_gave_before_the_short_branch() -> 
     # Commands held on arcs for a whole match: after the first ticks every robot drives a
     # settled command on the arc it is already on, World._drive's short branch (about six
     # times a tick here; the scenes above never take it). Taken with d0b3326, before it.
+    # (What it pins is the arc's anchor, which steers the robot; the control body's own
+    # position moves nothing through a velocity-only joint, so it is in no state hash.)
     assert match_digest(duration=20, seed=3, blue="constant[v=0.5,omega=1.5]",
                         yellow="constant[v=0.3,omega=-2.0]") == ("807aa2e037f78754",
                                                                  {"blue": 0, "yellow": 0})
