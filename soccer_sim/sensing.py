@@ -58,6 +58,7 @@ class Sensor:
 
     def __init__(self, spec: SensingSpec, seed: int, robot_id: int) -> None:
         self.spec = spec
+        self._perfect = spec.perfect  # the spec is frozen: asked once, not every tick
         self.rng = np.random.default_rng(sensor_seed(seed, robot_id))
         self._history: deque[Observation] = deque(maxlen=spec.latency_ticks + 1)
         self._last: Observation | None = None
@@ -65,7 +66,7 @@ class Sensor:
     def sense(self, truth: Observation) -> Observation:
         """What the controller sees this tick, given the exact ``truth``."""
         spec = self.spec
-        if spec.perfect:
+        if self._perfect:
             return truth
         self._history.append(truth)
         # The draws happen in the same order every tick, dropped or not, so one
@@ -156,9 +157,10 @@ class Sensors:
     def __init__(self, spec: SensingSpec, seed: int, robot_ids: list[int]) -> None:
         self.spec = spec
         self._sensors = {i: Sensor(spec, seed, i) for i in robot_ids}
+        self._perfect = spec.perfect  # the spec is frozen: asked once, not every tick
 
     def sense(self, truth: list[Observation]) -> list[Observation]:
         """What each robot's controller sees this tick (``truth`` indexed by robot id)."""
-        if self.spec.perfect:
+        if self._perfect:
             return truth
         return [self._sensors[i].sense(obs) for i, obs in enumerate(truth)]
