@@ -77,11 +77,14 @@ _DIRECT_COS = 0.5
 _RIVAL_SPEED = 0.2  # m/s: an opponent moving faster than this races for the ball
 _RIVAL_MARGIN = 0.4  # m: a rival this much farther from the ball than us still contests it
 _GRID_MIN = 16  # robots on the field from which TeamView.near reads a grid
+_KEEPER_WALL_REACH = 0.12  # m: a ball on our end wall this near the keeper is pushed back
 _KEEPER_CLEAR_SPEED = 0.5  # m/s: the keeper clears a ball in its area slower than this
 # The defender's guard point on the ball–goal line: its share of the ball–goal distance,
 # and its least and largest distance from the goal in field lengths. (0.3, 0.06, 0.12),
 # close to the mouth, won 4-5 more of 50 against chasers but jams self-play.
 _GUARD = (0.4, 0.17, 0.3)
+_AREA_GAP = 0.01  # m a field player's centre keeps outside its own goal area
+_AREA_LOOK = 0.12  # s ahead a field player checks it would not drive into that area
 _CELL = 0.35  # m, side of the grid cells robots are bucketed in (>= the avoidance reach)
 _AVOID_REACH = 0.3  # m, how far ahead on its way a robot looks for blockers
 
@@ -228,6 +231,11 @@ class RoleAI:
         self.goal_w = goal.width if goal is not None else f.width / 3
         area = f.markings.goal_area
         self.area = area if area is not None else (0.1 * f.length, 0.5 * f.width)
+        # Our own goal area (x_lo, y_lo, x_hi, y_hi), by robot centre as the referee
+        # judges it: only the goalkeeper belongs there (defenders_in_area).
+        front = self.own_x + self.dir * self.area[0]
+        self.own_area = (min(self.own_x, front), self.cy - self.area[1] / 2,
+                         max(self.own_x, front), self.cy + self.area[1] / 2)
         self.half = spec.size / 2
         self.radius = spec.radius
         self.ball_r = f.ball.radius
@@ -335,6 +343,24 @@ class RoleAI:
             return tx, ty
         return self._clamp_in(way[0], way[1], self.half + 0.005)
 
+    def _in_own_area(self, x: float, y: float, margin: float) -> bool:
+        """Is (x, y) inside our goal area grown by ``margin`` (m)?"""
+        x0, y0, x1, y1 = self.own_area
+        return x0 - margin < x < x1 + margin and y0 - margin < y < y1 + margin
+
+    def _out_of_area(self, x: float, y: float, margin: float) -> tuple[float, float]:
+        """(x, y), or the nearest point ``margin`` (m) outside our goal area when it
+        is inside: where a field player may go (the area is the goalkeeper's)."""
+        x0, y0, x1, y1 = self.own_area
+        x0, y0, x1, y1 = x0 - margin, y0 - margin, x1 + margin, y1 + margin
+        if not (x0 < x < x1 and y0 < y < y1):
+            return x, y
+        front = x1 if self.dir > 0 else x0  # the edge toward the field (the back is the wall)
+        d_front, d_lo, d_hi = abs(front - x), y - y0, y1 - y
+        if d_front <= d_lo and d_front <= d_hi:
+            return front, y
+        return (x, y0) if d_lo < d_hi else (x, y1)
+
     def _near_wall(self, x: float, y: float, gap: float) -> bool:
         x0, y0, x1, y1 = self.bounds
         return x - x0 < gap or x1 - x < gap or y - y0 < gap or y1 - y < gap
@@ -408,6 +434,8 @@ class RoleAI:
             ty = py - uy * behind * 0.7 + ux * side * clear
             mode = "around"
         tx, ty = self._clamp_in(tx, ty, self.half + 0.005)
+        if self.role != "goalkeeper":
+            tx, ty = self._out_of_area(tx, ty, _AREA_GAP + 0.02)
         tx, ty = self._avoid(obs, tx, ty)
         v, w = self._drive_to(x, y, me.vx, me.vy, th, tx, ty, bvx, bvy, self.v_max,
                               reverse_ok=True, stop=False, ball=obs)
@@ -421,6 +449,8 @@ class RoleAI:
     def _hold(self, obs: Observation, tx: float, ty: float) -> tuple[float, float]:
         """Go to a point and wait there facing the ball."""
         me = obs.me
+        if self.role != "goalkeeper":
+            tx, ty = self._out_of_area(tx, ty, _AREA_GAP + 0.02)
         d = math.hypot(tx - me.x, ty - me.y)
         if d < 0.02:
             want = math.atan2(obs.ball.y - me.y, obs.ball.x - me.x)
@@ -517,6 +547,12 @@ class RoleAI:
         lim = self.goal_w / 2 - _KEEPER_LIM * self.half
         y_t = min(max(y_t, self.cy - lim), self.cy + lim)
         x, y, th = me.x, me.y, me.theta
+        # A ball pushed along our end wall toward the mouth: meet it at the post and
+        # push back into it (full drive), or it is squeezed past us into the goal.
+        wall_ball = ((bx - self.own_x) * d < self.ball_r + _END_WALL_GAP + 0.01
+                     and abs(by - self.cy) > lim and abs(by - y) < _KEEPER_WALL_REACH)
+        if wall_ball:
+            y_t = by
         off = abs(x - x_line)
         self._keeper_on_line = off < (0.04 if self._keeper_on_line else 0.02)
         if not self._keeper_on_line:
@@ -527,7 +563,7 @@ class RoleAI:
         # onto the line with a small heading offset.
         s = 1.0 if math.sin(th) >= 0 else -1.0  # which end points to +y
         dy = y_t - y
-        v = max(-self.v_max, min(self.v_max, 12.0 * dy)) * s
+        v = max(-self.v_max, min(self.v_max, (60.0 if wall_ball else 12.0) * dy)) * s
         # heading that points the moving end a little toward the line
         drift = max(-0.5, min(0.5, 8.0 * (x_line - x)))
         want = s * _HALF_PI - drift * (1.0 if v * s >= 0 else -1.0) * s
@@ -580,6 +616,21 @@ class RoleAI:
         self.last_telemetry = {"mode": "support"}
         return v, w, 0.0
 
+    def _stay_out(self, obs: Observation, v: float, w: float) -> tuple[float, float]:
+        """A field player's command kept out of its own goal area: inside it, leave by
+        the nearest edge; about to enter it, stop (and keep turning)."""
+        me = obs.me
+        if self._in_own_area(me.x, me.y, _AREA_GAP):
+            tx, ty = self._out_of_area(me.x, me.y, _AREA_GAP + 0.03)
+            self.last_telemetry = {"mode": "leave_area"}
+            return self._drive_to(me.x, me.y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0,
+                                  self.v_max, stop=False)
+        ahead = v * _AREA_LOOK
+        if self._in_own_area(me.x + ahead * math.cos(me.theta),
+                             me.y + ahead * math.sin(me.theta), _AREA_GAP):
+            return 0.0, w
+        return v, w
+
     # ------------------------------------------------------------------- act
     def act(self, observation: Observation) -> Command:
         """This tick's command for the robot's role."""
@@ -621,6 +672,8 @@ class RoleAI:
             v, w, kick = self._defender(obs)
         else:
             v, w, kick = self._support(obs)
+        if role != "goalkeeper":
+            v, w = self._stay_out(obs, v, w)
         if abs(v) > 0.3 and me.vx * me.vx + me.vy * me.vy < 0.08 * 0.08:
             if self._blocked_since < 0:
                 self._blocked_since = t
