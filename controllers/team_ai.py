@@ -77,6 +77,12 @@ _DIRECT_COS = 0.5
 _RIVAL_SPEED = 0.2  # m/s: an opponent moving faster than this races for the ball
 _RIVAL_MARGIN = 0.4  # m: a rival this much farther from the ball than us still contests it
 _GRID_MIN = 16  # robots on the field from which TeamView.near reads a grid
+_PRESS_REACH = 0.14  # m: an opponent this near the ball, on its far side, presses it
+_PRESS_MIDDLE = 0.05  # m off the centre line within which a side push goes away from us
+_PRESS_FORWARD = 0.3  # m forward per 1 m sideways of the side push against a press
+_SHOVED_SPEED = 0.4  # m/s backwards (against our drive) that means we are being shoved
+_SHOVED_TIME = 0.1  # s of being shoved before a field player dodges out of the line
+_DODGE_TIME = 0.3  # s of the dodge (a fast turn away from the ball while driving)
 _KEEPER_WALL_REACH = 0.12  # m: a ball on our end wall this near the keeper is pushed back
 _KEEPER_CLEAR_SPEED = 0.5  # m/s: the keeper clears a ball in its area slower than this
 # The defender's guard point on the ball–goal line: its share of the ball–goal distance,
@@ -121,6 +127,7 @@ class TeamView:
         self._grid: dict[tuple[int, int], list[RobotState]] | None = None
         self._by_id_map: dict[int, RobotState] | None = None
         self._rival: float | None = None
+        self._near_rival: RobotState | None | bool = False  # False: not computed yet
 
     @property
     def _by_id(self) -> dict[int, RobotState]:
@@ -141,6 +148,21 @@ class TeamView:
                                if r.team != team and r.vx * r.vx + r.vy * r.vy > fast),
                               default=math.inf)
         return self._rival
+
+    @property
+    def nearest_rival(self) -> RobotState | None:
+        """The opponent nearest the ball (None when there is none)."""
+        if self._near_rival is False:
+            bx, by = self.ball_xy
+            team = self.team
+            best, best_d = None, math.inf
+            for r in self.robots:
+                if r.team != team:
+                    d = (r.x - bx) ** 2 + (r.y - by) ** 2
+                    if d < best_d:
+                        best, best_d = r, d
+            self._near_rival = best
+        return self._near_rival  # type: ignore[return-value]
 
     def near(self, x: float, y: float) -> list[RobotState]:
         """Robots that may be within ``_CELL`` m of (x, y): those in the 3 × 3 grid
@@ -255,6 +277,9 @@ class RoleAI:
         self._anchor_time = observation.time
         self._keeper_on_line = False
         self._clearing = False
+        self._shoved_since = -1.0
+        self._dodge_until = -1.0
+        self._dodge_turn = 1.0
 
     def _new_aim(self) -> float:
         """An aim point's y offset inside the goal mouth (seeded)."""
@@ -361,6 +386,18 @@ class RoleAI:
             return front, y
         return (x, y0) if d_lo < d_hi else (x, y1)
 
+    def _head_on(self, obs: Observation) -> bool:
+        """Is an opponent at the ball on its far side from us (hitting it now would be
+        a head-on shove, which a line of opponents wins)?"""
+        rival = self._view(obs).nearest_rival
+        if rival is None:
+            return False
+        bx, by = obs.ball.x, obs.ball.y
+        rx, ry = rival.x - bx, rival.y - by
+        if rx * rx + ry * ry > _PRESS_REACH * _PRESS_REACH:
+            return False
+        return rx * (bx - obs.me.x) + ry * (by - obs.me.y) > 0.0
+
     def _near_wall(self, x: float, y: float, gap: float) -> bool:
         x0, y0, x1, y1 = self.bounds
         return x - x0 < gap or x1 - x < gap or y - y0 < gap or y1 - y < gap
@@ -415,7 +452,8 @@ class RoleAI:
             self.last_telemetry = {"mode": "push"}
             return v, w, kick
         if along < 0.0 and -along > _DIRECT_COS * math.hypot(along, perp) \
-                and self._view(obs).rival_distance < d_ball + _RIVAL_MARGIN:
+                and self._view(obs).rival_distance < d_ball + _RIVAL_MARGIN \
+                and not self._head_on(obs):
             # On the good side with the ball roughly between us and the aim, and a
             # rival about as near it: hit it now, at full speed (a push from this
             # side sends it forward; lining up first would give the ball away).
@@ -475,6 +513,17 @@ class RoleAI:
         a dribble past the blocker toward one side of the field.
         """
         bx, by = obs.ball.x, obs.ball.y
+        rival = self._view(obs).nearest_rival
+        if rival is not None and (rival.x - bx) * self.dir > 0.0 \
+                and math.hypot(rival.x - bx, rival.y - by) < _PRESS_REACH:
+            # An opponent is at the ball pushing it toward our goal: pushing back head
+            # on loses (chasers come in a line, several robots' weight); push it out
+            # sideways across the rival's nose instead, away from the middle.
+            me = obs.me
+            off = by - self.cy
+            side = (1.0 if off > 0 else -1.0) if abs(off) > _PRESS_MIDDLE \
+                else (1.0 if by >= me.y else -1.0)
+            return (bx + self.dir * _PRESS_FORWARD, by + side * 1.0)
         gx = self.goal_x + self.dir * 0.05
         w = self.goal_w
         cy = self.cy
@@ -650,6 +699,8 @@ class RoleAI:
         if t < self._backoff_until:
             return Command(self._backoff_v, 0.0)
         me = obs.me
+        if t < self._dodge_until:
+            return Command(0.6 * self.v_max, self._dodge_turn * 0.5 * self.w_max)
         ax, ay = self._ball_anchor
         if (ball.x - ax) ** 2 + (ball.y - ay) ** 2 > 0.04 * 0.04:
             self._ball_anchor = (ball.x, ball.y)
@@ -674,6 +725,21 @@ class RoleAI:
             v, w, kick = self._support(obs)
         if role != "goalkeeper":
             v, w = self._stay_out(obs, v, w)
+            along = me.vx * math.cos(me.theta) + me.vy * math.sin(me.theta)
+            if v * along < 0.0 and abs(v) > 0.5 and abs(along) > _SHOVED_SPEED:
+                # Driving one way but moving the other: shoved back by opponents.
+                if self._shoved_since < 0:
+                    self._shoved_since = t
+                elif t - self._shoved_since > _SHOVED_TIME:
+                    # Losing a shoving match: get out of the line (turn across it and
+                    # drive off) instead of being pushed into our own goal.
+                    self._shoved_since = -1.0
+                    self._dodge_until = t + _DODGE_TIME
+                    bx, by = ball.x - me.x, ball.y - me.y
+                    cross = math.cos(me.theta) * by - math.sin(me.theta) * bx
+                    self._dodge_turn = -1.0 if cross > 0 else 1.0  # turn away from the ball
+            else:
+                self._shoved_since = -1.0
         if abs(v) > 0.3 and me.vx * me.vx + me.vy * me.vy < 0.08 * 0.08:
             if self._blocked_since < 0:
                 self._blocked_since = t
