@@ -83,6 +83,7 @@ _PRESS_FORWARD = 0.3  # m forward per 1 m sideways of the side push against a pr
 _SHOVED_SPEED = 0.4  # m/s backwards (against our drive) that means we are being shoved
 _SHOVED_TIME = 0.1  # s of being shoved before a field player dodges out of the line
 _DODGE_TIME = 0.3  # s of the dodge (a fast turn away from the ball while driving)
+_KEEPER_IN_GOAL = 0.0  # × half size: a keeper centre behind its goal line by more is in goal
 _KEEPER_WALL_REACH = 0.12  # m: a ball on our end wall this near the keeper is pushed back
 _KEEPER_CLEAR_SPEED = 0.5  # m/s: the keeper clears a ball in its area slower than this
 # The defender's guard point on the ball–goal line: its share of the ball–goal distance,
@@ -604,6 +605,16 @@ class RoleAI:
             y_t = by
         off = abs(x - x_line)
         self._keeper_on_line = off < (0.04 if self._keeper_on_line else 0.02)
+        if (x - self.own_x) * d < _KEEPER_IN_GOAL * self.half:
+            # Inside our goal (shoved in): out straight ahead, before the referee calls
+            # it (robot_in_goal gives a penalty). A box turned along the goal line
+            # cannot turn in the goal's corner, so first slide away from its side.
+            v, w = self._drive_to(x, y, me.vx, me.vy, th, x_line + d * 0.05, y, 0.0, 0.0,
+                                  self.v_max, stop=False)
+            if abs(math.cos(th)) < 0.7:
+                v = 0.5 * self.v_max * (1.0 if math.sin(th) * (self.cy - y) > 0 else -1.0)
+            self.last_telemetry = {"mode": "out_of_goal"}
+            return v, w, 0.0
         if not self._keeper_on_line:
             v, w = self._drive_to(x, y, me.vx, me.vy, th, x_line, y_t, 0.0, 0.0, self.v_max)
             self.last_telemetry = {"mode": "to_line"}
