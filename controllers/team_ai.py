@@ -78,6 +78,7 @@ _RIVAL_SPEED = 0.2  # m/s: an opponent moving faster than this races for the bal
 _RIVAL_MARGIN = 0.4  # m: a rival this much farther from the ball than us still contests it
 _GRID_MIN = 16  # robots on the field from which TeamView.near reads a grid
 _PRESS_REACH = 0.14  # m: an opponent this near the ball, on its far side, presses it
+_PRESS_LEAD = 0.1  # s, the longest a field player leads a pressed ball by
 _PRESS_MIDDLE = 0.05  # m off the centre line within which a side push goes away from us
 _PRESS_FORWARD = 0.0  # m forward per 1 m sideways of the side push (0.3, -0.3: no better)
 _SHOVED_SPEED = 0.4  # m/s backwards (against our drive) that means we are being shoved
@@ -387,6 +388,14 @@ class RoleAI:
             return front, y
         return (x, y0) if d_lo < d_hi else (x, y1)
 
+    def _pressed(self, obs: Observation) -> bool:
+        """Is an opponent at the ball on its far side from our goal (pushing it at us)?"""
+        rival = self._view(obs).nearest_rival
+        if rival is None:
+            return False
+        rx, ry = rival.x - obs.ball.x, rival.y - obs.ball.y
+        return rx * self.dir > 0.0 and rx * rx + ry * ry < _PRESS_REACH * _PRESS_REACH
+
     def _head_on(self, obs: Observation) -> bool:
         """Is an opponent at the ball on its far side from us (hitting it now would be
         a head-on shove, which a line of opponents wins)?"""
@@ -417,6 +426,10 @@ class RoleAI:
         d_ball = math.hypot(bx - x, by - y)
         # Lead the ball by the time it takes to get there (capped): where it will be.
         lead = min(d_ball / self.v_max, _LEAD_CAP)
+        if self.role != "goalkeeper" and self._pressed(obs):
+            # A ball pushed at us by an opponent: leading it far puts us in front of
+            # the pusher (and whoever queues behind it), to be shoved back.
+            lead = min(lead, _PRESS_LEAD)
         px, py = self._clamp_in(bx + bvx * lead, by + bvy * lead, self.ball_r)
         ux, uy = aim_x - px, aim_y - py
         n = math.hypot(ux, uy) or 1.0
@@ -514,9 +527,7 @@ class RoleAI:
         a dribble past the blocker toward one side of the field.
         """
         bx, by = obs.ball.x, obs.ball.y
-        rival = self._view(obs).nearest_rival
-        if rival is not None and (rival.x - bx) * self.dir > 0.0 \
-                and math.hypot(rival.x - bx, rival.y - by) < _PRESS_REACH:
+        if self._pressed(obs):
             # An opponent is at the ball pushing it toward our goal: pushing back head
             # on loses (chasers come in a line, several robots' weight); push it out
             # sideways across the rival's nose instead, away from the middle.
