@@ -78,6 +78,7 @@ _RIVAL_SPEED = 0.2  # m/s: an opponent moving faster than this races for the bal
 _RIVAL_MARGIN = 0.4  # m: a rival this much farther from the ball than us still contests it
 _GRID_MIN = 16  # robots on the field from which TeamView.near reads a grid
 _PRESS_REACH = 0.14  # m: an opponent this near the ball, on its far side, presses it
+_PRESS_SPEED = 0.05  # m/s: an opponent slower than this at the ball is not pressing it
 _PRESS_LEAD = 0.1  # s, the longest a field player leads a pressed ball by
 _PRESS_MIDDLE = 0.05  # m off the centre line within which a side push goes away from us
 _PRESS_FORWARD = 0.0  # m forward per 1 m sideways of the side push (0.3, -0.3: no better)
@@ -260,6 +261,9 @@ class RoleAI:
         front = self.own_x + self.dir * self.area[0]
         self.own_area = (min(self.own_x, front), self.cy - self.area[1] / 2,
                          max(self.own_x, front), self.cy + self.area[1] / 2)
+        front = self.goal_x - self.dir * self.area[0]
+        self.their_area = (min(self.goal_x, front), self.cy - self.area[1] / 2,
+                           max(self.goal_x, front), self.cy + self.area[1] / 2)
         self.half = spec.size / 2
         self.radius = spec.radius
         self.ball_r = f.ball.radius
@@ -394,7 +398,13 @@ class RoleAI:
         if rival is None:
             return False
         rx, ry = rival.x - obs.ball.x, rival.y - obs.ball.y
-        return rx * self.dir > 0.0 and rx * rx + ry * ry < _PRESS_REACH * _PRESS_REACH
+        if rx * self.dir <= 0.0 or rx * rx + ry * ry >= _PRESS_REACH * _PRESS_REACH:
+            return False
+        # A keeper standing in its goal area is in the way of a shot, not pushing the
+        # ball at us (unless it drives at it).
+        x0, y0, x1, y1 = self.their_area
+        return not (x0 < rival.x < x1 and y0 < rival.y < y1) \
+            or rival.vx * rival.vx + rival.vy * rival.vy > _PRESS_SPEED * _PRESS_SPEED
 
     def _head_on(self, obs: Observation) -> bool:
         """Is an opponent at the ball on its far side from us (hitting it now would be
