@@ -594,7 +594,11 @@ class RoleAI:
         in_area = ((bx - self.own_x) * d < depth + self.ball_r
                    and abs(by - self.cy) < width / 2)
         slow = bvx * bvx + bvy * bvy < _KEEPER_CLEAR_SPEED ** 2
-        on_end_wall = (bx - self.own_x) * d < self.ball_r + _END_WALL_GAP
+        # A ball against our end wall in front of the goal mouth stays blocked, not
+        # played (a push from there may put it in); beside the mouth it is cleared (the
+        # spin kick sweeps it to the corner): only we may go into the area for it.
+        on_end_wall = (bx - self.own_x) * d < self.ball_r + _END_WALL_GAP \
+            and abs(by - self.cy) < self.goal_w / 2 + self.half
         if in_area and (slow or self._clearing) and (bx - x_line) * d > -self.ball_r \
                 and not on_end_wall:
             # A loose ball in the area: clear it out, away from the goal mouth.
