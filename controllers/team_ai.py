@@ -45,7 +45,7 @@ import numpy as np
 from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation, RobotState
 
-from .pure_pursuit import build_law
+from .pure_pursuit import PurePursuit, build_law
 from .pursuit_law import SteeringLaw, line_of_sight, pursuit_turn_rate
 
 ROLES = ("striker", "goalkeeper", "defender", "support")
@@ -194,10 +194,12 @@ class TeamView:
         if roles not in self._nearest:
             bx, by = self.ball_xy
             best, best_d = None, math.inf
-            for rid, role in self.roles.items():
-                r = self._by_id.get(rid)
-                if r is None or role not in roles:
+            mine = self.roles
+            for r in self.robots:
+                role = mine.get(r.id)
+                if role is None or role not in roles:
                     continue
+                rid = r.id
                 d = (r.x - bx) ** 2 + (r.y - by) ** 2
                 if d < best_d or (d == best_d and best is not None and rid < best):
                     best, best_d = rid, d
@@ -225,10 +227,20 @@ class RoleAI:
         self.gain = gain  # 1/s, heading feedback of the pursuit law
         self.law_spec = law
         self.law: SteeringLaw = build_law(law, gain=gain)
+        # Pure pursuit steers on the line of sight _drive_to has already found: use it
+        # directly (the same ω, without a second line of sight per tick).
+        self._pursuit_gain: float | None = self.law.gain \
+            if type(self.law) is PurePursuit else None
         self.view: TeamView | None = None  # this tick's shared view (DefaultAI sets it)
-        self.last_telemetry: dict[str, object] = {}
+        self.mode = ""  # what the robot did on its last act (drills report it)
         self._rng = np.random.default_rng(0)
         self.team_roles: dict[int, str] = {}
+
+    @property
+    def last_telemetry(self) -> dict[str, object]:
+        """The last act's mode, as drills read it (made on demand: most ticks nobody
+        asks)."""
+        return {"mode": self.mode}
 
     # ----------------------------------------------------------------- setup
     def reset(self, observation: Observation, *, seed: int = 0) -> None:
@@ -261,6 +273,9 @@ class RoleAI:
         front = self.own_x + self.dir * self.area[0]
         self.own_area = (min(self.own_x, front), self.cy - self.area[1] / 2,
                          max(self.own_x, front), self.cy + self.area[1] / 2)
+        # beyond this x a field player cannot reach our area within _AREA_LOOK
+        self._area_reach_x = self.own_x + self.dir * (
+            self.area[0] + _AREA_GAP + spec.max_speed * _AREA_LOOK + 0.01)
         front = self.goal_x - self.dir * self.area[0]
         self.their_area = (min(self.goal_x, front), self.cy - self.area[1] / 2,
                            max(self.goal_x, front), self.cy + self.area[1] / 2)
@@ -322,11 +337,13 @@ class RoleAI:
         if self.reverse:
             err = _wrap(err + _PI)
             heading = theta + _PI  # the back is the front when driving backwards
-        if ball is not None:
+        if ball is None:
+            omega, _ = pursuit_turn_rate(heading, los, self.gain, self.w_max)
+        elif self._pursuit_gain is not None:
+            omega, _ = pursuit_turn_rate(heading, los, self._pursuit_gain, self.w_max)
+        else:
             omega = self.law.steer(ball, heading, (me_vx, me_vy), v_cap, (tx, ty, tvx, tvy),
                                    self.w_max, True).omega
-        else:
-            omega, _ = pursuit_turn_rate(heading, los, self.gain, self.w_max)
         c = math.cos(err)
         align = c * c if c > 0 else 0.0
         if stop:
@@ -424,8 +441,14 @@ class RoleAI:
 
     def _clamp_in(self, x: float, y: float, margin: float) -> tuple[float, float]:
         x0, y0, x1, y1 = self.bounds
-        x = min(max(x, x0 + margin), x1 - margin)
-        y = min(max(y, y0 + margin), y1 - margin)
+        if x < x0 + margin:
+            x = x0 + margin
+        elif x > x1 - margin:
+            x = x1 - margin
+        if y < y0 + margin:
+            y = y0 + margin
+        elif y > y1 - margin:
+            y = y1 - margin
         return x, y
 
     def _attack(self, obs: Observation, aim_x: float, aim_y: float) -> tuple[float, float, float]:
@@ -463,7 +486,7 @@ class RoleAI:
                 # along the wall toward the corner, not toward the aim.
                 sx, sy = 0.0, (1.0 if by >= self.cy else -1.0)
             turn = 1.0 if cx * sy - cy * sx > 0 else -1.0
-            self.last_telemetry = {"mode": "spin"}
+            self.mode = "spin"
             return 0.0, turn * self.w_max, 0.0
         if along < -0.5 * self.half and abs(perp) < _PUSH_PERP * self.half \
                 and facing > _PUSH_FACING:
@@ -473,7 +496,7 @@ class RoleAI:
                                   self.v_max, reverse_ok=not kicker, stop=False, ball=obs)
             if kicker and d_ball < self.half + self.ball_r + 0.03 and facing > 0.95:
                 kick = self.kick_speed
-            self.last_telemetry = {"mode": "push"}
+            self.mode = "push"
             return v, w, kick
         if along < 0.0 and -along > _DIRECT_COS * math.hypot(along, perp) \
                 and self._view(obs).rival_distance < d_ball + _RIVAL_MARGIN \
@@ -483,7 +506,7 @@ class RoleAI:
             # side sends it forward; lining up first would give the ball away).
             v, w = self._drive_to(x, y, me.vx, me.vy, th, bx, by, bvx, bvy, self.v_max,
                                   reverse_ok=not kicker, stop=False, ball=obs)
-            self.last_telemetry = {"mode": "hit"}
+            self.mode = "hit"
             return v, w, kick
         if along < -0.3 * behind or (abs(perp) > behind + self.radius + 0.02 and along < behind):
             tx, ty = px - ux * behind, py - uy * behind
@@ -505,7 +528,7 @@ class RoleAI:
         if d_t < 0.12:
             # Slow down near the waypoint so the turn onto the ball–goal line is tight.
             v *= max(_SLOW_MIN, d_t / 0.12)
-        self.last_telemetry = {"mode": mode}
+        self.mode = mode
         return v, w, kick
 
     def _hold(self, obs: Observation, tx: float, ty: float) -> tuple[float, float]:
@@ -606,7 +629,7 @@ class RoleAI:
             self._keeper_on_line = False
             side = 1.0 if by >= self.cy else -1.0
             v, w, k = self._attack(obs, bx + d * 0.5, by + side * 0.3)
-            self.last_telemetry = {"mode": "clear"}
+            self.mode = "clear"
             return v, w, k
         self._clearing = False
         y0, y1 = self.bounds[1] + self.ball_r, self.bounds[3] - self.ball_r
@@ -638,11 +661,11 @@ class RoleAI:
                                   self.v_max, stop=False)
             if abs(math.cos(th)) < 0.7:
                 v = 0.5 * self.v_max * (1.0 if math.sin(th) * (self.cy - y) > 0 else -1.0)
-            self.last_telemetry = {"mode": "out_of_goal"}
+            self.mode = "out_of_goal"
             return v, w, 0.0
         if not self._keeper_on_line:
             v, w = self._drive_to(x, y, me.vx, me.vy, th, x_line, y_t, 0.0, 0.0, self.v_max)
-            self.last_telemetry = {"mode": "to_line"}
+            self.mode = "to_line"
             return v, w, 0.0
         # On the line: face along it (either end) and slide to y_t, steering back
         # onto the line with a small heading offset.
@@ -654,7 +677,7 @@ class RoleAI:
         want = s * _HALF_PI - drift * (1.0 if v * s >= 0 else -1.0) * s
         err = _wrap(want - th)
         w = max(-self.w_max, min(self.w_max, 10.0 * err))
-        self.last_telemetry = {"mode": "line"}
+        self.mode = "line"
         return v, w, 0.0
 
     def _nearest_is_me(self, obs: Observation, roles: tuple[str, ...]) -> bool:
@@ -676,7 +699,7 @@ class RoleAI:
         own_half = (ball.x - self.cx) * d < 0.1 * self.length
         if own_half and self._nearest_is_me(obs, ("striker", "support")):
             v, w, k = self._attack(obs, self.goal_x, self.cy)
-            self.last_telemetry = {"mode": "clear"}
+            self.mode = "clear"
             return v, w, k
         ox = self.own_x
         gx, gy = ball.x - ox, ball.y - self.cy
@@ -685,7 +708,7 @@ class RoleAI:
         tx, ty = ox + gx / dist * keep, self.cy + gy / dist * keep
         tx, ty = self._clamp_in(tx, ty, self.radius + 0.01)
         v, w = self._hold(obs, tx, ty)
-        self.last_telemetry = {"mode": "guard"}
+        self.mode = "guard"
         return v, w, 0.0
 
     def _support(self, obs: Observation) -> tuple[float, float, float]:
@@ -698,16 +721,18 @@ class RoleAI:
         ty = self.cy + side * 0.25 * (self.bounds[3] - self.bounds[1])
         tx, ty = self._clamp_in(tx, ty, self.radius + 0.05)
         v, w = self._hold(obs, tx, ty)
-        self.last_telemetry = {"mode": "support"}
+        self.mode = "support"
         return v, w, 0.0
 
     def _stay_out(self, obs: Observation, v: float, w: float) -> tuple[float, float]:
         """A field player's command kept out of its own goal area: inside it, leave by
         the nearest edge; about to enter it, stop (and keep turning)."""
         me = obs.me
+        if (me.x - self._area_reach_x) * self.dir > 0.0:
+            return v, w  # too far from the area to get into it within the look-ahead
         if self._in_own_area(me.x, me.y, _AREA_GAP):
             tx, ty = self._out_of_area(me.x, me.y, _AREA_GAP + 0.03)
-            self.last_telemetry = {"mode": "leave_area"}
+            self.mode = "leave_area"
             return self._drive_to(me.x, me.y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0,
                                   self.v_max, stop=False)
         ahead = v * _AREA_LOOK
@@ -761,8 +786,9 @@ class RoleAI:
             v, w, kick = self._support(obs)
         if role != "goalkeeper":
             v, w = self._stay_out(obs, v, w)
-            along = me.vx * math.cos(me.theta) + me.vy * math.sin(me.theta)
-            if v * along < 0.0 and abs(v) > 0.5 and abs(along) > _SHOVED_SPEED:
+            along = me.vx * math.cos(me.theta) + me.vy * math.sin(me.theta) \
+                if abs(v) > 0.5 else 0.0
+            if v * along < 0.0 and abs(along) > _SHOVED_SPEED:
                 # Driving one way but moving the other: shoved back by opponents.
                 if self._shoved_since < 0:
                     self._shoved_since = t
@@ -823,7 +849,7 @@ class DefaultAI:
         build_law(law, gain=gain)  # a bad law fails here, not in reset
         self.players: dict[int, RoleAI] = {}
         self.striker: int | None = None
-        self.last_telemetry: dict[str, object] = {}
+        self.roles: dict[int, str] = {}
 
     def reset(self, observations: Sequence[Observation], *, seed: int = 0) -> None:
         """One :class:`RoleAI` per robot, seeded apart, roles by team index to start."""
@@ -846,9 +872,14 @@ class DefaultAI:
         roles: dict[int, str] = {} if keeper is None else {keeper: "goalkeeper"}
         if not field:
             return roles
-        costs = {o.me.id: attack_cost(o, dir_x, any_player.v_max, any_player.w_max)
-                 for o in field}
-        best = min(costs, key=lambda rid: (costs[rid], rid))
+        v_max, w_max = any_player.v_max, any_player.w_max
+        costs: dict[int, float] = {}
+        best, best_cost = -1, math.inf
+        for o in field:
+            rid = o.me.id
+            c = costs[rid] = attack_cost(o, dir_x, v_max, w_max)
+            if c < best_cost or (c == best_cost and rid < best):
+                best, best_cost = rid, c
         current = self.striker
         if current in costs and costs[current] <= costs[best] + _STRIKER_HYST:
             best = current
@@ -881,5 +912,9 @@ class DefaultAI:
             player.team_roles = roles
             player.view = view
             commands[obs.me.id] = player.act(obs)
-        self.last_telemetry = {"roles": dict(roles)}
         return commands
+
+    @property
+    def last_telemetry(self) -> dict[str, object]:
+        """This tick's roles (robot id -> role)."""
+        return {"roles": dict(self.roles)}
