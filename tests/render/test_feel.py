@@ -29,7 +29,9 @@ from soccer_sim.render.renderer import score_band_height
 from soccer_sim.rules import HalvesSpec, RulesSpec
 from soccer_sim.world import WorldState
 
-GOAL_SPEC = MatchSpec(duration=7.0, seed=0)  # a foul, a penalty and blue's goal at 5.26 s
+# default_ai v pure_pursuit chasers: a yellow foul (defenders in area) at 3.53 s, the
+# penalty and blue's goal at 3.94 s (the default AI itself no longer fouls there)
+GOAL_SPEC = MatchSpec(duration=7.0, seed=1, yellow="pure_pursuit")
 
 
 def near(rgb: np.ndarray, colour: tuple[int, int, int], tol: int = 0) -> np.ndarray:

@@ -20,8 +20,10 @@ from soccer_sim.observation import Observation
 from soccer_sim.replay import Recorder, load, verify
 from soccer_sim.rules import RulesSpec
 
-# 60 s of default_ai v default_ai on vss, seed 1: blue's defenders crowd their area.
-SPEC = MatchSpec(seed=1)
+# 60 s of default_ai v pure_pursuit chasers on vss, seed 29: blue is called first for two
+# robots in its goal area (yellow's penalty), then each team for holding. (Self-play seed
+# 1 was used until the default AI learnt to keep its field players out of its own area.)
+SPEC = MatchSpec(seed=29, yellow="pure_pursuit")
 
 
 class Watcher:
