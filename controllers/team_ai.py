@@ -20,18 +20,33 @@ first (VSS robots are symmetric) except when pushing with a kicker.
 - Striker: aims at a point behind the ball on the ball–goal line; when it gets
   there lined up it pushes (or kicks, where robots have a kicker) through the
   ball toward the goal. If it is on the wrong side of the ball it goes around
-  it via a point beside the ball instead of pushing it back.
+  it via a point beside the ball instead of pushing it back. When an opponent
+  at the ball presses it toward our goal it pushes the ball out sideways
+  across the opponent's nose instead of head on (ball chasers come in a line,
+  and a line wins a head-on shove), and does not hit it head on.
 - Goalkeeper: stays on a line just in front of its goal, at the y where the
   ball will cross (extrapolated, bounced off the side walls) or following the
-  ball's y, within the goal mouth; it clears a slow ball out of its area.
+  ball's y, within the goal mouth; it clears a slow ball out of its area
+  (also one resting on the end wall beside the mouth), pushes back at the
+  post against a ball squeezed along its end wall, and drives out of its goal
+  at once when shoved into it (robot_in_goal).
 - Defender: holds a point between the ball and its goal; clears when the ball
   is in its half and it is nearer the ball than the striker.
 - Support: waits ahead of the ball on the far side; attacks when it is the
   attacker nearest the ball.
+- The rules (the bundled vss fouls): field players keep out of their own goal
+  area, which is the goalkeeper's (defenders_in_area): their way points are
+  moved out of it, one inside leaves by the nearest edge, and one about to
+  drive in stops. A field player that is shoved backwards while driving
+  forward dodges out of the line for 0.3 s instead of being pushed into its
+  own area and keeper.
 - Restarts come from the referee (``observation.match.last_restart``): a new
   kickoff or free ball resets the aim and any back-off.
 - Every role backs off for a moment when it has been blocked (commanded to
   move but not moving), so robots do not jam forever.
+
+Everything is read from the robots' observations (no world access); the
+team's shared per-tick geometry is in one :class:`TeamView` per team.
 """
 
 from __future__ import annotations
@@ -79,7 +94,6 @@ _RIVAL_MARGIN = 0.4  # m: a rival this much farther from the ball than us still 
 _GRID_MIN = 16  # robots on the field from which TeamView.near reads a grid
 _PRESS_REACH = 0.14  # m: an opponent this near the ball, on its far side, presses it
 _PRESS_SPEED = 0.05  # m/s: an opponent slower than this at the ball is not pressing it
-_PRESS_LEAD = 0.1  # s, the longest a field player leads a pressed ball by
 _PRESS_MIDDLE = 0.05  # m off the centre line within which a side push goes away from us
 _PRESS_FORWARD = 0.0  # m forward per 1 m sideways of the side push (0.3, -0.3: no better)
 _SHOVED_SPEED = 0.4  # m/s backwards (against our drive) that means we are being shoved
@@ -459,10 +473,6 @@ class RoleAI:
         d_ball = math.hypot(bx - x, by - y)
         # Lead the ball by the time it takes to get there (capped): where it will be.
         lead = min(d_ball / self.v_max, _LEAD_CAP)
-        if self.role != "goalkeeper" and self._pressed(obs):
-            # A ball pushed at us by an opponent: leading it far puts us in front of
-            # the pusher (and whoever queues behind it), to be shoved back.
-            lead = min(lead, _PRESS_LEAD)
         px, py = self._clamp_in(bx + bvx * lead, by + bvy * lead, self.ball_r)
         ux, uy = aim_x - px, aim_y - py
         n = math.hypot(ux, uy) or 1.0

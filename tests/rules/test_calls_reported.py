@@ -20,10 +20,11 @@ from soccer_sim.observation import Observation
 from soccer_sim.replay import Recorder, load, verify
 from soccer_sim.rules import RulesSpec
 
-# 60 s of default_ai v pure_pursuit chasers on vss, seed 29: blue is called first for two
-# robots in its goal area (yellow's penalty), then each team for holding. (Self-play seed
-# 1 was used until the default AI learnt to keep its field players out of its own area.)
-SPEC = MatchSpec(seed=29, yellow="pure_pursuit")
+# 60 s of default_ai v pure_pursuit chasers on vss, seed 27: yellow is called for pushing
+# the goalkeeper and a robot in blue's goal, blue for two robots in its goal area (yellow's
+# penalty) and holding. (Self-play seed 1 was used until the default AI learnt to keep
+# its field players out of its own area.)
+SPEC = MatchSpec(seed=27, yellow="pure_pursuit")
 
 
 class Watcher:
@@ -176,8 +177,11 @@ def test_every_restart_of_real_matches_is_placed_legally() -> None:
                     keeper = e.kind == "penalty_kick" and match.teams[match.team_of[i]][1] == i
                     assert keeper or d >= distance - 1e-9, (e, i, d)
 
-    for field, seed in (("ssl", 0), ("ssl", 2), ("vss", 1)):
-        match = Match(MatchSpec(field=field, seed=seed, duration=40.0))
+    # default-AI self-play on ssl; on vss against pure pursuit chasers, which give the
+    # penalties now that the default AI keeps out of its own goal area
+    for field, seed, yellow in (("ssl", 0, "default_ai"), ("ssl", 2, "default_ai"),
+                                ("vss", 1, "pure_pursuit")):
+        match = Match(MatchSpec(field=field, seed=seed, duration=40.0, yellow=yellow))
         match.listeners.append(check)
         match.run()
     assert seen >= {"free_kick", "goal_kick", "penalty_kick"}
