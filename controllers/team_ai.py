@@ -144,7 +144,7 @@ class TeamView:
         self._grid: dict[tuple[int, int], list[RobotState]] | None = None
         self._by_id_map: dict[int, RobotState] | None = None
         self._rival: float | None = None
-        self._near_rival: RobotState | None | bool = False  # False: not computed yet
+        self._near_rival: RobotState | bool | None = False  # False: not computed yet
 
     @property
     def _by_id(self) -> dict[int, RobotState]:

@@ -16,7 +16,7 @@ def _scene(ball: tuple[float, float]) -> tuple[Match, tuple[float, float, float,
               controllers={1: make_controller("idle")})
     assert m.referee.defends["blue"] == "left"
     f = m.field
-    x0, y0, x1, y1 = f.bounds
+    x0, y0, x1, _ = f.bounds
     assert f.markings.goal_area is not None
     box = goal_area_box(f.bounds, f.center[1], f.markings.goal_area, "left")
     keeper, a, b = m.teams["blue"][1], m.teams["blue"][0], m.teams["blue"][2]
