@@ -20,18 +20,33 @@ first (VSS robots are symmetric) except when pushing with a kicker.
 - Striker: aims at a point behind the ball on the ball–goal line; when it gets
   there lined up it pushes (or kicks, where robots have a kicker) through the
   ball toward the goal. If it is on the wrong side of the ball it goes around
-  it via a point beside the ball instead of pushing it back.
+  it via a point beside the ball instead of pushing it back. When an opponent
+  at the ball presses it toward our goal it pushes the ball out sideways
+  across the opponent's nose instead of head on (ball chasers come in a line,
+  and a line wins a head-on shove), and does not hit it head on.
 - Goalkeeper: stays on a line just in front of its goal, at the y where the
   ball will cross (extrapolated, bounced off the side walls) or following the
-  ball's y, within the goal mouth; it clears a slow ball out of its area.
+  ball's y, within the goal mouth; it clears a slow ball out of its area
+  (also one resting on the end wall beside the mouth), pushes back at the
+  post against a ball squeezed along its end wall, and drives out of its goal
+  at once when shoved into it (robot_in_goal).
 - Defender: holds a point between the ball and its goal; clears when the ball
   is in its half and it is nearer the ball than the striker.
 - Support: waits ahead of the ball on the far side; attacks when it is the
   attacker nearest the ball.
+- The rules (the bundled vss fouls): field players keep out of their own goal
+  area, which is the goalkeeper's (defenders_in_area): their way points are
+  moved out of it, one inside leaves by the nearest edge, and one about to
+  drive in stops. A field player that is shoved backwards while driving
+  forward dodges out of the line for 0.3 s instead of being pushed into its
+  own area and keeper.
 - Restarts come from the referee (``observation.match.last_restart``): a new
   kickoff or free ball resets the aim and any back-off.
 - Every role backs off for a moment when it has been blocked (commanded to
   move but not moving), so robots do not jam forever.
+
+Everything is read from the robots' observations (no world access); the
+team's shared per-tick geometry is in one :class:`TeamView` per team.
 """
 
 from __future__ import annotations
@@ -45,7 +60,7 @@ import numpy as np
 from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation, RobotState
 
-from .pure_pursuit import build_law
+from .pure_pursuit import PurePursuit, build_law
 from .pursuit_law import SteeringLaw, line_of_sight, pursuit_turn_rate
 
 ROLES = ("striker", "goalkeeper", "defender", "support")
@@ -77,11 +92,22 @@ _DIRECT_COS = 0.5
 _RIVAL_SPEED = 0.2  # m/s: an opponent moving faster than this races for the ball
 _RIVAL_MARGIN = 0.4  # m: a rival this much farther from the ball than us still contests it
 _GRID_MIN = 16  # robots on the field from which TeamView.near reads a grid
+_PRESS_REACH = 0.14  # m: an opponent this near the ball, on its far side, presses it
+_PRESS_SPEED = 0.05  # m/s: an opponent slower than this at the ball is not pressing it
+_PRESS_MIDDLE = 0.05  # m off the centre line within which a side push goes away from us
+_PRESS_FORWARD = 0.0  # m forward per 1 m sideways of the side push (0.3, -0.3: no better)
+_SHOVED_SPEED = 0.4  # m/s backwards (against our drive) that means we are being shoved
+_SHOVED_TIME = 0.1  # s of being shoved before a field player dodges out of the line
+_DODGE_TIME = 0.3  # s of the dodge (a fast turn away from the ball while driving)
+_KEEPER_IN_GOAL = 0.0  # × half size: a keeper centre behind its goal line by more is in goal
+_KEEPER_WALL_REACH = 0.12  # m: a ball on our end wall this near the keeper is pushed back
 _KEEPER_CLEAR_SPEED = 0.5  # m/s: the keeper clears a ball in its area slower than this
 # The defender's guard point on the ball–goal line: its share of the ball–goal distance,
 # and its least and largest distance from the goal in field lengths. (0.3, 0.06, 0.12),
 # close to the mouth, won 4-5 more of 50 against chasers but jams self-play.
 _GUARD = (0.4, 0.17, 0.3)
+_AREA_GAP = 0.01  # m a field player's centre keeps outside its own goal area
+_AREA_LOOK = 0.12  # s ahead a field player checks it would not drive into that area
 _CELL = 0.35  # m, side of the grid cells robots are bucketed in (>= the avoidance reach)
 _AVOID_REACH = 0.3  # m, how far ahead on its way a robot looks for blockers
 
@@ -118,6 +144,7 @@ class TeamView:
         self._grid: dict[tuple[int, int], list[RobotState]] | None = None
         self._by_id_map: dict[int, RobotState] | None = None
         self._rival: float | None = None
+        self._near_rival: RobotState | bool | None = False  # False: not computed yet
 
     @property
     def _by_id(self) -> dict[int, RobotState]:
@@ -138,6 +165,21 @@ class TeamView:
                                if r.team != team and r.vx * r.vx + r.vy * r.vy > fast),
                               default=math.inf)
         return self._rival
+
+    @property
+    def nearest_rival(self) -> RobotState | None:
+        """The opponent nearest the ball (None when there is none)."""
+        if self._near_rival is False:
+            bx, by = self.ball_xy
+            team = self.team
+            best, best_d = None, math.inf
+            for r in self.robots:
+                if r.team != team:
+                    d = (r.x - bx) ** 2 + (r.y - by) ** 2
+                    if d < best_d:
+                        best, best_d = r, d
+            self._near_rival = best
+        return self._near_rival  # type: ignore[return-value]
 
     def near(self, x: float, y: float) -> list[RobotState]:
         """Robots that may be within ``_CELL`` m of (x, y): those in the 3 × 3 grid
@@ -166,10 +208,12 @@ class TeamView:
         if roles not in self._nearest:
             bx, by = self.ball_xy
             best, best_d = None, math.inf
-            for rid, role in self.roles.items():
-                r = self._by_id.get(rid)
-                if r is None or role not in roles:
+            mine = self.roles
+            for r in self.robots:
+                role = mine.get(r.id)
+                if role is None or role not in roles:
                     continue
+                rid = r.id
                 d = (r.x - bx) ** 2 + (r.y - by) ** 2
                 if d < best_d or (d == best_d and best is not None and rid < best):
                     best, best_d = rid, d
@@ -197,10 +241,20 @@ class RoleAI:
         self.gain = gain  # 1/s, heading feedback of the pursuit law
         self.law_spec = law
         self.law: SteeringLaw = build_law(law, gain=gain)
+        # Pure pursuit steers on the line of sight _drive_to has already found: use it
+        # directly (the same ω, without a second line of sight per tick).
+        self._pursuit_gain: float | None = self.law.gain \
+            if type(self.law) is PurePursuit else None
         self.view: TeamView | None = None  # this tick's shared view (DefaultAI sets it)
-        self.last_telemetry: dict[str, object] = {}
+        self.mode = ""  # what the robot did on its last act (drills report it)
         self._rng = np.random.default_rng(0)
         self.team_roles: dict[int, str] = {}
+
+    @property
+    def last_telemetry(self) -> dict[str, object]:
+        """The last act's mode, as drills read it (made on demand: most ticks nobody
+        asks)."""
+        return {"mode": self.mode}
 
     # ----------------------------------------------------------------- setup
     def reset(self, observation: Observation, *, seed: int = 0) -> None:
@@ -228,6 +282,17 @@ class RoleAI:
         self.goal_w = goal.width if goal is not None else f.width / 3
         area = f.markings.goal_area
         self.area = area if area is not None else (0.1 * f.length, 0.5 * f.width)
+        # Our own goal area (x_lo, y_lo, x_hi, y_hi), by robot centre as the referee
+        # judges it: only the goalkeeper belongs there (defenders_in_area).
+        front = self.own_x + self.dir * self.area[0]
+        self.own_area = (min(self.own_x, front), self.cy - self.area[1] / 2,
+                         max(self.own_x, front), self.cy + self.area[1] / 2)
+        # beyond this x a field player cannot reach our area within _AREA_LOOK
+        self._area_reach_x = self.own_x + self.dir * (
+            self.area[0] + _AREA_GAP + spec.max_speed * _AREA_LOOK + 0.01)
+        front = self.goal_x - self.dir * self.area[0]
+        self.their_area = (min(self.goal_x, front), self.cy - self.area[1] / 2,
+                           max(self.goal_x, front), self.cy + self.area[1] / 2)
         self.half = spec.size / 2
         self.radius = spec.radius
         self.ball_r = f.ball.radius
@@ -247,6 +312,9 @@ class RoleAI:
         self._anchor_time = observation.time
         self._keeper_on_line = False
         self._clearing = False
+        self._shoved_since = -1.0
+        self._dodge_until = -1.0
+        self._dodge_turn = 1.0
 
     def _new_aim(self) -> float:
         """An aim point's y offset inside the goal mouth (seeded)."""
@@ -283,11 +351,13 @@ class RoleAI:
         if self.reverse:
             err = _wrap(err + _PI)
             heading = theta + _PI  # the back is the front when driving backwards
-        if ball is not None:
+        if ball is None:
+            omega, _ = pursuit_turn_rate(heading, los, self.gain, self.w_max)
+        elif self._pursuit_gain is not None:
+            omega, _ = pursuit_turn_rate(heading, los, self._pursuit_gain, self.w_max)
+        else:
             omega = self.law.steer(ball, heading, (me_vx, me_vy), v_cap, (tx, ty, tvx, tvy),
                                    self.w_max, True).omega
-        else:
-            omega, _ = pursuit_turn_rate(heading, los, self.gain, self.w_max)
         c = math.cos(err)
         align = c * c if c > 0 else 0.0
         if stop:
@@ -335,14 +405,64 @@ class RoleAI:
             return tx, ty
         return self._clamp_in(way[0], way[1], self.half + 0.005)
 
+    def _in_own_area(self, x: float, y: float, margin: float) -> bool:
+        """Is (x, y) inside our goal area grown by ``margin`` (m)?"""
+        x0, y0, x1, y1 = self.own_area
+        return x0 - margin < x < x1 + margin and y0 - margin < y < y1 + margin
+
+    def _out_of_area(self, x: float, y: float, margin: float) -> tuple[float, float]:
+        """(x, y), or the nearest point ``margin`` (m) outside our goal area when it
+        is inside: where a field player may go (the area is the goalkeeper's)."""
+        x0, y0, x1, y1 = self.own_area
+        x0, y0, x1, y1 = x0 - margin, y0 - margin, x1 + margin, y1 + margin
+        if not (x0 < x < x1 and y0 < y < y1):
+            return x, y
+        front = x1 if self.dir > 0 else x0  # the edge toward the field (the back is the wall)
+        d_front, d_lo, d_hi = abs(front - x), y - y0, y1 - y
+        if d_front <= d_lo and d_front <= d_hi:
+            return front, y
+        return (x, y0) if d_lo < d_hi else (x, y1)
+
+    def _pressed(self, obs: Observation) -> bool:
+        """Is an opponent at the ball on its far side from our goal (pushing it at us)?"""
+        rival = self._view(obs).nearest_rival
+        if rival is None:
+            return False
+        rx, ry = rival.x - obs.ball.x, rival.y - obs.ball.y
+        if rx * self.dir <= 0.0 or rx * rx + ry * ry >= _PRESS_REACH * _PRESS_REACH:
+            return False
+        # A keeper standing in its goal area is in the way of a shot, not pushing the
+        # ball at us (unless it drives at it).
+        x0, y0, x1, y1 = self.their_area
+        return not (x0 < rival.x < x1 and y0 < rival.y < y1) \
+            or rival.vx * rival.vx + rival.vy * rival.vy > _PRESS_SPEED * _PRESS_SPEED
+
+    def _head_on(self, obs: Observation) -> bool:
+        """Is an opponent at the ball on its far side from us (hitting it now would be
+        a head-on shove, which a line of opponents wins)?"""
+        rival = self._view(obs).nearest_rival
+        if rival is None:
+            return False
+        bx, by = obs.ball.x, obs.ball.y
+        rx, ry = rival.x - bx, rival.y - by
+        if rx * rx + ry * ry > _PRESS_REACH * _PRESS_REACH:
+            return False
+        return rx * (bx - obs.me.x) + ry * (by - obs.me.y) > 0.0
+
     def _near_wall(self, x: float, y: float, gap: float) -> bool:
         x0, y0, x1, y1 = self.bounds
         return x - x0 < gap or x1 - x < gap or y - y0 < gap or y1 - y < gap
 
     def _clamp_in(self, x: float, y: float, margin: float) -> tuple[float, float]:
         x0, y0, x1, y1 = self.bounds
-        x = min(max(x, x0 + margin), x1 - margin)
-        y = min(max(y, y0 + margin), y1 - margin)
+        if x < x0 + margin:
+            x = x0 + margin
+        elif x > x1 - margin:
+            x = x1 - margin
+        if y < y0 + margin:
+            y = y0 + margin
+        elif y > y1 - margin:
+            y = y1 - margin
         return x, y
 
     def _attack(self, obs: Observation, aim_x: float, aim_y: float) -> tuple[float, float, float]:
@@ -376,7 +496,7 @@ class RoleAI:
                 # along the wall toward the corner, not toward the aim.
                 sx, sy = 0.0, (1.0 if by >= self.cy else -1.0)
             turn = 1.0 if cx * sy - cy * sx > 0 else -1.0
-            self.last_telemetry = {"mode": "spin"}
+            self.mode = "spin"
             return 0.0, turn * self.w_max, 0.0
         if along < -0.5 * self.half and abs(perp) < _PUSH_PERP * self.half \
                 and facing > _PUSH_FACING:
@@ -386,16 +506,17 @@ class RoleAI:
                                   self.v_max, reverse_ok=not kicker, stop=False, ball=obs)
             if kicker and d_ball < self.half + self.ball_r + 0.03 and facing > 0.95:
                 kick = self.kick_speed
-            self.last_telemetry = {"mode": "push"}
+            self.mode = "push"
             return v, w, kick
         if along < 0.0 and -along > _DIRECT_COS * math.hypot(along, perp) \
-                and self._view(obs).rival_distance < d_ball + _RIVAL_MARGIN:
+                and self._view(obs).rival_distance < d_ball + _RIVAL_MARGIN \
+                and not self._head_on(obs):
             # On the good side with the ball roughly between us and the aim, and a
             # rival about as near it: hit it now, at full speed (a push from this
             # side sends it forward; lining up first would give the ball away).
             v, w = self._drive_to(x, y, me.vx, me.vy, th, bx, by, bvx, bvy, self.v_max,
                                   reverse_ok=not kicker, stop=False, ball=obs)
-            self.last_telemetry = {"mode": "hit"}
+            self.mode = "hit"
             return v, w, kick
         if along < -0.3 * behind or (abs(perp) > behind + self.radius + 0.02 and along < behind):
             tx, ty = px - ux * behind, py - uy * behind
@@ -408,6 +529,8 @@ class RoleAI:
             ty = py - uy * behind * 0.7 + ux * side * clear
             mode = "around"
         tx, ty = self._clamp_in(tx, ty, self.half + 0.005)
+        if self.role != "goalkeeper":
+            tx, ty = self._out_of_area(tx, ty, _AREA_GAP + 0.02)
         tx, ty = self._avoid(obs, tx, ty)
         v, w = self._drive_to(x, y, me.vx, me.vy, th, tx, ty, bvx, bvy, self.v_max,
                               reverse_ok=True, stop=False, ball=obs)
@@ -415,12 +538,14 @@ class RoleAI:
         if d_t < 0.12:
             # Slow down near the waypoint so the turn onto the ball–goal line is tight.
             v *= max(_SLOW_MIN, d_t / 0.12)
-        self.last_telemetry = {"mode": mode}
+        self.mode = mode
         return v, w, kick
 
     def _hold(self, obs: Observation, tx: float, ty: float) -> tuple[float, float]:
         """Go to a point and wait there facing the ball."""
         me = obs.me
+        if self.role != "goalkeeper":
+            tx, ty = self._out_of_area(tx, ty, _AREA_GAP + 0.02)
         d = math.hypot(tx - me.x, ty - me.y)
         if d < 0.02:
             want = math.atan2(obs.ball.y - me.y, obs.ball.x - me.x)
@@ -445,6 +570,15 @@ class RoleAI:
         a dribble past the blocker toward one side of the field.
         """
         bx, by = obs.ball.x, obs.ball.y
+        if self._pressed(obs):
+            # An opponent is at the ball pushing it toward our goal: pushing back head
+            # on loses (chasers come in a line, several robots' weight); push it out
+            # sideways across the rival's nose instead, away from the middle.
+            me = obs.me
+            off = by - self.cy
+            side = (1.0 if off > 0 else -1.0) if abs(off) > _PRESS_MIDDLE \
+                else (1.0 if by >= me.y else -1.0)
+            return (bx + self.dir * _PRESS_FORWARD, by + side * 1.0)
         gx = self.goal_x + self.dir * 0.05
         w = self.goal_w
         cy = self.cy
@@ -493,7 +627,11 @@ class RoleAI:
         in_area = ((bx - self.own_x) * d < depth + self.ball_r
                    and abs(by - self.cy) < width / 2)
         slow = bvx * bvx + bvy * bvy < _KEEPER_CLEAR_SPEED ** 2
-        on_end_wall = (bx - self.own_x) * d < self.ball_r + _END_WALL_GAP
+        # A ball against our end wall in front of the goal mouth stays blocked, not
+        # played (a push from there may put it in); beside the mouth it is cleared (the
+        # spin kick sweeps it to the corner): only we may go into the area for it.
+        on_end_wall = (bx - self.own_x) * d < self.ball_r + _END_WALL_GAP \
+            and abs(by - self.cy) < self.goal_w / 2 + self.half
         if in_area and (slow or self._clearing) and (bx - x_line) * d > -self.ball_r \
                 and not on_end_wall:
             # A loose ball in the area: clear it out, away from the goal mouth.
@@ -501,7 +639,7 @@ class RoleAI:
             self._keeper_on_line = False
             side = 1.0 if by >= self.cy else -1.0
             v, w, k = self._attack(obs, bx + d * 0.5, by + side * 0.3)
-            self.last_telemetry = {"mode": "clear"}
+            self.mode = "clear"
             return v, w, k
         self._clearing = False
         y0, y1 = self.bounds[1] + self.ball_r, self.bounds[3] - self.ball_r
@@ -517,23 +655,39 @@ class RoleAI:
         lim = self.goal_w / 2 - _KEEPER_LIM * self.half
         y_t = min(max(y_t, self.cy - lim), self.cy + lim)
         x, y, th = me.x, me.y, me.theta
+        # A ball pushed along our end wall toward the mouth: meet it at the post and
+        # push back into it (full drive), or it is squeezed past us into the goal.
+        wall_ball = ((bx - self.own_x) * d < self.ball_r + _END_WALL_GAP + 0.01
+                     and abs(by - self.cy) > lim and abs(by - y) < _KEEPER_WALL_REACH)
+        if wall_ball:
+            y_t = by
         off = abs(x - x_line)
         self._keeper_on_line = off < (0.04 if self._keeper_on_line else 0.02)
+        if (x - self.own_x) * d < _KEEPER_IN_GOAL * self.half:
+            # Inside our goal (shoved in): out straight ahead, before the referee calls
+            # it (robot_in_goal gives a penalty). A box turned along the goal line
+            # cannot turn in the goal's corner, so first slide away from its side.
+            v, w = self._drive_to(x, y, me.vx, me.vy, th, x_line + d * 0.05, y, 0.0, 0.0,
+                                  self.v_max, stop=False)
+            if abs(math.cos(th)) < 0.7:
+                v = 0.5 * self.v_max * (1.0 if math.sin(th) * (self.cy - y) > 0 else -1.0)
+            self.mode = "out_of_goal"
+            return v, w, 0.0
         if not self._keeper_on_line:
             v, w = self._drive_to(x, y, me.vx, me.vy, th, x_line, y_t, 0.0, 0.0, self.v_max)
-            self.last_telemetry = {"mode": "to_line"}
+            self.mode = "to_line"
             return v, w, 0.0
         # On the line: face along it (either end) and slide to y_t, steering back
         # onto the line with a small heading offset.
         s = 1.0 if math.sin(th) >= 0 else -1.0  # which end points to +y
         dy = y_t - y
-        v = max(-self.v_max, min(self.v_max, 12.0 * dy)) * s
+        v = max(-self.v_max, min(self.v_max, (60.0 if wall_ball else 12.0) * dy)) * s
         # heading that points the moving end a little toward the line
         drift = max(-0.5, min(0.5, 8.0 * (x_line - x)))
         want = s * _HALF_PI - drift * (1.0 if v * s >= 0 else -1.0) * s
         err = _wrap(want - th)
         w = max(-self.w_max, min(self.w_max, 10.0 * err))
-        self.last_telemetry = {"mode": "line"}
+        self.mode = "line"
         return v, w, 0.0
 
     def _nearest_is_me(self, obs: Observation, roles: tuple[str, ...]) -> bool:
@@ -555,7 +709,7 @@ class RoleAI:
         own_half = (ball.x - self.cx) * d < 0.1 * self.length
         if own_half and self._nearest_is_me(obs, ("striker", "support")):
             v, w, k = self._attack(obs, self.goal_x, self.cy)
-            self.last_telemetry = {"mode": "clear"}
+            self.mode = "clear"
             return v, w, k
         ox = self.own_x
         gx, gy = ball.x - ox, ball.y - self.cy
@@ -564,7 +718,7 @@ class RoleAI:
         tx, ty = ox + gx / dist * keep, self.cy + gy / dist * keep
         tx, ty = self._clamp_in(tx, ty, self.radius + 0.01)
         v, w = self._hold(obs, tx, ty)
-        self.last_telemetry = {"mode": "guard"}
+        self.mode = "guard"
         return v, w, 0.0
 
     def _support(self, obs: Observation) -> tuple[float, float, float]:
@@ -577,8 +731,25 @@ class RoleAI:
         ty = self.cy + side * 0.25 * (self.bounds[3] - self.bounds[1])
         tx, ty = self._clamp_in(tx, ty, self.radius + 0.05)
         v, w = self._hold(obs, tx, ty)
-        self.last_telemetry = {"mode": "support"}
+        self.mode = "support"
         return v, w, 0.0
+
+    def _stay_out(self, obs: Observation, v: float, w: float) -> tuple[float, float]:
+        """A field player's command kept out of its own goal area: inside it, leave by
+        the nearest edge; about to enter it, stop (and keep turning)."""
+        me = obs.me
+        if (me.x - self._area_reach_x) * self.dir > 0.0:
+            return v, w  # too far from the area to get into it within the look-ahead
+        if self._in_own_area(me.x, me.y, _AREA_GAP):
+            tx, ty = self._out_of_area(me.x, me.y, _AREA_GAP + 0.03)
+            self.mode = "leave_area"
+            return self._drive_to(me.x, me.y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0,
+                                  self.v_max, stop=False)
+        ahead = v * _AREA_LOOK
+        if self._in_own_area(me.x + ahead * math.cos(me.theta),
+                             me.y + ahead * math.sin(me.theta), _AREA_GAP):
+            return 0.0, w
+        return v, w
 
     # ------------------------------------------------------------------- act
     def act(self, observation: Observation) -> Command:
@@ -599,6 +770,8 @@ class RoleAI:
         if t < self._backoff_until:
             return Command(self._backoff_v, 0.0)
         me = obs.me
+        if t < self._dodge_until:
+            return Command(0.6 * self.v_max, self._dodge_turn * 0.5 * self.w_max)
         ax, ay = self._ball_anchor
         if (ball.x - ax) ** 2 + (ball.y - ay) ** 2 > 0.04 * 0.04:
             self._ball_anchor = (ball.x, ball.y)
@@ -621,6 +794,24 @@ class RoleAI:
             v, w, kick = self._defender(obs)
         else:
             v, w, kick = self._support(obs)
+        if role != "goalkeeper":
+            v, w = self._stay_out(obs, v, w)
+            along = me.vx * math.cos(me.theta) + me.vy * math.sin(me.theta) \
+                if abs(v) > 0.5 else 0.0
+            if v * along < 0.0 and abs(along) > _SHOVED_SPEED:
+                # Driving one way but moving the other: shoved back by opponents.
+                if self._shoved_since < 0:
+                    self._shoved_since = t
+                elif t - self._shoved_since > _SHOVED_TIME:
+                    # Losing a shoving match: get out of the line (turn across it and
+                    # drive off) instead of being pushed into our own goal.
+                    self._shoved_since = -1.0
+                    self._dodge_until = t + _DODGE_TIME
+                    bx, by = ball.x - me.x, ball.y - me.y
+                    cross = math.cos(me.theta) * by - math.sin(me.theta) * bx
+                    self._dodge_turn = -1.0 if cross > 0 else 1.0  # turn away from the ball
+            else:
+                self._shoved_since = -1.0
         if abs(v) > 0.3 and me.vx * me.vx + me.vy * me.vy < 0.08 * 0.08:
             if self._blocked_since < 0:
                 self._blocked_since = t
@@ -668,7 +859,7 @@ class DefaultAI:
         build_law(law, gain=gain)  # a bad law fails here, not in reset
         self.players: dict[int, RoleAI] = {}
         self.striker: int | None = None
-        self.last_telemetry: dict[str, object] = {}
+        self.roles: dict[int, str] = {}
 
     def reset(self, observations: Sequence[Observation], *, seed: int = 0) -> None:
         """One :class:`RoleAI` per robot, seeded apart, roles by team index to start."""
@@ -691,9 +882,14 @@ class DefaultAI:
         roles: dict[int, str] = {} if keeper is None else {keeper: "goalkeeper"}
         if not field:
             return roles
-        costs = {o.me.id: attack_cost(o, dir_x, any_player.v_max, any_player.w_max)
-                 for o in field}
-        best = min(costs, key=lambda rid: (costs[rid], rid))
+        v_max, w_max = any_player.v_max, any_player.w_max
+        costs: dict[int, float] = {}
+        best, best_cost = -1, math.inf
+        for o in field:
+            rid = o.me.id
+            c = costs[rid] = attack_cost(o, dir_x, v_max, w_max)
+            if c < best_cost or (c == best_cost and rid < best):
+                best, best_cost = rid, c
         current = self.striker
         if current in costs and costs[current] <= costs[best] + _STRIKER_HYST:
             best = current
@@ -726,5 +922,9 @@ class DefaultAI:
             player.team_roles = roles
             player.view = view
             commands[obs.me.id] = player.act(obs)
-        self.last_telemetry = {"roles": dict(roles)}
         return commands
+
+    @property
+    def last_telemetry(self) -> dict[str, object]:
+        """This tick's roles (robot id -> role)."""
+        return {"roles": dict(self.roles)}
