@@ -101,13 +101,6 @@ _SHOVED_TIME = 0.1  # s of being shoved before a field player dodges out of the 
 _DODGE_TIME = 0.3  # s of the dodge (a fast turn away from the ball while driving)
 _KEEPER_IN_GOAL = 0.0  # × half size: a keeper centre behind its goal line by more is in goal
 _KEEPER_WALL_REACH = 0.12  # m: a ball on our end wall this near the keeper is pushed back
-# ... and this near when an opponent is at it, within _KEEPER_SQUEEZE m (the chasers'
-# train squeezing it along the wall toward the mouth): the keeper meets it farther up
-# the wall, with its face slanted _KEEPER_SLANT rad toward the field so the ball slides
-# off it, out of the wall lane, instead of past the keeper's back into the goal.
-_KEEPER_WALL_REACH_PRESSED = 0.25  # m
-_KEEPER_SQUEEZE = 0.2  # m
-_KEEPER_SLANT = 0.6  # rad
 _KEEPER_CLEAR_SPEED = 0.5  # m/s: the keeper clears a ball in its area slower than this
 # The defender's guard point on the ball–goal line: its share of the ball–goal distance,
 # and its least and largest distance from the goal in field lengths. (0.3, 0.06, 0.12),
@@ -664,16 +657,8 @@ class RoleAI:
         x, y, th = me.x, me.y, me.theta
         # A ball pushed along our end wall toward the mouth: meet it at the post and
         # push back into it (full drive), or it is squeezed past us into the goal.
-        squeeze = False
-        if (bx - self.own_x) * d < self.ball_r + _END_WALL_GAP + 0.01 \
-                and abs(by - self.cy) > lim:
-            rival = self._view(obs).nearest_rival
-            squeeze = rival is not None and \
-                (rival.x - bx) ** 2 + (rival.y - by) ** 2 < _KEEPER_SQUEEZE * _KEEPER_SQUEEZE
-            reach = _KEEPER_WALL_REACH_PRESSED if squeeze else _KEEPER_WALL_REACH
-            wall_ball = abs(by - y) < reach
-        else:
-            wall_ball = False
+        wall_ball = ((bx - self.own_x) * d < self.ball_r + _END_WALL_GAP + 0.01
+                     and abs(by - self.cy) > lim and abs(by - y) < _KEEPER_WALL_REACH)
         if wall_ball:
             y_t = by
         off = abs(x - x_line)
@@ -700,12 +685,6 @@ class RoleAI:
         # heading that points the moving end a little toward the line
         drift = max(-0.5, min(0.5, 8.0 * (x_line - x)))
         want = s * _HALF_PI - drift * (1.0 if v * s >= 0 else -1.0) * s
-        if wall_ball and squeeze:
-            # The face the ball comes at turned toward the field (see _KEEPER_SLANT).
-            sb = 1.0 if by >= self.cy else -1.0
-            want = math.atan2(sb * math.cos(_KEEPER_SLANT), d * math.sin(_KEEPER_SLANT))
-            if sb != s:
-                want += _PI
         err = _wrap(want - th)
         w = max(-self.w_max, min(self.w_max, 10.0 * err))
         self.mode = "line"

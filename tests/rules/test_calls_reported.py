@@ -20,12 +20,11 @@ from soccer_sim.observation import Observation
 from soccer_sim.replay import Recorder, load, verify
 from soccer_sim.rules import RulesSpec
 
-# 60 s of default_ai v pure_pursuit chasers on vss, seed 16: blue is called for two
-# robots in its goal area (yellow's penalty) and for holding, yellow for pushing the
-# goalkeeper. (Self-play seed 1 was used until the default AI learnt to keep its field
-# players out of its own area, then seed 27 until its keeper learnt to meet a ball
-# squeezed along its end wall.)
-SPEC = MatchSpec(seed=16, yellow="pure_pursuit")
+# 60 s of default_ai v pure_pursuit chasers on vss, seed 27: yellow is called for pushing
+# the goalkeeper and a robot in blue's goal, blue for two robots in its goal area (yellow's
+# penalty) and holding. (Self-play seed 1 was used until the default AI learnt to keep
+# its field players out of its own area.)
+SPEC = MatchSpec(seed=27, yellow="pure_pursuit")
 
 
 class Watcher:
