@@ -647,15 +647,16 @@ class World:
                 turn = robot.turn
                 if robot.anchored and turn[0] == w:
                     # Already on this arc (the common tick of a held command): only the
-                    # centre and the anchor follow the pose, as at the end of this loop.
-                    i_x, i_y, i_theta, i_vx, i_vy, i_w, c_x, c_y, c_theta, _, _, _ = robot.at
+                    # anchor follows the pose, as at the end of this loop. The centre is
+                    # left where it is: the pivot is velocity-only (max_bias 0), so the
+                    # control body's position moves nothing (a free robot's centre does
+                    # not move anyway; a pushed one's would drift, to no effect).
+                    i_theta, i_w, c_theta = robot.at[2], robot.at[5], robot.at[8]
                     theta = f[i_theta] + f[i_w] * dt
                     radius = v / w
                     dx, dy = radius * sin(theta), -radius * cos(theta)
                     cl, sl = turn[1], turn[2]
                     view[c_theta] = 0.0
-                    view[c_x] = f[i_x] + f[i_vx] * dt - dx
-                    view[c_y] = f[i_y] + f[i_vy] * dt - dy
                     robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
                     continue
             else:
