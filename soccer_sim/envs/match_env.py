@@ -159,11 +159,9 @@ class MatchEnv(gym.Env[np.ndarray, np.ndarray]):
         match = self.session.match
         if match is None or self.render_mode is None:
             return None
-        s = match.score
-        hud = [f"BLUE {s['blue']} - {s['yellow']} YELLOW   {match.time:5.1f} / "
-               f"{self.options.duration:g} s   {match.referee.phase}",
-               f"learning: {self._team} {', '.join(str(i) for i in self.learned)}"]
-        frame: np.ndarray | None = self._renderer.draw(match.world, hud)
+        learning = f"learning: {self._team} {', '.join(str(i) for i in self.learned)}"
+        frame: np.ndarray | None = self._renderer.draw_match(match, self.options.duration,
+                                                              [learning])
         return frame
 
     def close(self) -> None:

@@ -167,10 +167,7 @@ class MatchParallelEnv(ParallelEnv[AgentID, np.ndarray, np.ndarray]):
         match = self.session.match
         if match is None or self.render_mode is None:
             return None
-        s = match.score
-        hud = [f"BLUE {s['blue']} - {s['yellow']} YELLOW   {match.time:5.1f} / "
-               f"{self.options.duration:g} s   {match.referee.phase}"]
-        frame: np.ndarray | None = self._renderer.draw(match.world, hud)
+        frame: np.ndarray | None = self._renderer.draw_match(match, self.options.duration)
         return frame
 
     def close(self) -> None:

@@ -60,6 +60,14 @@ class EnvRenderer:
         self._renderer.present(fps=self.fps)
         return None
 
+    def draw_match(self, match: Any, duration: float, extra: Sequence[str] = ()) -> Any:
+        """:meth:`draw` of a match's world under a HUD of its score, clock (of
+        ``duration`` s) and the referee's phase, then the ``extra`` lines."""
+        s = match.score
+        hud = [f"BLUE {s['blue']} - {s['yellow']} YELLOW   {match.time:5.1f} / "
+               f"{duration:g} s   {match.referee.phase}", *extra]
+        return self.draw(match.world, hud)
+
     def close(self) -> None:
         """Close the window (frees the pygame display); drawing again reopens it."""
         if self._renderer is not None:
