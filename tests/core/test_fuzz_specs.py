@@ -12,6 +12,7 @@ import collections
 import math
 import random
 import re
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -132,27 +133,37 @@ def _inside(field: Any) -> tuple[float, float]:
     return x0 + 0.25 * (x1 - x0), y0 + 0.5 * (y1 - y0)
 
 
-@pytest.mark.parametrize("name", bundled_names("fields"))
-def test_field_mutants_are_accepted_or_refused_in_one_line(name: str, tmp_path: Path) -> None:
-    text = (data_dir("fields") / f"{name}.yaml").read_text()
-    rng = random.Random(f"fields/{name}")
+def _fuzz(kind: str, name: str, load: Callable[[Path], Any], count: int, tmp_path: Path,
+          accepted: Callable[[Any], None] = lambda loaded: None) -> collections.Counter[str]:
+    """``count`` seeded mutants of bundled ``kind``/``name`` loaded one by one (each
+    accepted one handed to ``accepted``); the tally of outcomes."""
+    text = (data_dir(kind) / f"{name}.yaml").read_text()
+    rng = random.Random(f"{kind}/{name}")
     tally: collections.Counter[str] = collections.Counter()
-    for i, (kind, mutant) in enumerate(_mutants(text, rng, 150)):
+    for i, (mutation, mutant) in enumerate(_mutants(text, rng, count)):
         path = tmp_path / f"m{i}.yaml"
         _write(path, mutant)
-        field = _outcome(load_field, path, tally, kind)
-        if field is not None and not field.obstacles:
+        loaded = _outcome(load, path, tally, mutation)
+        if loaded is not None:
+            accepted(loaded)
+    return tally
+
+
+def _refused(tally: collections.Counter[str]) -> int:
+    return sum(v for k, v in tally.items() if k.endswith("refused"))
+
+
+@pytest.mark.parametrize("name", bundled_names("fields"))
+def test_field_mutants_are_accepted_or_refused_in_one_line(name: str, tmp_path: Path) -> None:
+    def steps(field: Any) -> None:
+        if not field.obstacles:
             _steps(field)
-    assert sum(v for k, v in tally.items() if k.endswith("refused")) > 50, tally
+
+    tally = _fuzz("fields", name, load_field, 150, tmp_path, steps)
+    assert _refused(tally) > 50, tally
 
 
 @pytest.mark.parametrize("name", bundled_names("drills"))
 def test_drill_mutants_are_accepted_or_refused_in_one_line(name: str, tmp_path: Path) -> None:
-    text = (data_dir("drills") / f"{name}.yaml").read_text()
-    rng = random.Random(f"drills/{name}")
-    tally: collections.Counter[str] = collections.Counter()
-    for i, (kind, mutant) in enumerate(_mutants(text, rng, 100)):
-        path = tmp_path / f"m{i}.yaml"
-        _write(path, mutant)
-        _outcome(load_drill, path, tally, kind)
-    assert sum(v for k, v in tally.items() if k.endswith("refused")) > 30, tally
+    tally = _fuzz("drills", name, load_drill, 100, tmp_path)
+    assert _refused(tally) > 30, tally
