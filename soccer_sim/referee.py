@@ -334,7 +334,6 @@ class Referee:
         self._opponents = {team: sorted(i for i, t in self.team_of.items() if t != team)
                            for team in TEAMS}
         self._reach = clearance(self.field)
-        self._reach_slack_sq = (self._reach * (1 + 1e-6)) ** 2
         self._boxes: dict[str, tuple[float, float, float, float]] = {}  # goal-area boxes
         self._prev_ball: tuple[float, float, float, float] | None = None
         fouls = self.rules.fouls
@@ -604,63 +603,54 @@ class Referee:
         if nearest is not None:
             self.last_touch = nearest[1]
         prev, self._prev_ball = self._prev_ball, (bx, by, bvx, bvy)
-        if rules.restarts.ball_out and self._near_a_wall(bx, by, bvx, bvy, prev) \
-                and self._ball_out(world.ball_state(), prev):
+        if rules.restarts.ball_out and self._ball_out(bx, by, bvx, bvy, prev):
             return True
-        if fouls.robot_in_goal.enabled and (self._in_goal_since or min(xs) < self._goal_gate[0]
-                                            or max(xs) > self._goal_gate[1]) \
-                and self._robot_in_goal(values, xs, ys):
+        if fouls.robot_in_goal.enabled and self._robot_in_goal(values, xs, ys):
             return True
         if fouls.defenders_in_area.enabled and self._defenders_in_area(xs, ys):
             return True
         if fouls.pushing_goalkeeper.enabled and self._pushing(values):
             return True
-        if fouls.restart_distance.enabled and (self._near_since or self.phase in _RESTART_KINDS) \
-                and self._restart_distance(world.robot_states()):
+        if fouls.restart_distance.enabled and self._restart_distance(world.robot_states()):
             return True
         return bool(fouls.holding.enabled and touching
                     and self._holding(world.ball_state(), touching))
 
-    def _near_a_wall(self, bx: float, by: float, bvx: float, bvy: float,
-                     prev: tuple[float, float, float, float] | None) -> bool:
-        """False when :meth:`_ball_out` cannot call anything: the ball is farther from
-        every wall than it can have bounced off one this tick (its own bound, exactly)."""
-        x0, y0, x1, y1 = self.field.bounds
-        br = self.field.ball.radius
-        dt = self.world.control_dt
-        pvx, pvy = (prev[2], prev[3]) if prev is not None else (bvx, bvy)
-        gap_x = min(bx - br - x0, x1 - bx - br)
-        gap_y = min(by - br - y0, y1 - by - br)
-        return (gap_x <= abs(bvx) * dt + abs(pvx) * dt + 0.003
-                or gap_y <= abs(bvy) * dt + abs(pvy) * dt + 0.003)
-
-    def _ball_out(self, ball: Any, prev: tuple[float, float, float, float] | None) -> bool:
-        """The ball went over a goal line (outside the goal) or a touch line: it touched
-        that wall now or bounced off it during the tick."""
+    def _ball_out(self, bx: float, by: float, bvx: float, bvy: float,
+                  prev: tuple[float, float, float, float] | None) -> bool:
+        """The ball (at bx, by m, moving bvx, bvy m/s) went over a goal line (outside the
+        goal) or a touch line: it touched that wall now or bounced off it during the
+        tick (``prev``: its state a tick ago)."""
         f = self.field
         assert f.goal is not None
         x0, y0, x1, y1 = f.bounds
-        cy = f.center[1]
         br = f.ball.radius
         dt = self.world.control_dt
-        pvx, pvy = (prev[2], prev[3]) if prev is not None else (ball.vx, ball.vy)
+        pvx, pvy = (prev[2], prev[3]) if prev is not None else (bvx, bvy)
+        # the farthest from a wall the ball can be and still have bounced off it this tick
+        reach_x = abs(bvx) * dt + abs(pvx) * dt + 0.003
+        reach_y = abs(bvy) * dt + abs(pvy) * dt + 0.003
+        walls = ((bx - br - x0, -1.0), (x1 - bx - br, 1.0))
+        lines = ((by - br - y0, -1.0), (y1 - by - br, 1.0))
+        if min(walls[0][0], walls[1][0]) > reach_x and min(lines[0][0], lines[1][0]) > reach_y:
+            return False  # the common tick: far from every wall, nothing to call
 
-        def hit(gap: float, v_before: float, v_now: float, toward: float) -> bool:
+        def hit(gap: float, reach: float, v_before: float, v_now: float,
+                toward: float) -> bool:
             # touching, or it came toward the wall, is near and now moves away
             if gap <= 0.003:
                 return True
             bounced = v_before * toward > 0 and v_now * toward <= 0
-            return bounced and gap <= abs(v_now) * dt + abs(v_before) * dt + 0.003
+            return bounced and gap <= reach
 
-        outside_mouth = abs(ball.y - cy) > f.goal.width / 2
-        for side, gap, toward in (("left", ball.x - br - x0, -1.0),
-                                  ("right", x1 - ball.x - br, 1.0)):
-            if outside_mouth and hit(gap, pvx, ball.vx, toward):
-                self._out_over_goal_line(side, ball)  # type: ignore[arg-type]
+        outside_mouth = abs(by - f.center[1]) > f.goal.width / 2
+        for side, (gap, toward) in zip(("left", "right"), walls, strict=True):
+            if outside_mouth and hit(gap, reach_x, pvx, bvx, toward):
+                self._out_over_goal_line(side, self.world.ball_state())  # type: ignore[arg-type]
                 return True
-        for gap, toward in ((ball.y - br - y0, -1.0), (y1 - ball.y - br, 1.0)):
-            if hit(gap, pvy, ball.vy, toward):
-                self._out_over_touch_line(ball, toward)
+        for gap, toward in lines:
+            if hit(gap, reach_y, pvy, bvy, toward):
+                self._out_over_touch_line(self.world.ball_state(), toward)
                 return True
         return False
 
@@ -710,6 +700,8 @@ class Referee:
         # A body reaches at least size/2 from its centre along x: a robot whose centre is
         # not that far past a goal line cannot be wholly in the goal (its timer resets).
         gate_lo, gate_hi = self._goal_gate
+        if not since and gate_lo <= min(xs) and max(xs) <= gate_hi:
+            return False  # the common tick: nobody near a goal, nothing timed
         candidates = [i for i, x in enumerate(xs) if x < gate_lo or x > gate_hi]
         if since:
             for robot_id in [i for i in since if i not in candidates]:
