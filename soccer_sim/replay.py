@@ -129,7 +129,6 @@ class Recorder:
 
         pack(rows_b, 0, world.time, *world.state_values(), *([0.0] * (3 * n)))
         hashes_b[0:32] = sha256(rows_b[0:state_size]).digest()
-        self._on_tick = on_tick
         match.listeners.append(on_tick)
 
     def _grow(self) -> None:

@@ -96,7 +96,6 @@ class GifStream:
             colors=PALETTE_COLOURS, method=Image.Quantize.MEDIANCUT)
         colours = bytes(self._palette.getpalette()[:3 * PALETTE_COLOURS])
         bits = max(1, math.ceil(math.log2(max(2, len(colours) // 3))))
-        self._bits = bits
         self._table = colours.ljust(3 << bits, b"\x00")
         screen = (b"GIF89a" + width.to_bytes(2, "little") + height.to_bytes(2, "little")
                   + bytes([0x80 | 0x70 | (bits - 1), 0, 0]))
