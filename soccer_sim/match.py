@@ -156,20 +156,18 @@ class MatchResult:
                  + ("" if self.finished else
                     f"   (stopped at {self.sim_time:.1f} of {self.spec.duration:g} s)")]
         for e in self.events:
+            why = f"  ({e.reason.replace('_', ' ')})" if e.reason else ""  # a restart's cause
             if e.kind == "goal" and e.score:
                 lines.append(f"  {e.time:7.2f} s  goal {e.team:<6} ({e.side} goal)  "
                              f"{e.score[0]}-{e.score[1]}")
             elif e.kind == "free_ball" and e.position:
                 lines.append(f"  {e.time:7.2f} s  free ball at "
-                             f"({e.position[0]:.2f}, {e.position[1]:.2f})"
-                             + (f"  ({e.reason.replace('_', ' ')})" if e.reason else ""))
+                             f"({e.position[0]:.2f}, {e.position[1]:.2f})" + why)
             elif e.kind == "kickoff":
-                lines.append(f"  {e.time:7.2f} s  kickoff {e.team}"
-                             + (f"  ({e.reason.replace('_', ' ')})" if e.reason else ""))
+                lines.append(f"  {e.time:7.2f} s  kickoff {e.team}" + why)
             elif e.kind in ("free_kick", "goal_kick", "penalty_kick") and e.position:
                 lines.append(f"  {e.time:7.2f} s  {e.kind.replace('_', ' ')} {e.team:<6} at "
-                             f"({e.position[0]:.2f}, {e.position[1]:.2f})"
-                             + (f"  ({e.reason.replace('_', ' ')})" if e.reason else ""))
+                             f"({e.position[0]:.2f}, {e.position[1]:.2f})" + why)
             elif e.kind in ("foul", "ball_out"):
                 # (a call on both teams, as a ball both hold, names a robot but no team)
                 who = "-" if e.robot is None else f"robot {e.robot}" + \
