@@ -66,16 +66,12 @@ def build_law(law: str | None, *, gain: float, speed: float | None = None) -> St
     if law is None:
         return PurePursuit(gain=gain, speed=speed)
     from soccer_sim.control import build
-    from soccer_sim.control.failure import ControllerCrash
     from soccer_sim.control.params import ParamError
 
     defaults: dict[str, float] = {"gain": gain}
     if speed is not None:
         defaults["speed"] = speed
-    try:
-        built = build(law, defaults=defaults)
-    except ControllerCrash as exc:  # the law's own __init__: a crash, as anywhere
-        raise exc.__cause__ or exc from None
+    built = build(law, defaults=defaults)
     if not is_law(built):
         raise ParamError(f"law {law!r} is not a steering law (it has no steer method)",
                          param="law")

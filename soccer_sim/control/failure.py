@@ -99,8 +99,10 @@ class ReportedFailure(Exception):
 
 
 def failure_of(exc: BaseException) -> Failure:
-    """The :class:`Failure` an exception describes (its message cut to one line)."""
-    if isinstance(exc, ReportedFailure):
+    """The :class:`Failure` an exception describes (its message cut to one line); a
+    failure already described (reported from another process, or a controller built
+    inside another one, as a law) keeps its own."""
+    if isinstance(exc, ReportedFailure | ControllerCrash):
         return exc.failure
     try:
         message = str(exc)

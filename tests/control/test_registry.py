@@ -155,6 +155,18 @@ def test_a_failing_init_is_a_crash_with_its_place(tmp_path: Path) -> None:
     assert info.value.failure.where is not None and "bad_init.py:3" in info.value.failure.where
 
 
+def test_a_law_that_fails_inside_another_controller_keeps_its_own_place(
+        tmp_path: Path) -> None:
+    (tmp_path / "bad_law.py").write_text(
+        "from soccer_sim.controllers.pure_pursuit import PurePursuit\n\n\n"
+        "class Bad(PurePursuit):\n    def __init__(self, gain=1.0, speed=None):\n"
+        "        raise ValueError('no law today')\n")
+    with pytest.raises(ControllerCrash) as info:
+        build(f"pursuit_avoid[law='{tmp_path / 'bad_law.py'}:Bad']")
+    assert info.value.failure.exception == "ValueError: no law today"
+    assert info.value.failure.where is not None and "bad_law.py:6" in info.value.failure.where
+
+
 def test_registering_from_python() -> None:
     REGISTRY["my_idle"] = Idle
     try:
