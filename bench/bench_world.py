@@ -16,19 +16,8 @@ import argparse
 import math
 import time
 
-from soccer_sim import Command, World, load_field
-
-
-def build(field_name: str, per_team: int) -> World:
-    field = load_field(field_name)
-    world = World(field, physics_dt=1 / 240, control_dt=1 / 60, seed=0)
-    x0, y0, x1, y1 = field.bounds
-    for team, sign in (("blue", -1.0), ("yellow", 1.0)):
-        for i in range(per_team):
-            y = y0 + (i + 1) * (y1 - y0) / (per_team + 1)
-            world.add_robot(team, (sign * 0.3 * (x1 - x0) / 2, y, 0.0 if sign < 0 else math.pi))
-    world.place_ball(field.center, (0.6 * field.ball.max_speed, 0.2 * field.ball.max_speed))
-    return world
+from soccer_sim import Command, World
+from soccer_sim.testing import facing_lines
 
 
 def commands(world: World, ticks: int) -> list[dict[int, Command]]:
@@ -104,12 +93,12 @@ def main() -> None:
         ticks = int(args.seconds * 60)
         best = {"world": math.inf, "physics": math.inf, "bare": math.inf}
         for _ in range(args.repeats):
-            world = build(field_name, per_team)
+            world = facing_lines(field_name, per_team)
             plan = commands(world, ticks)
             best["world"] = min(best["world"], time_world(world, plan))
             best["physics"] = min(best["physics"],
-                                  time_physics_inside(build(field_name, per_team), plan))
-            bare = build(field_name, per_team)
+                                  time_physics_inside(facing_lines(field_name, per_team), plan))
+            bare = facing_lines(field_name, per_team)
             best["bare"] = min(best["bare"], time_bare(bare, plan[0], ticks * bare.substeps))
         x = {k: args.seconds / v for k, v in best.items()}
         print(f"{field_name + f' {per_team}v{per_team}':<10}{x['world']:>8.0f}"

@@ -358,4 +358,20 @@ def _rebuild(field_spec: FieldSpec, state: Any, template: World) -> World:
     return world
 
 
-__all__ = ["ConformanceReport", "check_controller"]
+def facing_lines(field_name: str, per_team: int, *, seed: int = 0) -> World:
+    """A World on bundled field ``field_name`` with two lines of ``per_team`` robots
+    facing each other across the centre (blue on the left, facing +x) and the ball
+    sent from the centre at 60 % and 20 % of its top speed along x and y: a
+    repeatable busy scene for speed benchmarks and bit-for-bit engine tests."""
+    field = load_field(field_name)
+    world = World(field, seed=seed)
+    x0, y0, x1, y1 = field.bounds
+    for team, sign in (("blue", -1.0), ("yellow", 1.0)):
+        for i in range(per_team):
+            y = y0 + (i + 1) * (y1 - y0) / (per_team + 1)
+            world.add_robot(team, (sign * 0.3 * (x1 - x0) / 2, y, 0.0 if sign < 0 else math.pi))
+    world.place_ball(field.center, (0.6 * field.ball.max_speed, 0.2 * field.ball.max_speed))
+    return world
+
+
+__all__ = ["ConformanceReport", "check_controller", "facing_lines"]

@@ -18,6 +18,7 @@ import pytest
 from soccer_sim import Command, World, load_field
 from soccer_sim.match import Match, MatchSpec
 from soccer_sim.rules import RulesSpec
+from soccer_sim.testing import facing_lines
 from soccer_sim.world import WorldState, state_digest
 
 PINNED = pymunk.version == "7.4.0" and platform.machine() == "x86_64" \
@@ -40,18 +41,6 @@ def match_digest(**spec: object) -> tuple[str, dict[str, int]]:
     return h.hexdigest()[:16], m.score
 
 
-def scene(field_name: str, per_team: int) -> World:
-    field = load_field(field_name)
-    world = World(field, seed=0)
-    x0, y0, x1, y1 = field.bounds
-    for team, sign in (("blue", -1.0), ("yellow", 1.0)):
-        for i in range(per_team):
-            y = y0 + (i + 1) * (y1 - y0) / (per_team + 1)
-            world.add_robot(team, (sign * 0.3 * (x1 - x0) / 2, y, 0.0 if sign < 0 else math.pi))
-    world.place_ball(field.center, (0.6 * field.ball.max_speed, 0.2 * field.ball.max_speed))
-    return world
-
-
 def plan(world: World, k: int) -> dict[int, Command]:
     """New commands for two robots in three, a kick now and then: ramps, held commands,
     settled ones, kicks and collisions all happen."""
@@ -63,7 +52,7 @@ def plan(world: World, k: int) -> dict[int, Command]:
 
 
 def world_digest(field_name: str, per_team: int) -> str:
-    world = scene(field_name, per_team)
+    world = facing_lines(field_name, per_team)
     h = hashlib.sha256()
     for k in range(600):
         events = world.step(plan(world, k))
@@ -110,7 +99,7 @@ def test_held_arc_commands_give_the_bits_they_gave_before_the_short_branch() -> 
 
 
 def test_hold_and_step_with_commands_are_the_same_physics() -> None:
-    a, b = scene("vss", 3), scene("vss", 3)
+    a, b = facing_lines("vss", 3), facing_lines("vss", 3)
     for k in range(300):
         commands = plan(a, k)
         a.step(commands)
@@ -123,7 +112,7 @@ def test_hold_and_step_with_commands_are_the_same_physics() -> None:
 
 
 def test_state_hash_is_the_digest_of_the_numpy_state() -> None:
-    world = scene("ssl", 4)
+    world = facing_lines("ssl", 4)
     for k in range(60):
         world.step(plan(world, k))
     state = world.state()
@@ -140,7 +129,7 @@ def test_state_hash_is_the_digest_of_the_numpy_state() -> None:
 def test_a_wrapped_space_step_is_still_called_every_physics_step() -> None:
     # Probes (tests/core/conftest.py) wrap world.space.step; the native fast path must
     # step aside for them or they would measure nothing.
-    world = scene("vss", 1)
+    world = facing_lines("vss", 1)
     calls = []
     inner = world.space.step
 
@@ -157,7 +146,7 @@ def test_a_wrapped_space_step_is_still_called_every_physics_step() -> None:
 def test_callbacks_that_change_the_space_still_run_after_their_step() -> None:
     # Space.step defers changes made in collision callbacks and runs post-step
     # callbacks; the native loop does that work too, in the same physics step.
-    world = scene("vss", 1)
+    world = facing_lines("vss", 1)
     world.place_ball((0.6, 0.0), velocity=(2.0, 0.3))  # towards the right wall
     ran: list[int] = []
     extra = pymunk.Body(1.0, 1.0)
@@ -182,7 +171,7 @@ def test_callbacks_that_change_the_space_still_run_after_their_step() -> None:
 def test_a_settled_command_is_recomputed_when_it_changes() -> None:
     # The ramp is skipped for a settled command; a new (even equal-valued) command with
     # a zero is run through it again, so -0.0 vs 0.0 drives the same as before.
-    world = scene("vss", 1)
+    world = facing_lines("vss", 1)
     for command in (Command(0.4, 2.0), Command(0.4, 2.0), Command(0.0, 0.0),
                     Command(-0.0, 0.0), Command(0.4, -2.0)):
         for _ in range(30):
