@@ -45,7 +45,7 @@ entrants:
   soft: pure_pursuit[gain=3]
 events:
   drills:
-    - family: {{field: arena, distance: [1, 3], manoeuvre: [line, circle], duration: 3,
+    - family: {{field: arena, distance: [1, 3], motions: [line, circle], duration: 3,
                control_rate: 60}}
       seeds: {seeds}
 """

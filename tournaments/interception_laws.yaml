@@ -20,7 +20,7 @@ events:
         target: scripted
         distance: [2.0, 8.0]       # m
         target_speed: [0.5, 4.0]   # m/s
-        manoeuvre: [line]
+        motions: [line]
         duration: 10.0             # s
       seeds: 40
     - family:                      # a manoeuvring target: circles and random weaves
@@ -28,7 +28,7 @@ events:
         target: scripted
         distance: [2.0, 8.0]
         target_speed: [0.5, 4.0]
-        manoeuvre: [circle, random]
+        motions: [circle, random]
         turn_rate: [0.2, 1.5]      # rad/s
         duration: 10.0
       seeds: 40
@@ -44,7 +44,7 @@ events:
         target: scripted
         distance: [4.0, 8.0]
         target_speed: [0.5, 2.0]
-        manoeuvre: [line, circle]
+        motions: [line, circle]
         obstacles: [1, 2]
         obstacle_radius: [0.3, 0.8]  # m
         duration: 12.0

@@ -20,7 +20,7 @@ events:
         target: scripted
         distance: [2.0, 6.0]
         target_speed: [0.5, 3.0]
-        manoeuvre: [line, circle, random]
+        motions: [line, circle, random]
         turn_rate: [0.2, 1.5]
         obstacles: [0, 0]
         duration: 6.0

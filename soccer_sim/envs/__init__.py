@@ -27,7 +27,7 @@ from .registration import INTERCEPT_ID, MATCH_ID, register_envs
 
 register_envs()
 
-from .family import DrillFamily, sample_drill  # noqa: E402
+from .family import DEFAULT_FAMILY, DrillFamily, sample_drill  # noqa: E402
 from .intercept_env import InterceptEnv  # noqa: E402
 from .match_env import MatchEnv  # noqa: E402
 from .parallel import MatchParallelEnv, match_aec_env, match_parallel_env  # noqa: E402
@@ -35,7 +35,7 @@ from .policy import PolicyController, PolicyTeamController  # noqa: E402
 from .vector import MatchVectorEnv  # noqa: E402
 
 __all__ = [
-    "INTERCEPT_ID", "MATCH_ID", "DrillFamily", "InterceptEnv", "MatchEnv",
+    "DEFAULT_FAMILY", "INTERCEPT_ID", "MATCH_ID", "DrillFamily", "InterceptEnv", "MatchEnv",
     "MatchParallelEnv", "MatchVectorEnv", "PolicyController", "PolicyTeamController",
     "match_aec_env", "match_parallel_env", "register_envs", "sample_drill",
 ]

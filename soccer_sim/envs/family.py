@@ -1,138 +1,72 @@
-"""Drill families: random drills drawn from parameter ranges, for ``Intercept-v0``.
+"""``Intercept-v0``'s drill families: the core :class:`~soccer_sim.families.DrillFamily`,
+its default family and how the ``family=`` option becomes one.
 
-A :class:`DrillFamily` says the field, the rates and the ranges; each draw
-(:func:`sample_drill`, from the environment's ``np_random``) is an ordinary drill
-document: the environment's first draw goes through
-:func:`soccer_sim.drill.build_drill` with every check of a drill file, later
-ones are validated as a :class:`~soccer_sim.drill.DrillSpec` on the field
-already loaded (a test checks both give the same drills). A family can be written in YAML too
-(``Intercept-v0`` takes ``family="my_family.yaml"``; keys as below).
-
-A draw: the robot at a uniformly random legal place and heading, starting at
-a speed from ``robot_speed``; the target ``distance`` away in a random
-direction (redrawn until it starts inside the field); a ball is kicked at a
-speed from ``target_speed`` in a random direction; a scripted target moves at
-such a speed by one of ``motions`` with a turn rate from ``turn_rate``.
+The spec and the draw are :mod:`soccer_sim.families` (the same keys, the same YAML as a
+tournament's ``family:``); this module only holds the environment's own default,
+:data:`DEFAULT_FAMILY` (a ball kicked at up to 1 m/s, 0.3–1 m from a robot anywhere on
+the VSS field: the distribution of the environment's default episodes), and
+:func:`env_family`.
 """
 
 from __future__ import annotations
 
-import math
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
-import numpy as np
-from pydantic import Field, model_validator
+from ..config import load_yaml, validate
+from ..drill import Drill
+from ..errors import ConfigError
+from ..families import DrillFamily, check_family, draw_drill, load_family
 
-from ..config import Spec, SpecValueError, load_spec, validate
-from ..drill import Drill, DrillSpec, build_drill
-from ..field import FieldSpec, load_field
-from ..referee import in_play_area
+# The environment's default episodes: the class's defaults are not used for any key.
+DEFAULT_FAMILY = DrillFamily(
+    name="family", field="vss", target="ball", robot_start="anywhere",
+    distance=(0.3, 1.0),  # m
+    kick_speed=(0.0, 1.0),  # m/s
+    robot_speed=(0.0, 0.0),  # m/s
+    duration=5.0,  # s
+    capture_radius=0.01,  # m
+    control_rate=60.0, physics_rate=240.0,  # Hz
+)
 
-Range = tuple[float, float]
-_TRIES = 1000
-
-
-def _check_range(name: str, r: Range) -> None:
-    if r[0] > r[1]:
-        raise SpecValueError((name,), f"low end {r[0]:g} is above the high end {r[1]:g}")
-
-
-class DrillFamily(Spec):
-    """Ranges of random drills (units as in drills/README.md)."""
-
-    name: str = "family"
-    field: str = "vss"  # bundled field name or path
-    duration: float = Field(5.0, gt=0.0)  # s, time limit of each drill
-    capture_radius: float = Field(0.01, ge=0.0)  # m
-    control_rate: float = Field(60.0, gt=0.0)  # Hz
-    physics_rate: float = Field(240.0, gt=0.0)  # Hz
-    target: Literal["ball", "scripted"] = "ball"
-    distance: Range = (0.3, 1.0)  # m, robot–target start distance
-    target_speed: Range = (0.0, 1.0)  # m/s, the kick, or the scripted target's speed
-    motions: tuple[Literal["line", "circle", "random"], ...] = ("line", "circle", "random")
-    turn_rate: Range = (0.0, 1.0)  # rad/s, |ω_b| of a circle / the largest of a random motion
-    robot_speed: Range = (0.0, 0.0)  # m/s, the robot's speed at t = 0
-
-    @model_validator(mode="after")
-    def _check(self) -> DrillFamily:
-        for name in ("distance", "target_speed", "turn_rate", "robot_speed"):
-            r = getattr(self, name)
-            _check_range(name, r)
-            if r[0] < 0:
-                raise SpecValueError((name,), "must not be negative")
-        if self.distance[1] <= 0:
-            raise SpecValueError(("distance",), "must allow a positive distance")
-        if not self.motions:
-            raise SpecValueError(("motions",), "needs at least one motion")
-        substeps = self.physics_rate / self.control_rate
-        if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
-            raise SpecValueError(("physics_rate",), "must be a whole multiple of control_rate")
-        return self
+# the former name of the draw, kept for callers of soccer_sim.envs.sample_drill
+sample_drill = draw_drill
 
 
-def load_family(path: str | Path) -> DrillFamily:
-    """A family from a YAML file (errors are located)."""
-    return load_spec(DrillFamily, path)
-
-
-def _uniform(rng: np.random.Generator, r: Range) -> float:
-    return float(r[0]) if r[0] == r[1] else float(rng.uniform(r[0], r[1]))
-
-
-def sample_drill(family: DrillFamily, rng: np.random.Generator, *,
-                 field: FieldSpec | None = None) -> Drill:
-    """One drill of ``family``, drawn from ``rng`` (same generator state, same drill).
-
-    Without ``field`` the draw goes through :func:`~soccer_sim.drill.build_drill`,
-    every check of a drill file included; with the family's field already loaded
-    (what an environment passes at each reset) the document is validated as a
-    :class:`~soccer_sim.drill.DrillSpec` without loading the field's YAML again;
-    the draw itself keeps the robot and the target inside the field.
-    """
-    checked = field is None
-    field = field or load_field(family.field)
-    x0, y0, x1, y1 = field.bounds
-    r = field.robot.radius
-    ball = family.target == "ball"
-    margin = field.ball.radius + 0.005 if ball else 0.0
-    for _ in range(_TRIES):
-        rx, ry = rng.uniform(x0 + r, x1 - r), rng.uniform(y0 + r, y1 - r)
-        if not in_play_area(field, rx, ry, r + 0.002):
-            continue
-        d = _uniform(rng, family.distance)
-        a = rng.uniform(-math.pi, math.pi)
-        tx, ty = rx + d * math.cos(a), ry + d * math.sin(a)
-        if not in_play_area(field, tx, ty, max(margin, 1e-6)):
-            continue
-        if ball and math.hypot(tx - rx, ty - ry) < r + field.ball.radius + family.capture_radius:
-            continue
-        break
+def env_family(value: DrillFamily | Mapping[str, Any] | str | Path | None,
+               ) -> tuple[DrillFamily, Drill]:
+    """The family the ``family=`` option names and its first drill (seed 0, every check
+    of a drill file: it gives the environment's spaces). None is :data:`DEFAULT_FAMILY`;
+    a mapping and a YAML file take the class defaults for the keys they leave out (so a
+    file means the same here and in a tournament). Errors are ConfigErrors at
+    ``family.KEY`` (a mapping) or ``file:line:col: KEY`` (a file)."""
+    if value is None:
+        return DEFAULT_FAMILY, check_family(DEFAULT_FAMILY)
+    file: str | None = None
+    if isinstance(value, DrillFamily):
+        family = value
+    elif isinstance(value, Mapping):
+        family = validate(DrillFamily, dict(value), prefix=("family",))
     else:
-        raise ValueError(f"family {family.name!r}: no start found on field {field.name!r}")
-    heading = float(rng.uniform(-math.pi, math.pi))
-    speed = _uniform(rng, family.target_speed)
-    direction = float(rng.uniform(-math.pi, math.pi))
-    target: dict[str, Any]
-    if ball:
-        target = {"kind": "ball", "position": [float(tx), float(ty)],
-                  "velocity": [speed * math.cos(direction), speed * math.sin(direction)]}
-    else:
-        motion = family.motions[int(rng.integers(0, len(family.motions)))]
-        turn = _uniform(rng, family.turn_rate) * (1.0 if rng.uniform() < 0.5 else -1.0)
-        target = {"kind": "scripted", "motion": motion, "position": [float(tx), float(ty)],
-                  "speed": speed, "heading": direction,
-                  "turn_rate": abs(turn) if motion == "random" else turn}
-    doc = {"name": family.name, "field": family.field, "duration": family.duration,
-           "capture_radius": family.capture_radius, "control_rate": family.control_rate,
-           "physics_rate": family.physics_rate, "seed": int(rng.integers(0, 2**31 - 1)),
-           "robot": {"pose": [float(rx), float(ry), heading],
-                     "speed": min(_uniform(rng, family.robot_speed), field.robot.max_speed)},
-           "target": target}
-    file = f"<family {family.name}>"
-    if checked:
-        return build_drill(doc, file=file)
-    return Drill(validate(DrillSpec, doc, file=file), family.name, file, field, field.robot)
+        family = load_family(value)
+        file = str(value)
+    if not family.sensing.exact:
+        # the environment observes exactly: the ranges would be silently ignored
+        position = load_yaml(file)[1].value_position(("sensing",)) if file else None
+        raise ConfigError("Intercept-v0 observes exactly: a family with sensing ranges runs "
+                          "in a tournament or as drills, not here", file=file,
+                          line=position[0] if position else None,
+                          column=position[1] if position else None,
+                          key_path="sensing" if file else "family.sensing")
+    if file is not None:
+        return family, check_family(family, file)
+    try:
+        return family, check_family(family)
+    except ConfigError as exc:
+        if exc.file is None and exc.key_path:
+            raise ConfigError(exc.message, key_path=f"family.{exc.key_path}") from None
+        raise
 
 
-__all__ = ["DrillFamily", "load_family", "sample_drill"]
+__all__ = ["DEFAULT_FAMILY", "DrillFamily", "env_family", "load_family", "sample_drill"]

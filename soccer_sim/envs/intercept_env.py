@@ -4,7 +4,8 @@
 
     env = gymnasium.make("soccer_sim/Intercept-v0")                    # a random ball family
     env = gymnasium.make("soccer_sim/Intercept-v0", drill="paper_line")  # any drill file
-    env = gymnasium.make("soccer_sim/Intercept-v0", family={"target": "scripted"})
+    env = gymnasium.make("soccer_sim/Intercept-v0", family={"target": "scripted"})  # arena
+    env = gymnasium.make("soccer_sim/Intercept-v0", family="my_family.yaml")
 
 The episode is the drill: the robot starts at the drill's pose and speed, the
 target (a scripted point or the real ball) moves as the drill says. The action
@@ -14,9 +15,10 @@ the robot's frame. Capture is the drill's own test (continuous within each
 control tick, see :mod:`soccer_sim.drill`): it terminates the episode;
 reaching the drill's ``duration`` truncates it. Reward: :mod:`.rewards`.
 
-A drill file gives the same start every episode (a random manoeuvre still
-follows the episode's seed); a :class:`~soccer_sim.envs.DrillFamily` draws a
-new drill, start positions included, from ``self.np_random`` at every reset.
+A drill file gives the same start every episode (a random weave still
+follows the episode's seed); a :class:`~soccer_sim.families.DrillFamily` (the
+same spec and draw as a tournament's ``family:``) draws a new drill, start
+positions included, from ``self.np_random`` at every reset.
 """
 
 from __future__ import annotations
@@ -31,9 +33,11 @@ from gymnasium import spaces
 
 from ..drill import BallTarget, Drill, ScriptedMotion, _first_contact, load_drill
 from ..errors import ConfigError
+from ..field import FieldSpec, load_field
 from ..world import World
 from .actions import ActionDecoder, action_space
-from .family import DrillFamily, load_family, sample_drill
+from ..families import DrillFamily, draw_drill
+from .family import env_family
 from .observations import InterceptEncoder, clip_rows
 from .rendering import RENDER_MODES, EnvRenderer
 from .rewards import INTERCEPT_WEIGHTS, InterceptReward, shaping_weights
@@ -54,8 +58,9 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
 
     ``drill``: a bundled drill name, a drill YAML path or a loaded
     :class:`~soccer_sim.drill.Drill`; ``family``: a :class:`DrillFamily`, its keys
-    as a mapping, or a family YAML path (neither: the default family, a kicked
-    ball on the VSS field). ``action_repeat``: control ticks per step (1: the
+    as a mapping, or a family YAML path (a mapping or a file takes the class
+    defaults for the keys it leaves out; neither drill nor family:
+    :data:`~soccer_sim.envs.DEFAULT_FAMILY`, a kicked ball on the VSS field). ``action_repeat``: control ticks per step (1: the
     drill's control rate). ``reward``: weights of the terms (``progress``,
     ``time``, ``capture``).
     """
@@ -75,20 +80,15 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ConfigError(f"must be a whole number >= 1, got {action_repeat!r}",
                               key_path="action_repeat")
         self.family: DrillFamily | None = None
+        self._field: FieldSpec | None = None
         self.drill: Drill
         if drill is not None:
             self.drill = drill if isinstance(drill, Drill) else load_drill(drill)
         else:
-            if family is None or isinstance(family, dict):
-                from ..config import validate
-
-                self.family = validate(DrillFamily, family or {})
-            elif isinstance(family, DrillFamily):
-                self.family = family
-            else:
-                self.family = load_family(family)
             # a first draw checks the family and gives the field and robot of the spaces
-            self.drill = sample_drill(self.family, np.random.default_rng(0))
+            self.family, self.drill = env_family(family)
+            # later draws on the field without this drill's obstacles, loaded once
+            self._field = load_field(self.family.field)
         self.action_repeat = action_repeat
         self.weights = shaping_weights(reward if reward is not None else True,
                                        INTERCEPT_WEIGHTS, "reward")
@@ -138,7 +138,11 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
         seed comes from ``self.np_random``."""
         super().reset(seed=seed)
         if self.family is not None:
-            self.drill = sample_drill(self.family, self.np_random, field=self.drill.field)
+            assert self._field is not None
+            self.drill = draw_drill(self.family, self.np_random, self._field)
+            if self.family.obstacles[1] > 0:  # this drill's obstacles: seen and drawn
+                self.encoder = InterceptEncoder(self.drill.field, self.drill.robot)
+                self._renderer.set_obstacles(self.drill.field)
         d = self.drill
         spec = d.spec
         world_seed = int(self.np_random.integers(0, 2**31 - 1))

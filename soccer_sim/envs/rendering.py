@@ -60,6 +60,12 @@ class EnvRenderer:
         self._renderer.present(fps=self.fps)
         return None
 
+    def set_obstacles(self, field: FieldSpec) -> None:
+        """Draw ``field`` (the same geometry, other obstacles) from the next frame on."""
+        self.field = field
+        if self._renderer is not None:
+            self._renderer.set_obstacles(field)
+
     def draw_match(self, match: Any, duration: float, extra: Sequence[str] = ()) -> Any:
         """:meth:`draw` of a match's world under a HUD of its score, clock (of
         ``duration`` s) and the referee's phase, then the ``extra`` lines."""

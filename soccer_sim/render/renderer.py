@@ -311,6 +311,16 @@ class Renderer:
         self._background.blit(self._draw_background(), (0, 0))
         self.surface.blit(self._background, (0, 0))
 
+    def set_obstacles(self, field: FieldSpec) -> None:
+        """Draw ``field`` from now on: the same geometry as the field this renderer was
+        made for, other obstacles (a drill family's, drawn per episode). The background
+        is redrawn only when the obstacles changed."""
+        if field.model_copy(update={"obstacles": self.field.obstacles}) != self.field:
+            raise ValueError("set_obstacles: the field's geometry differs from the renderer's")
+        if field.obstacles != self.field.obstacles:
+            self.field = field
+            self._background.blit(self._draw_background(), (0, 0))
+
     # ---------------------------------------------------------------- window
     @property
     def has_window(self) -> bool:

@@ -22,7 +22,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from dataclasses import field as dataclass_field
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Literal
 
 from pydantic import Field, model_validator
 
@@ -30,96 +30,20 @@ from ..config import Spec, SpecValueError, load_yaml, validate
 from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
 from ..drill import Drill
 from ..errors import ConfigError
+from ..families import DrillFamily, SensingRanges
 from ..field import FieldSpec
 from ..resources import data_dir
 from ..resources import resolve as resolve_file
 
-# A [low, high] range of a family; each end bounded so that every draw stays finite
-# (what a value means, and its own limits, is checked where the drill is built).
-Bound = Annotated[float, Field(ge=-10_000.0, le=10_000.0)]
-Range = tuple[Bound, Bound]
-Count = Annotated[int, Field(ge=0, le=600)]  # obstacles, latency ticks
 DEFAULT_ACT_TIMEOUT = 0.05  # s of CPU time per act call
 _NAME = re.compile(r"^[A-Za-z0-9_.+-]{1,40}$")
-
-
-def _check_range(value: Range, key: str, lo: float | None = None) -> None:
-    if value[0] > value[1]:
-        raise SpecValueError((key,), f"range [{value[0]:g}, {value[1]:g}] is empty "
-                             "(write [low, high])")
-    if lo is not None and value[0] < lo:
-        raise SpecValueError((key,), f"must be >= {lo:g}, got {value[0]:g}")
-
-
-class SensingRanges(Spec):
-    """Imperfect sensing drawn per drill (see :mod:`soccer_sim.sensing`): a family that
-    sweeps noise ranks laws by robustness. Each value is drawn uniformly in its range;
-    all zero (the default) is exact sensing."""
-
-    position_noise: Range = (0.0, 0.0)  # m, σ of each coordinate
-    heading_noise: Range = (0.0, 0.0)  # rad, σ of each heading
-    velocity_noise: Range = (0.0, 0.0)  # m/s, σ of each velocity component
-    latency_ticks: tuple[Count, Count] = (0, 0)  # control ticks, uniform in [low, high]
-    drop_probability: Range = (0.0, 0.0)  # [-], chance a frame is lost
-
-    @model_validator(mode="after")
-    def _ranges(self) -> SensingRanges:
-        _check_range(self.position_noise, "position_noise", 0.0)
-        _check_range(self.heading_noise, "heading_noise", 0.0)
-        _check_range(self.velocity_noise, "velocity_noise", 0.0)
-        _check_range((float(self.latency_ticks[0]), float(self.latency_ticks[1])),
-                     "latency_ticks", 0.0)
-        _check_range(self.drop_probability, "drop_probability", 0.0)
-        return self
-
-    @property
-    def exact(self) -> bool:
-        """True when every range is zero: no sensing key is drawn."""
-        return self == SensingRanges()
-
-
-class DrillFamily(Spec):
-    """A random drill family: each seed draws one drill from these ranges.
-
-    The robot starts at the field's centre with a random heading; the target
-    starts ``distance`` away in a random direction; obstacles are put between them.
-    """
-
-    field: str = "arena"  # a bundled field name or a YAML path (relative to the spec)
-    target: Literal["scripted", "ball"] = "scripted"
-    distance: Range = (2.0, 6.0)  # m, robot–target distance at t = 0
-    target_speed: Range = (0.5, 2.0)  # m/s, a scripted target's speed
-    manoeuvre: tuple[Literal["line", "circle", "random"], ...] = ("line",)  # drawn uniformly
-    turn_rate: Range = (0.2, 1.0)  # rad/s, |ω| of a circle, or the largest of a random one
-    kick_speed: Range = (0.5, 3.0)  # m/s, a ball target's initial speed
-    obstacles: tuple[Count, Count] = (0, 0)  # how many obstacles, uniform in [low, high]
-    obstacle_radius: Range = (0.2, 0.6)  # m
-    # m/s, overrides the field's robot
-    robot_max_speed: float | None = Field(None, gt=0.0, le=20.0)
-    duration: float = Field(10.0, gt=0.0, le=3600.0)  # s, time limit
-    capture_radius: float = Field(0.05, ge=0.0, le=100.0)  # m
-    control_rate: float = Field(60.0, ge=1.0, le=2000.0)  # Hz
-    physics_rate: float = Field(240.0, ge=60.0, le=2000.0)  # Hz
-    sensing: SensingRanges = SensingRanges()  # what the robot's controller sees
-
-    @model_validator(mode="after")
-    def _ranges(self) -> DrillFamily:
-        _check_range(self.distance, "distance", 0.0)
-        _check_range(self.target_speed, "target_speed", 0.0)
-        _check_range(self.turn_rate, "turn_rate", 0.0)
-        _check_range(self.kick_speed, "kick_speed", 0.0)
-        _check_range(self.obstacle_radius, "obstacle_radius", 0.0)
-        _check_range((float(self.obstacles[0]), float(self.obstacles[1])), "obstacles", 0.0)
-        if not self.manoeuvre:
-            raise SpecValueError(("manoeuvre",), "name at least one of line, circle, random")
-        return self
 
 
 class DrillEvent(Spec):
     """Drills every entrant runs on the same K seeds: a bundled name or file, or a family."""
 
     drill: str | None = None  # a bundled drill name or a YAML path (relative to the spec)
-    family: DrillFamily | None = None  # or a random drill family
+    family: DrillFamily | None = None  # or a random drill family (soccer_sim.families)
     seeds: int = Field(1, ge=1, le=100_000)  # K seeds
 
     @model_validator(mode="after")
@@ -341,5 +265,5 @@ def entrant_kind(spec: ControllerSpec) -> str:
 
 
 __all__ = ["DEFAULT_ACT_TIMEOUT", "DrillEvent", "DrillFamily", "Events", "MatchEvent",
-           "Tournament", "TournamentSpec", "entrant_kind", "load_tournament"]
+           "SensingRanges", "Tournament", "TournamentSpec", "entrant_kind", "load_tournament"]
 

@@ -40,14 +40,9 @@ from soccer_sim.rules import (
     RestartsSpec,
     RulesSpec,
 )
+from soccer_sim.families import DrillFamily, SensingRanges
 from soccer_sim.sensing import SensingSpec
-from soccer_sim.tournament.spec import (
-    DrillEvent,
-    DrillFamily,
-    MatchEvent,
-    SensingRanges,
-    TournamentSpec,
-)
+from soccer_sim.tournament.spec import DrillEvent, MatchEvent, TournamentSpec
 
 RULE_SPECS: list[type[BaseModel]] = [RulesSpec, HalvesSpec, RestartsSpec, FoulsSpec,
                                      DefendersInAreaSpec, PushingSpec, InGoalSpec,

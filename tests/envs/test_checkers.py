@@ -23,6 +23,9 @@ INTERCEPT_VARIANTS = [
     {"drill": "paper_line"},
     {"drill": "paper_obstacles"},
     {"family": {"target": "scripted", "field": "arena", "distance": [2.0, 8.0]}},
+    # obstacles drawn per episode, a robot anywhere, a ball family's kick_speed
+    {"family": {"target": "ball", "field": "arena", "robot_start": "anywhere",
+                "kick_speed": [0.5, 2.0], "obstacles": [1, 2]}},
 ]
 
 

@@ -1,4 +1,6 @@
-"""Drill families: draws follow the generator, pass the drill loader, load from YAML."""
+"""Intercept-v0's use of drill families (the spec and the draw are tested in
+tests/core/test_families.py): the option's forms and errors, the default family, and a
+family's obstacles seen and drawn anew each episode."""
 
 from __future__ import annotations
 
@@ -6,25 +8,9 @@ import numpy as np
 import pytest
 
 import soccer_sim.envs as envs
-from soccer_sim.envs.family import DrillFamily, load_family, sample_drill
+from soccer_sim.envs.observations import InterceptEncoder, clip_rows
 from soccer_sim.errors import ConfigError
-
-FAMILIES = [DrillFamily(), DrillFamily(target="scripted", field="arena", distance=(2.0, 8.0),
-                                       target_speed=(0.5, 2.0), robot_speed=(1.0, 3.0))]
-
-
-@pytest.mark.parametrize("family", FAMILIES, ids=["ball", "scripted"])
-def test_fast_draws_equal_the_fully_checked_draws(family: DrillFamily) -> None:
-    field = sample_drill(family, np.random.default_rng(0)).field
-    for seed in range(25):
-        checked = sample_drill(family, np.random.default_rng(seed))  # through build_drill
-        fast = sample_drill(family, np.random.default_rng(seed), field=field)
-        assert fast.spec == checked.spec and fast.field == checked.field
-        assert fast.robot == checked.robot
-        lo, hi = family.distance
-        x, y, _ = fast.spec.robot.pose
-        tx, ty = fast.spec.target.position
-        assert lo - 1e-9 <= np.hypot(tx - x, ty - y) <= hi + 1e-9
+from soccer_sim.families import DrillFamily, load_family
 
 
 def test_family_from_yaml_and_its_errors(tmp_path) -> None:
@@ -38,5 +24,72 @@ def test_family_from_yaml_and_its_errors(tmp_path) -> None:
     with pytest.raises(ConfigError) as caught:
         envs.InterceptEnv(family=str(path))
     assert str(caught.value).startswith(f"{path}:2:") and "motions" in str(caught.value)
-    with pytest.raises(ConfigError, match=r"^physics_rate: must be a whole multiple"):
+    with pytest.raises(ConfigError, match=r"^family\.physics_rate: must be a whole multiple"):
         envs.InterceptEnv(family={"control_rate": 70.0})
+
+
+def test_a_ball_family_takes_kick_speed_not_target_speed(tmp_path) -> None:
+    # target_speed was the kick in the env's old family: now it would be ignored, so it
+    # is refused, naming the key to use
+    with pytest.raises(ConfigError, match=r"^family\.target_speed: a ball's speed is "
+                                          r"`kick_speed`"):
+        envs.InterceptEnv(family={"target": "ball", "target_speed": [0.0, 2.0]})
+    path = tmp_path / "kick.yaml"
+    path.write_text("field: vss\ntarget: ball\ntarget_speed: [0.0, 2.0]\n")
+    with pytest.raises(ConfigError, match=rf"^{path}:3:15: target_speed: a ball's speed is "):
+        envs.InterceptEnv(family=str(path))
+    env = envs.InterceptEnv(family={"field": "vss", "target": "ball", "distance": [0.3, 0.6],
+                                    "kick_speed": [1.5, 2.0]})
+    for seed in range(5):
+        env.reset(seed=seed)
+        assert 1.5 - 1e-9 <= np.hypot(*env.drill.spec.target.velocity) <= 2.0 + 1e-9
+
+
+def test_sensing_ranges_are_refused_here_not_ignored(tmp_path) -> None:
+    with pytest.raises(ConfigError, match=r"^family\.sensing: Intercept-v0 observes exactly"):
+        envs.InterceptEnv(family={"sensing": {"position_noise": [0.0, 0.1]}})
+    path = tmp_path / "noisy.yaml"
+    path.write_text("distance: [2, 3]\nsensing: {latency_ticks: [1, 2]}\n")
+    with pytest.raises(ConfigError, match=rf"^{path}:2:10: sensing: Intercept-v0 observes"):
+        envs.InterceptEnv(family=str(path))
+
+
+def test_the_default_family_is_the_old_default_in_the_new_keys() -> None:
+    env = envs.InterceptEnv()
+    family = env.family
+    assert family is envs.DEFAULT_FAMILY
+    assert (family.field, family.target, family.robot_start) == ("vss", "ball", "anywhere")
+    assert (family.distance, family.kick_speed, family.robot_speed) == \
+        ((0.3, 1.0), (0.0, 1.0), (0.0, 0.0))
+    assert (family.duration, family.capture_radius, family.control_rate,
+            family.physics_rate) == (5.0, 0.01, 60.0, 240.0)
+    # a mapping takes the class defaults, not the env's: it means what a file means
+    assert envs.InterceptEnv(family={}).family == DrillFamily()
+    starts = set()
+    for seed in range(10):
+        env.reset(seed=seed)
+        spec = env.drill.spec
+        x, y, _ = spec.robot.pose
+        starts.add((round(x, 6), round(y, 6)))
+        assert 0.3 - 1e-9 <= np.hypot(spec.target.position[0] - x,
+                                      spec.target.position[1] - y) <= 1.0 + 1e-9
+        assert np.hypot(*spec.target.velocity) <= 1.0 + 1e-9
+    assert len(starts) == 10  # robot_start anywhere
+
+
+def test_a_familys_obstacles_are_seen_and_drawn_anew_each_episode() -> None:
+    env = envs.InterceptEnv(family={"field": "arena", "distance": [3.0, 6.0],
+                                    "obstacles": [1, 3]}, render_mode="rgb_array")
+    seen = set()
+    for seed in range(4):
+        obs, _ = env.reset(seed=seed)
+        drill = env.drill
+        seen.add(drill.spec.obstacles)
+        assert env.world is not None
+        fresh = InterceptEncoder(drill.field, drill.robot)
+        me = env.world.state().robots[0].tolist()
+        assert np.array_equal(obs, clip_rows(fresh.row(me, env._target(0.0))))
+        assert obs[11:14].any()  # an obstacle in the nearest slot
+        env.render()
+        assert env._renderer._renderer.field == drill.field  # drawn with this one's
+    assert len(seen) == 4

@@ -4,7 +4,7 @@ entrants:
   soft: pure_pursuit[gain=3]
 events:
   drills:
-    - family: {field: arena, distance: [2, 5], manoeuvre: [line, circle], duration: 4}
+    - family: {field: arena, distance: [2, 5], motions: [line, circle], duration: 4}
       seeds: 4
   matches:
     - {field: vss, team_size: 2, duration: 4, pairs: 2}
