@@ -33,10 +33,10 @@ from gymnasium import spaces
 
 from ..drill import BallTarget, Drill, ScriptedMotion, _first_contact, load_drill
 from ..errors import ConfigError
+from ..families import DrillFamily, draw_drill
 from ..field import FieldSpec, load_field
 from ..world import World
 from .actions import ActionDecoder, action_space
-from ..families import DrillFamily, draw_drill
 from .family import env_family
 from .observations import InterceptEncoder, clip_rows
 from .rendering import RENDER_MODES, EnvRenderer
@@ -60,9 +60,9 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
     :class:`~soccer_sim.drill.Drill`; ``family``: a :class:`DrillFamily`, its keys
     as a mapping, or a family YAML path (a mapping or a file takes the class
     defaults for the keys it leaves out; neither drill nor family:
-    :data:`~soccer_sim.envs.DEFAULT_FAMILY`, a kicked ball on the VSS field). ``action_repeat``: control ticks per step (1: the
-    drill's control rate). ``reward``: weights of the terms (``progress``,
-    ``time``, ``capture``).
+    :data:`~soccer_sim.envs.DEFAULT_FAMILY`, a kicked ball on the VSS field).
+    ``action_repeat``: control ticks per step (1: the drill's control rate).
+    ``reward``: weights of the terms (``progress``, ``time``, ``capture``).
     """
 
     # the library declares metadata on instances; each instance sets its own render_fps

@@ -20,7 +20,8 @@ import pytest
 import yaml
 
 from soccer_sim import ConfigError, World, load_field
-from soccer_sim.drill import load_drill
+from soccer_sim.drill import load_drill, run_drill
+from soccer_sim.families import check_family, load_family
 from soccer_sim.resources import bundled_names, data_dir
 
 LOCATED = re.compile(r"[^\n]+:\d+:\d+: \S+: [^\n]+")
@@ -137,7 +138,7 @@ def _fuzz(kind: str, name: str, load: Callable[[Path], Any], count: int, tmp_pat
           accepted: Callable[[Any], None] = lambda loaded: None) -> collections.Counter[str]:
     """``count`` seeded mutants of bundled ``kind``/``name`` loaded one by one (each
     accepted one handed to ``accepted``); the tally of outcomes."""
-    text = (data_dir(kind) / f"{name}.yaml").read_text()
+    text = (data_dir(kind) / f"{name}.yaml").read_text() if kind in BUNDLED else FAMILY_TEXT
     rng = random.Random(f"{kind}/{name}")
     tally: collections.Counter[str] = collections.Counter()
     for i, (mutation, mutant) in enumerate(_mutants(text, rng, count)):
@@ -147,6 +148,29 @@ def _fuzz(kind: str, name: str, load: Callable[[Path], Any], count: int, tmp_pat
         if loaded is not None:
             accepted(loaded)
     return tally
+
+
+BUNDLED = ("fields", "drills")
+# A drill family using every key (no family file is bundled: tournaments hold them inline).
+FAMILY_TEXT = """\
+name: every_key
+field: arena
+target: scripted
+distance: [2.0, 6.0]
+target_speed: [0.5, 2.0]
+motions: [line, circle, random]
+turn_rate: [0.2, 1.0]
+robot_start: anywhere
+robot_speed: [0.0, 1.0]
+robot_max_speed: 5.0
+obstacles: [0, 2]
+obstacle_radius: [0.2, 0.6]
+sensing: {position_noise: [0.0, 0.05], latency_ticks: [0, 3]}
+duration: 2.0
+capture_radius: 0.05
+control_rate: 60.0
+physics_rate: 240.0
+"""
 
 
 def _refused(tally: collections.Counter[str]) -> int:
@@ -161,6 +185,19 @@ def test_field_mutants_are_accepted_or_refused_in_one_line(name: str, tmp_path: 
 
     tally = _fuzz("fields", name, load_field, 150, tmp_path, steps)
     assert _refused(tally) > 50, tally
+
+
+def test_family_mutants_are_accepted_or_refused_in_one_line(tmp_path: Path) -> None:
+    # accepted ones must draw (seed 0, every check of a drill file) or be refused there,
+    # located in their file, and a drawn drill runs
+    def draw(path: Path) -> Any:
+        return check_family(load_family(path), path)
+
+    def runs(drill: Any) -> None:
+        assert run_drill(drill, seed=0).duration <= drill.spec.duration + 1e-9
+
+    tally = _fuzz("families", "every_key", draw, 100, tmp_path, runs)
+    assert _refused(tally) > 30, tally
 
 
 @pytest.mark.parametrize("name", bundled_names("drills"))

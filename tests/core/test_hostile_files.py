@@ -17,6 +17,7 @@ from pydantic import BaseModel
 from soccer_sim import ConfigError, load_field
 from soccer_sim.config import MAX_CHARACTERS, MAX_VALUES, parse_yaml
 from soccer_sim.drill import DrillRobot, DrillSpec, ScriptedTarget
+from soccer_sim.families import DrillFamily, SensingRanges
 from soccer_sim.field import (
     BallSpec,
     FieldSpec,
@@ -40,7 +41,6 @@ from soccer_sim.rules import (
     RestartsSpec,
     RulesSpec,
 )
-from soccer_sim.families import DrillFamily, SensingRanges
 from soccer_sim.sensing import SensingSpec
 from soccer_sim.tournament.spec import DrillEvent, MatchEvent, TournamentSpec
 
