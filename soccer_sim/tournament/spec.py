@@ -2,7 +2,9 @@
 
 Validated like fields and drills: the first problem is one line
 ``file:line:col: key.path: message`` (a :class:`~soccer_sim.errors.ConfigError`,
-exit status 2). Every key, with its unit, is documented in ``docs/tournaments.md``.
+exit status 2). Every key, with its unit, is documented in ``docs/tournaments.md``;
+a drill event's ``family`` is the core :class:`soccer_sim.families.DrillFamily` (its
+keys in ``drills/README.md``), re-exported here with its ``SensingRanges``.
 
 The spec's **digest** (SHA-256) covers the spec itself and the full
 definition of every drill and field it refers to: a game is fully determined
@@ -114,8 +116,9 @@ class Tournament:
     ``drill_files`` and ``field_files`` map each drill and field reference of
     the events to the file it names, resolved against the spec's directory;
     ``drills`` and ``fields`` hold them loaded, so that a worker (on another
-    machine, say) needs no files: only a drill family's field is named by
-    ``family_fields`` (a bundled name, or the path of the user's file).
+    machine, say) needs no files; ``family_fields`` gives the reference a family's
+    drills name their field by (a bundled name, or the absolute path of the user's
+    file: a first draw checks it from the file, the games draw on ``fields``).
     """
 
     spec: TournamentSpec
