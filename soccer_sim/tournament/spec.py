@@ -19,12 +19,13 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from dataclasses import field as dataclass_field
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import Field, model_validator
 
@@ -32,7 +33,7 @@ from ..config import Spec, SpecValueError, load_yaml, validate
 from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
 from ..drill import Drill
 from ..errors import ConfigError
-from ..families import DrillFamily, SensingRanges
+from ..families import DrillFamily, SensingRanges, load_family
 from ..field import FieldSpec
 from ..resources import data_dir
 from ..resources import resolve as resolve_file
@@ -45,7 +46,9 @@ class DrillEvent(Spec):
     """Drills every entrant runs on the same K seeds: a bundled name or file, or a family."""
 
     drill: str | None = None  # a bundled drill name or a YAML path (relative to the spec)
-    family: DrillFamily | None = None  # or a random drill family (soccer_sim.families)
+    # or a random drill family (soccer_sim.families): its keys, or a family file's path
+    # (relative to the spec; load_tournament puts the file's family here)
+    family: DrillFamily | None = None
     seeds: int = Field(1, ge=1, le=100_000)  # K seeds
 
     @model_validator(mode="after")
@@ -183,6 +186,36 @@ def code_fingerprint(ref: ControllerSpec) -> str:
         return ""
 
 
+def _inline_family_files(data: Mapping[str, Any], base: Path,
+                         error: Callable[..., ConfigError]) -> Mapping[str, Any]:
+    """Each drill event's ``family: FILE.yaml`` (relative to the spec) replaced by the
+    family that file holds (its errors located in it), so the spec, and with it the
+    digest, holds the family itself; its ``field``, when beside the family file, is
+    written relative to the spec, so the digest does not depend on where the folder is."""
+    events = data.get("events")
+    drills = events.get("drills") if isinstance(events, Mapping) else None
+    if not isinstance(drills, list) or not any(
+            isinstance(e, Mapping) and isinstance(e.get("family"), str) for e in drills):
+        return data
+    inlined: list[Any] = []
+    for k, event in enumerate(drills):
+        ref = event.get("family") if isinstance(event, Mapping) else None
+        if isinstance(ref, str):
+            found = base / ref
+            if found.suffix not in {".yaml", ".yml"}:
+                raise error("a family is a mapping of keys or a family file path "
+                            "(.yaml, relative to this spec)", "events", "drills", k, "family")
+            if not found.is_file():
+                raise error(f"family file not found: {ref}", "events", "drills", k, "family")
+            family = load_family(found)
+            if Path(family.field).is_absolute():
+                family = family.model_copy(update={
+                    "field": os.path.relpath(family.field, base.resolve())})
+            event = {**event, "family": family.model_dump(mode="json", exclude_unset=True)}
+        inlined.append(event)
+    return {**data, "events": {**events, "drills": inlined}}  # type: ignore[dict-item]
+
+
 def load_tournament(path: str | Path) -> Tournament:
     """Load and check a tournament by bundled name (``quick``) or path."""
     file_path = resolve_file("tournaments", path)
@@ -190,7 +223,6 @@ def load_tournament(path: str | Path) -> Tournament:
     file = str(file_path)
     if not isinstance(data, Mapping):
         raise ConfigError("the document must be a mapping of keys", file=file, line=1, column=1)
-    spec = validate(TournamentSpec, data, located, file)
 
     def error(message: str, *key: str | int) -> ConfigError:
         pos = located.value_position(key)
@@ -198,6 +230,9 @@ def load_tournament(path: str | Path) -> Tournament:
                        for i, k in enumerate(key))
         return ConfigError(message, file=file, line=pos[0] if pos else None,
                            column=pos[1] if pos else None, key_path=text)
+
+    data = _inline_family_files(data, file_path.parent, error)
+    spec = validate(TournamentSpec, data, located, file)
 
     kinds: dict[str, str] = {}
     for name, ref in spec.entrants.items():

@@ -164,8 +164,9 @@ capture_radius: 0.05         # m
 
 def test_one_family_file_draws_the_same_drills_in_the_env_and_in_a_tournament(
         tmp_path: Path) -> None:
-    """The point of one spec: the same YAML, as a file for Intercept-v0 and inline in a
-    tournament spec, is accepted by both and draws the same drill for the same seed."""
+    """The point of one spec: the same YAML, as a file for Intercept-v0, pasted inline in a
+    tournament spec and named by it (``family: chase.yaml``), is accepted by all three and
+    draws the same drill for the same seed."""
     import soccer_sim.envs as envs
     from soccer_sim.tournament import games, load_tournament
     from soccer_sim.tournament.families import family_drill
@@ -176,18 +177,27 @@ def test_one_family_file_draws_the_same_drills_in_the_env_and_in_a_tournament(
     spec = tmp_path / "cup.yaml"
     spec.write_text("entrants: {a: pure_pursuit, b: 'pure_pursuit[gain=3]'}\n"
                     "events:\n  drills:\n    - seeds: 3\n      family:\n"
-                    + textwrap.indent(FAMILY_FILE, " " * 8))
+                    + textwrap.indent(FAMILY_FILE, " " * 8)
+                    + "    - {family: chase.yaml, seeds: 2}\n")  # the file itself
     tournament = load_tournament(spec)
     env = envs.InterceptEnv(family=str(tmp_path / "chase.yaml"))
-    assert env.family == tournament.spec.events.drills[0].family.model_copy(
+    inline, named = (e.family for e in tournament.spec.events.drills)
+    assert env.family == inline.model_copy(
         update={"name": "chase", "field": str((tmp_path / "pitch.yaml").resolve())})
+    assert named == inline.model_copy(update={"name": "chase"})
     for seed in range(8):
         env.reset(seed=seed)
-        drawn = family_drill(tournament, 0, seed)
-        # the same drill but for its name (the file's stem, "family" inline)
+        drawn, from_file = family_drill(tournament, 0, seed), family_drill(tournament, 1, seed)
+        # the same drill; inline its name is the default, "family", not the file's stem
         assert env.drill.spec.model_copy(update={"name": "family"}) == drawn.spec
-        assert env.drill.field == drawn.field and env.drill.robot == drawn.robot
+        assert env.drill.spec == from_file.spec
+        assert env.drill.field == drawn.field == from_file.field
+        assert env.drill.robot == drawn.robot
         assert 1 <= len(drawn.spec.obstacles) <= 2
+    # the family file's content is in the digest: editing it changes every seed
+    (tmp_path / "chase.yaml").write_text(FAMILY_FILE.replace("[3.0, 6.0]", "[3.0, 5.0]"))
+    assert load_tournament(spec).digest != tournament.digest
+    (tmp_path / "chase.yaml").write_text(FAMILY_FILE)
     # ... and both run it: a tournament game, an env episode
     game = next(g for g in games(tournament) if g.kind == "drill")
     record = play_game(tournament, game)
@@ -200,9 +210,18 @@ def test_one_family_file_draws_the_same_drills_in_the_env_and_in_a_tournament(
     with pytest.raises(ConfigError, match=r"chase\.yaml:7:\d+: manoeuvre: `manoeuvre` was "
                                           r"renamed `motions`$"):
         envs.InterceptEnv(family=str(tmp_path / "chase.yaml"))
-    spec.write_text(spec.read_text().replace("motions:", "manoeuvre:"))
+    with pytest.raises(ConfigError, match=r"chase\.yaml:7:\d+: manoeuvre: `manoeuvre` was "
+                                          r"renamed `motions`$"):
+        load_tournament(spec)  # through its `family: chase.yaml`
+    (tmp_path / "chase.yaml").write_text(FAMILY_FILE)
+    text = spec.read_text()
+    spec.write_text(text.replace("motions:", "manoeuvre:"))
     with pytest.raises(ConfigError, match=r"cup\.yaml:12:\d+: events\.drills\[0\]\.family\."
                                           r"manoeuvre: `manoeuvre` was renamed `motions`$"):
+        load_tournament(spec)
+    spec.write_text(text.replace("family: chase.yaml", "family: gone.yaml"))
+    with pytest.raises(ConfigError, match=r"cup\.yaml:19:\d+: events\.drills\[1\]\.family: "
+                                          r"family file not found: gone\.yaml$"):
         load_tournament(spec)
 
 
