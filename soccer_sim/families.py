@@ -279,7 +279,8 @@ def draw_drill(family: DrillFamily, rng: np.random.Generator, field: FieldSpec |
     validated as a :class:`~soccer_sim.drill.DrillSpec` on it, without the file; the
     draw itself keeps to what ``build_drill`` checks, so both give the same drills
     (tested). ``file`` names the drill in its errors. A family that gives no valid
-    drill in :data:`TRIES` draws is a :class:`ConfigError` at ``family``.
+    drill in :data:`TRIES` draws is a :class:`ConfigError` at ``distance``, naming the
+    last problem met.
     """
     field_ref = field_ref or family.field
     file = file or f"<family {family.name}>"
