@@ -2,7 +2,9 @@
 
 Validated like fields and drills: the first problem is one line
 ``file:line:col: key.path: message`` (a :class:`~soccer_sim.errors.ConfigError`,
-exit status 2). Every key, with its unit, is documented in ``docs/tournaments.md``.
+exit status 2). Every key, with its unit, is documented in ``docs/tournaments.md``;
+a drill event's ``family`` is the core :class:`soccer_sim.families.DrillFamily` (its
+keys in ``drills/README.md``), re-exported here with its ``SensingRanges``.
 
 The spec's **digest** (SHA-256) covers the spec itself and the full
 definition of every drill and field it refers to: a game is fully determined
@@ -17,12 +19,13 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from dataclasses import field as dataclass_field
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Any, Literal
 
 from pydantic import Field, model_validator
 
@@ -30,96 +33,22 @@ from ..config import Spec, SpecValueError, load_yaml, validate
 from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
 from ..drill import Drill
 from ..errors import ConfigError
+from ..families import DrillFamily, SensingRanges, load_family
 from ..field import FieldSpec
 from ..resources import data_dir
 from ..resources import resolve as resolve_file
 
-# A [low, high] range of a family; each end bounded so that every draw stays finite
-# (what a value means, and its own limits, is checked where the drill is built).
-Bound = Annotated[float, Field(ge=-10_000.0, le=10_000.0)]
-Range = tuple[Bound, Bound]
-Count = Annotated[int, Field(ge=0, le=600)]  # obstacles, latency ticks
 DEFAULT_ACT_TIMEOUT = 0.05  # s of CPU time per act call
 _NAME = re.compile(r"^[A-Za-z0-9_.+-]{1,40}$")
-
-
-def _check_range(value: Range, key: str, lo: float | None = None) -> None:
-    if value[0] > value[1]:
-        raise SpecValueError((key,), f"range [{value[0]:g}, {value[1]:g}] is empty "
-                             "(write [low, high])")
-    if lo is not None and value[0] < lo:
-        raise SpecValueError((key,), f"must be >= {lo:g}, got {value[0]:g}")
-
-
-class SensingRanges(Spec):
-    """Imperfect sensing drawn per drill (see :mod:`soccer_sim.sensing`): a family that
-    sweeps noise ranks laws by robustness. Each value is drawn uniformly in its range;
-    all zero (the default) is exact sensing."""
-
-    position_noise: Range = (0.0, 0.0)  # m, σ of each coordinate
-    heading_noise: Range = (0.0, 0.0)  # rad, σ of each heading
-    velocity_noise: Range = (0.0, 0.0)  # m/s, σ of each velocity component
-    latency_ticks: tuple[Count, Count] = (0, 0)  # control ticks, uniform in [low, high]
-    drop_probability: Range = (0.0, 0.0)  # [-], chance a frame is lost
-
-    @model_validator(mode="after")
-    def _ranges(self) -> SensingRanges:
-        _check_range(self.position_noise, "position_noise", 0.0)
-        _check_range(self.heading_noise, "heading_noise", 0.0)
-        _check_range(self.velocity_noise, "velocity_noise", 0.0)
-        _check_range((float(self.latency_ticks[0]), float(self.latency_ticks[1])),
-                     "latency_ticks", 0.0)
-        _check_range(self.drop_probability, "drop_probability", 0.0)
-        return self
-
-    @property
-    def exact(self) -> bool:
-        """True when every range is zero: no sensing key is drawn."""
-        return self == SensingRanges()
-
-
-class DrillFamily(Spec):
-    """A random drill family: each seed draws one drill from these ranges.
-
-    The robot starts at the field's centre with a random heading; the target
-    starts ``distance`` away in a random direction; obstacles are put between them.
-    """
-
-    field: str = "arena"  # a bundled field name or a YAML path (relative to the spec)
-    target: Literal["scripted", "ball"] = "scripted"
-    distance: Range = (2.0, 6.0)  # m, robot–target distance at t = 0
-    target_speed: Range = (0.5, 2.0)  # m/s, a scripted target's speed
-    manoeuvre: tuple[Literal["line", "circle", "random"], ...] = ("line",)  # drawn uniformly
-    turn_rate: Range = (0.2, 1.0)  # rad/s, |ω| of a circle, or the largest of a random one
-    kick_speed: Range = (0.5, 3.0)  # m/s, a ball target's initial speed
-    obstacles: tuple[Count, Count] = (0, 0)  # how many obstacles, uniform in [low, high]
-    obstacle_radius: Range = (0.2, 0.6)  # m
-    # m/s, overrides the field's robot
-    robot_max_speed: float | None = Field(None, gt=0.0, le=20.0)
-    duration: float = Field(10.0, gt=0.0, le=3600.0)  # s, time limit
-    capture_radius: float = Field(0.05, ge=0.0, le=100.0)  # m
-    control_rate: float = Field(60.0, ge=1.0, le=2000.0)  # Hz
-    physics_rate: float = Field(240.0, ge=60.0, le=2000.0)  # Hz
-    sensing: SensingRanges = SensingRanges()  # what the robot's controller sees
-
-    @model_validator(mode="after")
-    def _ranges(self) -> DrillFamily:
-        _check_range(self.distance, "distance", 0.0)
-        _check_range(self.target_speed, "target_speed", 0.0)
-        _check_range(self.turn_rate, "turn_rate", 0.0)
-        _check_range(self.kick_speed, "kick_speed", 0.0)
-        _check_range(self.obstacle_radius, "obstacle_radius", 0.0)
-        _check_range((float(self.obstacles[0]), float(self.obstacles[1])), "obstacles", 0.0)
-        if not self.manoeuvre:
-            raise SpecValueError(("manoeuvre",), "name at least one of line, circle, random")
-        return self
 
 
 class DrillEvent(Spec):
     """Drills every entrant runs on the same K seeds: a bundled name or file, or a family."""
 
     drill: str | None = None  # a bundled drill name or a YAML path (relative to the spec)
-    family: DrillFamily | None = None  # or a random drill family
+    # or a random drill family (soccer_sim.families): its keys, or a family file's path
+    # (relative to the spec; load_tournament puts the file's family here)
+    family: DrillFamily | None = None
     seeds: int = Field(1, ge=1, le=100_000)  # K seeds
 
     @model_validator(mode="after")
@@ -190,8 +119,9 @@ class Tournament:
     ``drill_files`` and ``field_files`` map each drill and field reference of
     the events to the file it names, resolved against the spec's directory;
     ``drills`` and ``fields`` hold them loaded, so that a worker (on another
-    machine, say) needs no files: only a drill family's field is named by
-    ``family_fields`` (a bundled name, or the path of the user's file).
+    machine, say) needs no files; ``family_fields`` gives the reference a family's
+    drills name their field by (a bundled name, or the absolute path of the user's
+    file: a first draw checks it from the file, the games draw on ``fields``).
     """
 
     spec: TournamentSpec
@@ -256,6 +186,36 @@ def code_fingerprint(ref: ControllerSpec) -> str:
         return ""
 
 
+def _inline_family_files(data: Mapping[str, Any], base: Path,
+                         error: Callable[..., ConfigError]) -> Mapping[str, Any]:
+    """Each drill event's ``family: FILE.yaml`` (relative to the spec) replaced by the
+    family that file holds (its errors located in it), so the spec, and with it the
+    digest, holds the family itself; its ``field``, when beside the family file, is
+    written relative to the spec, so the digest does not depend on where the folder is."""
+    events = data.get("events")
+    drills = events.get("drills") if isinstance(events, Mapping) else None
+    if not isinstance(drills, list) or not any(
+            isinstance(e, Mapping) and isinstance(e.get("family"), str) for e in drills):
+        return data
+    inlined: list[Any] = []
+    for k, event in enumerate(drills):
+        ref = event.get("family") if isinstance(event, Mapping) else None
+        if isinstance(ref, str):
+            found = base / ref
+            if found.suffix not in {".yaml", ".yml"}:
+                raise error("a family is a mapping of keys or a family file path "
+                            "(.yaml, relative to this spec)", "events", "drills", k, "family")
+            if not found.is_file():
+                raise error(f"family file not found: {ref}", "events", "drills", k, "family")
+            family = load_family(found)
+            if Path(family.field).is_absolute():
+                family = family.model_copy(update={
+                    "field": os.path.relpath(family.field, base.resolve())})
+            event = {**event, "family": family.model_dump(mode="json", exclude_unset=True)}
+        inlined.append(event)
+    return {**data, "events": {**events, "drills": inlined}}  # type: ignore[dict-item]
+
+
 def load_tournament(path: str | Path) -> Tournament:
     """Load and check a tournament by bundled name (``quick``) or path."""
     file_path = resolve_file("tournaments", path)
@@ -263,7 +223,6 @@ def load_tournament(path: str | Path) -> Tournament:
     file = str(file_path)
     if not isinstance(data, Mapping):
         raise ConfigError("the document must be a mapping of keys", file=file, line=1, column=1)
-    spec = validate(TournamentSpec, data, located, file)
 
     def error(message: str, *key: str | int) -> ConfigError:
         pos = located.value_position(key)
@@ -271,6 +230,9 @@ def load_tournament(path: str | Path) -> Tournament:
                        for i, k in enumerate(key))
         return ConfigError(message, file=file, line=pos[0] if pos else None,
                            column=pos[1] if pos else None, key_path=text)
+
+    data = _inline_family_files(data, file_path.parent, error)
+    spec = validate(TournamentSpec, data, located, file)
 
     kinds: dict[str, str] = {}
     for name, ref in spec.entrants.items():
@@ -341,5 +303,5 @@ def entrant_kind(spec: ControllerSpec) -> str:
 
 
 __all__ = ["DEFAULT_ACT_TIMEOUT", "DrillEvent", "DrillFamily", "Events", "MatchEvent",
-           "Tournament", "TournamentSpec", "entrant_kind", "load_tournament"]
+           "SensingRanges", "Tournament", "TournamentSpec", "entrant_kind", "load_tournament"]
 

@@ -17,6 +17,7 @@ from pydantic import BaseModel
 from soccer_sim import ConfigError, load_field
 from soccer_sim.config import MAX_CHARACTERS, MAX_VALUES, parse_yaml
 from soccer_sim.drill import DrillRobot, DrillSpec, ScriptedTarget
+from soccer_sim.families import DrillFamily, SensingRanges
 from soccer_sim.field import (
     BallSpec,
     FieldSpec,
@@ -41,13 +42,7 @@ from soccer_sim.rules import (
     RulesSpec,
 )
 from soccer_sim.sensing import SensingSpec
-from soccer_sim.tournament.spec import (
-    DrillEvent,
-    DrillFamily,
-    MatchEvent,
-    SensingRanges,
-    TournamentSpec,
-)
+from soccer_sim.tournament.spec import DrillEvent, MatchEvent, TournamentSpec
 
 RULE_SPECS: list[type[BaseModel]] = [RulesSpec, HalvesSpec, RestartsSpec, FoulsSpec,
                                      DefendersInAreaSpec, PushingSpec, InGoalSpec,
