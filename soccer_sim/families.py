@@ -28,7 +28,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, ValidationError, model_validator
 
-from .config import Spec, SpecValueError, load_spec, validate
+from .config import Spec, SpecValueError, load_spec, load_yaml, validate
 from .drill import Drill, DrillSpec, build_drill
 from .errors import ConfigError
 from .field import MAX_OBSTACLES, FieldSpec, RobotSpec, load_field
@@ -321,8 +321,6 @@ def check_family(family: DrillFamily, file: str | Path | None = None) -> Drill:
     except ConfigError as exc:
         if file is None:
             raise
-        from .config import load_yaml
-
         if exc.file == family.field:  # the field's name or path itself is bad
             key: tuple[str, ...] = ("field",)
         elif exc.file is None and exc.key_path not in ("", "family"):
