@@ -94,6 +94,15 @@ _RIVAL_MARGIN = 0.4  # m: a rival this much farther from the ball than us still 
 _GRID_MIN = 16  # robots on the field from which TeamView.near reads a grid
 _PRESS_REACH = 0.14  # m: an opponent this near the ball, on its far side, presses it
 _PRESS_SPEED = 0.05  # m/s: an opponent slower than this at the ball is not pressing it
+# An opponent seen moving faster than this (m/s) with none of us within _SELF_CLEAR (m)
+# moves on its own: only such an opponent can press the ball (a still team cannot).
+_SELF_SPEED = 0.3
+_SELF_CLEAR = 0.2
+# The striker this near the ball (m), with the line from it through the ball going into
+# the goal mouth (_SHOT_MARGIN m inside the posts) clear of opponents, hits it at once
+# instead of lining up: ball chasers come back slower than a hit ball.
+_SHOT_REACH = 0.8
+_SHOT_MARGIN = 0.02
 _PRESS_MIDDLE = 0.05  # m off the centre line within which a side push goes away from us
 _PRESS_FORWARD = 0.0  # m forward per 1 m sideways of the side push (0.3, -0.3: no better)
 _SHOVED_SPEED = 0.4  # m/s backwards (against our drive) that means we are being shoved
@@ -315,6 +324,7 @@ class RoleAI:
         self._shoved_since = -1.0
         self._dodge_until = -1.0
         self._dodge_turn = 1.0
+        self._active: set[int] = set()  # opponent ids seen moving on their own
 
     def _new_aim(self) -> float:
         """An aim point's y offset inside the goal mouth (seeded)."""
@@ -429,13 +439,43 @@ class RoleAI:
         if rival is None:
             return False
         rx, ry = rival.x - obs.ball.x, rival.y - obs.ball.y
-        if rx * self.dir <= 0.0 or rx * rx + ry * ry >= _PRESS_REACH * _PRESS_REACH:
+        if rx * self.dir <= 0.0 or rx * rx + ry * ry >= _PRESS_REACH * _PRESS_REACH \
+                or rival.id not in self._active:
+            # (an opponent never seen moving on its own, one of an idle team, stands in
+            # the way and is pushed aside like a wall: it does not press)
             return False
         # A keeper standing in its goal area is in the way of a shot, not pushing the
         # ball at us (unless it drives at it).
         x0, y0, x1, y1 = self.their_area
         return not (x0 < rival.x < x1 and y0 < rival.y < y1) \
             or rival.vx * rival.vx + rival.vy * rival.vy > _PRESS_SPEED * _PRESS_SPEED
+
+    def _note_active(self, obs: Observation) -> None:
+        """Add the opponents moving on their own (fast, none of us near) to ``_active``."""
+        team, active = obs.me.team, self._active
+        fast, clear = _SELF_SPEED * _SELF_SPEED, _SELF_CLEAR * _SELF_CLEAR
+        for r in obs.robots:
+            if r.team == team or r.id in active or r.vx * r.vx + r.vy * r.vy < fast:
+                continue
+            # Fast with one of us at it: maybe shoved by us, not moving on its own.
+            if all((o.x - r.x) ** 2 + (o.y - r.y) ** 2 > clear for o in obs.robots
+                   if o.team == team):
+                active.add(r.id)
+
+    def _shot_clear(self, obs: Observation, bx: float, by: float) -> bool:
+        """Does the line from us through the ball (bx, by) go into the goal mouth we
+        attack, with no opponent on the way from the ball to the goal line?"""
+        me = obs.me
+        dx, dy = bx - me.x, by - me.y
+        if dx * self.dir <= 1e-6:
+            return False
+        y_goal = by + dy * (self.goal_x - bx) / dx
+        if abs(y_goal - self.cy) > self.goal_w / 2 - self.ball_r - _SHOT_MARGIN:
+            return False
+        team = me.team
+        opponents = [(r.x, r.y) for r in obs.robots if r.team != team]
+        return self._path_gap(bx, by, self.goal_x, y_goal, opponents) \
+            > self.radius + self.ball_r + 0.01
 
     def _head_on(self, obs: Observation) -> bool:
         """Is an opponent at the ball on its far side from us (hitting it now would be
@@ -507,6 +547,14 @@ class RoleAI:
             if kicker and d_ball < self.half + self.ball_r + 0.03 and facing > 0.95:
                 kick = self.kick_speed
             self.mode = "push"
+            return v, w, kick
+        if self.role == "striker" and along < 0.0 and d_ball < _SHOT_REACH \
+                and self._shot_clear(obs, bx, by):
+            # A clear shot: hit the ball now, at full speed and either end first; the
+            # ball goes on along our line through it, into the mouth.
+            v, w = self._drive_to(x, y, me.vx, me.vy, th, bx, by, bvx, bvy, self.v_max,
+                                  reverse_ok=not kicker, stop=False, ball=obs)
+            self.mode = "shot"
             return v, w, kick
         if along < 0.0 and -along > _DIRECT_COS * math.hypot(along, perp) \
                 and self._view(obs).rival_distance < d_ball + _RIVAL_MARGIN \
@@ -770,6 +818,7 @@ class RoleAI:
         if t < self._backoff_until:
             return Command(self._backoff_v, 0.0)
         me = obs.me
+        self._note_active(obs)
         if t < self._dodge_until:
             return Command(0.6 * self.v_max, self._dodge_turn * 0.5 * self.w_max)
         ax, ay = self._ball_anchor
