@@ -1,0 +1,80 @@
+"""The default AI's attack: a clear shot is hit at once, and a still team does not press."""
+
+from __future__ import annotations
+
+import math
+
+from soccer_sim.controllers.team_ai import DefaultAI
+from soccer_sim.match import Match, MatchSpec
+
+
+def _scene(yellow: str, ball: tuple[float, float], striker: tuple[float, float, float],
+           opponent: tuple[float, float, float] | None) -> Match:
+    """Blue (default AI) attacks the right goal; its striker (robot 0) at ``striker``,
+    the ball resting at ``ball``, yellow's robot 3 at ``opponent`` (or far away) and
+    every other robot far from the play."""
+    m = Match(MatchSpec(blue="default_ai", yellow=yellow, duration=10.0, seed=0))
+    assert m.referee.defends["blue"] == "left"
+    x0, y0, x1, y1 = m.field.bounds
+    w = m.world
+    w.place_robot(0, striker)
+    w.place_robot(1, (x0 + 0.045, 0.0, 1.57))
+    w.place_robot(2, (x0 + 0.3, y0 + 0.15, 0.0))
+    w.place_robot(3, opponent or (x1 - 0.15, y1 - 0.1, 3.14))
+    w.place_robot(4, (x1 - 0.15, y0 + 0.1, 3.14))
+    w.place_robot(5, (x1 - 0.35, y0 + 0.1, 3.14))
+    w.place_ball(ball, (0.0, 0.0))
+    return m
+
+
+def test_a_clear_shot_is_hit_at_once() -> None:
+    # The line from the striker through the ball runs into the goal mouth and no
+    # opponent stands near it: the striker drives straight through the ball at full
+    # speed (mode "shot") instead of slowing at the spot behind the ball on the line to
+    # its seeded aim and turning onto that line first.
+    m = _scene("idle", (0.45, 0.0), (0.2, -0.1, 0.38), None)
+    blue = m.team_controllers["blue"]
+    assert isinstance(blue, DefaultAI)
+    m.step()
+    assert blue.roles[0] == "striker" and blue.players[0].mode == "shot"
+    fastest, scored = 0.0, None
+    for _ in range(60):
+        m.step()
+        b = m.world.ball_state()
+        fastest = max(fastest, math.hypot(b.vx, b.vy))
+        if m.score["blue"]:
+            scored = m.time
+            break
+    # Measured: the ball leaves at 1.66 m/s and is in at 0.48 s; lined up first (the
+    # behaviour before) 1.33 m/s and 0.55 s.
+    assert fastest > 1.5, fastest
+    assert scored is not None and scored < 0.52, scored
+
+
+def test_a_still_team_at_the_ball_does_not_press_it() -> None:
+    # A still yellow robot stands at the ball on its far side from blue's goal. Never
+    # seen moving on its own (an idle team), it is in the way, not pressing: blue's
+    # striker plays forward, past it, instead of pushing the ball out sideways.
+    ball, striker, opponent = (0.0, 0.05), (-0.2, 0.05, 0.0), (0.085, 0.05, 3.14)
+    m = _scene("idle", ball, striker, opponent)
+    blue = m.team_controllers["blue"]
+    assert isinstance(blue, DefaultAI)
+    m.step()
+    player = blue.players[0]
+    assert not player._pressed(m.observations()[0])
+    assert player._aim_xy[0] > ball[0] + 0.3, player._aim_xy  # forward, not across
+    # The same robot driving at the ball on its own (a chaser) presses it: the striker
+    # aims straight across, at the ball's own x.
+    m = _scene("pure_pursuit", ball, striker, (0.5, 0.05, 3.14))
+    blue = m.team_controllers["blue"]
+    assert isinstance(blue, DefaultAI)
+    player = blue.players[0]
+    for _ in range(60):
+        m.step()
+        b, r = m.world.ball_state(), m.world.robot_state(3)
+        if (r.x - b.x) ** 2 + (r.y - b.y) ** 2 < 0.12 ** 2:
+            break
+    obs = m.observations()[0]
+    assert r.x > b.x and 3 in player._active
+    assert player._pressed(obs)
+    assert abs(player._choose_aim(obs)[0] - b.x) < 1e-9
