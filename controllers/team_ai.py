@@ -23,7 +23,8 @@ first (VSS robots are symmetric) except when pushing with a kicker.
   it via a point beside the ball instead of pushing it back. When an opponent
   at the ball presses it toward our goal it pushes the ball out sideways
   across the opponent's nose instead of head on (ball chasers come in a line,
-  and a line wins a head-on shove), and does not hit it head on.
+  and a line wins a head-on shove), and does not hit it head on. An opponent
+  never seen moving on its own (a still team) does not press: it is pushed aside.
 - Goalkeeper: stays on a line just in front of its goal, at the y where the
   ball will cross (extrapolated, bounced off the side walls) or following the
   ball's y, within the goal mouth; it clears a slow ball out of its area
@@ -98,11 +99,6 @@ _PRESS_SPEED = 0.05  # m/s: an opponent slower than this at the ball is not pres
 # moves on its own: only such an opponent can press the ball (a still team cannot).
 _SELF_SPEED = 0.3
 _SELF_CLEAR = 0.2
-# The striker this near the ball (m), with the line from it through the ball going into
-# the goal mouth (_SHOT_MARGIN m inside the posts) clear of opponents, hits it at once
-# instead of lining up: ball chasers come back slower than a hit ball.
-_SHOT_REACH = 0.8
-_SHOT_MARGIN = 0.02
 _PRESS_MIDDLE = 0.05  # m off the centre line within which a side push goes away from us
 _PRESS_FORWARD = 0.0  # m forward per 1 m sideways of the side push (0.3, -0.3: no better)
 _SHOVED_SPEED = 0.4  # m/s backwards (against our drive) that means we are being shoved
@@ -453,6 +449,8 @@ class RoleAI:
     def _note_active(self, obs: Observation) -> None:
         """Add the opponents moving on their own (fast, none of us near) to ``_active``."""
         team, active = obs.me.team, self._active
+        if len(active) + len(self.team_ids) >= len(obs.robots):
+            return  # every opponent seen moving already
         fast, clear = _SELF_SPEED * _SELF_SPEED, _SELF_CLEAR * _SELF_CLEAR
         for r in obs.robots:
             if r.team == team or r.id in active or r.vx * r.vx + r.vy * r.vy < fast:
@@ -461,21 +459,6 @@ class RoleAI:
             if all((o.x - r.x) ** 2 + (o.y - r.y) ** 2 > clear for o in obs.robots
                    if o.team == team):
                 active.add(r.id)
-
-    def _shot_clear(self, obs: Observation, bx: float, by: float) -> bool:
-        """Does the line from us through the ball (bx, by) go into the goal mouth we
-        attack, with no opponent on the way from the ball to the goal line?"""
-        me = obs.me
-        dx, dy = bx - me.x, by - me.y
-        if dx * self.dir <= 1e-6:
-            return False
-        y_goal = by + dy * (self.goal_x - bx) / dx
-        if abs(y_goal - self.cy) > self.goal_w / 2 - self.ball_r - _SHOT_MARGIN:
-            return False
-        team = me.team
-        opponents = [(r.x, r.y) for r in obs.robots if r.team != team]
-        return self._path_gap(bx, by, self.goal_x, y_goal, opponents) \
-            > self.radius + self.ball_r + 0.01
 
     def _head_on(self, obs: Observation) -> bool:
         """Is an opponent at the ball on its far side from us (hitting it now would be
@@ -547,14 +530,6 @@ class RoleAI:
             if kicker and d_ball < self.half + self.ball_r + 0.03 and facing > 0.95:
                 kick = self.kick_speed
             self.mode = "push"
-            return v, w, kick
-        if self.role == "striker" and along < 0.0 and d_ball < _SHOT_REACH \
-                and self._shot_clear(obs, bx, by):
-            # A clear shot: hit the ball now, at full speed and either end first; the
-            # ball goes on along our line through it, into the mouth.
-            v, w = self._drive_to(x, y, me.vx, me.vy, th, bx, by, bvx, bvy, self.v_max,
-                                  reverse_ok=not kicker, stop=False, ball=obs)
-            self.mode = "shot"
             return v, w, kick
         if along < 0.0 and -along > _DIRECT_COS * math.hypot(along, perp) \
                 and self._view(obs).rival_distance < d_ball + _RIVAL_MARGIN \

@@ -53,10 +53,11 @@ def test_default_ai_beats_idle_over_seeds() -> None:
         r = play(MatchSpec(blue="default_ai", yellow="idle", duration=60.0, seed=seed))
         margins.append(r.score["blue"] - r.score["yellow"])
         assert r.score["yellow"] == 0
-    # Measured: 9, 8 and 9 goals in 60 s; every seed must win by 4 or more (a goal
-    # every 15 s), and by at least 7 between them on average.
+    # Measured: 11, 12 and 10 goals in 60 s (6, 9 and 6 while a still robot at the ball
+    # counted as pressing it, so the striker pushed the ball sideways past it); every
+    # seed must win by 4 or more (a goal every 15 s), and by at least 28 between them.
     assert min(margins) >= 4, margins
-    assert sum(margins) >= 21, margins
+    assert sum(margins) >= 28, margins
     # The yellow side wins the same way (the AI is not tied to one end).
     r = play(MatchSpec(blue="idle", yellow="default_ai", duration=60.0, seed=0))
     assert r.score["yellow"] - r.score["blue"] >= 4
@@ -64,7 +65,7 @@ def test_default_ai_beats_idle_over_seeds() -> None:
 
 def test_self_play_is_a_real_game() -> None:
     goals = 0
-    for seed in (1, 3):
+    for seed in (1, 2):
         m = Match(MatchSpec(duration=60.0, seed=seed))
         ball_path = 0.0
         last = m.world.ball_state().position
@@ -88,9 +89,7 @@ def test_self_play_is_a_real_game() -> None:
         goals += m.score["blue"] + m.score["yellow"]
         # The ball travels (metres, on a 1.5 m field) and never sits dead for long: the
         # AI frees it itself, before the referee's free ball would (measured: at most
-        # 3.4 s still, no free ball, on these seeds; over seeds 0..9 up to 8.4 s, one
-        # free ball on seed 4, since the AI hits a clear shot at once; seeds 1 and 2 have
-        # 0 goals with it).
+        # 6.1 s still, no free ball, on these seeds; 6.1 s over seeds 0..15).
         assert ball_path > 10.0, ball_path
         assert longest_still < 0.8 * m.spec.stuck_time, longest_still
         assert not [e for e in m.events if e.kind == "free_ball"]

@@ -1,8 +1,6 @@
-"""The default AI's attack: a clear shot is hit at once, and a still team does not press."""
+"""The default AI's press rule: only an opponent seen moving on its own presses the ball."""
 
 from __future__ import annotations
-
-import math
 
 from soccer_sim.controllers.team_ai import DefaultAI
 from soccer_sim.match import Match, MatchSpec
@@ -25,30 +23,6 @@ def _scene(yellow: str, ball: tuple[float, float], striker: tuple[float, float, 
     w.place_robot(5, (x1 - 0.35, y0 + 0.1, 3.14))
     w.place_ball(ball, (0.0, 0.0))
     return m
-
-
-def test_a_clear_shot_is_hit_at_once() -> None:
-    # The line from the striker through the ball runs into the goal mouth and no
-    # opponent stands near it: the striker drives straight through the ball at full
-    # speed (mode "shot") instead of slowing at the spot behind the ball on the line to
-    # its seeded aim and turning onto that line first.
-    m = _scene("idle", (0.45, 0.0), (0.2, -0.1, 0.38), None)
-    blue = m.team_controllers["blue"]
-    assert isinstance(blue, DefaultAI)
-    m.step()
-    assert blue.roles[0] == "striker" and blue.players[0].mode == "shot"
-    fastest, scored = 0.0, None
-    for _ in range(60):
-        m.step()
-        b = m.world.ball_state()
-        fastest = max(fastest, math.hypot(b.vx, b.vy))
-        if m.score["blue"]:
-            scored = m.time
-            break
-    # Measured: the ball leaves at 1.66 m/s and is in at 0.48 s; lined up first (the
-    # behaviour before) 1.33 m/s and 0.55 s.
-    assert fastest > 1.5, fastest
-    assert scored is not None and scored < 0.52, scored
 
 
 def test_a_still_team_at_the_ball_does_not_press_it() -> None:
