@@ -53,10 +53,11 @@ def test_default_ai_beats_idle_over_seeds() -> None:
         r = play(MatchSpec(blue="default_ai", yellow="idle", duration=60.0, seed=seed))
         margins.append(r.score["blue"] - r.score["yellow"])
         assert r.score["yellow"] == 0
-    # Measured: 9, 8 and 9 goals in 60 s; every seed must win by 4 or more (a goal
-    # every 15 s), and by at least 7 between them on average.
+    # Measured: 11, 12 and 10 goals in 60 s (6, 9 and 6 while a still robot at the ball
+    # counted as pressing it, so the striker pushed the ball sideways past it); every
+    # seed must win by 4 or more (a goal every 15 s), and by at least 28 between them.
     assert min(margins) >= 4, margins
-    assert sum(margins) >= 21, margins
+    assert sum(margins) >= 28, margins
     # The yellow side wins the same way (the AI is not tied to one end).
     r = play(MatchSpec(blue="idle", yellow="default_ai", duration=60.0, seed=0))
     assert r.score["yellow"] - r.score["blue"] >= 4
