@@ -23,7 +23,10 @@ first (VSS robots are symmetric) except when pushing with a kicker.
   it via a point beside the ball instead of pushing it back. When an opponent
   at the ball presses it toward our goal it pushes the ball out sideways
   across the opponent's nose instead of head on (ball chasers come in a line,
-  and a line wins a head-on shove), and does not hit it head on.
+  and a line wins a head-on shove), and does not hit it head on. For the first
+  second of the opponents' kickoff, against a train of chasers pushing the ball
+  at us, it stands beside the ball's path instead of in it (where the ball only
+  glanced off its corner into our corner).
 - Goalkeeper: stays on a line just in front of its goal, at the y where the
   ball will cross (extrapolated, bounced off the side walls) or following the
   ball's y, within the goal mouth; it clears a slow ball out of its area
@@ -101,6 +104,15 @@ _SHOVED_TIME = 0.1  # s of being shoved before a field player dodges out of the 
 _DODGE_TIME = 0.3  # s of the dodge (a fast turn away from the ball while driving)
 _KEEPER_IN_GOAL = 0.0  # × half size: a keeper centre behind its goal line by more is in goal
 _KEEPER_WALL_REACH = 0.12  # m: a ball on our end wall this near the keeper is pushed back
+# At their kickoff the chasers' train pushes the ball straight at our goal: for this long
+# after it the striker, while the ball is pressed, stands beside the ball's path (this far
+# to the side of the ball–goal line and this far toward our goal from the ball) instead of
+# in it, where the ball only glanced off its corner into our corner.
+_KICKOFF_ASIDE = (1.0, 0.15, 0.15)  # s, m, m
+_TRAIN_REACH = 0.5  # m from the ball within which two moving opponents make a train
+# s after their kickoff the striker stands aside before a train is seen: every tick of a
+# head start counts (waiting until the chasers move won 64-66 % of 200 seeds, not 72 %)
+_TRAIN_GRACE = 0.05
 _KEEPER_CLEAR_SPEED = 0.5  # m/s: the keeper clears a ball in its area slower than this
 # The defender's guard point on the ball–goal line: its share of the ball–goal distance,
 # and its least and largest distance from the goal in field lengths. (0.3, 0.06, 0.12),
@@ -315,6 +327,7 @@ class RoleAI:
         self._shoved_since = -1.0
         self._dodge_until = -1.0
         self._dodge_turn = 1.0
+        self._train_seen = False  # a chasers' train came at their last kickoff
 
     def _new_aim(self) -> float:
         """An aim point's y offset inside the goal mouth (seeded)."""
@@ -557,11 +570,56 @@ class RoleAI:
         return self._drive_to(me.x, me.y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0, self.v_max)
 
     # ----------------------------------------------------------------- roles
+    def _since_their_kickoff(self, obs: Observation) -> float:
+        """Seconds since the last restart if it was the opponents' kickoff, else inf."""
+        info = obs.match
+        if info is None:
+            return math.inf
+        last = info.last_restart
+        if last is None or last.kind != "kickoff" or last.team == info.team:
+            return math.inf
+        return obs.time - last.time
+
     def _striker(self, obs: Observation) -> tuple[float, float, float]:
+        since = self._since_their_kickoff(obs)
+        if since < _KICKOFF_ASIDE[0] and (self._train_seen or since < _TRAIN_GRACE) \
+                and self._pressed(obs):
+            return self._aside(obs)
         if obs.time >= self._aim_until:
             self._aim_xy = self._choose_aim(obs)
             self._aim_until = obs.time + 0.1
         return self._attack(obs, *self._aim_xy)
+
+    def _train(self, obs: Observation) -> bool:
+        """Do two or more opponents come at the ball from its far side, moving (a train
+        of chasers)? A still kicker (an idle team) or a lone one (an AI's striker,
+        whose teammates wait elsewhere) is not one."""
+        bx, by = obs.ball.x, obs.ball.y
+        team, d = obs.me.team, self.dir
+        reach2, fast2 = _TRAIN_REACH * _TRAIN_REACH, _PRESS_SPEED * _PRESS_SPEED
+        n = 0
+        for r in obs.robots:
+            if r.team != team and (r.x - bx) * d > 0.0 \
+                    and (r.x - bx) ** 2 + (r.y - by) ** 2 < reach2 \
+                    and r.vx * r.vx + r.vy * r.vy > fast2:
+                n += 1
+        return n >= 2
+
+    def _aside(self, obs: Observation) -> tuple[float, float, float]:
+        """Stand beside the ball's path to our goal (their kickoff: see _KICKOFF_ASIDE),
+        on the side of it we are already on."""
+        me, ball = obs.me, obs.ball
+        gx, gy = self.own_x - ball.x, self.cy - ball.y
+        n = math.hypot(gx, gy) or 1.0
+        ux, uy = gx / n, gy / n  # from the ball toward our goal
+        side = 1.0 if (me.y - ball.y) * ux - (me.x - ball.x) * uy >= 0 else -1.0
+        _, off, back = _KICKOFF_ASIDE
+        tx, ty = self._clamp_in(ball.x + ux * back - uy * side * off,
+                                ball.y + uy * back + ux * side * off, self.half + 0.005)
+        v, w = self._drive_to(me.x, me.y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0,
+                              self.v_max, stop=False)
+        self.mode = "aside"
+        return v, w, 0.0
 
     def _choose_aim(self, obs: Observation) -> tuple[float, float]:
         """The aim point whose path from the ball is clearest of other robots.
@@ -767,6 +825,11 @@ class RoleAI:
             self._aim_until = -1.0
             self._blocked_since = -1.0
             self._backoff_until = -1.0
+            self._train_seen = False
+        if not self._train_seen and self.role != "goalkeeper" \
+                and self._since_their_kickoff(obs) < _KICKOFF_ASIDE[0]:
+            # Their kickoff: is it a chasers' train? (seen once holds for the window)
+            self._train_seen = self._train(obs)
         if t < self._backoff_until:
             return Command(self._backoff_v, 0.0)
         me = obs.me
