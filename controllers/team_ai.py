@@ -112,7 +112,7 @@ _KICKOFF_ASIDE = (1.0, 0.15, 0.15)  # s, m, m
 _TRAIN_REACH = 0.5  # m from the ball within which two moving opponents make a train
 # s after their kickoff the striker stands aside before a train is seen: every tick of a
 # head start counts (waiting until the chasers move won 64-66 % of 200 seeds, not 72 %)
-_TRAIN_GRACE = 0.05
+_TRAIN_GRACE = 0.02
 _KEEPER_CLEAR_SPEED = 0.5  # m/s: the keeper clears a ball in its area slower than this
 # The defender's guard point on the ball–goal line: its share of the ball–goal distance,
 # and its least and largest distance from the goal in field lengths. (0.3, 0.06, 0.12),

@@ -40,7 +40,7 @@ def test_striker_stands_beside_the_train_at_their_kickoff() -> None:
 
 def test_no_standing_aside_from_a_still_kicker() -> None:
     # An idle team's kicker stands at the ball and pushes nothing: the striker steps
-    # aside only for the first 0.05 s (before any chaser would be seen moving), then
+    # aside only for the first 0.02 s (before any chaser would be seen moving), then
     # plays the ball.
     closest, modes = _closest_to_ball("idle", 0, modes_from=0.1)
     assert "aside" not in modes, modes

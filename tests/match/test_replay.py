@@ -54,7 +54,7 @@ def test_verify_passes_on_a_real_recording(recording: Path) -> None:
 def test_verify_fails_on_tampered_commands(recording: Path, tmp_path: Path) -> None:
     rec = load(recording)
     commands = rec.commands.copy()
-    commands[300, 0, 0] += 0.5  # robot 0 drives faster on tick 300
+    commands[300, 0, 0] -= 0.5  # robot 0 drives slower on tick 300 (it is near full speed)
     bad = rewrite(recording, tmp_path / "bad.npz", commands=commands)
     result = verify(load(bad))
     assert not result.ok
