@@ -54,11 +54,20 @@ def test_verify_passes_on_a_real_recording(recording: Path) -> None:
 def test_verify_fails_on_tampered_commands(recording: Path, tmp_path: Path) -> None:
     rec = load(recording)
     commands = rec.commands.copy()
-    commands[300, 0, 0] -= 0.5  # robot 0 drives slower on tick 300 (it is near full speed)
+    # Robot 0 told to hold its forward speed on the first tick from 300 on where it is
+    # driving in play (not placed for a restart), or to speed up a little if it was
+    # holding it: a command further than one tick's acceleration from its speed gives
+    # the same ramp whatever its size, so the tamper is one the ramp feels.
+    state = rec.robots[:, 0]
+    speed = np.hypot(state[:, 3], state[:, 4])  # m/s, from the (vx, vy) columns
+    tick = next(k for k in range(300, len(commands)) if speed[k] > 0.2 and speed[k + 1] > 0.2)
+    forward = state[tick, 3] * math.cos(state[tick, 2]) + state[tick, 4] * math.sin(state[tick, 2])
+    recorded = float(commands[tick, 0, 0])
+    commands[tick, 0, 0] = forward if abs(recorded - forward) > 0.02 else forward + 0.05
     bad = rewrite(recording, tmp_path / "bad.npz", commands=commands)
     result = verify(load(bad))
     assert not result.ok
-    assert result.first_divergence == 301  # the state after tick 300 differs
+    assert result.first_divergence == tick + 1  # the state after that tick differs
 
 
 def test_verify_fails_on_tampered_states(recording: Path, tmp_path: Path) -> None:
