@@ -162,6 +162,7 @@ class TeamView:
         self._by_id_map: dict[int, RobotState] | None = None
         self._rival: float | None = None
         self._near_rival: RobotState | bool | None = False  # False: not computed yet
+        self._self_moving: tuple[int, ...] | None = None
 
     @property
     def _by_id(self) -> dict[int, RobotState]:
@@ -197,6 +198,20 @@ class TeamView:
                         best, best_d = r, d
             self._near_rival = best
         return self._near_rival  # type: ignore[return-value]
+
+    @property
+    def moving_on_their_own(self) -> tuple[int, ...]:
+        """Ids of the opponents faster than ``_SELF_SPEED`` with none of this team within
+        ``_SELF_CLEAR`` of them (one of us at a fast opponent may be shoving it)."""
+        if self._self_moving is None:
+            team = self.team
+            fast, clear = _SELF_SPEED * _SELF_SPEED, _SELF_CLEAR * _SELF_CLEAR
+            ours = [(o.x, o.y) for o in self.robots if o.team == team]
+            self._self_moving = tuple(
+                r.id for r in self.robots
+                if r.team != team and r.vx * r.vx + r.vy * r.vy >= fast
+                and all((x - r.x) ** 2 + (y - r.y) ** 2 > clear for x, y in ours))
+        return self._self_moving
 
     def near(self, x: float, y: float) -> list[RobotState]:
         """Robots that may be within ``_CELL`` m of (x, y): those in the 3 × 3 grid
@@ -464,17 +479,10 @@ class RoleAI:
 
     def _note_active(self, obs: Observation) -> None:
         """Add the opponents moving on their own (fast, none of us near) to ``_active``."""
-        team, active = obs.me.team, self._active
+        active = self._active
         if len(active) + len(self.team_ids) >= len(obs.robots):
             return  # every opponent seen moving already
-        fast, clear = _SELF_SPEED * _SELF_SPEED, _SELF_CLEAR * _SELF_CLEAR
-        for r in obs.robots:
-            if r.team == team or r.id in active or r.vx * r.vx + r.vy * r.vy < fast:
-                continue
-            # Fast with one of us at it: maybe shoved by us, not moving on its own.
-            if all((o.x - r.x) ** 2 + (o.y - r.y) ** 2 > clear for o in obs.robots
-                   if o.team == team):
-                active.add(r.id)
+        active.update(self._view(obs).moving_on_their_own)
 
     def _head_on(self, obs: Observation) -> bool:
         """Is an opponent at the ball on its far side from us (hitting it now would be
