@@ -231,7 +231,8 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
             overlays.append(Cross((tx, ty), colour=(230, 120, 20)))
         hud = [f"{self.drill.name}   t = {self.world.time:5.2f} / {self.drill.spec.duration:g} s"
                f"   d = {self._distance():.3f} m" + ("   CAPTURED" if self._captured else "")]
-        frame: np.ndarray | None = self._renderer.draw(self.world, hud, overlays)
+        frame: np.ndarray | None = self._renderer.draw(self.world, hud, overlays,
+                                                       show_ball=self._motion is None)
         return frame
 
     def close(self) -> None:

@@ -43,9 +43,12 @@ class EnvRenderer:
         self.title = title
         self._renderer: Any = None
 
-    def draw(self, world: World, hud: Sequence[str], overlays: Iterable[Any] = ()) -> Any:
+    def draw(self, world: World, hud: Sequence[str], overlays: Iterable[Any] = (),
+             show_ball: bool = True) -> Any:
         """Draw a frame; returns it as (H, W, 3) uint8 in ``rgb_array`` mode, shows it
-        (at ``fps``) in ``human`` mode and returns None, does nothing without a mode."""
+        (at ``fps``) in ``human`` mode and returns None, does nothing without a mode.
+        ``show_ball=False`` leaves out the ball (a scripted-target drill parks it off
+        the robot's way, and it is not part of the scene)."""
         if self.mode is None:
             return None
         from ..render import Hud, Renderer
@@ -53,7 +56,8 @@ class EnvRenderer:
         if self._renderer is None:
             self._renderer = Renderer(self.field, size=self.size, mode=self.mode,  # type: ignore[arg-type]
                                       title=self.title)
-        self._renderer.draw_world(world, overlays=[*overlays, Hud(list(hud), size=16)])
+        self._renderer.draw_world(world, overlays=[*overlays, Hud(list(hud), size=16)],
+                                  show_ball=show_ball)
         if self.mode == "rgb_array":
             frame: np.ndarray = self._renderer.rgb_array()
             return frame

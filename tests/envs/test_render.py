@@ -8,7 +8,7 @@ import numpy as np
 import pygame
 
 import soccer_sim.envs as envs
-from soccer_sim.render.style import NAMED_TEAM_COLOURS
+from soccer_sim.render.style import NAMED_TEAM_COLOURS, Style
 
 FRAME_PNG = None  # set to a path to write the frame for a look
 
@@ -60,6 +60,28 @@ def test_intercept_frame_marks_the_scripted_target() -> None:
     u, v = renderer.transform.to_pixel(1.0, 10.0)  # paper_line's target at t = 0
     patch = frame[v - 3:v + 4, u - 3:u + 4].astype(int)
     assert (np.abs(patch - np.array((230, 120, 20))).sum(axis=2) < 60).any()
+
+
+def test_intercept_frame_of_a_scripted_target_leaves_out_the_parked_ball() -> None:
+    # a scripted-target episode parks the world's ball in a corner; it is not in the scene
+    ball = np.array(Style().ball)
+
+    def orange_near_ball(env) -> int:
+        frame = env.render()
+        renderer = env._renderer._renderer
+        x, y = env.world.state().ball[:2]
+        u, v = renderer.transform.to_pixel(float(x), float(y))
+        patch = frame[max(v - 5, 0):v + 6, max(u - 5, 0):u + 6].astype(int)
+        return int((np.abs(patch - ball).sum(axis=2) < 60).sum())
+
+    scripted = envs.InterceptEnv(render_mode="rgb_array", family={"target": "scripted"})
+    scripted.reset(seed=1)
+    assert orange_near_ball(scripted) == 0
+    kicked = envs.InterceptEnv(render_mode="rgb_array")  # a ball family: the ball is drawn
+    kicked.reset(seed=1)
+    assert orange_near_ball(kicked) > 5
+    scripted.close()
+    kicked.close()
 
 
 def test_no_render_mode_draws_nothing_and_never_needs_pygame_display() -> None:
