@@ -65,7 +65,7 @@ from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation, RobotState
 
 from .pure_pursuit import PurePursuit, build_law
-from .pursuit_law import SteeringLaw, line_of_sight, pursuit_turn_rate
+from .pursuit_law import SteeringLaw
 
 ROLES = ("striker", "goalkeeper", "defender", "support")
 DEFAULT_LAW = "pure_pursuit"  # the default AI's ball-interception law
@@ -127,6 +127,7 @@ _AREA_GAP = 0.01  # m a field player's centre keeps outside its own goal area
 _AREA_LOOK = 0.12  # s ahead a field player checks it would not drive into that area
 _CELL = 0.35  # m, side of the grid cells robots are bucketed in (>= the avoidance reach)
 _AVOID_REACH = 0.3  # m, how far ahead on its way a robot looks for blockers
+_ATTACKERS = ("striker", "support")  # the roles that go for the ball
 
 
 def role_for_index(index: int) -> str:
@@ -146,16 +147,27 @@ class TeamView:
     Robots are bucketed in a grid of ``_CELL`` m cells, so a robot looking for
     blockers near its path reads the few cells around it instead of every robot
     (the team's scans stay linear in the number of robots); the teammate nearest
-    the ball among some roles is found once per tick and role set.
+    the ball among some roles, the opponent nearest it and the opponents that move
+    on their own are found once per tick (each on first use: most ticks need only
+    some of them).
     """
+
+    __slots__ = ("time", "roles", "robots", "team", "ball_xy", "small", "_bx", "_by",
+                 "_nearest", "_grid", "_by_id_map", "_rival", "_near_rival",
+                 "_self_moving", "_attackers")
 
     def __init__(self, observation: Observation, roles: Mapping[int, str]) -> None:
         self.time = observation.time  # s, the tick this view is of
         self.roles = roles  # robot id -> role, this team's
-        self.robots = observation.robots
+        robots = self.robots = observation.robots
         self.team = observation.me.team
         ball = observation.ball
-        self.ball_xy = (ball.x, ball.y)
+        bx = self._bx = ball.x
+        by = self._by = ball.y
+        self.ball_xy = (bx, by)
+        # A few robots are read faster one by one than through the grid; the grid
+        # keeps the team's scans linear on fields with many robots.
+        self.small = len(robots) < _GRID_MIN
         self._nearest: dict[tuple[str, ...], int | None] = {}
         # Built on first use: most ticks need only some of them.
         self._grid: dict[tuple[int, int], list[RobotState]] | None = None
@@ -163,6 +175,8 @@ class TeamView:
         self._rival: float | None = None
         self._near_rival: RobotState | bool | None = False  # False: not computed yet
         self._self_moving: tuple[int, ...] | None = None
+        # (id, robot) of the striker or support nearest the ball; False: not computed yet
+        self._attackers: tuple[int | None, RobotState | None] | bool = False
 
     @property
     def _by_id(self) -> dict[int, RobotState]:
@@ -176,19 +190,28 @@ class TeamView:
     def rival_distance(self) -> float:
         """Distance (m) from the ball to the nearest opponent moving faster than
         ``_RIVAL_SPEED`` (a rival for the ball); infinity when none is."""
-        if self._rival is None:
-            bx, by = self.ball_xy
+        rival = self._rival
+        if rival is None:
+            bx, by = self._bx, self._by
             team, fast = self.team, _RIVAL_SPEED * _RIVAL_SPEED
-            self._rival = min((math.hypot(r.x - bx, r.y - by) for r in self.robots
-                               if r.team != team and r.vx * r.vx + r.vy * r.vy > fast),
-                              default=math.inf)
-        return self._rival
+            hypot = math.hypot
+            rival = math.inf
+            for r in self.robots:
+                if r.team != team:
+                    vx, vy = r.vx, r.vy
+                    if vx * vx + vy * vy > fast:
+                        d = hypot(r.x - bx, r.y - by)
+                        if d < rival:
+                            rival = d
+            self._rival = rival
+        return rival
 
     @property
     def nearest_rival(self) -> RobotState | None:
         """The opponent nearest the ball (None when there is none)."""
-        if self._near_rival is False:
-            bx, by = self.ball_xy
+        best = self._near_rival
+        if best is False:
+            bx, by = self._bx, self._by
             team = self.team
             best, best_d = None, math.inf
             for r in self.robots:
@@ -197,29 +220,37 @@ class TeamView:
                     if d < best_d:
                         best, best_d = r, d
             self._near_rival = best
-        return self._near_rival  # type: ignore[return-value]
+        return best  # type: ignore[return-value]
 
     @property
     def moving_on_their_own(self) -> tuple[int, ...]:
         """Ids of the opponents faster than ``_SELF_SPEED`` with none of this team within
         ``_SELF_CLEAR`` of them (one of us at a fast opponent may be shoving it)."""
-        if self._self_moving is None:
+        moving = self._self_moving
+        if moving is None:
             team = self.team
             fast, clear = _SELF_SPEED * _SELF_SPEED, _SELF_CLEAR * _SELF_CLEAR
-            ours = [(o.x, o.y) for o in self.robots if o.team == team]
-            self._self_moving = tuple(
-                r.id for r in self.robots
-                if r.team != team and r.vx * r.vx + r.vy * r.vy >= fast
-                and all((x - r.x) ** 2 + (y - r.y) ** 2 > clear for x, y in ours))
-        return self._self_moving
+            robots = self.robots
+            ours = [(o.x, o.y) for o in robots if o.team == team]
+            found = []
+            for r in robots:
+                if r.team != team:
+                    vx, vy = r.vx, r.vy
+                    if vx * vx + vy * vy >= fast:
+                        rx, ry = r.x, r.y
+                        for x, y in ours:
+                            if not (x - rx) ** 2 + (y - ry) ** 2 > clear:
+                                break
+                        else:
+                            found.append(r.id)
+            moving = self._self_moving = tuple(found)
+        return moving
 
-    def near(self, x: float, y: float) -> list[RobotState]:
+    def near(self, x: float, y: float) -> Sequence[RobotState]:
         """Robots that may be within ``_CELL`` m of (x, y): those in the 3 × 3 grid
         cells around it (every robot, when there are fewer than ``_GRID_MIN``)."""
-        if len(self.robots) < _GRID_MIN:
-            # A few robots are read faster one by one than through the grid; the
-            # grid keeps the team's scans linear on fields with many robots.
-            return list(self.robots)
+        if self.small:
+            return self.robots
         grid = self._grid
         if grid is None:
             grid = {}
@@ -237,20 +268,33 @@ class TeamView:
 
     def nearest(self, roles: tuple[str, ...]) -> int | None:
         """The id of this team's robot nearest the ball among those playing ``roles``."""
+        if roles == _ATTACKERS:
+            return self.nearest_attacker()[0]
         if roles not in self._nearest:
-            bx, by = self.ball_xy
-            best, best_d = None, math.inf
-            mine = self.roles
-            for r in self.robots:
-                role = mine.get(r.id)
-                if role is None or role not in roles:
-                    continue
-                rid = r.id
-                d = (r.x - bx) ** 2 + (r.y - by) ** 2
-                if d < best_d or (d == best_d and best is not None and rid < best):
-                    best, best_d = rid, d
-            self._nearest[roles] = best
+            self._nearest[roles] = self._find_nearest(roles)[0]
         return self._nearest[roles]
+
+    def nearest_attacker(self) -> tuple[int | None, RobotState | None]:
+        """(id, state) of this team's striker or support nearest the ball ((None, None)
+        when no robot plays either), found once per tick."""
+        found = self._attackers
+        if found is False:
+            found = self._attackers = self._find_nearest(_ATTACKERS)
+        return found  # type: ignore[return-value]
+
+    def _find_nearest(self, roles: tuple[str, ...]) -> tuple[int | None, RobotState | None]:
+        bx, by = self._bx, self._by
+        best, best_d, robot = None, math.inf, None
+        mine = self.roles
+        for r in self.robots:
+            role = mine.get(r.id)
+            if role is None or role not in roles:
+                continue
+            rid = r.id
+            d = (r.x - bx) ** 2 + (r.y - by) ** 2
+            if d < best_d or (d == best_d and best is not None and rid < best):
+                best, best_d, robot = rid, d, r
+        return best, robot
 
 
 class RoleAI:
@@ -350,6 +394,69 @@ class RoleAI:
         self._active: set[int] = set()  # opponent ids seen moving on their own
         self._train_seen = False  # a chasers' train came at their last kickoff
 
+        self._derive()
+
+    def _derive(self) -> None:
+        """The per-match numbers the per-tick code reads, worked out once at reset.
+
+        Each is the very expression the per-tick code used to evaluate (same operands,
+        same order), so play is unchanged bit for bit; the module constants are read
+        here, so a constant changed before a match applies to it.
+        """
+        y0, y1 = self.bounds[1], self.bounds[3]
+        half, ball_r, radius, d = self.half, self.ball_r, self.radius, self.dir
+        self._n_team = len(self.team_ids)
+        self._kicker = self.kick_speed > 0
+        self._brake = 2.0 * 0.6 * self.accel  # v <= sqrt(_brake · d) stops at the point
+        self._aside_time = _KICKOFF_ASIDE[0]  # s
+        # the field grown inward by the margins the way points are clamped with:
+        # (x_lo, x_hi, y_lo, y_hi)
+        self._in_ball = self._inner(ball_r)  # the ball's predicted spot
+        self._in_body = self._inner(half + 0.005)  # a robot's way point
+        self._in_guard = self._inner(radius + 0.01)  # the defender's guard point
+        self._in_support = self._inner(radius + 0.05)  # the support's point
+        # the striker's geometry
+        behind = self._behind = half + ball_r + 0.015  # m behind the ball it lines up
+        self._behind_far = -0.3 * behind
+        self._behind_side = behind + radius + 0.02
+        self._pass_clear = radius + ball_r + 0.03
+        self._push_along = -0.5 * half
+        self._push_perp = _PUSH_PERP * half
+        self._kick_reach = half + ball_r + 0.03
+        self._wall_reach = 1.3 * half + ball_r + 0.01  # ball this near: maybe a spin kick
+        self._wall_gap = ball_r + 0.08
+        self._grown = 2.0 * radius + 0.01  # a blocker grown by our radius
+        self._grown_way = self._grown + 0.02
+        # our goal area grown by the margins field players keep: (x0, y0, x1, y1)
+        ax0, ay0, ax1, ay1 = self.own_area
+        m = _AREA_GAP
+        self._area_in = (ax0 - m, ay0 - m, ax1 + m, ay1 + m)
+        m = _AREA_GAP + 0.02
+        self._area_way = (ax0 - m, ay0 - m, ax1 + m, ay1 + m)
+        # the goalkeeper's
+        depth, width = self.area
+        self._x_line = self.own_x + d * (half + _KEEPER_GAP)
+        self._keeper_area = (depth + ball_r, width / 2)
+        self._clear2 = _KEEPER_CLEAR_SPEED ** 2
+        self._end_wall = ball_r + _END_WALL_GAP
+        self._mouth_half = self.goal_w / 2 + half
+        self._wall_ball = ball_r + _END_WALL_GAP + 0.01
+        self._keeper_y = (y0 + ball_r, y1 - ball_r)
+        lim = self._keeper_lim = self.goal_w / 2 - _KEEPER_LIM * half
+        self._keeper_span = (self.cy - lim, self.cy + lim)
+        self._in_goal = _KEEPER_IN_GOAL * half
+        # the defender's and the support's
+        self._own_half_x = 0.1 * self.length
+        self._guard = (_GUARD[0], _GUARD[1] * self.length, _GUARD[2] * self.length)
+        self._support_dx = d * 0.2 * self.length
+        self._width_y = y1 - y0
+
+    def _inner(self, margin: float) -> tuple[float, float, float, float]:
+        """(x_lo, x_hi, y_lo, y_hi) of the field shrunk by ``margin`` (m), as
+        :meth:`_clamp_in` computes them."""
+        x0, y0, x1, y1 = self.bounds
+        return x0 + margin, x1 - margin, y0 + margin, y1 - margin
+
     def _new_aim(self) -> float:
         """An aim point's y offset inside the goal mouth (seeded)."""
         return float(self._rng.uniform(-0.25, 0.25)) * self.goal_w
@@ -374,58 +481,78 @@ class RoleAI:
         point moves with the ball and the team's interception law steers (see
         :class:`~controllers.pursuit_law.SteeringLaw`); otherwise pure pursuit does.
         """
-        los = line_of_sight((me_x, me_y), (me_vx, me_vy), (tx, ty), (tvx, tvy))
-        err = _wrap(los.angle - theta)
+        # The line of sight (soccer_sim.geometry.line_of_sight, written out: this runs
+        # for every robot on every tick).
+        xd = tx - me_x
+        yd = ty - me_y
+        r2 = xd * xd + yd * yd
+        if r2 == 0.0:
+            angle = rate = distance = 0.0
+        else:
+            angle = math.atan2(yd, xd)
+            rate = (xd * (tvy - me_vy) - yd * (tvx - me_vx)) / r2
+            distance = math.sqrt(r2)
+        err = (angle - theta + _PI) % _TWO_PI - _PI
         if reverse_ok:
             limit = _HALF_PI + (_REVERSE_HYST if self.reverse else -_REVERSE_HYST)
-            self.reverse = abs(err) > limit
+            reverse = self.reverse = abs(err) > limit
         else:
-            self.reverse = False
+            reverse = self.reverse = False
         heading = theta
-        if self.reverse:
-            err = _wrap(err + _PI)
+        if reverse:
+            err = (err + _PI + _PI) % _TWO_PI - _PI
             heading = theta + _PI  # the back is the front when driving backwards
-        if ball is None:
-            omega, _ = pursuit_turn_rate(heading, los, self.gain, self.w_max)
-        elif self._pursuit_gain is not None:
-            omega, _ = pursuit_turn_rate(heading, los, self._pursuit_gain, self.w_max)
+        gain = self.gain if ball is None else self._pursuit_gain
+        if gain is not None:
+            # pure pursuit: ω = λ' + k·wrap(λ − θ), clamped (pursuit_turn_rate)
+            omega = rate + gain * ((angle - heading + _PI) % _TWO_PI - _PI)
+            limit = self.w_max
+            if omega > limit:
+                omega = limit
+            elif omega < -limit:
+                omega = -limit
         else:
+            assert ball is not None  # gain is None only when another law steers the ball
             omega = self.law.steer(ball, heading, (me_vx, me_vy), v_cap, (tx, ty, tvx, tvy),
                                    self.w_max, True).omega
         c = math.cos(err)
         align = c * c if c > 0 else 0.0
         if stop:
             # Brake so as to stop at the point: v ≤ sqrt(2·a·d), plus the point's own speed.
-            v_cap = min(v_cap, math.sqrt(2.0 * 0.6 * self.accel * los.distance)
-                        + math.hypot(tvx, tvy))
+            brake = math.sqrt(self._brake * distance) + math.hypot(tvx, tvy)
+            if brake < v_cap:
+                v_cap = brake
         v = v_cap * align
-        return (-v if self.reverse else v), omega
+        return (-v if reverse else v), omega
 
-    def _avoid(self, obs: Observation, tx: float, ty: float) -> tuple[float, float]:
+    def _avoid(self, view: TeamView, me: RobotState, tx: float,
+               ty: float) -> tuple[float, float]:
         """Detour past the nearest robot that stands on the way to (tx, ty).
 
         The robots are grown by our radius (the robot becomes a point, as in the
         paper's obstacle section); a blocker near the straight path gives a way
         point beside it, on the side of the path it leaves more room on.
         """
-        me = obs.me
         x, y = me.x, me.y
         dx, dy = tx - x, ty - y
         dist = math.hypot(dx, dy)
         if dist < 1e-6:
             return tx, ty
         ux, uy = dx / dist, dy / dist
-        reach = min(dist, _AVOID_REACH)
-        grown = 2.0 * self.radius + 0.01
+        reach = _AVOID_REACH if _AVOID_REACH < dist else dist
+        grown = self._grown
         best_t = math.inf
-        way = (tx, ty)
+        wx = wy = 0.0
         # A blocker counts if it is within reach ahead and within ``grown`` of the
         # path: within _CELL of the point halfway along it.
-        view = self._view(obs)
-        for r in view.near(x + 0.5 * reach * ux, y + 0.5 * reach * uy):
-            if r.id == me.id:
+        robots = view.robots if view.small \
+            else view.near(x + 0.5 * reach * ux, y + 0.5 * reach * uy)
+        my_id = me.id
+        for r in robots:
+            if r.id == my_id:
                 continue
-            ox, oy = r.x - x, r.y - y
+            rx, ry = r.x, r.y
+            ox, oy = rx - x, ry - y
             t = ox * ux + oy * uy
             if t <= 0.0 or t > reach or t >= best_t:
                 continue
@@ -434,10 +561,20 @@ class RoleAI:
                 continue
             best_t = t
             turn = -1.0 if side > 0 else 1.0  # pass on the side away from it
-            way = (r.x - uy * turn * (grown + 0.02), r.y + ux * turn * (grown + 0.02))
+            g = self._grown_way
+            wx, wy = rx - uy * turn * g, ry + ux * turn * g
         if best_t == math.inf:
             return tx, ty
-        return self._clamp_in(way[0], way[1], self.half + 0.005)
+        lo_x, hi_x, lo_y, hi_y = self._in_body
+        if wx < lo_x:
+            wx = lo_x
+        elif wx > hi_x:
+            wx = hi_x
+        if wy < lo_y:
+            wy = lo_y
+        elif wy > hi_y:
+            wy = hi_y
+        return wx, wy
 
     def _in_own_area(self, x: float, y: float, margin: float) -> bool:
         """Is (x, y) inside our goal area grown by ``margin`` (m)?"""
@@ -512,28 +649,40 @@ class RoleAI:
             y = y1 - margin
         return x, y
 
-    def _attack(self, obs: Observation, aim_x: float, aim_y: float) -> tuple[float, float, float]:
+    def _attack(self, obs: Observation, view: TeamView, aim_x: float,
+                aim_y: float) -> tuple[float, float, float]:
         """Get behind the ball on the ball–aim line and push through it: (v, ω, kick)."""
         me, ball = obs.me, obs.ball
         x, y, th = me.x, me.y, me.theta
         bx, by, bvx, bvy = ball.x, ball.y, ball.vx, ball.vy
         d_ball = math.hypot(bx - x, by - y)
         # Lead the ball by the time it takes to get there (capped): where it will be.
-        lead = min(d_ball / self.v_max, _LEAD_CAP)
-        px, py = self._clamp_in(bx + bvx * lead, by + bvy * lead, self.ball_r)
+        lead = d_ball / self.v_max
+        if _LEAD_CAP < lead:
+            lead = _LEAD_CAP
+        px, py = bx + bvx * lead, by + bvy * lead
+        lo_x, hi_x, lo_y, hi_y = self._in_ball
+        if px < lo_x:
+            px = lo_x
+        elif px > hi_x:
+            px = hi_x
+        if py < lo_y:
+            py = lo_y
+        elif py > hi_y:
+            py = hi_y
         ux, uy = aim_x - px, aim_y - py
         n = math.hypot(ux, uy) or 1.0
         ux, uy = ux / n, uy / n
         rx, ry = x - px, y - py
         along = rx * ux + ry * uy  # < 0: robot is behind the ball (good side)
         perp = -rx * uy + ry * ux
-        behind = self.half + self.ball_r + 0.015
-        kicker = self.kick_speed > 0
+        behind = self._behind
+        kicker = self._kicker
         heading = th + _PI if (self.reverse and not kicker) else th
         facing = math.cos(heading) * ux + math.sin(heading) * uy
         kick = 0.0
-        if d_ball < 1.3 * self.half + self.ball_r + 0.01 and facing < 0.6 \
-                and self._near_wall(bx, by, self.ball_r + 0.08):
+        if d_ball < self._wall_reach and facing < 0.6 \
+                and self._near_wall(bx, by, self._wall_gap):
             # The ball is against our side by a wall, where we cannot get behind it:
             # spin so that our corner sweeps it toward the aim (the VSS "spin kick").
             cx, cy = bx - x, by - y
@@ -545,42 +694,51 @@ class RoleAI:
             turn = 1.0 if cx * sy - cy * sx > 0 else -1.0
             self.mode = "spin"
             return 0.0, turn * self.w_max, 0.0
-        if along < -0.5 * self.half and abs(perp) < _PUSH_PERP * self.half \
+        if along < self._push_along and abs(perp) < self._push_perp \
                 and facing > _PUSH_FACING:
             # Lined up behind the ball: push through it toward the aim.
-            tx, ty = px + ux * 0.2, py + uy * 0.2
-            v, w = self._drive_to(x, y, me.vx, me.vy, th, tx, ty, bvx, bvy,
-                                  self.v_max, reverse_ok=not kicker, stop=False, ball=obs)
-            if kicker and d_ball < self.half + self.ball_r + 0.03 and facing > 0.95:
+            v, w = self._drive_to(x, y, me.vx, me.vy, th, px + ux * 0.2, py + uy * 0.2,
+                                  bvx, bvy, self.v_max, not kicker, False, obs)
+            if kicker and d_ball < self._kick_reach and facing > 0.95:
                 kick = self.kick_speed
             self.mode = "push"
             return v, w, kick
         if along < 0.0 and -along > _DIRECT_COS * math.hypot(along, perp) \
-                and self._view(obs).rival_distance < d_ball + _RIVAL_MARGIN \
+                and view.rival_distance < d_ball + _RIVAL_MARGIN \
                 and not self._head_on(obs):
             # On the good side with the ball roughly between us and the aim, and a
             # rival about as near it: hit it now, at full speed (a push from this
             # side sends it forward; lining up first would give the ball away).
             v, w = self._drive_to(x, y, me.vx, me.vy, th, bx, by, bvx, bvy, self.v_max,
-                                  reverse_ok=not kicker, stop=False, ball=obs)
+                                  not kicker, False, obs)
             self.mode = "hit"
             return v, w, kick
-        if along < -0.3 * behind or (abs(perp) > behind + self.radius + 0.02 and along < behind):
+        if along < self._behind_far or (abs(perp) > self._behind_side and along < behind):
             tx, ty = px - ux * behind, py - uy * behind
             mode = "behind"
         else:
             # On the wrong side: pass the ball on the side the robot is already on.
             side = 1.0 if perp >= 0 else -1.0
-            clear = self.radius + self.ball_r + 0.03
+            clear = self._pass_clear
             tx = px - ux * behind * 0.7 - uy * side * clear
             ty = py - uy * behind * 0.7 + ux * side * clear
             mode = "around"
-        tx, ty = self._clamp_in(tx, ty, self.half + 0.005)
+        lo_x, hi_x, lo_y, hi_y = self._in_body
+        if tx < lo_x:
+            tx = lo_x
+        elif tx > hi_x:
+            tx = hi_x
+        if ty < lo_y:
+            ty = lo_y
+        elif ty > hi_y:
+            ty = hi_y
         if self.role != "goalkeeper":
-            tx, ty = self._out_of_area(tx, ty, _AREA_GAP + 0.02)
-        tx, ty = self._avoid(obs, tx, ty)
+            ax0, ay0, ax1, ay1 = self._area_way
+            if ax0 < tx < ax1 and ay0 < ty < ay1:
+                tx, ty = self._out_of_area(tx, ty, _AREA_GAP + 0.02)
+        tx, ty = self._avoid(view, me, tx, ty)
         v, w = self._drive_to(x, y, me.vx, me.vy, th, tx, ty, bvx, bvy, self.v_max,
-                              reverse_ok=True, stop=False, ball=obs)
+                              True, False, obs)
         d_t = math.hypot(tx - x, ty - y)
         if d_t < 0.12:
             # Slow down near the waypoint so the turn onto the ball–goal line is tight.
@@ -588,20 +746,27 @@ class RoleAI:
         self.mode = mode
         return v, w, kick
 
-    def _hold(self, obs: Observation, tx: float, ty: float) -> tuple[float, float]:
+    def _hold(self, obs: Observation, view: TeamView, tx: float,
+              ty: float) -> tuple[float, float]:
         """Go to a point and wait there facing the ball."""
         me = obs.me
         if self.role != "goalkeeper":
-            tx, ty = self._out_of_area(tx, ty, _AREA_GAP + 0.02)
-        d = math.hypot(tx - me.x, ty - me.y)
+            ax0, ay0, ax1, ay1 = self._area_way
+            if ax0 < tx < ax1 and ay0 < ty < ay1:
+                tx, ty = self._out_of_area(tx, ty, _AREA_GAP + 0.02)
+        x, y = me.x, me.y
+        d = math.hypot(tx - x, ty - y)
         if d < 0.02:
-            want = math.atan2(obs.ball.y - me.y, obs.ball.x - me.x)
-            err = _wrap(want - me.theta)
+            ball = obs.ball
+            err = (math.atan2(ball.y - y, ball.x - x) - me.theta + _PI) % _TWO_PI - _PI
             if abs(err) > _HALF_PI:
-                err = _wrap(err + _PI)
-            return 0.0, max(-self.w_max, min(self.w_max, 8.0 * err))
-        tx, ty = self._avoid(obs, tx, ty)
-        return self._drive_to(me.x, me.y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0, self.v_max)
+                err = (err + _PI + _PI) % _TWO_PI - _PI
+            limit = self.w_max
+            w = 8.0 * err
+            w = w if w < limit else limit
+            return 0.0, (w if w > -limit else -limit)
+        tx, ty = self._avoid(view, me, tx, ty)
+        return self._drive_to(x, y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0, self.v_max)
 
     # ----------------------------------------------------------------- roles
     def _since_their_kickoff(self, obs: Observation) -> float:
@@ -614,16 +779,18 @@ class RoleAI:
             return math.inf
         return obs.time - last.time
 
-    def _striker(self, obs: Observation) -> tuple[float, float, float]:
-        since = self._since_their_kickoff(obs)
-        if since < _KICKOFF_ASIDE[0] and (self._train_seen or since < _TRAIN_GRACE) \
+    def _striker(self, obs: Observation, view: TeamView,
+                 since: float) -> tuple[float, float, float]:
+        """``since``: seconds since their kickoff (:meth:`_since_their_kickoff`)."""
+        if since < self._aside_time and (self._train_seen or since < _TRAIN_GRACE) \
                 and self._pressed(obs, seen_moving=False):
             return self._aside(obs)
-        if obs.time >= self._aim_until:
+        t = obs.time
+        if t >= self._aim_until:
             self._aim_xy = self._choose_aim(obs)
-            self._aim_until = obs.time + 0.1
-        return self._attack(obs, *self._aim_xy)
-
+            self._aim_until = t + 0.1
+        aim_x, aim_y = self._aim_xy
+        return self._attack(obs, view, aim_x, aim_y)
     def _train(self, obs: Observation) -> bool:
         """Do two or more opponents come at the ball from its far side, moving (a train
         of chasers)? A still kicker (an idle team) or a lone one (an AI's striker,
@@ -710,77 +877,88 @@ class RoleAI:
                 gap = d
         return math.sqrt(gap) if gap < math.inf else 10.0
 
-    def _goalkeeper(self, obs: Observation) -> tuple[float, float, float]:
+
+    def _goalkeeper(self, obs: Observation, view: TeamView) -> tuple[float, float, float]:
         me, ball = obs.me, obs.ball
         d = self.dir
-        x_line = self.own_x + d * (self.half + _KEEPER_GAP)
+        x_line = self._x_line
+        own_x, cy = self.own_x, self.cy
         bx, by, bvx, bvy = ball.x, ball.y, ball.vx, ball.vy
-        depth, width = self.area
-        in_area = ((bx - self.own_x) * d < depth + self.ball_r
-                   and abs(by - self.cy) < width / 2)
-        slow = bvx * bvx + bvy * bvy < _KEEPER_CLEAR_SPEED ** 2
+        depth, half_width = self._keeper_area
+        from_end = (bx - own_x) * d  # m from our goal line into the field
         # A ball against our end wall in front of the goal mouth stays blocked, not
         # played (a push from there may put it in); beside the mouth it is cleared (the
         # spin kick sweeps it to the corner): only we may go into the area for it.
-        on_end_wall = (bx - self.own_x) * d < self.ball_r + _END_WALL_GAP \
-            and abs(by - self.cy) < self.goal_w / 2 + self.half
-        if in_area and (slow or self._clearing) and (bx - x_line) * d > -self.ball_r \
-                and not on_end_wall:
+        if from_end < depth and abs(by - cy) < half_width \
+                and (bvx * bvx + bvy * bvy < self._clear2 or self._clearing) \
+                and (bx - x_line) * d > -self.ball_r \
+                and not (from_end < self._end_wall and abs(by - cy) < self._mouth_half):
             # A loose ball in the area: clear it out, away from the goal mouth.
             self._clearing = True
             self._keeper_on_line = False
-            side = 1.0 if by >= self.cy else -1.0
-            v, w, k = self._attack(obs, bx + d * 0.5, by + side * 0.3)
+            side = 1.0 if by >= cy else -1.0
+            v, w, k = self._attack(obs, view, bx + d * 0.5, by + side * 0.3)
             self.mode = "clear"
             return v, w, k
         self._clearing = False
-        y0, y1 = self.bounds[1] + self.ball_r, self.bounds[3] - self.ball_r
         if bvx * d < -0.05 and (bx - x_line) * d > 0:
             # Coming at us: where will it cross the keeper's line (bounced off the walls)?
+            y0, y1 = self._keeper_y
             t = (x_line - bx) / bvx
             y_hit = by + bvy * t
             span = y1 - y0
             m = (y_hit - y0) % (2 * span)
             y_t = y0 + (m if m <= span else 2 * span - m)
         else:
-            y_t = self.cy + _KEEPER_FOLLOW * (by - self.cy)
-        lim = self.goal_w / 2 - _KEEPER_LIM * self.half
-        y_t = min(max(y_t, self.cy - lim), self.cy + lim)
+            y_t = cy + _KEEPER_FOLLOW * (by - cy)
+        lim = self._keeper_lim
+        lo, hi = self._keeper_span
+        if lo > y_t:
+            y_t = lo
+        if hi < y_t:
+            y_t = hi
         x, y, th = me.x, me.y, me.theta
         # A ball pushed along our end wall toward the mouth: meet it at the post and
         # push back into it (full drive), or it is squeezed past us into the goal.
-        wall_ball = ((bx - self.own_x) * d < self.ball_r + _END_WALL_GAP + 0.01
-                     and abs(by - self.cy) > lim and abs(by - y) < _KEEPER_WALL_REACH)
+        wall_ball = (from_end < self._wall_ball and abs(by - cy) > lim
+                     and abs(by - y) < _KEEPER_WALL_REACH)
         if wall_ball:
             y_t = by
         off = abs(x - x_line)
-        self._keeper_on_line = off < (0.04 if self._keeper_on_line else 0.02)
-        if (x - self.own_x) * d < _KEEPER_IN_GOAL * self.half:
+        on_line = self._keeper_on_line = off < (0.04 if self._keeper_on_line else 0.02)
+        if (x - own_x) * d < self._in_goal:
             # Inside our goal (shoved in): out straight ahead, before the referee calls
             # it (robot_in_goal gives a penalty). A box turned along the goal line
             # cannot turn in the goal's corner, so first slide away from its side.
             v, w = self._drive_to(x, y, me.vx, me.vy, th, x_line + d * 0.05, y, 0.0, 0.0,
-                                  self.v_max, stop=False)
+                                  self.v_max, True, False)
             if abs(math.cos(th)) < 0.7:
-                v = 0.5 * self.v_max * (1.0 if math.sin(th) * (self.cy - y) > 0 else -1.0)
+                v = 0.5 * self.v_max * (1.0 if math.sin(th) * (cy - y) > 0 else -1.0)
             self.mode = "out_of_goal"
             return v, w, 0.0
-        if not self._keeper_on_line:
+        if not on_line:
             v, w = self._drive_to(x, y, me.vx, me.vy, th, x_line, y_t, 0.0, 0.0, self.v_max)
             self.mode = "to_line"
             return v, w, 0.0
         # On the line: face along it (either end) and slide to y_t, steering back
         # onto the line with a small heading offset.
         s = 1.0 if math.sin(th) >= 0 else -1.0  # which end points to +y
-        dy = y_t - y
-        v = max(-self.v_max, min(self.v_max, (60.0 if wall_ball else 12.0) * dy)) * s
+        v_max = self.v_max
+        # (min and max written out as the builtins pick: min(a, b) is b if b < a else a)
+        v = (60.0 if wall_ball else 12.0) * (y_t - y)
+        v = v if v < v_max else v_max
+        v = (v if v > -v_max else -v_max) * s
         # heading that points the moving end a little toward the line
-        drift = max(-0.5, min(0.5, 8.0 * (x_line - x)))
-        want = s * _HALF_PI - drift * (1.0 if v * s >= 0 else -1.0) * s
-        err = _wrap(want - th)
-        w = max(-self.w_max, min(self.w_max, 10.0 * err))
+        drift = 8.0 * (x_line - x)
+        drift = drift if drift < 0.5 else 0.5
+        drift = drift if drift > -0.5 else -0.5
+        err = (s * _HALF_PI - drift * (1.0 if v * s >= 0 else -1.0) * s - th + _PI) \
+            % _TWO_PI - _PI
+        limit = self.w_max
+        w = 10.0 * err
+        w = w if w < limit else limit
         self.mode = "line"
-        return v, w, 0.0
+        return v, (w if w > -limit else -limit), 0.0
 
     def _nearest_is_me(self, obs: Observation, roles: tuple[str, ...]) -> bool:
         """Am I nearer the ball than every teammate playing one of ``roles``?"""
@@ -795,34 +973,61 @@ class RoleAI:
             return (me.x - bx) ** 2 + (me.y - by) ** 2 < (other.x - bx) ** 2 + (other.y - by) ** 2
         return view.nearest(roles) == obs.me.id
 
-    def _defender(self, obs: Observation) -> tuple[float, float, float]:
+    def _defender(self, obs: Observation, view: TeamView,
+                  since: float) -> tuple[float, float, float]:
         ball = obs.ball
-        d = self.dir
-        own_half = (ball.x - self.cx) * d < 0.1 * self.length
-        if own_half and self._nearest_is_me(obs, ("striker", "support")):
-            v, w, k = self._attack(obs, self.goal_x, self.cy)
-            self.mode = "clear"
-            return v, w, k
-        ox = self.own_x
-        gx, gy = ball.x - ox, ball.y - self.cy
+        bx, by = ball.x, ball.y
+        if (bx - self.cx) * self.dir < self._own_half_x:
+            # In our half: clear it when we are nearer it than the striker and support
+            # (_nearest_is_me(obs, _ATTACKERS), with the team's nearest found once).
+            other = view.nearest_attacker()[1]
+            me = obs.me
+            if other is None or (me.x - bx) ** 2 + (me.y - by) ** 2 \
+                    < (other.x - bx) ** 2 + (other.y - by) ** 2:
+                v, w, k = self._attack(obs, view, self.goal_x, self.cy)
+                self.mode = "clear"
+                return v, w, k
+        ox, cy = self.own_x, self.cy
+        gx, gy = bx - ox, by - cy
         dist = math.hypot(gx, gy) or 1.0
-        keep = min(max(_GUARD[0] * dist, _GUARD[1] * self.length), _GUARD[2] * self.length)
-        tx, ty = ox + gx / dist * keep, self.cy + gy / dist * keep
-        tx, ty = self._clamp_in(tx, ty, self.radius + 0.01)
-        v, w = self._hold(obs, tx, ty)
+        share, least, most = self._guard
+        keep = share * dist
+        if least > keep:
+            keep = least
+        if most < keep:
+            keep = most
+        tx, ty = ox + gx / dist * keep, cy + gy / dist * keep
+        lo_x, hi_x, lo_y, hi_y = self._in_guard
+        if tx < lo_x:
+            tx = lo_x
+        elif tx > hi_x:
+            tx = hi_x
+        if ty < lo_y:
+            ty = lo_y
+        elif ty > hi_y:
+            ty = hi_y
+        v, w = self._hold(obs, view, tx, ty)
         self.mode = "guard"
         return v, w, 0.0
 
-    def _support(self, obs: Observation) -> tuple[float, float, float]:
-        if self._nearest_is_me(obs, ("striker", "support")):
-            return self._striker(obs)
+    def _support(self, obs: Observation, view: TeamView,
+                 since: float) -> tuple[float, float, float]:
+        if view.nearest_attacker()[0] == obs.me.id:  # _nearest_is_me(obs, _ATTACKERS)
+            return self._striker(obs, view, since)
         ball = obs.ball
-        d = self.dir
         side = -1.0 if ball.y >= self.cy else 1.0
-        tx = ball.x + d * 0.2 * self.length
-        ty = self.cy + side * 0.25 * (self.bounds[3] - self.bounds[1])
-        tx, ty = self._clamp_in(tx, ty, self.radius + 0.05)
-        v, w = self._hold(obs, tx, ty)
+        tx = ball.x + self._support_dx
+        ty = self.cy + side * 0.25 * self._width_y
+        lo_x, hi_x, lo_y, hi_y = self._in_support
+        if tx < lo_x:
+            tx = lo_x
+        elif tx > hi_x:
+            tx = hi_x
+        if ty < lo_y:
+            ty = lo_y
+        elif ty > hi_y:
+            ty = hi_y
+        v, w = self._hold(obs, view, tx, ty)
         self.mode = "support"
         return v, w, 0.0
 
@@ -830,16 +1035,19 @@ class RoleAI:
         """A field player's command kept out of its own goal area: inside it, leave by
         the nearest edge; about to enter it, stop (and keep turning)."""
         me = obs.me
-        if (me.x - self._area_reach_x) * self.dir > 0.0:
+        x, y = me.x, me.y
+        if (x - self._area_reach_x) * self.dir > 0.0:
             return v, w  # too far from the area to get into it within the look-ahead
-        if self._in_own_area(me.x, me.y, _AREA_GAP):
-            tx, ty = self._out_of_area(me.x, me.y, _AREA_GAP + 0.03)
+        x0, y0, x1, y1 = self._area_in  # _in_own_area(x, y, _AREA_GAP)
+        if x0 < x < x1 and y0 < y < y1:
+            tx, ty = self._out_of_area(x, y, _AREA_GAP + 0.03)
             self.mode = "leave_area"
-            return self._drive_to(me.x, me.y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0,
-                                  self.v_max, stop=False)
+            return self._drive_to(x, y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0,
+                                  self.v_max, True, False)
         ahead = v * _AREA_LOOK
-        if self._in_own_area(me.x + ahead * math.cos(me.theta),
-                             me.y + ahead * math.sin(me.theta), _AREA_GAP):
+        th = me.theta
+        ax, ay = x + ahead * math.cos(th), y + ahead * math.sin(th)
+        if x0 < ax < x1 and y0 < ay < y1:
             return 0.0, w
         return v, w
 
@@ -848,10 +1056,9 @@ class RoleAI:
         """This tick's command for the robot's role."""
         obs = observation
         t = obs.time
-        ball = obs.ball
         info = obs.match
-        restart = info.last_restart.time if info is not None \
-            and info.last_restart is not None else None
+        last = info.last_restart if info is not None else None
+        restart = last.time if last is not None else None
         if restart != self._restart_time:
             # The referee restarted play: new aim, forget any blockage.
             self._restart_time = restart
@@ -860,65 +1067,81 @@ class RoleAI:
             self._blocked_since = -1.0
             self._backoff_until = -1.0
             self._train_seen = False
-        if not self._train_seen and self.role != "goalkeeper" \
-                and self._since_their_kickoff(obs) < _KICKOFF_ASIDE[0]:
+        role = self.role
+        # seconds since their kickoff (_since_their_kickoff), asked once per tick
+        since = math.inf if info is None or last is None or last.kind != "kickoff" \
+            or last.team == info.team else t - last.time
+        if not self._train_seen and role != "goalkeeper" and since < self._aside_time:
             # Their kickoff: is it a chasers' train? (seen once holds for the window)
             self._train_seen = self._train(obs)
         if t < self._backoff_until:
             return Command(self._backoff_v, 0.0)
-        me = obs.me
-        self._note_active(obs)
+        view = self.view
+        if view is None or view.time != t:  # _view(obs)
+            view = self.view = TeamView(obs, self.team_roles)
+        active = self._active
+        if len(active) + self._n_team < len(obs.robots):  # _note_active(obs)
+            active.update(view.moving_on_their_own)
         if t < self._dodge_until:
             return Command(0.6 * self.v_max, self._dodge_turn * 0.5 * self.w_max)
+        me, ball = obs.me, obs.ball
+        bx, by = ball.x, ball.y
         ax, ay = self._ball_anchor
-        if (ball.x - ax) ** 2 + (ball.y - ay) ** 2 > 0.04 * 0.04:
-            self._ball_anchor = (ball.x, ball.y)
+        if (bx - ax) ** 2 + (by - ay) ** 2 > 0.04 * 0.04:
+            self._ball_anchor = (bx, by)
             self._anchor_time = t
-        elif t - self._anchor_time > _SCRUM_TIME and self.role != "goalkeeper" \
-                and (me.x - ball.x) ** 2 + (me.y - ball.y) ** 2 < 0.15 * 0.15:
+        elif t - self._anchor_time > _SCRUM_TIME and role != "goalkeeper" \
+                and (me.x - bx) ** 2 + (me.y - by) ** 2 < 0.15 * 0.15:
             # A scrum: the ball has not moved for a while with us on it. Step back
             # (away from the ball) and let the others or a new approach free it.
             self._anchor_time = t
-            away = math.cos(me.theta) * (me.x - ball.x) + math.sin(me.theta) * (me.y - ball.y)
+            away = math.cos(me.theta) * (me.x - bx) + math.sin(me.theta) * (me.y - by)
             self._backoff_v = 0.6 * self.v_max if away > 0 else -0.6 * self.v_max
             self._backoff_until = t + 2 * _BACKOFF_TIME
             return Command(self._backoff_v, 0.0)
-        role = self.role
         if role == "striker":
-            v, w, kick = self._striker(obs)
+            v, w, kick = self._striker(obs, view, since)
         elif role == "goalkeeper":
-            v, w, kick = self._goalkeeper(obs)
+            v, w, kick = self._goalkeeper(obs, view)
         elif role == "defender":
-            v, w, kick = self._defender(obs)
+            v, w, kick = self._defender(obs, view, since)
         else:
-            v, w, kick = self._support(obs)
+            v, w, kick = self._support(obs, view, since)
         if role != "goalkeeper":
-            v, w = self._stay_out(obs, v, w)
-            along = me.vx * math.cos(me.theta) + me.vy * math.sin(me.theta) \
-                if abs(v) > 0.5 else 0.0
-            if v * along < 0.0 and abs(along) > _SHOVED_SPEED:
-                # Driving one way but moving the other: shoved back by opponents.
-                if self._shoved_since < 0:
-                    self._shoved_since = t
-                elif t - self._shoved_since > _SHOVED_TIME:
-                    # Losing a shoving match: get out of the line (turn across it and
-                    # drive off) instead of being pushed into our own goal.
+            if (me.x - self._area_reach_x) * self.dir <= 0.0:
+                v, w = self._stay_out(obs, v, w)
+            if abs(v) > 0.5:
+                th = me.theta
+                along = me.vx * math.cos(th) + me.vy * math.sin(th)
+                if v * along < 0.0 and abs(along) > _SHOVED_SPEED:
+                    # Driving one way but moving the other: shoved back by opponents.
+                    if self._shoved_since < 0:
+                        self._shoved_since = t
+                    elif t - self._shoved_since > _SHOVED_TIME:
+                        # Losing a shoving match: get out of the line (turn across it
+                        # and drive off) instead of being pushed into our own goal.
+                        self._shoved_since = -1.0
+                        self._dodge_until = t + _DODGE_TIME
+                        dx, dy = bx - me.x, by - me.y
+                        cross = math.cos(th) * dy - math.sin(th) * dx
+                        self._dodge_turn = -1.0 if cross > 0 else 1.0  # away from the ball
+                else:
                     self._shoved_since = -1.0
-                    self._dodge_until = t + _DODGE_TIME
-                    bx, by = ball.x - me.x, ball.y - me.y
-                    cross = math.cos(me.theta) * by - math.sin(me.theta) * bx
-                    self._dodge_turn = -1.0 if cross > 0 else 1.0  # turn away from the ball
             else:
                 self._shoved_since = -1.0
-        if abs(v) > 0.3 and me.vx * me.vx + me.vy * me.vy < 0.08 * 0.08:
-            if self._blocked_since < 0:
-                self._blocked_since = t
-            elif t - self._blocked_since > _BLOCKED_TIME:
-                # Blocked (by a robot, a wall, the ball in a corner): back off briefly.
+        if abs(v) > 0.3:
+            vx, vy = me.vx, me.vy
+            if vx * vx + vy * vy < 0.08 * 0.08:
+                if self._blocked_since < 0:
+                    self._blocked_since = t
+                elif t - self._blocked_since > _BLOCKED_TIME:
+                    # Blocked (by a robot, a wall, the ball in a corner): back off briefly.
+                    self._blocked_since = -1.0
+                    self._backoff_until = t + _BACKOFF_TIME
+                    self._backoff_v = -0.5 * self.v_max if v > 0 else 0.5 * self.v_max
+                    return Command(self._backoff_v, 0.0)
+            else:
                 self._blocked_since = -1.0
-                self._backoff_until = t + _BACKOFF_TIME
-                self._backoff_v = -0.5 * self.v_max if v > 0 else 0.5 * self.v_max
-                return Command(self._backoff_v, 0.0)
         else:
             self._blocked_since = -1.0
         return Command(v, w, kick)
@@ -976,32 +1199,58 @@ class DefaultAI:
         keeper = info.team_ids[1] if info is not None and len(info.team_ids) > 1 else None
         any_player = self.players[first.me.id]
         dir_x = any_player.dir
-        field = [o for o in observations if o.me.id != keeper]
         roles: dict[int, str] = {} if keeper is None else {keeper: "goalkeeper"}
-        if not field:
-            return roles
         v_max, w_max = any_player.v_max, any_player.w_max
-        costs: dict[int, float] = {}
+        current = self.striker
+        current_cost: float | None = None
+        field: list[tuple[int, float]] = []  # (id, x) of the field players
         best, best_cost = -1, math.inf
-        for o in field:
-            rid = o.me.id
-            c = costs[rid] = attack_cost(o, dir_x, v_max, w_max)
+        atan2, hypot = math.atan2, math.hypot
+        for o in observations:
+            me = o.me
+            rid = me.id
+            if rid == keeper:
+                continue
+            # attack_cost(o, dir_x, v_max, w_max), written out (the same arithmetic)
+            ball = o.ball
+            x = me.x
+            dx, dy = ball.x - x, ball.y - me.y
+            dist = hypot(dx, dy)
+            if dist > 1e-9:
+                err = abs((atan2(dy, dx) - me.theta + _PI) % _TWO_PI - _PI)
+                turn = _PI - err
+                if not turn < err:
+                    turn = err
+            else:
+                turn = 0.0
+            c = dist / v_max + turn / w_max
+            if dx * dir_x < 0:  # the ball is between us and our own goal
+                c += _WRONG_SIDE
             if c < best_cost or (c == best_cost and rid < best):
                 best, best_cost = rid, c
-        current = self.striker
-        if current in costs and costs[current] <= costs[best] + _STRIKER_HYST:
-            best = current
+            if rid == current:
+                current_cost = c
+            field.append((rid, x))
+        if not field:
+            return roles
+        if current_cost is not None and current_cost <= best_cost + _STRIKER_HYST:
+            best = current  # type: ignore[assignment]
         self.striker = best
         roles[best] = "striker"
-        rest = [o for o in field if o.me.id != best]
-        ball_x = first.ball.x
-        own_half = (ball_x - any_player.cx) * dir_x < 0.0
-        if len(field) >= 3 or (rest and own_half):
+        n_field = len(field)
+        if n_field >= 3 or (n_field >= 2 and (first.ball.x - any_player.cx) * dir_x < 0.0):
+            # the field player nearest our goal line defends (ties: the lower id)
             own_x = any_player.own_x
-            back = min(rest, key=lambda o: (abs(o.me.x - own_x), o.me.id))
-            roles[back.me.id] = "defender"
-        for o in rest:
-            roles.setdefault(o.me.id, "support")
+            back, back_d = -1, math.inf
+            for rid, x in field:
+                if rid != best:
+                    d = abs(x - own_x)
+                    if d < back_d or (d == back_d and rid < back):
+                        back, back_d = rid, d
+            roles[back] = "defender"
+        for rid, _ in field:
+            if rid not in roles:
+                roles[rid] = "support"
         return roles
 
     def act(self, observations: Sequence[Observation]) -> Mapping[int, Command]:
@@ -1010,16 +1259,18 @@ class DefaultAI:
         self.roles = roles
         commands: dict[int, Command] = {}
         view = TeamView(observations[0], roles) if observations else None
+        players = self.players
         for obs in observations:
-            player = self.players[obs.me.id]
-            role = roles.get(obs.me.id, player.role)
+            rid = obs.me.id
+            player = players[rid]
+            role = roles.get(rid, player.role)
             if role != player.role:
                 player.role = role
                 player._aim_until = -1.0
                 player._clearing = False
             player.team_roles = roles
             player.view = view
-            commands[obs.me.id] = player.act(obs)
+            commands[rid] = player.act(obs)
         return commands
 
     @property
