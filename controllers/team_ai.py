@@ -128,6 +128,10 @@ _AREA_LOOK = 0.12  # s ahead a field player checks it would not drive into that 
 _CELL = 0.35  # m, side of the grid cells robots are bucketed in (>= the avoidance reach)
 _AVOID_REACH = 0.3  # m, how far ahead on its way a robot looks for blockers
 _ATTACKERS = ("striker", "support")  # the roles that go for the ball
+# Commands are made without NamedTuple's Python-level __new__ (the same immutable value,
+# as Match makes its observations); any other Command type is called as usual.
+_new_command = tuple.__new__ if issubclass(Command, tuple) \
+    else lambda cls, args: cls(*args)  # pragma: no cover
 
 
 def role_for_index(index: int) -> str:
@@ -283,6 +287,25 @@ class TeamView:
         return found  # type: ignore[return-value]
 
     def _find_nearest(self, roles: tuple[str, ...]) -> tuple[int | None, RobotState | None]:
+        """(id, state) of the robot playing ``roles`` nearest the ball (the lower id of
+        two as near), read by id from the robots (every robot, by id)."""
+        bx, by = self._bx, self._by
+        best, best_d, robot = None, math.inf, None
+        robots = self.robots
+        n = len(robots)
+        for rid, role in self.roles.items():
+            if role not in roles:
+                continue
+            r = robots[rid] if 0 <= rid < n else None
+            if r is None or r.id != rid:
+                return self._scan_nearest(roles)  # robots not listed by id: read them all
+            d = (r.x - bx) ** 2 + (r.y - by) ** 2
+            # (d, id) is smallest whatever the order the candidates are read in
+            if d < best_d or (d == best_d and best is not None and rid < best):
+                best, best_d, robot = rid, d, r
+        return best, robot
+
+    def _scan_nearest(self, roles: tuple[str, ...]) -> tuple[int | None, RobotState | None]:
         bx, by = self._bx, self._by
         best, best_d, robot = None, math.inf, None
         mine = self.roles
@@ -470,11 +493,10 @@ class RoleAI:
             self.view = view
         return view
 
-    def _drive_to(self, me_x: float, me_y: float, me_vx: float, me_vy: float, theta: float,
-                  tx: float, ty: float, tvx: float, tvy: float, v_cap: float,
-                  reverse_ok: bool = True, stop: bool = True,
+    def _drive_to(self, me: RobotState, tx: float, ty: float, tvx: float, tvy: float,
+                  v_cap: float, reverse_ok: bool = True, stop: bool = True,
                   ball: Observation | None = None) -> tuple[float, float]:
-        """Pursuit-law drive toward a moving point; returns (v, ω).
+        """Pursuit-law drive of robot ``me`` toward a moving point; returns (v, ω).
 
         With ``stop`` the speed falls off so the robot arrives at rest; otherwise
         it drives through at ``v_cap``. With ``ball`` (this tick's observation) the
@@ -483,14 +505,15 @@ class RoleAI:
         """
         # The line of sight (soccer_sim.geometry.line_of_sight, written out: this runs
         # for every robot on every tick).
-        xd = tx - me_x
-        yd = ty - me_y
+        xd = tx - me.x
+        yd = ty - me.y
+        theta = me.theta
         r2 = xd * xd + yd * yd
         if r2 == 0.0:
             angle = rate = distance = 0.0
         else:
             angle = math.atan2(yd, xd)
-            rate = (xd * (tvy - me_vy) - yd * (tvx - me_vx)) / r2
+            rate = (xd * (tvy - me.vy) - yd * (tvx - me.vx)) / r2
             distance = math.sqrt(r2)
         err = (angle - theta + _PI) % _TWO_PI - _PI
         if reverse_ok:
@@ -513,7 +536,7 @@ class RoleAI:
                 omega = -limit
         else:
             assert ball is not None  # gain is None only when another law steers the ball
-            omega = self.law.steer(ball, heading, (me_vx, me_vy), v_cap, (tx, ty, tvx, tvy),
+            omega = self.law.steer(ball, heading, (me.vx, me.vy), v_cap, (tx, ty, tvx, tvy),
                                    self.w_max, True).omega
         c = math.cos(err)
         align = c * c if c > 0 else 0.0
@@ -697,7 +720,7 @@ class RoleAI:
         if along < self._push_along and abs(perp) < self._push_perp \
                 and facing > _PUSH_FACING:
             # Lined up behind the ball: push through it toward the aim.
-            v, w = self._drive_to(x, y, me.vx, me.vy, th, px + ux * 0.2, py + uy * 0.2,
+            v, w = self._drive_to(me, px + ux * 0.2, py + uy * 0.2,
                                   bvx, bvy, self.v_max, not kicker, False, obs)
             if kicker and d_ball < self._kick_reach and facing > 0.95:
                 kick = self.kick_speed
@@ -709,7 +732,7 @@ class RoleAI:
             # On the good side with the ball roughly between us and the aim, and a
             # rival about as near it: hit it now, at full speed (a push from this
             # side sends it forward; lining up first would give the ball away).
-            v, w = self._drive_to(x, y, me.vx, me.vy, th, bx, by, bvx, bvy, self.v_max,
+            v, w = self._drive_to(me, bx, by, bvx, bvy, self.v_max,
                                   not kicker, False, obs)
             self.mode = "hit"
             return v, w, kick
@@ -737,7 +760,7 @@ class RoleAI:
             if ax0 < tx < ax1 and ay0 < ty < ay1:
                 tx, ty = self._out_of_area(tx, ty, _AREA_GAP + 0.02)
         tx, ty = self._avoid(view, me, tx, ty)
-        v, w = self._drive_to(x, y, me.vx, me.vy, th, tx, ty, bvx, bvy, self.v_max,
+        v, w = self._drive_to(me, tx, ty, bvx, bvy, self.v_max,
                               True, False, obs)
         d_t = math.hypot(tx - x, ty - y)
         if d_t < 0.12:
@@ -766,7 +789,7 @@ class RoleAI:
             w = w if w < limit else limit
             return 0.0, (w if w > -limit else -limit)
         tx, ty = self._avoid(view, me, tx, ty)
-        return self._drive_to(x, y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0, self.v_max)
+        return self._drive_to(me, tx, ty, 0.0, 0.0, self.v_max)
 
     # ----------------------------------------------------------------- roles
     def _since_their_kickoff(self, obs: Observation) -> float:
@@ -817,7 +840,7 @@ class RoleAI:
         _, off, back = _KICKOFF_ASIDE
         tx, ty = self._clamp_in(ball.x + ux * back - uy * side * off,
                                 ball.y + uy * back + ux * side * off, self.half + 0.005)
-        v, w = self._drive_to(me.x, me.y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0,
+        v, w = self._drive_to(me, tx, ty, 0.0, 0.0,
                               self.v_max, stop=False)
         self.mode = "aside"
         return v, w, 0.0
@@ -930,14 +953,14 @@ class RoleAI:
             # Inside our goal (shoved in): out straight ahead, before the referee calls
             # it (robot_in_goal gives a penalty). A box turned along the goal line
             # cannot turn in the goal's corner, so first slide away from its side.
-            v, w = self._drive_to(x, y, me.vx, me.vy, th, x_line + d * 0.05, y, 0.0, 0.0,
+            v, w = self._drive_to(me, x_line + d * 0.05, y, 0.0, 0.0,
                                   self.v_max, True, False)
             if abs(math.cos(th)) < 0.7:
                 v = 0.5 * self.v_max * (1.0 if math.sin(th) * (cy - y) > 0 else -1.0)
             self.mode = "out_of_goal"
             return v, w, 0.0
         if not on_line:
-            v, w = self._drive_to(x, y, me.vx, me.vy, th, x_line, y_t, 0.0, 0.0, self.v_max)
+            v, w = self._drive_to(me, x_line, y_t, 0.0, 0.0, self.v_max)
             self.mode = "to_line"
             return v, w, 0.0
         # On the line: face along it (either end) and slide to y_t, steering back
@@ -1042,7 +1065,7 @@ class RoleAI:
         if x0 < x < x1 and y0 < y < y1:
             tx, ty = self._out_of_area(x, y, _AREA_GAP + 0.03)
             self.mode = "leave_area"
-            return self._drive_to(x, y, me.vx, me.vy, me.theta, tx, ty, 0.0, 0.0,
+            return self._drive_to(me, tx, ty, 0.0, 0.0,
                                   self.v_max, True, False)
         ahead = v * _AREA_LOOK
         th = me.theta
@@ -1075,7 +1098,7 @@ class RoleAI:
             # Their kickoff: is it a chasers' train? (seen once holds for the window)
             self._train_seen = self._train(obs)
         if t < self._backoff_until:
-            return Command(self._backoff_v, 0.0)
+            return _new_command(Command, (self._backoff_v, 0.0, 0.0))
         view = self.view
         if view is None or view.time != t:  # _view(obs)
             view = self.view = TeamView(obs, self.team_roles)
@@ -1083,7 +1106,8 @@ class RoleAI:
         if len(active) + self._n_team < len(obs.robots):  # _note_active(obs)
             active.update(view.moving_on_their_own)
         if t < self._dodge_until:
-            return Command(0.6 * self.v_max, self._dodge_turn * 0.5 * self.w_max)
+            return _new_command(Command, (0.6 * self.v_max,
+                                          self._dodge_turn * 0.5 * self.w_max, 0.0))
         me, ball = obs.me, obs.ball
         bx, by = ball.x, ball.y
         ax, ay = self._ball_anchor
@@ -1098,7 +1122,7 @@ class RoleAI:
             away = math.cos(me.theta) * (me.x - bx) + math.sin(me.theta) * (me.y - by)
             self._backoff_v = 0.6 * self.v_max if away > 0 else -0.6 * self.v_max
             self._backoff_until = t + 2 * _BACKOFF_TIME
-            return Command(self._backoff_v, 0.0)
+            return _new_command(Command, (self._backoff_v, 0.0, 0.0))
         if role == "striker":
             v, w, kick = self._striker(obs, view, since)
         elif role == "goalkeeper":
@@ -1139,12 +1163,12 @@ class RoleAI:
                     self._blocked_since = -1.0
                     self._backoff_until = t + _BACKOFF_TIME
                     self._backoff_v = -0.5 * self.v_max if v > 0 else 0.5 * self.v_max
-                    return Command(self._backoff_v, 0.0)
+                    return _new_command(Command, (self._backoff_v, 0.0, 0.0))
             else:
                 self._blocked_since = -1.0
         else:
             self._blocked_since = -1.0
-        return Command(v, w, kick)
+        return _new_command(Command, (v, w, kick))
 
 
 def attack_cost(obs: Observation, dir_x: float, v_max: float, w_max: float) -> float:
