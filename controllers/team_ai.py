@@ -236,6 +236,9 @@ class TeamView:
             fast, clear = _SELF_SPEED * _SELF_SPEED, _SELF_CLEAR * _SELF_CLEAR
             robots = self.robots
             ours = [(o.x, o.y) for o in robots if o.team == team]
+            # One of us more than this far off along x is surely farther than
+            # _SELF_CLEAR (with room for rounding): the exact test is skipped for it.
+            off = _SELF_CLEAR + 1e-9 * (1.0 + _SELF_CLEAR)
             found = []
             for r in robots:
                 if r.team != team:
@@ -243,7 +246,10 @@ class TeamView:
                     if vx * vx + vy * vy >= fast:
                         rx, ry = r.x, r.y
                         for x, y in ours:
-                            if not (x - rx) ** 2 + (y - ry) ** 2 > clear:
+                            dx = x - rx
+                            if dx > off or dx < -off:
+                                continue
+                            if not dx ** 2 + (y - ry) ** 2 > clear:
                                 break
                         else:
                             found.append(r.id)
