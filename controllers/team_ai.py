@@ -134,6 +134,11 @@ _new_command = tuple.__new__ if issubclass(Command, tuple) \
     else lambda cls, args: cls(*args)  # pragma: no cover
 
 
+_Grid = dict[int, dict[int, list[RobotState]]]  # x cell -> y cell -> robots there
+# The last grid made: (robots tuple, cell size m, grid), shared by the views of one tick.
+_last_grid: list[tuple[tuple[RobotState, ...], float, _Grid] | None] = [None]
+
+
 def role_for_index(index: int) -> str:
     """The default role of a team's robot ``index``."""
     if index < 2:
@@ -158,14 +163,14 @@ class TeamView:
 
     __slots__ = ("time", "roles", "robots", "team", "ball_xy", "small", "_bx", "_by",
                  "_nearest", "_grid", "_by_id_map", "_rival", "_near_rival",
-                 "_self_moving", "_attackers")
+                 "_self_moving", "_attackers", "ball", "_train")
 
     def __init__(self, observation: Observation, roles: Mapping[int, str]) -> None:
         self.time = observation.time  # s, the tick this view is of
         self.roles = roles  # robot id -> role, this team's
         robots = self.robots = observation.robots
         self.team = observation.me.team
-        ball = observation.ball
+        ball = self.ball = observation.ball
         bx = self._bx = ball.x
         by = self._by = ball.y
         self.ball_xy = (bx, by)
@@ -174,13 +179,14 @@ class TeamView:
         self.small = len(robots) < _GRID_MIN
         self._nearest: dict[tuple[str, ...], int | None] = {}
         # Built on first use: most ticks need only some of them.
-        self._grid: dict[tuple[int, int], list[RobotState]] | None = None
+        self._grid: _Grid | None = None
         self._by_id_map: dict[int, RobotState] | None = None
         self._rival: float | None = None
         self._near_rival: RobotState | bool | None = False  # False: not computed yet
         self._self_moving: tuple[int, ...] | None = None
         # (id, robot) of the striker or support nearest the ball; False: not computed yet
         self._attackers: tuple[int | None, RobotState | None] | bool = False
+        self._train: tuple[float, bool] | None = None  # (direction, a train) once asked
 
     @property
     def _by_id(self) -> dict[int, RobotState]:
@@ -235,45 +241,100 @@ class TeamView:
             team = self.team
             fast, clear = _SELF_SPEED * _SELF_SPEED, _SELF_CLEAR * _SELF_CLEAR
             robots = self.robots
-            ours = [(o.x, o.y) for o in robots if o.team == team]
             # One of us more than this far off along x is surely farther than
             # _SELF_CLEAR (with room for rounding): the exact test is skipped for it.
             off = _SELF_CLEAR + 1e-9 * (1.0 + _SELF_CLEAR)
             found = []
-            for r in robots:
-                if r.team != team:
-                    vx, vy = r.vx, r.vy
-                    if vx * vx + vy * vy >= fast:
-                        rx, ry = r.x, r.y
-                        for x, y in ours:
-                            dx = x - rx
-                            if dx > off or dx < -off:
-                                continue
-                            if not dx ** 2 + (y - ry) ** 2 > clear:
-                                break
-                        else:
-                            found.append(r.id)
+            if self.small or not off < _CELL:
+                ours = [(o.x, o.y) for o in robots if o.team == team]
+                for r in robots:
+                    if r.team != team:
+                        vx, vy = r.vx, r.vy
+                        if vx * vx + vy * vy >= fast:
+                            rx, ry = r.x, r.y
+                            for x, y in ours:
+                                dx = x - rx
+                                if dx > off or dx < -off:
+                                    continue
+                                if not dx ** 2 + (y - ry) ** 2 > clear:
+                                    break
+                            else:
+                                found.append(r.id)
+            else:
+                # Many robots: only those of us in the grid cells around a fast
+                # opponent can be within _SELF_CLEAR (< _CELL) of it.
+                for r in robots:
+                    if r.team != team:
+                        vx, vy = r.vx, r.vy
+                        if vx * vx + vy * vy >= fast:
+                            rx, ry = r.x, r.y
+                            for o in self.near(rx, ry):
+                                if o.team != team:
+                                    continue
+                                dx = o.x - rx
+                                if dx > off or dx < -off:
+                                    continue
+                                if not dx ** 2 + (o.y - ry) ** 2 > clear:
+                                    break
+                            else:
+                                found.append(r.id)
             moving = self._self_moving = tuple(found)
         return moving
+
+    def train(self, d: float) -> bool:
+        """:meth:`RoleAI._train` on this view's ball and robots, for a team attacking
+        toward ``d`` (+1: x_max), found once per tick."""
+        found = self._train
+        if found is None or found[0] != d:
+            bx, by = self._bx, self._by
+            team = self.team
+            reach2, fast2 = _TRAIN_REACH * _TRAIN_REACH, _PRESS_SPEED * _PRESS_SPEED
+            n = 0
+            for r in self.robots:
+                if r.team != team and (r.x - bx) * d > 0.0 \
+                        and (r.x - bx) ** 2 + (r.y - by) ** 2 < reach2 \
+                        and r.vx * r.vx + r.vy * r.vy > fast2:
+                    n += 1
+            found = self._train = (d, n >= 2)
+        return found[1]
 
     def near(self, x: float, y: float) -> Sequence[RobotState]:
         """Robots that may be within ``_CELL`` m of (x, y): those in the 3 × 3 grid
         cells around it (every robot, when there are fewer than ``_GRID_MIN``)."""
+        robots = self.robots
         if self.small:
-            return self.robots
+            return robots
         grid = self._grid
         if grid is None:
-            grid = {}
-            for r in self.robots:
-                grid.setdefault((int(r.x // _CELL), int(r.y // _CELL)), []).append(r)
+            # Both teams' views of a tick share one robots tuple: the grid made for it
+            # is kept (one, the last) and found again by identity.
+            last = _last_grid[0]
+            if last is not None and last[0] is robots and last[1] == _CELL:
+                grid = last[2]
+            else:
+                grid = {}  # row (x cell) -> column (y cell) -> robots, in robots' order
+                for r in robots:
+                    i, j = int(r.x // _CELL), int(r.y // _CELL)
+                    row = grid.get(i)
+                    if row is None:
+                        grid[i] = {j: [r]}
+                    else:
+                        cell = row.get(j)
+                        if cell is None:
+                            row[j] = [r]
+                        else:
+                            cell.append(r)
+                _last_grid[0] = (robots, _CELL, grid)
             self._grid = grid
         i, j = int(x // _CELL), int(y // _CELL)
         found: list[RobotState] = []
         for a in (i - 1, i, i + 1):
-            for b in (j - 1, j, j + 1):
-                cell = grid.get((a, b))
-                if cell:
-                    found.extend(cell)
+            row = grid.get(a)
+            if row:
+                for b in (j - 1, j, j + 1):
+                    cell = row.get(b)
+                    if cell:
+                        found += cell
         return found
 
     def nearest(self, roles: tuple[str, ...]) -> int | None:
@@ -824,6 +885,10 @@ class RoleAI:
         """Do two or more opponents come at the ball from its far side, moving (a train
         of chasers)? A still kicker (an idle team) or a lone one (an AI's striker,
         whose teammates wait elsewhere) is not one."""
+        view = self.view
+        if view is not None and view.time == obs.time and view.ball is obs.ball \
+                and view.robots is obs.robots and view.team == obs.me.team:
+            return view.train(self.dir)  # the team's robots see the same: asked once
         bx, by = obs.ball.x, obs.ball.y
         team, d = obs.me.team, self.dir
         reach2, fast2 = _TRAIN_REACH * _TRAIN_REACH, _PRESS_SPEED * _PRESS_SPEED
@@ -1100,14 +1165,14 @@ class RoleAI:
         # seconds since their kickoff (_since_their_kickoff), asked once per tick
         since = math.inf if info is None or last is None or last.kind != "kickoff" \
             or last.team == info.team else t - last.time
+        view = self.view
+        if view is None or view.time != t:  # _view(obs)
+            view = self.view = TeamView(obs, self.team_roles)
         if not self._train_seen and role != "goalkeeper" and since < self._aside_time:
             # Their kickoff: is it a chasers' train? (seen once holds for the window)
             self._train_seen = self._train(obs)
         if t < self._backoff_until:
             return _new_command(Command, (self._backoff_v, 0.0, 0.0))
-        view = self.view
-        if view is None or view.time != t:  # _view(obs)
-            view = self.view = TeamView(obs, self.team_roles)
         active = self._active
         if len(active) + self._n_team < len(obs.robots):  # _note_active(obs)
             active.update(view.moving_on_their_own)
