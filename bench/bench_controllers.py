@@ -4,16 +4,28 @@ Prints, measured in the same run: the cost of building one Observation
 (``world.observe``, the baseline every controller pays), each controller's
 ``act`` (targets: pure pursuit <= 10 µs, every interception law <= 20 µs
 without obstacles, avoidance <= 100 µs), the default AI's ``act`` per robot in
-a vss 3 v 3 match, and the one-off cost of the avoidance grid in ``reset``.
-The laws are timed on example A (a scripted target) and on a VSS ball drill.
+vss 3 v 3, ssl 6 v 6 and ssl 11 v 11 matches, and the one-off cost of the
+avoidance grid in ``reset``. The laws are timed on example A (a scripted target)
+and on a VSS ball drill.
 
-    python bench/bench_controllers.py
+    python bench/bench_controllers.py [--before REF]
+
+``--before REF`` also times the default AI of git revision REF
+(``controllers/team_ai.py`` as it was there) on the same recorded observations,
+interleaved with this tree's, and prints the ratio: on a loaded machine the µs
+move, the ratio much less.
 """
 
 from __future__ import annotations
 
+import argparse
+import re
+import subprocess
+import sys
 import time
-from collections.abc import Callable
+import types
+from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any
 
 from soccer_sim.control import make_controller
@@ -65,7 +77,12 @@ def time_act(name: str, drill: Drill, obs: list[Observation], **params: Any) -> 
     return best * 1e6
 
 
-def main() -> None:
+def main(argv: Sequence[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--before", metavar="REF",
+                        help="also time the default AI of git revision REF")
+    args = parser.parse_args(argv)
+    before = load_before(args.before) if args.before else None
     line = load_drill("paper_line")
     obstacles = load_drill("paper_obstacles")
     obs_line, observe_us = observations(line)
@@ -103,31 +120,57 @@ def main() -> None:
         mode = ctrl.last_telemetry["mode"]  # type: ignore[attr-defined]
         modes[mode] = modes.get(mode, 0) + 1
     print(f"  ticks per mode in the Fig. 7 scene: {modes}")
-    ai_us, n = time_team_ai()
-    print(f"{'default_ai (vss 3 v 3 match)':<40s} act {ai_us:8.2f} µs per robot  "
-          f"({ai_us / observe_us:5.2f} x observe, {n} team ticks)")
+    for field, team_size, duration in (("vss", 3, 20.0), ("ssl", 6, 10.0), ("ssl", 11, 5.0)):
+        ai_us, before_us, n = time_team_ai(field, team_size, duration, before)
+        label = f"default_ai ({field} {team_size} v {team_size} match)"
+        print(f"{label:<40s} act {ai_us:8.2f} µs per robot  "
+              f"({ai_us / observe_us:5.2f} x observe, {n} team ticks)")
+        if before_us is not None:
+            print(f"  {'before ' + str(args.before):<38s} act {before_us:8.2f} µs per robot  "
+                  f"(this tree: {ai_us / before_us:5.3f} x)")
 
 
-def time_team_ai() -> tuple[float, int]:
-    """µs per robot of the default AI's team ``act``, over a 20 s vss 3 v 3 match's
-    observations (recorded first, then replayed to a fresh AI)."""
+def load_before(ref: str) -> types.ModuleType:
+    """``controllers/team_ai.py`` of git revision ``ref``, loaded as a module of its own
+    (its relative imports read from this tree's ``soccer_sim.controllers``)."""
+    root = Path(__file__).resolve().parent.parent
+    source = subprocess.run(["git", "show", f"{ref}:controllers/team_ai.py"], cwd=root,
+                            capture_output=True, text=True, check=True).stdout
+    source = re.sub(r"^from \.(\w+) import", r"from soccer_sim.controllers.\1 import",
+                    source, flags=re.MULTILINE)
+    module = types.ModuleType("team_ai_before")
+    sys.modules[module.__name__] = module
+    exec(compile(source, f"{ref}:controllers/team_ai.py", "exec"), module.__dict__)
+    return module
+
+
+def time_team_ai(field: str = "vss", team_size: int = 3, duration: float = 20.0,
+                 before: types.ModuleType | None = None) -> tuple[float, float | None, int]:
+    """µs per robot of the default AI's team ``act`` over a default-AI match's
+    observations (recorded first, then replayed to fresh AIs, both teams'), and of
+    ``before``'s ``DefaultAI`` on the same observations, interleaved (None without)."""
     from soccer_sim.match import Match, MatchSpec
 
-    m = Match(MatchSpec(duration=20.0, seed=0))
+    m = Match(MatchSpec(field=field, team_size=team_size, duration=duration, seed=0))
     seen = []
     while not m.finished:
         seen.append(m.observations())
         m.step()
-    blue = [[obs[i] for i in m.teams["blue"]] for obs in seen]
-    ai = make_controller("default_ai")
-    best = float("inf")
+    teams = [[[obs[i] for i in m.teams[team]] for obs in seen] for team in ("blue", "yellow")]
+    makers: list[Callable[[], Any]] = [lambda: make_controller("default_ai")]
+    if before is not None:
+        makers.append(before.DefaultAI)
+    best = [float("inf")] * len(makers)
     for _ in range(3):
-        ai.reset(blue[0], seed=0)
-        t0 = time.perf_counter()
-        for team in blue:
-            ai.act(team)
-        best = min(best, (time.perf_counter() - t0) / (len(blue) * len(blue[0])))
-    return best * 1e6, len(blue)
+        for k, make in enumerate(makers):
+            for ticks in teams:
+                ai = make()
+                ai.reset(ticks[0], seed=0)
+                t0 = time.perf_counter()
+                for team in ticks:
+                    ai.act(team)
+                best[k] = min(best[k], (time.perf_counter() - t0) / (len(ticks) * team_size))
+    return best[0] * 1e6, (best[1] * 1e6 if before is not None else None), len(seen)
 
 
 if __name__ == "__main__":
