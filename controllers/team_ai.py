@@ -56,6 +56,7 @@ team's shared per-tick geometry is in one :class:`TeamView` per team.
 from __future__ import annotations
 
 import math
+from bisect import bisect_left, bisect_right
 from collections.abc import Mapping, Sequence
 from typing import Annotated, Literal
 
@@ -245,7 +246,7 @@ class TeamView:
             # _SELF_CLEAR (with room for rounding): the exact test is skipped for it.
             off = _SELF_CLEAR + 1e-9 * (1.0 + _SELF_CLEAR)
             found = []
-            if self.small or not off < _CELL:
+            if self.small:
                 ours = [(o.x, o.y) for o in robots if o.team == team]
                 for r in robots:
                     if r.team != team:
@@ -261,20 +262,22 @@ class TeamView:
                             else:
                                 found.append(r.id)
             else:
-                # Many robots: only those of us in the grid cells around a fast
-                # opponent can be within _SELF_CLEAR (< _CELL) of it.
+                # Many robots: we are sorted by x once, and only those of us within
+                # ``off`` along x of a fast opponent are tested (a window found by
+                # bisection; the rest are surely farther than _SELF_CLEAR).
+                ours = sorted((o.x, o.y) for o in robots if o.team == team)
+                xs = [x for x, _ in ours]
                 for r in robots:
                     if r.team != team:
                         vx, vy = r.vx, r.vy
                         if vx * vx + vy * vy >= fast:
                             rx, ry = r.x, r.y
-                            for o in self.near(rx, ry):
-                                if o.team != team:
-                                    continue
-                                dx = o.x - rx
+                            for k in range(bisect_left(xs, rx - off), bisect_right(xs, rx + off)):
+                                x, y = ours[k]
+                                dx = x - rx
                                 if dx > off or dx < -off:
                                     continue
-                                if not dx ** 2 + (o.y - ry) ** 2 > clear:
+                                if not dx ** 2 + (y - ry) ** 2 > clear:
                                     break
                             else:
                                 found.append(r.id)
