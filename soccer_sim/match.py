@@ -28,7 +28,6 @@ import json
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import partial
 from typing import Any, cast
 
 from pydantic import Field
@@ -43,8 +42,6 @@ from .control import (
     Guard,
     TeamController,
     build,
-    checked_command,
-    checked_team_commands,
     kind_of,
 )
 from .errors import ConfigError
@@ -525,26 +522,32 @@ class Match:
         """Every controller's commands for this tick, into :attr:`commands`; a failure
         benches the robots of the controller that failed (see the module docstring)."""
         observations = self.sensors.sense(self.observations())
-        ask = self.guard.ask
-        for robot_id, ctrl in list(self.robot_controllers.items()):
-            if robot_id in given:
-                continue
-            command, failure = ask(ctrl.act, observations[robot_id], checked_command)
-            if failure is not None:
+        guard = self.guard
+        if self.robot_controllers:
+            # (benched after everyone was asked: asking the next robot reads nothing a
+            # bench changes, and the benches come in the same order)
+            failures = guard.ask_each(list(self.robot_controllers.items()), observations,
+                                      given, self.commands)
+            for robot_id, failure in failures:
                 self._bench([robot_id], failure)
-            elif command is not None:
-                self.commands[robot_id] = command
+        if not self.team_controllers:
+            return
+        # the common match: every robot driven by its team's controller
+        everyone = not (self.robot_controllers or self.benched or self.external)
         for team, team_ctrl in self.team_controllers.items():
-            ids = [i for i in self._team_driven(team) if i not in given]
+            ids = self.teams[team] if everyone else self._team_driven(team)
+            if given:
+                ids = [i for i in ids if i not in given]
             if not ids:
                 continue
-            commands, failure = ask(team_ctrl.act, tuple(observations[i] for i in ids),
-                                    partial(checked_team_commands, team_ids=ids))
+            commands, failure = guard.ask_team(team_ctrl.act,
+                                               tuple([observations[i] for i in ids]), ids)
             if failure is not None:
                 self._bench(ids, failure)
             elif commands is not None:
+                held = self.commands
                 for robot_id, command in commands.items():
-                    self.commands[robot_id] = command
+                    held[robot_id] = command
 
     def run(self) -> MatchResult:
         """Play to the end as fast as possible."""

@@ -337,9 +337,19 @@ class Referee:
         self._boxes: dict[str, tuple[float, float, float, float]] = {}  # goal-area boxes
         self._prev_ball: tuple[float, float, float, float] | None = None
         fouls = self.rules.fouls
-        self._judging = (self.rules.restarts.ball_out or fouls.defenders_in_area.enabled
-                         or fouls.pushing_goalkeeper.enabled or fouls.robot_in_goal.enabled
-                         or fouls.holding.enabled or fouls.restart_distance.enabled)
+        # which rules are judged, asked once (the specs are frozen): (ball out, robot in
+        # goal, defenders in area, pushing, restart distance, holding)
+        self._rule_flags = (self.rules.restarts.ball_out, fouls.robot_in_goal.enabled,
+                            fouls.defenders_in_area.enabled, fouls.pushing_goalkeeper.enabled,
+                            fouls.restart_distance.enabled, fouls.holding.enabled)
+        self._judging = any(self._rule_flags)
+        x0, y0, x1, y1 = self.field.bounds
+        # what _ball_out's common tick reads: the walls, the ball's radius, the tick
+        self._ball_walls = (x0, y0, x1, y1, self.field.ball.radius, world.control_dt)
+        # per team (team, robot ids, its goal area box, its goalkeeper, its opponents,
+        # the goal it defends), made again whenever ``defends`` is (half time)
+        self._geometry: tuple[tuple[Any, ...], ...] = ()
+        self._geometry_of: Mapping[str, Side] | None = None
 
     def _sides_changed(self) -> None:
         self.scorer_of = {side: next(t for t in TEAMS if self.defends[t] != side)
@@ -578,62 +588,63 @@ class Referee:
         whether it is timing one; only then does it do its work.
         """
         world = self.world
-        rules = self.rules
-        fouls = rules.fouls
         values = world.state_values()  # x, y, θ, vx, vy, ω by robot id, then the ball
         n6 = len(values) - 4
         xs, ys = values[0:n6:6], values[1:n6:6]
         bx, by, bvx, bvy = values[n6:]
-        for e in world_events:
-            if e.kind == "kick" and e.robot is not None:
-                self.last_touch = e.robot
+        if world_events:
+            for e in world_events:
+                if e.kind == "kick" and e.robot is not None:
+                    self.last_touch = e.robot
         # Touching: the ball's centre within ``touch`` of the robot's (hypot, as ever;
         # hypot >= |dx| and |dy|, so a robot farther along either axis is not touching).
         touch = self._touch
         touching: list[int] = []
-        nearest: tuple[float, int] | None = None
-        for robot_id, (x, y) in enumerate(zip(xs, ys, strict=True)):
-            dx, dy = x - bx, y - by
-            if -touch <= dx <= touch and -touch <= dy <= touch:
-                d = math.hypot(dx, dy)
-                if d <= touch:
-                    touching.append(robot_id)  # ids in order: the list is sorted
-                    if nearest is None or d < nearest[0]:
-                        nearest = (d, robot_id)
-        if nearest is not None:
-            self.last_touch = nearest[1]
+        near = [i for i, x in enumerate(xs) if -touch <= x - bx <= touch]
+        if near:
+            nearest: tuple[float, int] | None = None
+            for robot_id in near:  # ids in order: ``touching`` is sorted
+                dx, dy = xs[robot_id] - bx, ys[robot_id] - by
+                if -touch <= dy <= touch:
+                    d = math.hypot(dx, dy)
+                    if d <= touch:
+                        touching.append(robot_id)
+                        if nearest is None or d < nearest[0]:
+                            nearest = (d, robot_id)
+            if nearest is not None:
+                self.last_touch = nearest[1]
         prev, self._prev_ball = self._prev_ball, (bx, by, bvx, bvy)
-        if rules.restarts.ball_out and self._ball_out(bx, by, bvx, bvy, prev):
+        ball_out, in_goal, in_area, pushing, restart_distance, holding = self._rule_flags
+        if ball_out and self._ball_out(bx, by, bvx, bvy, prev):
             return True
-        if fouls.robot_in_goal.enabled and self._robot_in_goal(values, xs, ys):
+        if in_goal and self._robot_in_goal(values, xs, ys):
             return True
-        if fouls.defenders_in_area.enabled and self._defenders_in_area(xs, ys):
+        if in_area and self._defenders_in_area(xs, ys):
             return True
-        if fouls.pushing_goalkeeper.enabled and self._pushing(values):
+        if pushing and self._pushing(values):
             return True
-        if fouls.restart_distance.enabled and self._restart_distance(world.robot_states()):
+        if restart_distance and self._restart_distance(world.robot_states()):
             return True
-        return bool(fouls.holding.enabled and touching
-                    and self._holding(world.ball_state(), touching))
+        return bool(holding and touching and self._holding(world.ball_state(), touching))
 
     def _ball_out(self, bx: float, by: float, bvx: float, bvy: float,
                   prev: tuple[float, float, float, float] | None) -> bool:
         """The ball (at bx, by m, moving bvx, bvy m/s) went over a goal line (outside the
         goal) or a touch line: it touched that wall now or bounced off it during the
         tick (``prev``: its state a tick ago)."""
-        f = self.field
-        assert f.goal is not None
-        x0, y0, x1, y1 = f.bounds
-        br = f.ball.radius
-        dt = self.world.control_dt
+        x0, y0, x1, y1, br, dt = self._ball_walls
         pvx, pvy = (prev[2], prev[3]) if prev is not None else (bvx, bvy)
         # the farthest from a wall the ball can be and still have bounced off it this tick
         reach_x = abs(bvx) * dt + abs(pvx) * dt + 0.003
         reach_y = abs(bvy) * dt + abs(pvy) * dt + 0.003
-        walls = ((bx - br - x0, -1.0), (x1 - bx - br, 1.0))
-        lines = ((by - br - y0, -1.0), (y1 - by - br, 1.0))
-        if min(walls[0][0], walls[1][0]) > reach_x and min(lines[0][0], lines[1][0]) > reach_y:
+        gap_x0, gap_x1 = bx - br - x0, x1 - bx - br
+        gap_y0, gap_y1 = by - br - y0, y1 - by - br
+        if min(gap_x0, gap_x1) > reach_x and min(gap_y0, gap_y1) > reach_y:
             return False  # the common tick: far from every wall, nothing to call
+        f = self.field
+        assert f.goal is not None
+        walls = ((gap_x0, -1.0), (gap_x1, 1.0))
+        lines = ((gap_y0, -1.0), (gap_y1, 1.0))
 
         def hit(gap: float, reach: float, v_before: float, v_now: float,
                 toward: float) -> bool:
@@ -693,15 +704,15 @@ class Referee:
                        ys: Sequence[float]) -> bool:
         """Robot in a goal, from :meth:`World.state_values` and the robots' x and y in it
         (see :meth:`_judge`)."""
-        f = self.field
-        x0, _, x1, _ = f.bounds
-        spec = f.robot
         since = self._in_goal_since
         # A body reaches at least size/2 from its centre along x: a robot whose centre is
         # not that far past a goal line cannot be wholly in the goal (its timer resets).
         gate_lo, gate_hi = self._goal_gate
         if not since and gate_lo <= min(xs) and max(xs) <= gate_hi:
             return False  # the common tick: nobody near a goal, nothing timed
+        f = self.field
+        x0, _, x1, _ = f.bounds
+        spec = f.robot
         candidates = [i for i, x in enumerate(xs) if x < gate_lo or x > gate_hi]
         if since:
             for robot_id in [i for i in since if i not in candidates]:
@@ -711,6 +722,7 @@ class Referee:
         limit = self.rules.fouls.robot_in_goal.time
         reach = self._reach
         team_of = self.team_of
+        opponents = self._opponents
         for i in candidates:
             x, y = xs[i], ys[i]
             lo, hi = footprint_x(spec.shape, spec.size, x, values[6 * i + 2])
@@ -718,9 +730,10 @@ class Referee:
             team = team_of[i]
             # A robot an opponent is pushing (a goalkeeper shoved in with the ball) is
             # not at fault: the call is for a robot that stays in on its own.
+            # (hypot >= |dx|, |dy|: only an opponent within reach on both axes can push)
             pushed = side is not None and any(
-                team_of[o] != team and math.hypot(xs[o] - x, ys[o] - y) <= reach
-                for o in range(len(xs)))
+                -reach <= xs[o] - x <= reach and -reach <= ys[o] - y <= reach
+                and math.hypot(xs[o] - x, ys[o] - y) <= reach for o in opponents[team])
             inside = side is not None and not pushed
             if not self._held(since, i, inside, limit) or side is None:
                 continue
@@ -736,6 +749,21 @@ class Referee:
             return True
         return False
 
+    def _team_geometry(self) -> tuple[tuple[Any, ...], ...]:
+        """Per team, in TEAMS order: (team, ids, goal-area box, goalkeeper id, opponent
+        ids, the side it defends); rebuilt only when :attr:`defends` is a new dict."""
+        if self._geometry_of is not self.defends:
+            out = []
+            for team in TEAMS:
+                ids = self.teams[team]
+                side = self.defends[team]
+                out.append((team, ids, self._area_box(side),
+                            ids[min(self.rules.goalkeeper, len(ids) - 1)],
+                            self._opponents[team], side))
+            self._geometry = tuple(out)
+            self._geometry_of = self.defends
+        return self._geometry
+
     def _area_box(self, side: Side) -> tuple[float, float, float, float]:
         # the field does not change during a match: one box per goal, made once
         box = self._boxes.get(side)
@@ -749,9 +777,7 @@ class Referee:
         rule = self.rules.fouls.defenders_in_area
         since = self._area_since  # robot id -> when it went in; team -> too many since
         t = self.world.time
-        for team in TEAMS:
-            lo_x, lo_y, hi_x, hi_y = self._area_box(self.defends[team])
-            ids = self.teams[team]
+        for team, ids, (lo_x, lo_y, hi_x, hi_y), _, _, side in self._team_geometry():
             inside_ids = [i for i in ids if lo_x <= xs[i] <= hi_x and lo_y <= ys[i] <= hi_y]
             if inside_ids or since:
                 for i in ids:
@@ -766,7 +792,7 @@ class Referee:
             self._call("foul", "defenders_in_area", team, robot,
                        f"{len(inside_ids)} {team} robots in their goal area for "
                        f"{rule.time:g} s (at most {rule.max_defenders})")
-            self.set_piece("penalty_kick", _other(team), self.penalty_spot(self.defends[team]),
+            self.set_piece("penalty_kick", _other(team), self.penalty_spot(side),
                            "defenders_in_area")
             return True
         return False
@@ -776,16 +802,18 @@ class Referee:
         rule = self.rules.fouls.pushing_goalkeeper
         since = self._push_since  # attacker id -> pushing since
         reach = self._reach
-        for team in TEAMS:
-            ids = self.teams[team]
-            gk = ids[min(self.rules.goalkeeper, len(ids) - 1)]
+        for team, _, (lo_x, lo_y, hi_x, hi_y), gk, opponents, side in self._team_geometry():
             gx, gy = values[6 * gk], values[6 * gk + 1]
-            side = self.defends[team]
-            lo_x, lo_y, hi_x, hi_y = self._area_box(side)
             in_area = lo_x <= gx <= hi_x and lo_y <= gy <= hi_y
-            if not in_area and not since:
-                continue  # no push can start, and none is being timed
-            for o in self._opponents[team]:
+            if not since:
+                if not in_area:
+                    continue  # no push can start, and none is being timed
+                # nothing timed: only an opponent within reach on both axes can start one
+                # (the test the loop below makes first, on the same numbers)
+                if not any(-reach <= gx - values[6 * o] <= reach
+                           and -reach <= gy - values[6 * o + 1] <= reach for o in opponents):
+                    continue
+            for o in opponents:
                 dx, dy = gx - values[6 * o], gy - values[6 * o + 1]
                 pushing = False
                 # hypot >= |dx|, |dy|: only a robot within reach on both axes can push

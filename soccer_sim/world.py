@@ -66,6 +66,8 @@ _ANGLE = _LAYOUT[batch.BodyFields.ANGLE][0]
 _POS = _LAYOUT[batch.BodyFields.POSITION][0]
 _VEL = _LAYOUT[batch.BodyFields.VELOCITY][0]
 _ANGVEL = _LAYOUT[batch.BodyFields.ANGULAR_VELOCITY][0]
+# a body's record is θ, x, y, vx, vy, ω (pymunk 7.4): read in one slice
+_PLAIN_LAYOUT = (_STRIDE, _ANGLE, _POS, _VEL, _ANGVEL) == (6, 0, 1, 3, 5)
 
 
 @dataclass(frozen=True, slots=True)
@@ -177,12 +179,13 @@ class _Robot:
 
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
                  "v", "omega", "target", "kick_request", "limits", "rows", "anchored",
-                 "set_anchor", "grip_accel", "turn", "settled", "back", "at")
+                 "set_anchor", "grip_accel", "turn", "settled", "back", "at", "head")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
         self.id = robot_id
         self.team = team
+        self.head = (robot_id, team)  # a RobotState's first fields
         self.spec = spec
         self.body = body
         self.control = control
@@ -520,21 +523,27 @@ class World:
             # stays the same (it depends on ω alone): this runs every tick of a match
             f = self._snapshot
             cos, sin = math.cos, math.sin
-            out = []
+            physics_dt = self.physics_dt
+            out: list[RobotState] = []
             values: list[float] = []  # state_values(), built in the same pass
+            append, extend = out.append, values.extend
             for r in self._robots:
                 a = r.rows[0]
-                vx, vy, w = f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL]
+                if _PLAIN_LAYOUT:  # one slice: θ, x, y, vx, vy, ω are a record's order
+                    theta, x, y, vx, vy, w = f[a:a + 6]
+                else:  # pragma: no cover - another pymunk's layout
+                    theta, x, y = f[a + _ANGLE], f[a + _POS], f[a + _POS + 1]
+                    vx, vy, w = f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL]
                 if w:
                     back = r.back
                     if back[0] != w:
-                        angle = -0.5 * w * self.physics_dt
+                        angle = -0.5 * w * physics_dt
                         back = r.back = (w, cos(angle), sin(angle))
                     c, s = back[1], back[2]
                     vx, vy = vx * c - vy * s, vx * s + vy * c
-                row = (f[a + _POS], f[a + _POS + 1], f[a + _ANGLE], vx, vy, w)
-                values += row
-                out.append(_new(RobotState, (r.id, r.team, *row)))
+                row = (x, y, theta, vx, vy, w)
+                extend(row)
+                append(_new(RobotState, r.head + row))
             a = self._at_ball
             values += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
             self._values = tuple(values)

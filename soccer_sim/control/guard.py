@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Container, Iterable, Mapping, MutableSequence, Sequence
 from typing import Any, TypeVar
 
 from ..observation import Command
@@ -109,9 +109,90 @@ class Guard:
             answer, failure = self.call(self.budget.call, act, observation)
         if failure is not None:
             return None, failure
+        return self._checked(answer, check)
+
+    def _checked(self, answer: Any, check: Callable[[Any], R]) -> tuple[R | None,
+                                                                        Failure | None]:
         try:
             return check(answer), None
         except BadCommand as exc:
             if self.strict:
                 raise
             return None, Failure(failure_of(exc).exception, None)
+
+    def ask_each(self, controllers: Iterable[tuple[int, Any]], observations: Sequence[Any],
+                 skip: Container[int],
+                 out: MutableSequence[Command]) -> list[tuple[int, Failure]]:
+        """Every robot controller's answer, as :meth:`ask` with :func:`checked_command`
+        would give it, robot after robot: ``controllers`` are (robot id, controller)
+        pairs; each one not in ``skip`` is asked ``act(observations[id])`` and its
+        command goes into ``out[id]``. Returns the failures, in the order they
+        happened (strict: the first is raised).
+
+        This runs for every robot every tick, so a plain answer is checked inline and
+        one call here serves the whole match's robot controllers; anything else takes
+        the very path :meth:`ask` takes (same failures, same messages).
+        """
+        failures: list[tuple[int, Failure]] = []
+        if self.budget is not None:  # a budget wraps every call: the general path
+            for robot_id, ctrl in controllers:
+                if robot_id in skip:
+                    continue
+                command, failure = self.ask(ctrl.act, observations[robot_id], checked_command)
+                if failure is not None:
+                    failures.append((robot_id, failure))
+                elif command is not None:
+                    out[robot_id] = command
+            return failures
+        isfinite = math.isfinite
+        for robot_id, ctrl in controllers:
+            if robot_id in skip:
+                continue
+            act = ctrl.act  # (looked up outside the try, as ``ask(ctrl.act, ...)`` does)
+            try:
+                answer = act(observations[robot_id])
+            except BaseException as exc:
+                if self.strict or is_users_interrupt(exc):
+                    raise
+                failures.append((robot_id, failure_of(exc)))
+                continue
+            if type(answer) is Command:  # checked_command's own fast path, inline
+                v, omega, kick = answer
+                if type(v) is float and type(omega) is float and type(kick) is float \
+                        and isfinite(v) and isfinite(omega) and isfinite(kick) and kick >= 0:
+                    out[robot_id] = answer
+                    continue
+            command, failure = self._checked(answer, checked_command)
+            if failure is not None:
+                failures.append((robot_id, failure))
+            elif command is not None:
+                out[robot_id] = command
+        return failures
+
+    def ask_team(self, act: Callable[[Any], Any], observations: Any,
+                 team_ids: Sequence[int]) -> tuple[dict[int, Command] | None, Failure | None]:
+        """``ask(act, observations, checked_team_commands(team_ids=team_ids))``, with a
+        plain dict of plain commands checked inline (a team controller's every tick)."""
+        if self.budget is not None:
+            return self.ask(act, observations,
+                            lambda value: checked_team_commands(value, team_ids))
+        try:
+            answer = act(observations)
+        except BaseException as exc:
+            if self.strict or is_users_interrupt(exc):
+                raise
+            return None, failure_of(exc)
+        if type(answer) is dict:
+            isfinite = math.isfinite
+            for robot_id, command in answer.items():
+                if type(robot_id) is not int or robot_id not in team_ids \
+                        or type(command) is not Command:
+                    break
+                v, omega, kick = command
+                if not (type(v) is float and type(omega) is float and type(kick) is float
+                        and isfinite(v) and isfinite(omega) and isfinite(kick)
+                        and kick >= 0):
+                    break
+            else:
+                return answer, None  # every key one of its robots, every value plain
+        return self._checked(answer, lambda value: checked_team_commands(value, team_ids))
