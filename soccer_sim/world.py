@@ -179,7 +179,7 @@ class _Robot:
 
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
                  "v", "omega", "target", "kick_request", "limits", "rows", "anchored",
-                 "set_anchor", "grip_accel", "turn", "settled", "back", "at", "head")
+                 "set_anchor", "grip_accel", "turn", "settled", "back", "at", "head", "arc")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
@@ -205,6 +205,10 @@ class _Robot:
         self.turn = (0.0, 1.0, 0.0)  # (ω, cos, sin) of the last arc's lead rotation
         self.settled: Command | None = None  # a command whose ramp has settled (see _drive)
         self.back = (0.0, 1.0, 0.0)  # (ω, cos, sin) turning pymunk's velocity back (state)
+        # what _drive reads on a tick that follows an arc (settled command, snapshot
+        # indices, radius, lead rotation, anchor setter); None: take the full path.
+        # Cleared whenever anything it was made from may change.
+        self.arc: tuple[Any, ...] | None = None
         self.set_anchor: Callable[[tuple[float, float]], None]
         if _set_pivot_anchor_a is not None:
             self.set_anchor = functools.partial(_set_pivot_anchor_a, pivot._constraint)
@@ -428,6 +432,7 @@ class World:
         self._at_control = [row_of[r.control.id] * _STRIDE for r in self._robots]
         for robot, at, at_control in zip(self._robots, self._at_robot, self._at_control,
                                          strict=True):
+            robot.arc = None  # it holds snapshot indices
             robot.rows = (at, at_control)
             robot.at = tuple(base + offset for base in (at, at_control)
                              for offset in (_POS, _POS + 1, _ANGLE, _VEL, _VEL + 1, _ANGVEL))
@@ -646,6 +651,18 @@ class World:
         straight, free, free_sq = _STRAIGHT_OMEGA, _FREE_TOLERANCE, _FREE_TOLERANCE_SQ
         for robot in self._robots:
             target = robot.target
+            arc = robot.arc
+            if arc is not None:
+                # The tick below that follows an arc, with what it reads of the robot
+                # kept from the last such tick (nothing of it changes on that path).
+                settled, i_theta, i_w, c_theta, radius, cl, sl, set_anchor = arc
+                if target is settled or (target == settled and target[0] and target[1]):
+                    theta = f[i_theta] + f[i_w] * dt
+                    dx, dy = radius * sin(theta), -radius * cos(theta)
+                    view[c_theta] = 0.0
+                    set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+                    continue
+                robot.arc = None
             v_old, w_old = robot.v, robot.omega
             settled = robot.settled
             if target is settled or (target == settled and target[0] and target[1]):
@@ -667,6 +684,8 @@ class World:
                     cl, sl = turn[1], turn[2]
                     view[c_theta] = 0.0
                     robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+                    robot.arc = (settled, i_theta, i_w, c_theta, radius, cl, sl,
+                                 robot.set_anchor)
                     continue
             else:
                 v_max, w_max, dv, dw = robot.limits
@@ -836,6 +855,7 @@ class World:
         # (v, ω) were set here, not by the ramp: a command equal to the one that had
         # settled before the teleport must ramp again from the new (v, ω)
         robot.settled = None
+        robot.arc = None
         self._snapshot = self._read_bodies()
 
     # ----------------------------------------------------------------- step
