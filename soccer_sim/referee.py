@@ -343,6 +343,8 @@ class Referee:
                             fouls.defenders_in_area.enabled, fouls.pushing_goalkeeper.enabled,
                             fouls.restart_distance.enabled, fouls.holding.enabled)
         self._judging = any(self._rule_flags)
+        self._free_ball_on = self.rules.restarts.free_ball.enabled
+        self._halves = self.rules.halves.count
         x0, y0, x1, y1 = self.field.bounds
         # what _ball_out's common tick reads: the walls, the ball's radius, the tick
         self._ball_walls = (x0, y0, x1, y1, self.field.ball.radius, world.control_dt)
@@ -932,14 +934,12 @@ class Referee:
                 self._anchor = (bx, by)
                 self._anchor_time = world.time
                 self.phase = "play"
-            elif (self.rules.restarts.free_ball.enabled
-                  and world.time - self._anchor_time >= self.stuck_time):
+            elif self._free_ball_on and world.time - self._anchor_time >= self.stuck_time:
                 self.free_ball()
         if world.time >= self.duration - 1e-9:
             self.finished = True
             self.phase = "end"
             self.events.append(MatchEvent(world.time, "end", score=self._score_tuple()))
-        elif (self.half < self.rules.halves.count
-              and world.time >= self.half * self.half_length - 1e-9):
+        elif self.half < self._halves and world.time >= self.half * self.half_length - 1e-9:
             self._half_time()
         return self.events[first:]

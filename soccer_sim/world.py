@@ -276,6 +276,7 @@ class World:
         self._bodies = space.bodies  # a live view: its length tells of direct additions
         self._kicks = False  # a robot has a kick request (see _kick)
         self._states: tuple[RobotState, ...] | None = None  # robot states of this snapshot
+        self._ball: BallState | None = None  # ball_state() of this snapshot
         self._values: tuple[float, ...] = ()  # state_values() of this snapshot
         self._index_bodies()
         self._snapshot = self._read_bodies()
@@ -442,6 +443,7 @@ class World:
         """Every body's record, flat, in pymunk's native order (one C call); the caller
         makes it the snapshot."""
         self._states = None
+        self._ball = None
         values = self._io.read(self.space)
         if values is None:  # bodies came or went during the step (a callback): re-index
             self._index_bodies()
@@ -493,7 +495,8 @@ class World:
         """The numbers of :meth:`state` as one flat tuple: x, y, θ, vx, vy, ω of every
         robot by id, then the ball's x, y, vx, vy (no numpy: cheap every tick; built
         with :meth:`robot_states`, once per snapshot)."""
-        self.robot_states()
+        if self._states is None:
+            self.robot_states()
         return self._values
 
     def state_hash(self) -> str:
@@ -557,8 +560,12 @@ class World:
 
     def ball_state(self) -> BallState:
         """The ball's state now."""
-        f, a = self._snapshot, self._at_ball
-        return BallState(f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+        ball = self._ball
+        if ball is None:  # made once per snapshot and shared: it is immutable
+            f, a = self._snapshot, self._at_ball
+            ball = self._ball = _new(BallState, (f[a + _POS], f[a + _POS + 1], f[a + _VEL],
+                                                 f[a + _VEL + 1]))
+        return ball
 
     def observe(self, robot_id: int, target: PointTarget | None = None,
                 match: MatchInfo | None = None) -> Observation:
@@ -704,7 +711,9 @@ class World:
                 grip = robot.grip_accel
                 if v != v_old:
                     along = (v - v_old) / ramp_dt
-                    grip = sqrt(max(grip * grip - along * along, 0.0))
+                    room = grip * grip - along * along
+                    # (max(room, 0.0), without the call: -0.0 stays -0.0, as max keeps it)
+                    grip = sqrt(room) if room >= 0.0 else 0.0
                 grip *= share
                 if v * w > grip or v * w < -grip:
                     w = grip / abs(v) if w > 0 else -grip / abs(v)
@@ -720,13 +729,13 @@ class World:
                 # act one physics step late. A robot that was following its old command
                 # freely gets the new velocity now: the ramp above already keeps the
                 # change within what its motors give over a tick (see add_robot).
-                lead_old = 0.5 * w_old * dt
-                ex = vx - v_old * cos(theta + lead_old)
-                ey = vy - v_old * sin(theta + lead_old)
-                if ex * ex + ey * ey <= free_sq and abs(spin - w_old) <= free:
-                    lead = 0.5 * w * dt
-                    vx = f[i_vx] = view[i_vx] = v * cos(theta + lead)
-                    vy = f[i_vy] = view[i_vy] = v * sin(theta + lead)
+                heading = theta + 0.5 * w_old * dt
+                ex = vx - v_old * cos(heading)
+                ey = vy - v_old * sin(heading)
+                if ex * ex + ey * ey <= free_sq and -free <= spin - w_old <= free:
+                    heading = theta + 0.5 * w * dt
+                    vx = f[i_vx] = view[i_vx] = v * cos(heading)
+                    vy = f[i_vy] = view[i_vy] = v * sin(heading)
                     spin = f[i_w] = view[i_w] = w
             # Build this tick's arc from the pose the robot will have after the first
             # physics step, which runs on the body's velocities as they are now.
@@ -776,6 +785,7 @@ class World:
         limit = self._ball_speed_max
         if speed_sq > limit * limit:
             scale = limit / math.sqrt(speed_sq)
+            self._ball = None
             view = self._io.view
             f[a] = view[a] = vx * scale
             f[a + 1] = view[a + 1] = vy * scale
@@ -803,6 +813,7 @@ class World:
             return False
         speed = min(speed, kicker.max_speed)
         view = self._io.view
+        self._ball = None
         f[b + _VEL] = view[b + _VEL] = f[r + _VEL] + speed * fx
         f[b + _VEL + 1] = view[b + _VEL + 1] = f[r + _VEL + 1] + speed * fy
         self.events.append(Event(self.time, "kick", robot=robot.id))
