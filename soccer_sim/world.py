@@ -35,6 +35,7 @@ try:  # pymunk's setters and steps are one C call behind Python checks; call the
     from pymunk._chipmunk_cffi import lib as _chipmunk
 
     _set_pivot_anchor_a = _chipmunk.cpPivotJointSetAnchorA
+    _get_pivot_anchor_a = _chipmunk.cpPivotJointGetAnchorA
     _space_step = _chipmunk.cpSpaceStep
     _each_body = _chipmunk.cpSpaceEachBody
     _get_bodies = _ffi.addressof(_chipmunk, "pmSpaceBodyGetIteratorFuncBatched")
@@ -170,6 +171,41 @@ class _BodyIO:
         _each_body(self._cspace, _set_bodies, self._data)
 
 
+_ANCHOR_SCAN = 20  # doubles of a pivot joint's native record searched for its anchor_a
+
+
+def _anchor_memory(pivot: pymunk.PivotJoint) -> tuple[Any, int] | None:
+    """Where a pivot joint keeps ``anchor_a``, as (its native memory seen as doubles,
+    index of x; y follows), or None when it cannot be found for sure.
+
+    Chipmunk's setter (``cpPivotJointSetAnchorA``) stores the two doubles and wakes the
+    joint's bodies, which only resets their idle time: with sleeping off (the World's
+    space) that is read by nothing, so writing the doubles in place is the same step.
+    The place is found by setting two unusual values through the setter and finding
+    them, once; then a write there must read back through Chipmunk's own getter.
+    """
+    if _ffi is None:  # pragma: no cover - other pymunk builds
+        return None
+    joint = pivot._constraint
+    saved = _get_pivot_anchor_a(joint)
+    probe = (0.1234567890123 * math.pi, -0.9876543210987 * math.e)
+    _set_pivot_anchor_a(joint, probe)
+    # (the record is larger than this: the constraint header, both anchors, r1, r2,
+    # the mass matrix, the accumulated impulse and the bias follow one another)
+    memory = memoryview(_ffi.buffer(_ffi.cast("char *", joint), 8 * _ANCHOR_SCAN)).cast("d")
+    hits = [k for k in range(_ANCHOR_SCAN - 1)
+            if memory[k] == probe[0] and memory[k + 1] == probe[1]]
+    found: tuple[Any, int] | None = None
+    if len(hits) == 1:
+        k = hits[0]
+        memory[k], memory[k + 1] = 0.25, -0.5
+        back = _get_pivot_anchor_a(joint)
+        if (back.x, back.y) == (0.25, -0.5):
+            found = (memory, k)
+    _set_pivot_anchor_a(joint, (saved.x, saved.y))
+    return found
+
+
 _SPACE_STEP = pymunk.Space.step  # a Space whose step is this has not been wrapped
 _new = tuple.__new__  # what a NamedTuple's generated __new__ calls, without its Python frame
 
@@ -179,7 +215,8 @@ class _Robot:
 
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
                  "v", "omega", "target", "kick_request", "limits", "rows", "anchored",
-                 "set_anchor", "grip_accel", "turn", "settled", "back", "at", "head", "arc")
+                 "set_anchor", "grip_accel", "turn", "settled", "back", "at", "head", "arc",
+                 "anchor")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
@@ -214,6 +251,8 @@ class _Robot:
             self.set_anchor = functools.partial(_set_pivot_anchor_a, pivot._constraint)
         else:  # pragma: no cover
             self.set_anchor = lambda anchor: setattr(pivot, "anchor_a", anchor)
+        # the pivot's anchor_a in its native memory (see _anchor_memory), or None
+        self.anchor = _anchor_memory(pivot)
 
 
 class World:
@@ -656,23 +695,30 @@ class World:
         share = TURN_GRIP_SHARE  # as RobotSpec.turn_limit, inline: hot loop
         cos, sin, sqrt = math.cos, math.sin, math.sqrt
         straight, free, free_sq = _STRAIGHT_OMEGA, _FREE_TOLERANCE, _FREE_TOLERANCE_SQ
+        # anchors written in place (see _anchor_memory) only while nothing can sleep
+        in_place = self.space.sleep_time_threshold == math.inf
         for robot in self._robots:
             target = robot.target
             arc = robot.arc
             if arc is not None:
                 # The tick below that follows an arc, with what it reads of the robot
                 # kept from the last such tick (nothing of it changes on that path).
-                settled, i_theta, i_w, c_theta, radius, cl, sl, set_anchor = arc
+                settled, i_theta, i_w, c_theta, radius, cl, sl, memory, k = arc
                 if target is settled or (target == settled and target[0] and target[1]):
                     theta = f[i_theta] + f[i_w] * dt
                     dx, dy = radius * sin(theta), -radius * cos(theta)
                     view[c_theta] = 0.0
-                    set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+                    if in_place:
+                        memory[k] = dx * cl - dy * sl
+                        memory[k + 1] = dx * sl + dy * cl
+                    else:
+                        robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
                     continue
                 robot.arc = None
             v_old, w_old = robot.v, robot.omega
             settled = robot.settled
-            if target is settled or (target == settled and target[0] and target[1]):
+            if target is settled or (settled is not None and target == settled
+                                     and target[0] and target[1]):
                 # Last tick this command left (v, ω) where they were: the ramp is a function
                 # of the command and (v, ω) alone, so it would again. (An equal command
                 # counts only without zeros: -0.0 == 0.0, yet it would drive -0.0.)
@@ -691,8 +737,9 @@ class World:
                     cl, sl = turn[1], turn[2]
                     view[c_theta] = 0.0
                     robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
-                    robot.arc = (settled, i_theta, i_w, c_theta, radius, cl, sl,
-                                 robot.set_anchor)
+                    if robot.anchor is not None:
+                        robot.arc = (settled, i_theta, i_w, c_theta, radius, cl, sl,
+                                     *robot.anchor)
                     continue
             else:
                 v_max, w_max, dv, dw = robot.limits
@@ -776,7 +823,13 @@ class World:
                 robot.anchored = True
             elif w != w_old:
                 view[c_w] = w
-            robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+            anchor = robot.anchor
+            if in_place and anchor is not None:
+                memory, k = anchor
+                memory[k] = dx * cl - dy * sl
+                memory[k + 1] = dx * sl + dy * cl
+            else:
+                robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
 
     def _clamp_ball(self, f: list[float]) -> None:
         a = self._at_ball + _VEL
