@@ -344,6 +344,7 @@ class Referee:
                             fouls.restart_distance.enabled, fouls.holding.enabled)
         self._judging = any(self._rule_flags)
         self._free_ball_on = self.rules.restarts.free_ball.enabled
+        self._area_most = fouls.defenders_in_area.max_defenders
         self._halves = self.rules.halves.count
         x0, y0, x1, y1 = self.field.bounds
         # what _ball_out's common tick reads: the walls, the ball's radius, the tick
@@ -776,19 +777,25 @@ class Referee:
 
     def _defenders_in_area(self, xs: Sequence[float], ys: Sequence[float]) -> bool:
         """Too many defenders in their goal area, from robot x and y by id."""
-        rule = self.rules.fouls.defenders_in_area
         since = self._area_since  # robot id -> when it went in; team -> too many since
-        t = self.world.time
-        for team, ids, (lo_x, lo_y, hi_x, hi_y), _, _, side in self._team_geometry():
+        most = self._area_most
+        geometry = self._geometry if self._geometry_of is self.defends \
+            else self._team_geometry()
+        for team, ids, (lo_x, lo_y, hi_x, hi_y), _, _, side in geometry:
             inside_ids = [i for i in ids if lo_x <= xs[i] <= hi_x and lo_y <= ys[i] <= hi_y]
             if inside_ids or since:
+                t = self.world.time
                 for i in ids:
                     if i in inside_ids:
-                        since.setdefault(i, t)
+                        if i not in since:  # (setdefault, without the call)
+                            since[i] = t
                     elif i in since:
                         del since[i]
-            many = len(inside_ids) > rule.max_defenders
-            if not (many or team in since) or not self._held(since, team, many, rule.time):
+            many = len(inside_ids) > most
+            if not (many or team in since):
+                continue
+            rule = self.rules.fouls.defenders_in_area
+            if not self._held(since, team, many, rule.time):
                 continue
             robot = max((since[i], i) for i in inside_ids)[1]  # the last one in
             self._call("foul", "defenders_in_area", team, robot,
@@ -804,7 +811,9 @@ class Referee:
         rule = self.rules.fouls.pushing_goalkeeper
         since = self._push_since  # attacker id -> pushing since
         reach = self._reach
-        for team, _, (lo_x, lo_y, hi_x, hi_y), gk, opponents, side in self._team_geometry():
+        geometry = self._geometry if self._geometry_of is self.defends \
+            else self._team_geometry()
+        for team, _, (lo_x, lo_y, hi_x, hi_y), gk, opponents, side in geometry:
             gx, gy = values[6 * gk], values[6 * gk + 1]
             in_area = lo_x <= gx <= hi_x and lo_y <= gy <= hi_y
             if not since:

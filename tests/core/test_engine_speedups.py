@@ -193,3 +193,91 @@ def test_a_teleported_robot_ramps_again_under_its_settled_command() -> None:
     v, _ = world.driven(me)
     assert 0.0 < v < settled[0]  # ramping up from rest, not kept at the old speed
     assert v == pytest.approx(spec.max_accel * world.control_dt)
+
+
+def events_digest(**spec: object) -> tuple[str, str, dict[str, int]]:
+    """Digest of every tick's state hash and of the whole event log, the final state's
+    hash, and which calls and restarts the log holds."""
+    m = Match(MatchSpec(**spec))  # type: ignore[arg-type]
+    h = hashlib.sha256()
+    while not m.finished:
+        m.step()
+        h.update(bytes.fromhex(m.world.state_hash()))
+    result = m.result()
+    h.update(repr([e.to_dict() for e in result.events]).encode())
+    kinds: dict[str, int] = {}
+    for e in result.events:
+        kind = e.reason if e.kind == "foul" and e.reason else e.kind
+        kinds[kind] = kinds.get(kind, 0) + 1
+    return h.hexdigest()[:16], result.final_hash[:16], kinds
+
+
+# Taken at 9683dee, before the second round of #11's engine work (one guard call per
+# tick, the referee's geometry made once, anchors written in place, ...), with each
+# field's own rules: the paper's laws, and fixed commands that drive into the goal area.
+ROUND_2 = [
+    (dict(field="vss", team_size=3, duration=60, seed=2, blue="pure_pursuit",
+          yellow="pure_pursuit"),
+     ("cf598f7c9dd5422f", "1aa4eb96873d0ff2",
+      {"kickoff": 4, "goal": 3, "holding": 4, "free_ball": 3, "robot_in_goal": 1,
+       "goal_kick": 1, "free_kick": 1, "end": 1})),
+    (dict(field="vss", team_size=5, duration=30, seed=5, blue="pure_pursuit",
+          yellow="heading_regulation"),
+     ("879fd4e022338b3f", "2c6454de41434f15",
+      {"kickoff": 3, "robot_in_goal": 1, "penalty_kick": 1, "goal": 2, "holding": 2,
+       "free_kick": 1, "free_ball": 1, "end": 1})),
+    (dict(field="ssl", team_size=6, duration=30, seed=4, blue="pure_pursuit",
+          yellow="heading_regulation"),
+     ("a864ea387016772c", "06e96a3735522258",
+      {"kickoff": 2, "ball_out": 2, "free_kick": 2, "free_ball": 1, "goal": 1, "end": 1})),
+    (dict(field="vss", team_size=3, duration=30, seed=0, blue="idle",
+          yellow="constant[v=0.6,omega=0.0]"),
+     ("11105c49e5f4f633", "a73fd52ae89a227d",
+      {"kickoff": 1, "defenders_in_area": 1, "penalty_kick": 5, "robot_in_goal": 4,
+       "free_ball": 1, "end": 1})),
+    (dict(field="vss", team_size=3, duration=20, seed=0, blue="constant[v=0.5,omega=1.5]",
+          yellow="constant[v=0.5,omega=1.5]"),
+     ("dfbd3faf5edd39f2", "4ef88918f1043ce5",
+      {"kickoff": 1, "robot_in_goal": 1, "penalty_kick": 1, "free_ball": 1, "end": 1})),
+]
+
+
+@pytest.mark.skipif(not PINNED, reason="golden digests were taken with pymunk 7.4 on x86-64")
+@pytest.mark.parametrize(("spec", "expected"), ROUND_2,
+                         ids=[f"{s['field']}-{s['seed']}" for s, _ in ROUND_2])
+def test_matches_with_fouls_give_the_calls_and_bits_they_gave_before_round_2(
+        spec: dict[str, object], expected: tuple[str, str, dict[str, int]]) -> None:
+    assert events_digest(**spec) == expected
+
+
+def test_anchors_written_in_place_are_the_setters_physics() -> None:
+    # World._drive writes each pivot's anchor into its native record; the same run with
+    # Chipmunk's setter instead (no anchor memory) must give the same bits every tick.
+    a, b = facing_lines("vss", 3), facing_lines("vss", 3)
+    assert all(r.anchor is not None for r in a._robots)  # the in-place path is taken
+    for r in b._robots:
+        r.anchor = None
+        r.arc = None
+    for k in range(300):
+        commands = plan(a, k) if k < 150 else {}  # then held: the arc branch
+        a.step(commands)
+        b.step(commands)
+        assert a.state_hash() == b.state_hash()
+    got = a._robots[0].pivot.anchor_a  # and it is what Chipmunk itself reads back
+    assert (got.x, got.y) == tuple(b._robots[0].pivot.anchor_a)
+
+
+def test_with_sleeping_on_anchors_go_through_chipmunks_setter() -> None:
+    # The setter also wakes bodies; in place is only right while nothing can sleep.
+    world = facing_lines("vss", 1)
+    world.step({0: Command(0.5, 2.0)})
+    calls: list[tuple[float, float]] = []
+    robot = world._robots[0]
+    inner = robot.set_anchor
+    robot.set_anchor = lambda anchor: (calls.append(anchor), inner(anchor))[1]
+    world.step()
+    assert calls == []  # written in place
+    world.space.sleep_time_threshold = 1.0
+    world.step()
+    world.step()
+    assert len(calls) == 2
