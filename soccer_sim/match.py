@@ -528,8 +528,8 @@ class Match:
             # bench changes, and the benches come in the same order)
             failures = guard.ask_each(list(self.robot_controllers.items()), observations,
                                       given, self.commands)
-            for robot_id, failure in failures:
-                self._bench([robot_id], failure)
+            for robot_id, robot_failure in failures:
+                self._bench([robot_id], robot_failure)
         if not self.team_controllers:
             return
         # the common match: every robot driven by its team's controller
