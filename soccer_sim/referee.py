@@ -322,6 +322,9 @@ class Referee:
         self._area_since: dict[Any, float] = {}  # robot id -> in its area; team -> too many
         self._push_since: dict[int, float] = {}  # robot id -> pushing the goalkeeper
         self._near_since: dict[int, float] = {}  # robot id -> too near a restart's spot
+        # team -> its robots in its area when their timers were last brought up to date
+        # (emptied with the timers)
+        self._area_inside: dict[str, list[int]] = {}
         self._timers = (self._in_goal_since, self._area_since, self._push_since,
                         self._near_since)
         r = self.field.robot.radius
@@ -525,6 +528,7 @@ class Referee:
         self._reset_stuck(ball)
         for timers in self._timers:
             timers.clear()
+        self._area_inside.clear()
         self._prev_ball = None
         self.restarts += 1
         self.phase = event.kind
@@ -778,19 +782,23 @@ class Referee:
     def _defenders_in_area(self, xs: Sequence[float], ys: Sequence[float]) -> bool:
         """Too many defenders in their goal area, from robot x and y by id."""
         since = self._area_since  # robot id -> when it went in; team -> too many since
+        inside_last = self._area_inside
         most = self._area_most
         geometry = self._geometry if self._geometry_of is self.defends \
             else self._team_geometry()
         for team, ids, (lo_x, lo_y, hi_x, hi_y), _, _, side in geometry:
             inside_ids = [i for i in ids if lo_x <= xs[i] <= hi_x and lo_y <= ys[i] <= hi_y]
-            if inside_ids or since:
-                t = self.world.time
-                for i in ids:
-                    if i in inside_ids:
-                        if i not in since:  # (setdefault, without the call)
-                            since[i] = t
-                    elif i in since:
-                        del since[i]
+            # The team's robot timers are those of the robots inside when they were last
+            # brought up to date: with the same robots inside, there is nothing to do.
+            if inside_ids != inside_last.get(team):
+                if inside_ids or since:
+                    t = self.world.time
+                    for i in ids:
+                        if i in inside_ids:
+                            since.setdefault(i, t)
+                        elif i in since:
+                            del since[i]
+                inside_last[team] = inside_ids
             many = len(inside_ids) > most
             if not (many or team in since):
                 continue
