@@ -595,10 +595,8 @@ class Referee:
         whether it is timing one; only then does it do its work.
         """
         world = self.world
-        values = world.state_values()  # x, y, θ, vx, vy, ω by robot id, then the ball
-        n6 = len(values) - 4
-        xs, ys = values[0:n6:6], values[1:n6:6]
-        bx, by, bvx, bvy = values[n6:]
+        # robot x, y, θ by id and the ball's x, y, vx, vy: numbers of state_values()
+        xs, ys, thetas, (bx, by, bvx, bvy) = world.positions()
         if world_events:
             for e in world_events:
                 if e.kind == "kick" and e.robot is not None:
@@ -624,11 +622,11 @@ class Referee:
         ball_out, in_goal, in_area, pushing, restart_distance, holding = self._rule_flags
         if ball_out and self._ball_out(bx, by, bvx, bvy, prev):
             return True
-        if in_goal and self._robot_in_goal(values, xs, ys):
+        if in_goal and self._robot_in_goal(thetas, xs, ys):
             return True
         if in_area and self._defenders_in_area(xs, ys):
             return True
-        if pushing and self._pushing(values):
+        if pushing and self._pushing(xs, ys, thetas):
             return True
         if restart_distance and self._restart_distance(world.robot_states()):
             return True
@@ -707,10 +705,9 @@ class Referee:
         else:
             self.set_piece("free_kick", _other(last), spot, "ball_out")
 
-    def _robot_in_goal(self, values: Sequence[float], xs: Sequence[float],
+    def _robot_in_goal(self, thetas: Sequence[float], xs: Sequence[float],
                        ys: Sequence[float]) -> bool:
-        """Robot in a goal, from :meth:`World.state_values` and the robots' x and y in it
-        (see :meth:`_judge`)."""
+        """Robot in a goal, from the robots' headings, x and y (see :meth:`_judge`)."""
         since = self._in_goal_since
         # A body reaches at least size/2 from its centre along x: a robot whose centre is
         # not that far past a goal line cannot be wholly in the goal (its timer resets).
@@ -732,7 +729,7 @@ class Referee:
         opponents = self._opponents
         for i in candidates:
             x, y = xs[i], ys[i]
-            lo, hi = footprint_x(spec.shape, spec.size, x, values[6 * i + 2])
+            lo, hi = footprint_x(spec.shape, spec.size, x, thetas[i])
             side: Side | None = "left" if hi < x0 else "right" if lo > x1 else None
             team = team_of[i]
             # A robot an opponent is pushing (a goalkeeper shoved in with the ball) is
@@ -814,26 +811,28 @@ class Referee:
             return True
         return False
 
-    def _pushing(self, values: Sequence[float]) -> bool:
-        """An opponent pushing a goalkeeper in its area, from :meth:`World.state_values`."""
+    def _pushing(self, xs: Sequence[float], ys: Sequence[float],
+                 thetas: Sequence[float]) -> bool:
+        """An opponent pushing a goalkeeper in its area, from the robots' x, y and
+        headings."""
         rule = self.rules.fouls.pushing_goalkeeper
         since = self._push_since  # attacker id -> pushing since
         reach = self._reach
         geometry = self._geometry if self._geometry_of is self.defends \
             else self._team_geometry()
         for team, _, (lo_x, lo_y, hi_x, hi_y), gk, opponents, side in geometry:
-            gx, gy = values[6 * gk], values[6 * gk + 1]
+            gx, gy = xs[gk], ys[gk]
             in_area = lo_x <= gx <= hi_x and lo_y <= gy <= hi_y
             if not since:
                 if not in_area:
                     continue  # no push can start, and none is being timed
                 # nothing timed: only an opponent within reach on both axes can start one
                 # (the test the loop below makes first, on the same numbers)
-                if not any(-reach <= gx - values[6 * o] <= reach
-                           and -reach <= gy - values[6 * o + 1] <= reach for o in opponents):
+                if not any(-reach <= gx - xs[o] <= reach and -reach <= gy - ys[o] <= reach
+                           for o in opponents):
                     continue
             for o in opponents:
-                dx, dy = gx - values[6 * o], gy - values[6 * o + 1]
+                dx, dy = gx - xs[o], gy - ys[o]
                 pushing = False
                 # hypot >= |dx|, |dy|: only a robot within reach on both axes can push
                 if in_area and -reach <= dx <= reach and -reach <= dy <= reach:
@@ -842,7 +841,7 @@ class Referee:
                         # What the attacker's wheels drive, not how fast it moves: a robot
                         # pinning the goalkeeper against its goal hardly moves.
                         v = self.world.driven(o)[0]
-                        theta = values[6 * o + 2]
+                        theta = thetas[o]
                         toward = v * (math.cos(theta) * dx + math.sin(theta) * dy) / d
                         pushing = toward > rule.speed
                 if not pushing:
@@ -944,8 +943,7 @@ class Referee:
             conceding = next(t for t in TEAMS if t != scorer)
             self.kickoff(conceding)
         elif not (self._judging and self._judge(world_events)):
-            values = world.state_values()  # the ball's x, y are its last four but two
-            bx, by = values[-4], values[-3]
+            bx, by, _, _ = world.ball_state()
             ax, ay = self._anchor
             if math.hypot(bx - ax, by - ay) > self.stuck_distance:
                 self._anchor = (bx, by)

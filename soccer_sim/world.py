@@ -24,6 +24,7 @@ import math
 import struct
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from itertools import chain, pairwise
 from typing import Any, Literal, cast
 
 import numpy as np
@@ -316,7 +317,7 @@ class World:
         self._kicks = False  # a robot has a kick request (see _kick)
         self._states: tuple[RobotState, ...] | None = None  # robot states of this snapshot
         self._ball: BallState | None = None  # ball_state() of this snapshot
-        self._values: tuple[float, ...] = ()  # state_values() of this snapshot
+        self._values: tuple[float, ...] | None = None  # state_values() of this snapshot
         self._index_bodies()
         self._snapshot = self._read_bodies()
 
@@ -470,11 +471,19 @@ class World:
         self._at_ball = row_of[self.ball_body.id] * _STRIDE
         self._at_robot = [row_of[r.body.id] * _STRIDE for r in self._robots]
         self._at_control = [row_of[r.control.id] * _STRIDE for r in self._robots]
-        for robot, at, at_control in zip(self._robots, self._at_robot, self._at_control,
-                                         strict=True):
+        # Robots' records at one stride of the snapshot (pymunk's native order puts each
+        # robot's control body right after it): positions() reads them as slices.
+        at = self._at_robot
+        self._robot_slice: tuple[int, int, int] | None = None
+        if at and _PLAIN_LAYOUT:
+            stride = at[1] - at[0] if len(at) > 1 else _STRIDE
+            if stride >= _STRIDE and all(b - a == stride for a, b in pairwise(at)):
+                self._robot_slice = (at[0], at[-1] + _STRIDE, stride)
+        for robot, at_robot, at_control in zip(self._robots, self._at_robot,
+                                               self._at_control, strict=True):
             robot.arc = None  # it holds snapshot indices
-            robot.rows = (at, at_control)
-            robot.at = tuple(base + offset for base in (at, at_control)
+            robot.rows = (at_robot, at_control)
+            robot.at = tuple(base + offset for base in (at_robot, at_control)
                              for offset in (_POS, _POS + 1, _ANGLE, _VEL, _VEL + 1, _ANGVEL))
 
     # ------------------------------------------------------------------ state
@@ -482,6 +491,7 @@ class World:
         """Every body's record, flat, in pymunk's native order (one C call); the caller
         makes it the snapshot."""
         self._states = None
+        self._values = None
         self._ball = None
         values = self._io.read(self.space)
         if values is None:  # bodies came or went during the step (a callback): re-index
@@ -534,9 +544,29 @@ class World:
         """The numbers of :meth:`state` as one flat tuple: x, y, θ, vx, vy, ω of every
         robot by id, then the ball's x, y, vx, vy (no numpy: cheap every tick; built
         with :meth:`robot_states`, once per snapshot)."""
-        if self._states is None:
-            self.robot_states()
-        return self._values
+        values = self._values
+        if values is None:  # made from the robot states, once per snapshot
+            f, a = self._snapshot, self._at_ball
+            values = self._values = (
+                *chain.from_iterable(state[2:] for state in self.robot_states()),
+                f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+        return values
+
+    def positions(self) -> tuple[Sequence[float], Sequence[float], Sequence[float],
+                                 tuple[float, float, float, float]]:
+        """(x, y, θ of every robot by id, the ball's x, y, vx, vy): the numbers of
+        :meth:`state_values` a referee reads, taken straight from the snapshot (no
+        robot states built: a robot's record is one stride of it here)."""
+        f, a = self._snapshot, self._at_ball
+        ball = (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+        at = self._robot_slice
+        if at is not None:
+            start, end, stride = at
+            return (f[start + _POS:end:stride], f[start + _POS + 1:end:stride],
+                    f[start + _ANGLE:end:stride], ball)
+        rows = [r.rows[0] for r in self._robots]  # pragma: no cover - another order
+        return ([f[r + _POS] for r in rows], [f[r + _POS + 1] for r in rows],
+                [f[r + _ANGLE] for r in rows], ball)
 
     def state_hash(self) -> str:
         """Digest of the current state (see :meth:`WorldState.digest`)."""
@@ -572,8 +602,7 @@ class World:
             cos, sin = math.cos, math.sin
             physics_dt = self.physics_dt
             out: list[RobotState] = []
-            values: list[float] = []  # state_values(), built in the same pass
-            append, extend = out.append, values.extend
+            append = out.append
             for r in self._robots:
                 a = r.rows[0]
                 if _PLAIN_LAYOUT:  # one slice: θ, x, y, vx, vy, ω are a record's order
@@ -588,12 +617,8 @@ class World:
                         back = r.back = (w, cos(angle), sin(angle))
                     c, s = back[1], back[2]
                     vx, vy = vx * c - vy * s, vx * s + vy * c
-                row = (x, y, theta, vx, vy, w)
-                extend(row)
-                append(_new(RobotState, r.head + row))
-            a = self._at_ball
-            values += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
-            self._values = tuple(values)
+                robot_id, team = r.head
+                append(_new(RobotState, (robot_id, team, x, y, theta, vx, vy, w)))
             states = self._states = tuple(out)
         return states
 
@@ -838,7 +863,7 @@ class World:
         limit = self._ball_speed_max
         if speed_sq > limit * limit:
             scale = limit / math.sqrt(speed_sq)
-            self._ball = None
+            self._ball = self._values = None
             view = self._io.view
             f[a] = view[a] = vx * scale
             f[a + 1] = view[a + 1] = vy * scale
@@ -866,7 +891,7 @@ class World:
             return False
         speed = min(speed, kicker.max_speed)
         view = self._io.view
-        self._ball = None
+        self._ball = self._values = None
         f[b + _VEL] = view[b + _VEL] = f[r + _VEL] + speed * fx
         f[b + _VEL + 1] = view[b + _VEL + 1] = f[r + _VEL + 1] + speed * fy
         self.events.append(Event(self.time, "kick", robot=robot.id))
