@@ -172,6 +172,8 @@ class _BodyIO:
         _each_body(self._cspace, _set_bodies, self._data)
 
 
+# RobotState is id, team, then the six numbers of a row of state_values()
+_STATE_ROW = RobotState._fields == ("id", "team", "x", "y", "theta", "vx", "vy", "omega")
 _ANCHOR_SCAN = 20  # doubles of a pivot joint's native record searched for its anchor_a
 
 
@@ -547,9 +549,15 @@ class World:
         values = self._values
         if values is None:  # made from the robot states, once per snapshot
             f, a = self._snapshot, self._at_ball
-            values = self._values = (
-                *chain.from_iterable(state[2:] for state in self.robot_states()),
-                f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+            if _STATE_ROW:  # id, team, x ... ω each: drop the ids, then the teams
+                flat = [*chain.from_iterable(self.robot_states())]
+                del flat[::8]
+                del flat[::7]  # (every 7th, once the ids are gone)
+            else:  # pragma: no cover - RobotState changed: its numbers by name
+                flat = [v for r in self.robot_states()
+                        for v in (r.x, r.y, r.theta, r.vx, r.vy, r.omega)]
+            flat += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+            values = self._values = tuple(flat)
         return values
 
     def positions(self) -> tuple[Sequence[float], Sequence[float], Sequence[float],
