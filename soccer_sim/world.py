@@ -550,7 +550,7 @@ class World:
         if values is None:  # made from the robot states, once per snapshot
             f, a = self._snapshot, self._at_ball
             if _STATE_ROW:  # id, team, x ... ω each: drop the ids, then the teams
-                flat = [*chain.from_iterable(self.robot_states())]
+                flat: list[Any] = [*chain.from_iterable(self.robot_states())]
                 del flat[::8]
                 del flat[::7]  # (every 7th, once the ids are gone)
             else:  # pragma: no cover - RobotState changed: its numbers by name
