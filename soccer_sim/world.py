@@ -320,6 +320,9 @@ class World:
         self._states: tuple[RobotState, ...] | None = None  # robot states of this snapshot
         self._ball: BallState | None = None  # ball_state() of this snapshot
         self._values: tuple[float, ...] | None = None  # state_values() of this snapshot
+        # state_values() has been asked for (a recorder asks every tick): robot_states
+        # then builds it in the same pass, which is cheaper than after
+        self._values_wanted = False
         self._index_bodies()
         self._snapshot = self._read_bodies()
 
@@ -546,6 +549,9 @@ class World:
         """The numbers of :meth:`state` as one flat tuple: x, y, θ, vx, vy, ω of every
         robot by id, then the ball's x, y, vx, vy (no numpy: cheap every tick; built
         with :meth:`robot_states`, once per snapshot)."""
+        self._values_wanted = True
+        if self._states is None:
+            self.robot_states()  # which now makes the values in the same pass
         values = self._values
         if values is None:  # made from the robot states, once per snapshot
             f, a = self._snapshot, self._at_ball
@@ -611,6 +617,9 @@ class World:
             physics_dt = self.physics_dt
             out: list[RobotState] = []
             append = out.append
+            want = self._values_wanted
+            values: list[float] = []  # state_values(), when wanted
+            extend = values.extend
             for r in self._robots:
                 a = r.rows[0]
                 if _PLAIN_LAYOUT:  # one slice: θ, x, y, vx, vy, ω are a record's order
@@ -627,6 +636,12 @@ class World:
                     vx, vy = vx * c - vy * s, vx * s + vy * c
                 robot_id, team = r.head
                 append(_new(RobotState, (robot_id, team, x, y, theta, vx, vy, w)))
+                if want:
+                    extend((x, y, theta, vx, vy, w))
+            if want:
+                a = self._at_ball
+                values += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+                self._values = tuple(values)
             states = self._states = tuple(out)
         return states
 
