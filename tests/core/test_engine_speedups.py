@@ -281,3 +281,20 @@ def test_with_sleeping_on_anchors_go_through_chipmunks_setter() -> None:
     world.step()
     world.step()
     assert len(calls) == 2
+
+
+def test_state_values_made_after_or_with_the_robot_states_are_the_same() -> None:
+    # state_values() is made from the robot states when first asked (two strided
+    # deletes), then alongside them once it has been asked for: both are state()'s rows.
+    world = facing_lines("ssl", 4)
+    world.step(plan(world, 0))
+    world.robot_states()  # built before anyone asked for the values
+    for k in range(1, 4):
+        state = world.state()
+        expected = [*state.robots.ravel().tolist(), *state.ball.tolist()]
+        assert list(world.state_values()) == expected
+        assert world.positions()[:3] == (state.robots[:, 0].tolist(),
+                                         state.robots[:, 1].tolist(),
+                                         state.robots[:, 2].tolist())
+        world.step(plan(world, k))
+        world.robot_states()
