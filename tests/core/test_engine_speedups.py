@@ -285,16 +285,15 @@ def test_with_sleeping_on_anchors_go_through_chipmunks_setter() -> None:
 
 def test_state_values_made_after_or_with_the_robot_states_are_the_same() -> None:
     # state_values() is made from the robot states when first asked (two strided
-    # deletes), then alongside them once it has been asked for: both are state()'s rows.
+    # deletes), then alongside them once it has been asked for: both are the robot
+    # states' numbers by id, then the ball's; positions() are their x, y, θ.
     world = facing_lines("ssl", 4)
     world.step(plan(world, 0))
-    world.robot_states()  # built before anyone asked for the values
     for k in range(1, 4):
-        state = world.state()
-        expected = [*state.robots.ravel().tolist(), *state.ball.tolist()]
-        assert list(world.state_values()) == expected
-        assert world.positions()[:3] == (state.robots[:, 0].tolist(),
-                                         state.robots[:, 1].tolist(),
-                                         state.robots[:, 2].tolist())
+        states = world.robot_states()  # k = 1: built before anyone asked for the values
+        ball = world.ball_state()
+        expected = [v for r in states for v in (r.x, r.y, r.theta, r.vx, r.vy, r.omega)]
+        assert list(world.state_values()) == [*expected, *ball]
+        assert world.positions() == ([r.x for r in states], [r.y for r in states],
+                                     [r.theta for r in states], tuple(ball))
         world.step(plan(world, k))
-        world.robot_states()
