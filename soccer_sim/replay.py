@@ -98,7 +98,7 @@ class Recorder:
         # that led to it (none in row 0). Rows are preallocated for the whole match
         # (doubled if it runs longer) and filled by one pack of the world's flat state
         # values, which it builds anyway for the observations: a tick costs one pack
-        # and one hash of the packed bytes, and allocates nothing.
+        # and allocates nothing; each row's hash is taken when the arrays are.
         self._state_width = 1 + 6 * n + 4
         self._width = self._state_width + 3 * n
         capacity = round(match.spec.duration / match.spec.control_dt) + 2
@@ -115,21 +115,35 @@ class Recorder:
         chained = chain.from_iterable
 
         def on_tick(match: Match, record: TickRecord) -> None:
-            # hot: once per tick, so everything it needs is bound here
-            nonlocal rows_b, hashes_b, room
+            # hot: once per tick, so everything it needs is bound here; the row's hash
+            # is taken later, with the others in one loop (see _hash_rows)
+            nonlocal rows_b, room
             k = self._ticks = self._ticks + 1
             if k > room:
                 self._grow()
-                rows_b, hashes_b = self._rows.data.cast("B"), self._hashes.data.cast("B")
+                rows_b = self._rows.data.cast("B")
                 room = self._rows.shape[0] - 1
-            at = k * row_size
-            pack(rows_b, at, world.time, *world.state_values(),
+            pack(rows_b, k * row_size, world.time, *world.state_values(),
                  *chained(record.commands))
-            hashes_b[32 * k:32 * k + 32] = sha256(rows_b[at:at + state_size]).digest()
 
         pack(rows_b, 0, world.time, *world.state_values(), *([0.0] * (3 * n)))
         hashes_b[0:32] = sha256(rows_b[0:state_size]).digest()
+        self._hashed = 0  # the last row whose hash is taken
         match.listeners.append(on_tick)
+
+    def _hash_rows(self) -> None:
+        """Take the hash of every row packed since the last call: each one the SHA-256
+        of its state's bytes (time, robots, ball), as it was packed."""
+        first, last = self._hashed + 1, self._ticks
+        if last < first:
+            return
+        row_size, state_size = 8 * self._width, 8 * self._state_width
+        rows_b, hashes_b = self._rows.data.cast("B"), self._hashes.data.cast("B")
+        sha256 = hashlib.sha256
+        for k in range(first, last + 1):
+            at = k * row_size
+            hashes_b[32 * k:32 * k + 32] = sha256(rows_b[at:at + state_size]).digest()
+        self._hashed = last
 
     def _grow(self) -> None:
         """Double the room (a match stepped past its planned length)."""
@@ -169,6 +183,7 @@ class Recorder:
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The recorded arrays (see the module docstring)."""
+        self._hash_rows()
         n, t = self._n, self._ticks
         rows = self._rows[:t + 1]
         w = self._state_width
