@@ -322,6 +322,9 @@ class Referee:
         self._area_since: dict[Any, float] = {}  # robot id -> in its area; team -> too many
         self._push_since: dict[int, float] = {}  # robot id -> pushing the goalkeeper
         self._near_since: dict[int, float] = {}  # robot id -> too near a restart's spot
+        # team -> its robots in its area when their timers were last brought up to date
+        # (emptied with the timers)
+        self._area_inside: dict[str, list[int]] = {}
         self._timers = (self._in_goal_since, self._area_since, self._push_since,
                         self._near_since)
         r = self.field.robot.radius
@@ -337,9 +340,22 @@ class Referee:
         self._boxes: dict[str, tuple[float, float, float, float]] = {}  # goal-area boxes
         self._prev_ball: tuple[float, float, float, float] | None = None
         fouls = self.rules.fouls
-        self._judging = (self.rules.restarts.ball_out or fouls.defenders_in_area.enabled
-                         or fouls.pushing_goalkeeper.enabled or fouls.robot_in_goal.enabled
-                         or fouls.holding.enabled or fouls.restart_distance.enabled)
+        # which rules are judged, asked once (the specs are frozen): (ball out, robot in
+        # goal, defenders in area, pushing, restart distance, holding)
+        self._rule_flags = (self.rules.restarts.ball_out, fouls.robot_in_goal.enabled,
+                            fouls.defenders_in_area.enabled, fouls.pushing_goalkeeper.enabled,
+                            fouls.restart_distance.enabled, fouls.holding.enabled)
+        self._judging = any(self._rule_flags)
+        self._free_ball_on = self.rules.restarts.free_ball.enabled
+        self._area_most = fouls.defenders_in_area.max_defenders
+        self._halves = self.rules.halves.count
+        x0, y0, x1, y1 = self.field.bounds
+        # what _ball_out's common tick reads: the walls, the ball's radius, the tick
+        self._ball_walls = (x0, y0, x1, y1, self.field.ball.radius, world.control_dt)
+        # per team (team, robot ids, its goal area box, its goalkeeper, its opponents,
+        # the goal it defends), made again whenever ``defends`` is (half time)
+        self._geometry: tuple[tuple[Any, ...], ...] = ()
+        self._geometry_of: Mapping[str, Side] | None = None
 
     def _sides_changed(self) -> None:
         self.scorer_of = {side: next(t for t in TEAMS if self.defends[t] != side)
@@ -512,6 +528,7 @@ class Referee:
         self._reset_stuck(ball)
         for timers in self._timers:
             timers.clear()
+        self._area_inside.clear()
         self._prev_ball = None
         self.restarts += 1
         self.phase = event.kind
@@ -578,62 +595,61 @@ class Referee:
         whether it is timing one; only then does it do its work.
         """
         world = self.world
-        rules = self.rules
-        fouls = rules.fouls
-        values = world.state_values()  # x, y, θ, vx, vy, ω by robot id, then the ball
-        n6 = len(values) - 4
-        xs, ys = values[0:n6:6], values[1:n6:6]
-        bx, by, bvx, bvy = values[n6:]
-        for e in world_events:
-            if e.kind == "kick" and e.robot is not None:
-                self.last_touch = e.robot
+        # robot x, y, θ by id and the ball's x, y, vx, vy: numbers of state_values()
+        xs, ys, thetas, (bx, by, bvx, bvy) = world.positions()
+        if world_events:
+            for e in world_events:
+                if e.kind == "kick" and e.robot is not None:
+                    self.last_touch = e.robot
         # Touching: the ball's centre within ``touch`` of the robot's (hypot, as ever;
         # hypot >= |dx| and |dy|, so a robot farther along either axis is not touching).
         touch = self._touch
         touching: list[int] = []
-        nearest: tuple[float, int] | None = None
-        for robot_id, (x, y) in enumerate(zip(xs, ys, strict=True)):
-            dx, dy = x - bx, y - by
-            if -touch <= dx <= touch and -touch <= dy <= touch:
-                d = math.hypot(dx, dy)
-                if d <= touch:
-                    touching.append(robot_id)  # ids in order: the list is sorted
-                    if nearest is None or d < nearest[0]:
-                        nearest = (d, robot_id)
-        if nearest is not None:
-            self.last_touch = nearest[1]
+        near = [i for i, x in enumerate(xs) if -touch <= x - bx <= touch]
+        if near:
+            nearest: tuple[float, int] | None = None
+            for robot_id in near:  # ids in order: ``touching`` is sorted
+                dx, dy = xs[robot_id] - bx, ys[robot_id] - by
+                if -touch <= dy <= touch:
+                    d = math.hypot(dx, dy)
+                    if d <= touch:
+                        touching.append(robot_id)
+                        if nearest is None or d < nearest[0]:
+                            nearest = (d, robot_id)
+            if nearest is not None:
+                self.last_touch = nearest[1]
         prev, self._prev_ball = self._prev_ball, (bx, by, bvx, bvy)
-        if rules.restarts.ball_out and self._ball_out(bx, by, bvx, bvy, prev):
+        ball_out, in_goal, in_area, pushing, restart_distance, holding = self._rule_flags
+        if ball_out and self._ball_out(bx, by, bvx, bvy, prev):
             return True
-        if fouls.robot_in_goal.enabled and self._robot_in_goal(values, xs, ys):
+        if in_goal and self._robot_in_goal(thetas, xs, ys):
             return True
-        if fouls.defenders_in_area.enabled and self._defenders_in_area(xs, ys):
+        if in_area and self._defenders_in_area(xs, ys):
             return True
-        if fouls.pushing_goalkeeper.enabled and self._pushing(values):
+        if pushing and self._pushing(xs, ys, thetas):
             return True
-        if fouls.restart_distance.enabled and self._restart_distance(world.robot_states()):
+        if restart_distance and self._restart_distance(world.robot_states()):
             return True
-        return bool(fouls.holding.enabled and touching
-                    and self._holding(world.ball_state(), touching))
+        return bool(holding and touching and self._holding(world.ball_state(), touching))
 
     def _ball_out(self, bx: float, by: float, bvx: float, bvy: float,
                   prev: tuple[float, float, float, float] | None) -> bool:
         """The ball (at bx, by m, moving bvx, bvy m/s) went over a goal line (outside the
         goal) or a touch line: it touched that wall now or bounced off it during the
         tick (``prev``: its state a tick ago)."""
-        f = self.field
-        assert f.goal is not None
-        x0, y0, x1, y1 = f.bounds
-        br = f.ball.radius
-        dt = self.world.control_dt
+        x0, y0, x1, y1, br, dt = self._ball_walls
         pvx, pvy = (prev[2], prev[3]) if prev is not None else (bvx, bvy)
         # the farthest from a wall the ball can be and still have bounced off it this tick
         reach_x = abs(bvx) * dt + abs(pvx) * dt + 0.003
         reach_y = abs(bvy) * dt + abs(pvy) * dt + 0.003
-        walls = ((bx - br - x0, -1.0), (x1 - bx - br, 1.0))
-        lines = ((by - br - y0, -1.0), (y1 - by - br, 1.0))
-        if min(walls[0][0], walls[1][0]) > reach_x and min(lines[0][0], lines[1][0]) > reach_y:
+        gap_x0, gap_x1 = bx - br - x0, x1 - bx - br
+        gap_y0, gap_y1 = by - br - y0, y1 - by - br
+        if min(gap_x0, gap_x1) > reach_x and min(gap_y0, gap_y1) > reach_y:
             return False  # the common tick: far from every wall, nothing to call
+        f = self.field
+        assert f.goal is not None
+        walls = ((gap_x0, -1.0), (gap_x1, 1.0))
+        lines = ((gap_y0, -1.0), (gap_y1, 1.0))
 
         def hit(gap: float, reach: float, v_before: float, v_now: float,
                 toward: float) -> bool:
@@ -689,19 +705,18 @@ class Referee:
         else:
             self.set_piece("free_kick", _other(last), spot, "ball_out")
 
-    def _robot_in_goal(self, values: Sequence[float], xs: Sequence[float],
+    def _robot_in_goal(self, thetas: Sequence[float], xs: Sequence[float],
                        ys: Sequence[float]) -> bool:
-        """Robot in a goal, from :meth:`World.state_values` and the robots' x and y in it
-        (see :meth:`_judge`)."""
-        f = self.field
-        x0, _, x1, _ = f.bounds
-        spec = f.robot
+        """Robot in a goal, from the robots' headings, x and y (see :meth:`_judge`)."""
         since = self._in_goal_since
         # A body reaches at least size/2 from its centre along x: a robot whose centre is
         # not that far past a goal line cannot be wholly in the goal (its timer resets).
         gate_lo, gate_hi = self._goal_gate
         if not since and gate_lo <= min(xs) and max(xs) <= gate_hi:
             return False  # the common tick: nobody near a goal, nothing timed
+        f = self.field
+        x0, _, x1, _ = f.bounds
+        spec = f.robot
         candidates = [i for i, x in enumerate(xs) if x < gate_lo or x > gate_hi]
         if since:
             for robot_id in [i for i in since if i not in candidates]:
@@ -711,16 +726,18 @@ class Referee:
         limit = self.rules.fouls.robot_in_goal.time
         reach = self._reach
         team_of = self.team_of
+        opponents = self._opponents
         for i in candidates:
             x, y = xs[i], ys[i]
-            lo, hi = footprint_x(spec.shape, spec.size, x, values[6 * i + 2])
+            lo, hi = footprint_x(spec.shape, spec.size, x, thetas[i])
             side: Side | None = "left" if hi < x0 else "right" if lo > x1 else None
             team = team_of[i]
             # A robot an opponent is pushing (a goalkeeper shoved in with the ball) is
             # not at fault: the call is for a robot that stays in on its own.
+            # (hypot >= |dx|, |dy|: only an opponent within reach on both axes can push)
             pushed = side is not None and any(
-                team_of[o] != team and math.hypot(xs[o] - x, ys[o] - y) <= reach
-                for o in range(len(xs)))
+                -reach <= xs[o] - x <= reach and -reach <= ys[o] - y <= reach
+                and math.hypot(xs[o] - x, ys[o] - y) <= reach for o in opponents[team])
             inside = side is not None and not pushed
             if not self._held(since, i, inside, limit) or side is None:
                 continue
@@ -736,6 +753,21 @@ class Referee:
             return True
         return False
 
+    def _team_geometry(self) -> tuple[tuple[Any, ...], ...]:
+        """Per team, in TEAMS order: (team, ids, goal-area box, goalkeeper id, opponent
+        ids, the side it defends); rebuilt only when :attr:`defends` is a new dict."""
+        if self._geometry_of is not self.defends:
+            out = []
+            for team in TEAMS:
+                ids = self.teams[team]
+                side = self.defends[team]
+                out.append((team, ids, self._area_box(side),
+                            ids[min(self.rules.goalkeeper, len(ids) - 1)],
+                            self._opponents[team], side))
+            self._geometry = tuple(out)
+            self._geometry_of = self.defends
+        return self._geometry
+
     def _area_box(self, side: Side) -> tuple[float, float, float, float]:
         # the field does not change during a match: one box per goal, made once
         box = self._boxes.get(side)
@@ -746,47 +778,61 @@ class Referee:
 
     def _defenders_in_area(self, xs: Sequence[float], ys: Sequence[float]) -> bool:
         """Too many defenders in their goal area, from robot x and y by id."""
-        rule = self.rules.fouls.defenders_in_area
         since = self._area_since  # robot id -> when it went in; team -> too many since
-        t = self.world.time
-        for team in TEAMS:
-            lo_x, lo_y, hi_x, hi_y = self._area_box(self.defends[team])
-            ids = self.teams[team]
+        inside_last = self._area_inside
+        most = self._area_most
+        geometry = self._geometry if self._geometry_of is self.defends \
+            else self._team_geometry()
+        for team, ids, (lo_x, lo_y, hi_x, hi_y), _, _, side in geometry:
             inside_ids = [i for i in ids if lo_x <= xs[i] <= hi_x and lo_y <= ys[i] <= hi_y]
-            if inside_ids or since:
-                for i in ids:
-                    if i in inside_ids:
-                        since.setdefault(i, t)
-                    elif i in since:
-                        del since[i]
-            many = len(inside_ids) > rule.max_defenders
-            if not (many or team in since) or not self._held(since, team, many, rule.time):
+            # The team's robot timers are those of the robots inside when they were last
+            # brought up to date: with the same robots inside, there is nothing to do.
+            if inside_ids != inside_last.get(team):
+                if inside_ids or since:
+                    t = self.world.time
+                    for i in ids:
+                        if i in inside_ids:
+                            since.setdefault(i, t)
+                        elif i in since:
+                            del since[i]
+                inside_last[team] = inside_ids
+            many = len(inside_ids) > most
+            if not (many or team in since):
+                continue
+            rule = self.rules.fouls.defenders_in_area
+            if not self._held(since, team, many, rule.time):
                 continue
             robot = max((since[i], i) for i in inside_ids)[1]  # the last one in
             self._call("foul", "defenders_in_area", team, robot,
                        f"{len(inside_ids)} {team} robots in their goal area for "
                        f"{rule.time:g} s (at most {rule.max_defenders})")
-            self.set_piece("penalty_kick", _other(team), self.penalty_spot(self.defends[team]),
+            self.set_piece("penalty_kick", _other(team), self.penalty_spot(side),
                            "defenders_in_area")
             return True
         return False
 
-    def _pushing(self, values: Sequence[float]) -> bool:
-        """An opponent pushing a goalkeeper in its area, from :meth:`World.state_values`."""
+    def _pushing(self, xs: Sequence[float], ys: Sequence[float],
+                 thetas: Sequence[float]) -> bool:
+        """An opponent pushing a goalkeeper in its area, from the robots' x, y and
+        headings."""
         rule = self.rules.fouls.pushing_goalkeeper
         since = self._push_since  # attacker id -> pushing since
         reach = self._reach
-        for team in TEAMS:
-            ids = self.teams[team]
-            gk = ids[min(self.rules.goalkeeper, len(ids) - 1)]
-            gx, gy = values[6 * gk], values[6 * gk + 1]
-            side = self.defends[team]
-            lo_x, lo_y, hi_x, hi_y = self._area_box(side)
+        geometry = self._geometry if self._geometry_of is self.defends \
+            else self._team_geometry()
+        for team, _, (lo_x, lo_y, hi_x, hi_y), gk, opponents, side in geometry:
+            gx, gy = xs[gk], ys[gk]
             in_area = lo_x <= gx <= hi_x and lo_y <= gy <= hi_y
-            if not in_area and not since:
-                continue  # no push can start, and none is being timed
-            for o in self._opponents[team]:
-                dx, dy = gx - values[6 * o], gy - values[6 * o + 1]
+            if not since:
+                if not in_area:
+                    continue  # no push can start, and none is being timed
+                # nothing timed: only an opponent within reach on both axes can start one
+                # (the test the loop below makes first, on the same numbers)
+                if not any(-reach <= gx - xs[o] <= reach and -reach <= gy - ys[o] <= reach
+                           for o in opponents):
+                    continue
+            for o in opponents:
+                dx, dy = gx - xs[o], gy - ys[o]
                 pushing = False
                 # hypot >= |dx|, |dy|: only a robot within reach on both axes can push
                 if in_area and -reach <= dx <= reach and -reach <= dy <= reach:
@@ -795,7 +841,7 @@ class Referee:
                         # What the attacker's wheels drive, not how fast it moves: a robot
                         # pinning the goalkeeper against its goal hardly moves.
                         v = self.world.driven(o)[0]
-                        theta = values[6 * o + 2]
+                        theta = thetas[o]
                         toward = v * (math.cos(theta) * dx + math.sin(theta) * dy) / d
                         pushing = toward > rule.speed
                 if not pushing:
@@ -897,21 +943,18 @@ class Referee:
             conceding = next(t for t in TEAMS if t != scorer)
             self.kickoff(conceding)
         elif not (self._judging and self._judge(world_events)):
-            values = world.state_values()  # the ball's x, y are its last four but two
-            bx, by = values[-4], values[-3]
+            bx, by, _, _ = world.ball_state()
             ax, ay = self._anchor
             if math.hypot(bx - ax, by - ay) > self.stuck_distance:
                 self._anchor = (bx, by)
                 self._anchor_time = world.time
                 self.phase = "play"
-            elif (self.rules.restarts.free_ball.enabled
-                  and world.time - self._anchor_time >= self.stuck_time):
+            elif self._free_ball_on and world.time - self._anchor_time >= self.stuck_time:
                 self.free_ball()
         if world.time >= self.duration - 1e-9:
             self.finished = True
             self.phase = "end"
             self.events.append(MatchEvent(world.time, "end", score=self._score_tuple()))
-        elif (self.half < self.rules.halves.count
-              and world.time >= self.half * self.half_length - 1e-9):
+        elif self.half < self._halves and world.time >= self.half * self.half_length - 1e-9:
             self._half_time()
         return self.events[first:]

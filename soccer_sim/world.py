@@ -24,6 +24,7 @@ import math
 import struct
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from itertools import chain, pairwise
 from typing import Any, Literal, cast
 
 import numpy as np
@@ -35,6 +36,7 @@ try:  # pymunk's setters and steps are one C call behind Python checks; call the
     from pymunk._chipmunk_cffi import lib as _chipmunk
 
     _set_pivot_anchor_a = _chipmunk.cpPivotJointSetAnchorA
+    _get_pivot_anchor_a = _chipmunk.cpPivotJointGetAnchorA
     _space_step = _chipmunk.cpSpaceStep
     _each_body = _chipmunk.cpSpaceEachBody
     _get_bodies = _ffi.addressof(_chipmunk, "pmSpaceBodyGetIteratorFuncBatched")
@@ -66,6 +68,8 @@ _ANGLE = _LAYOUT[batch.BodyFields.ANGLE][0]
 _POS = _LAYOUT[batch.BodyFields.POSITION][0]
 _VEL = _LAYOUT[batch.BodyFields.VELOCITY][0]
 _ANGVEL = _LAYOUT[batch.BodyFields.ANGULAR_VELOCITY][0]
+# a body's record is θ, x, y, vx, vy, ω (pymunk 7.4): read in one slice
+_PLAIN_LAYOUT = (_STRIDE, _ANGLE, _POS, _VEL, _ANGVEL) == (6, 0, 1, 3, 5)
 
 
 @dataclass(frozen=True, slots=True)
@@ -168,6 +172,43 @@ class _BodyIO:
         _each_body(self._cspace, _set_bodies, self._data)
 
 
+# RobotState is id, team, then the six numbers of a row of state_values()
+_STATE_ROW = RobotState._fields == ("id", "team", "x", "y", "theta", "vx", "vy", "omega")
+_ANCHOR_SCAN = 20  # doubles of a pivot joint's native record searched for its anchor_a
+
+
+def _anchor_memory(pivot: pymunk.PivotJoint) -> tuple[Any, int] | None:
+    """Where a pivot joint keeps ``anchor_a``, as (its native memory seen as doubles,
+    index of x; y follows), or None when it cannot be found for sure.
+
+    Chipmunk's setter (``cpPivotJointSetAnchorA``) stores the two doubles and wakes the
+    joint's bodies, which only resets their idle time: with sleeping off (the World's
+    space) that is read by nothing, so writing the doubles in place is the same step.
+    The place is found by setting two unusual values through the setter and finding
+    them, once; then a write there must read back through Chipmunk's own getter.
+    """
+    if _ffi is None:  # pragma: no cover - other pymunk builds
+        return None
+    joint = pivot._constraint
+    saved = _get_pivot_anchor_a(joint)
+    probe = (0.1234567890123 * math.pi, -0.9876543210987 * math.e)
+    _set_pivot_anchor_a(joint, probe)
+    # (the record is larger than this: the constraint header, both anchors, r1, r2,
+    # the mass matrix, the accumulated impulse and the bias follow one another)
+    memory = memoryview(_ffi.buffer(_ffi.cast("char *", joint), 8 * _ANCHOR_SCAN)).cast("d")
+    hits = [k for k in range(_ANCHOR_SCAN - 1)
+            if memory[k] == probe[0] and memory[k + 1] == probe[1]]
+    found: tuple[Any, int] | None = None
+    if len(hits) == 1:
+        k = hits[0]
+        memory[k], memory[k + 1] = 0.25, -0.5
+        back = _get_pivot_anchor_a(joint)
+        if (back.x, back.y) == (0.25, -0.5):
+            found = (memory, k)
+    _set_pivot_anchor_a(joint, (saved.x, saved.y))
+    return found
+
+
 _SPACE_STEP = pymunk.Space.step  # a Space whose step is this has not been wrapped
 _new = tuple.__new__  # what a NamedTuple's generated __new__ calls, without its Python frame
 
@@ -177,12 +218,14 @@ class _Robot:
 
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
                  "v", "omega", "target", "kick_request", "limits", "rows", "anchored",
-                 "set_anchor", "grip_accel", "turn", "settled", "back", "at")
+                 "set_anchor", "grip_accel", "turn", "settled", "back", "at", "head", "arc",
+                 "anchor")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
         self.id = robot_id
         self.team = team
+        self.head = (robot_id, team)  # a RobotState's first fields
         self.spec = spec
         self.body = body
         self.control = control
@@ -202,11 +245,17 @@ class _Robot:
         self.turn = (0.0, 1.0, 0.0)  # (ω, cos, sin) of the last arc's lead rotation
         self.settled: Command | None = None  # a command whose ramp has settled (see _drive)
         self.back = (0.0, 1.0, 0.0)  # (ω, cos, sin) turning pymunk's velocity back (state)
+        # what _drive reads on a tick that follows an arc (settled command, snapshot
+        # indices, radius, lead rotation, anchor setter); None: take the full path.
+        # Cleared whenever anything it was made from may change.
+        self.arc: tuple[Any, ...] | None = None
         self.set_anchor: Callable[[tuple[float, float]], None]
         if _set_pivot_anchor_a is not None:
             self.set_anchor = functools.partial(_set_pivot_anchor_a, pivot._constraint)
         else:  # pragma: no cover
             self.set_anchor = lambda anchor: setattr(pivot, "anchor_a", anchor)
+        # the pivot's anchor_a in its native memory (see _anchor_memory), or None
+        self.anchor = _anchor_memory(pivot)
 
 
 class World:
@@ -269,7 +318,11 @@ class World:
         self._bodies = space.bodies  # a live view: its length tells of direct additions
         self._kicks = False  # a robot has a kick request (see _kick)
         self._states: tuple[RobotState, ...] | None = None  # robot states of this snapshot
-        self._values: tuple[float, ...] = ()  # state_values() of this snapshot
+        self._ball: BallState | None = None  # ball_state() of this snapshot
+        self._values: tuple[float, ...] | None = None  # state_values() of this snapshot
+        # state_values() has been asked for (a recorder asks every tick): robot_states
+        # then builds it in the same pass, which is cheaper than after
+        self._values_wanted = False
         self._index_bodies()
         self._snapshot = self._read_bodies()
 
@@ -423,10 +476,19 @@ class World:
         self._at_ball = row_of[self.ball_body.id] * _STRIDE
         self._at_robot = [row_of[r.body.id] * _STRIDE for r in self._robots]
         self._at_control = [row_of[r.control.id] * _STRIDE for r in self._robots]
-        for robot, at, at_control in zip(self._robots, self._at_robot, self._at_control,
-                                         strict=True):
-            robot.rows = (at, at_control)
-            robot.at = tuple(base + offset for base in (at, at_control)
+        # Robots' records at one stride of the snapshot (pymunk's native order puts each
+        # robot's control body right after it): positions() reads them as slices.
+        at = self._at_robot
+        self._robot_slice: tuple[int, int, int] | None = None
+        if at and _PLAIN_LAYOUT:
+            stride = at[1] - at[0] if len(at) > 1 else _STRIDE
+            if stride >= _STRIDE and all(b - a == stride for a, b in pairwise(at)):
+                self._robot_slice = (at[0], at[-1] + _STRIDE, stride)
+        for robot, at_robot, at_control in zip(self._robots, self._at_robot,
+                                               self._at_control, strict=True):
+            robot.arc = None  # it holds snapshot indices
+            robot.rows = (at_robot, at_control)
+            robot.at = tuple(base + offset for base in (at_robot, at_control)
                              for offset in (_POS, _POS + 1, _ANGLE, _VEL, _VEL + 1, _ANGVEL))
 
     # ------------------------------------------------------------------ state
@@ -434,6 +496,8 @@ class World:
         """Every body's record, flat, in pymunk's native order (one C call); the caller
         makes it the snapshot."""
         self._states = None
+        self._values = None
+        self._ball = None
         values = self._io.read(self.space)
         if values is None:  # bodies came or went during the step (a callback): re-index
             self._index_bodies()
@@ -485,8 +549,38 @@ class World:
         """The numbers of :meth:`state` as one flat tuple: x, y, θ, vx, vy, ω of every
         robot by id, then the ball's x, y, vx, vy (no numpy: cheap every tick; built
         with :meth:`robot_states`, once per snapshot)."""
-        self.robot_states()
-        return self._values
+        self._values_wanted = True
+        if self._states is None:
+            self.robot_states()  # which now makes the values in the same pass
+        values = self._values
+        if values is None:  # made from the robot states, once per snapshot
+            f, a = self._snapshot, self._at_ball
+            if _STATE_ROW:  # id, team, x ... ω each: drop the ids, then the teams
+                flat: list[Any] = [*chain.from_iterable(self.robot_states())]
+                del flat[::8]
+                del flat[::7]  # (every 7th, once the ids are gone)
+            else:  # pragma: no cover - RobotState changed: its numbers by name
+                flat = [v for r in self.robot_states()
+                        for v in (r.x, r.y, r.theta, r.vx, r.vy, r.omega)]
+            flat += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+            values = self._values = tuple(flat)
+        return values
+
+    def positions(self) -> tuple[Sequence[float], Sequence[float], Sequence[float],
+                                 tuple[float, float, float, float]]:
+        """(x, y, θ of every robot by id, the ball's x, y, vx, vy): the numbers of
+        :meth:`state_values` a referee reads, taken straight from the snapshot (no
+        robot states built: a robot's record is one stride of it here)."""
+        f, a = self._snapshot, self._at_ball
+        ball = (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+        at = self._robot_slice
+        if at is not None:
+            start, end, stride = at
+            return (f[start + _POS:end:stride], f[start + _POS + 1:end:stride],
+                    f[start + _ANGLE:end:stride], ball)
+        rows = [r.rows[0] for r in self._robots]  # pragma: no cover - another order
+        return ([f[r + _POS] for r in rows], [f[r + _POS + 1] for r in rows],
+                [f[r + _ANGLE] for r in rows], ball)
 
     def state_hash(self) -> str:
         """Digest of the current state (see :meth:`WorldState.digest`)."""
@@ -520,31 +614,45 @@ class World:
             # stays the same (it depends on ω alone): this runs every tick of a match
             f = self._snapshot
             cos, sin = math.cos, math.sin
-            out = []
-            values: list[float] = []  # state_values(), built in the same pass
+            physics_dt = self.physics_dt
+            out: list[RobotState] = []
+            append = out.append
+            want = self._values_wanted
+            values: list[float] = []  # state_values(), when wanted
+            extend = values.extend
             for r in self._robots:
                 a = r.rows[0]
-                vx, vy, w = f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL]
+                if _PLAIN_LAYOUT:  # one slice: θ, x, y, vx, vy, ω are a record's order
+                    theta, x, y, vx, vy, w = f[a:a + 6]
+                else:  # pragma: no cover - another pymunk's layout
+                    theta, x, y = f[a + _ANGLE], f[a + _POS], f[a + _POS + 1]
+                    vx, vy, w = f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL]
                 if w:
                     back = r.back
                     if back[0] != w:
-                        angle = -0.5 * w * self.physics_dt
+                        angle = -0.5 * w * physics_dt
                         back = r.back = (w, cos(angle), sin(angle))
                     c, s = back[1], back[2]
                     vx, vy = vx * c - vy * s, vx * s + vy * c
-                row = (f[a + _POS], f[a + _POS + 1], f[a + _ANGLE], vx, vy, w)
-                values += row
-                out.append(_new(RobotState, (r.id, r.team, *row)))
-            a = self._at_ball
-            values += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
-            self._values = tuple(values)
+                robot_id, team = r.head
+                append(_new(RobotState, (robot_id, team, x, y, theta, vx, vy, w)))
+                if want:
+                    extend((x, y, theta, vx, vy, w))
+            if want:
+                a = self._at_ball
+                values += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+                self._values = tuple(values)
             states = self._states = tuple(out)
         return states
 
     def ball_state(self) -> BallState:
         """The ball's state now."""
-        f, a = self._snapshot, self._at_ball
-        return BallState(f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+        ball = self._ball
+        if ball is None:  # made once per snapshot and shared: it is immutable
+            f, a = self._snapshot, self._at_ball
+            ball = self._ball = _new(BallState, (f[a + _POS], f[a + _POS + 1], f[a + _VEL],
+                                                 f[a + _VEL + 1]))
+        return ball
 
     def observe(self, robot_id: int, target: PointTarget | None = None,
                 match: MatchInfo | None = None) -> Observation:
@@ -635,11 +743,30 @@ class World:
         share = TURN_GRIP_SHARE  # as RobotSpec.turn_limit, inline: hot loop
         cos, sin, sqrt = math.cos, math.sin, math.sqrt
         straight, free, free_sq = _STRAIGHT_OMEGA, _FREE_TOLERANCE, _FREE_TOLERANCE_SQ
+        # anchors written in place (see _anchor_memory) only while nothing can sleep
+        in_place = self.space.sleep_time_threshold == math.inf
         for robot in self._robots:
             target = robot.target
+            arc = robot.arc
+            if arc is not None:
+                # The tick below that follows an arc, with what it reads of the robot
+                # kept from the last such tick (nothing of it changes on that path).
+                settled, i_theta, i_w, c_theta, radius, cl, sl, memory, k = arc
+                if target is settled or (target == settled and target[0] and target[1]):
+                    theta = f[i_theta] + f[i_w] * dt
+                    dx, dy = radius * sin(theta), -radius * cos(theta)
+                    view[c_theta] = 0.0
+                    if in_place:
+                        memory[k] = dx * cl - dy * sl
+                        memory[k + 1] = dx * sl + dy * cl
+                    else:
+                        robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+                    continue
+                robot.arc = None
             v_old, w_old = robot.v, robot.omega
             settled = robot.settled
-            if target is settled or (target == settled and target[0] and target[1]):
+            if target is settled or (settled is not None and target == settled
+                                     and target[0] and target[1]):
                 # Last tick this command left (v, ω) where they were: the ramp is a function
                 # of the command and (v, ω) alone, so it would again. (An equal command
                 # counts only without zeros: -0.0 == 0.0, yet it would drive -0.0.)
@@ -658,6 +785,9 @@ class World:
                     cl, sl = turn[1], turn[2]
                     view[c_theta] = 0.0
                     robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+                    if robot.anchor is not None:
+                        robot.arc = (settled, i_theta, i_w, c_theta, radius, cl, sl,
+                                     *robot.anchor)
                     continue
             else:
                 v_max, w_max, dv, dw = robot.limits
@@ -676,7 +806,9 @@ class World:
                 grip = robot.grip_accel
                 if v != v_old:
                     along = (v - v_old) / ramp_dt
-                    grip = sqrt(max(grip * grip - along * along, 0.0))
+                    room = grip * grip - along * along
+                    # (max(room, 0.0), without the call: -0.0 stays -0.0, as max keeps it)
+                    grip = sqrt(room) if room >= 0.0 else 0.0
                 grip *= share
                 if v * w > grip or v * w < -grip:
                     w = grip / abs(v) if w > 0 else -grip / abs(v)
@@ -692,13 +824,13 @@ class World:
                 # act one physics step late. A robot that was following its old command
                 # freely gets the new velocity now: the ramp above already keeps the
                 # change within what its motors give over a tick (see add_robot).
-                lead_old = 0.5 * w_old * dt
-                ex = vx - v_old * cos(theta + lead_old)
-                ey = vy - v_old * sin(theta + lead_old)
-                if ex * ex + ey * ey <= free_sq and abs(spin - w_old) <= free:
-                    lead = 0.5 * w * dt
-                    vx = f[i_vx] = view[i_vx] = v * cos(theta + lead)
-                    vy = f[i_vy] = view[i_vy] = v * sin(theta + lead)
+                heading = theta + 0.5 * w_old * dt
+                ex = vx - v_old * cos(heading)
+                ey = vy - v_old * sin(heading)
+                if ex * ex + ey * ey <= free_sq and -free <= spin - w_old <= free:
+                    heading = theta + 0.5 * w * dt
+                    vx = f[i_vx] = view[i_vx] = v * cos(heading)
+                    vy = f[i_vy] = view[i_vy] = v * sin(heading)
                     spin = f[i_w] = view[i_w] = w
             # Build this tick's arc from the pose the robot will have after the first
             # physics step, which runs on the body's velocities as they are now.
@@ -739,7 +871,13 @@ class World:
                 robot.anchored = True
             elif w != w_old:
                 view[c_w] = w
-            robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+            anchor = robot.anchor
+            if in_place and anchor is not None:
+                memory, k = anchor
+                memory[k] = dx * cl - dy * sl
+                memory[k + 1] = dx * sl + dy * cl
+            else:
+                robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
 
     def _clamp_ball(self, f: list[float]) -> None:
         a = self._at_ball + _VEL
@@ -748,6 +886,7 @@ class World:
         limit = self._ball_speed_max
         if speed_sq > limit * limit:
             scale = limit / math.sqrt(speed_sq)
+            self._ball = self._values = None
             view = self._io.view
             f[a] = view[a] = vx * scale
             f[a + 1] = view[a + 1] = vy * scale
@@ -775,6 +914,7 @@ class World:
             return False
         speed = min(speed, kicker.max_speed)
         view = self._io.view
+        self._ball = self._values = None
         f[b + _VEL] = view[b + _VEL] = f[r + _VEL] + speed * fx
         f[b + _VEL + 1] = view[b + _VEL + 1] = f[r + _VEL + 1] + speed * fy
         self.events.append(Event(self.time, "kick", robot=robot.id))
@@ -827,6 +967,7 @@ class World:
         # (v, ω) were set here, not by the ramp: a command equal to the one that had
         # settled before the teleport must ramp again from the new (v, ω)
         robot.settled = None
+        robot.arc = None
         self._snapshot = self._read_bodies()
 
     # ----------------------------------------------------------------- step
