@@ -628,7 +628,7 @@ class Referee:
             return True
         if pushing and self._pushing(xs, ys, thetas):
             return True
-        if restart_distance and self._restart_distance(world.robot_states()):
+        if restart_distance and self._restart_distance(xs, ys):
             return True
         return bool(holding and touching and self._holding(world.ball_state(), touching))
 
@@ -858,29 +858,32 @@ class Referee:
                 return True
         return False
 
-    def _restart_distance(self, robots: Sequence[Any]) -> bool:
+    def _restart_distance(self, xs: Sequence[float], ys: Sequence[float]) -> bool:
+        """A robot too near a restart's spot, from robot x and y by id (no robot states
+        built: in play, every tick, there is nothing to judge)."""
         rule = self.rules.fouls.restart_distance
         last = self.last_restart
         since = self._near_since
         active = self.phase in _RESTART_KINDS and last is not None and last.team is not None
         if not active:
-            since.clear()  # nobody can be too near: every timer resets
+            if since:
+                since.clear()  # nobody can be too near: every timer resets
             return False
         assert last is not None
-        for s in robots:
+        for robot_id, (x, y) in enumerate(zip(xs, ys)):
             # Measured to the restart's spot: the ball is at rest there until kicked.
             bx, by = last.position
-            close = (self.team_of[s.id] != last.team
-                     and math.hypot(s.x - bx, s.y - by) < rule.distance - 0.01)
+            close = (self.team_of[robot_id] != last.team
+                     and math.hypot(x - bx, y - by) < rule.distance - 0.01)
             if close and last.kind == "penalty_kick":
-                ids = self.teams[self.team_of[s.id]]
-                close = s.id != ids[min(self.rules.goalkeeper, len(ids) - 1)]
-            if not self._held(since, s.id, close, rule.time):
+                ids = self.teams[self.team_of[robot_id]]
+                close = robot_id != ids[min(self.rules.goalkeeper, len(ids) - 1)]
+            if not self._held(since, robot_id, close, rule.time):
                 continue
-            team = self.team_of[s.id]
-            self._call("foul", "restart_distance", team, s.id,
-                       f"robot {s.id} ({team}) within {rule.distance:g} m of the ball at a "
-                       f"{last.kind.replace('_', ' ')}")
+            team = self.team_of[robot_id]
+            self._call("foul", "restart_distance", team, robot_id,
+                       f"robot {robot_id} ({team}) within {rule.distance:g} m of the ball "
+                       f"at a {last.kind.replace('_', ' ')}")
             kicking = last.team
             assert kicking is not None
             if last.kind == "kickoff":
