@@ -870,14 +870,20 @@ class Referee:
                 since.clear()  # nobody can be too near: every timer resets
             return False
         assert last is not None
-        for robot_id, (x, y) in enumerate(zip(xs, ys)):
-            # Measured to the restart's spot: the ball is at rest there until kicked.
-            bx, by = last.position
-            close = (self.team_of[robot_id] != last.team
-                     and math.hypot(x - bx, y - by) < rule.distance - 0.01)
-            if close and last.kind == "penalty_kick":
-                ids = self.teams[self.team_of[robot_id]]
-                close = robot_id != ids[min(self.rules.goalkeeper, len(ids) - 1)]
+        # Measured to the restart's spot: the ball is at rest there until kicked.
+        bx, by = last.position
+        near = rule.distance - 0.01
+        # Only the other team's robots (at a penalty, not its goalkeeper) can be too
+        # near: the kicking team's never start a timer, so the others are judged alone,
+        # in id order as ever (the first one due is called).
+        ids = self._opponents[last.team]
+        keeper = -1
+        if last.kind == "penalty_kick" and ids:
+            own = self.teams[self.team_of[ids[0]]]
+            keeper = own[min(self.rules.goalkeeper, len(own) - 1)]
+        for robot_id in ids:
+            close = robot_id != keeper and math.hypot(xs[robot_id] - bx,
+                                                      ys[robot_id] - by) < near
             if not self._held(since, robot_id, close, rule.time):
                 continue
             team = self.team_of[robot_id]
