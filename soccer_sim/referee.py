@@ -30,8 +30,9 @@ restart it gives.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from operator import itemgetter
 from typing import Any, Literal
 
 from .field import FieldSpec
@@ -266,6 +267,14 @@ def _other(team: str) -> str:
     return "yellow" if team == "blue" else "blue"
 
 
+def _picker(ids: Sequence[int]) -> Callable[[Sequence[float]], tuple[float, ...]]:
+    """``values[i]`` for every id in ``ids``, as a tuple taken in C."""
+    if len(ids) == 1:  # (an itemgetter of one key gives the value, not a tuple)
+        one = itemgetter(ids[0])
+        return lambda values: (one(values),)
+    return itemgetter(*ids) if ids else lambda values: ()
+
+
 class Referee:
     """Applies the rules to a :class:`World` after each control tick.
 
@@ -336,6 +345,7 @@ class Referee:
         self._goal_gate = (x0 - half + 1e-9, x1 + half - 1e-9)
         self._opponents = {team: sorted(i for i, t in self.team_of.items() if t != team)
                            for team in TEAMS}
+        self._opponents_of = {team: _picker(ids) for team, ids in self._opponents.items()}
         self._reach = clearance(self.field)
         self._boxes: dict[str, tuple[float, float, float, float]] = {}  # goal-area boxes
         self._prev_ball: tuple[float, float, float, float] | None = None
@@ -353,7 +363,8 @@ class Referee:
         # what _ball_out's common tick reads: the walls, the ball's radius, the tick
         self._ball_walls = (x0, y0, x1, y1, self.field.ball.radius, world.control_dt)
         # per team (team, robot ids, its goal area box, its goalkeeper, its opponents,
-        # the goal it defends), made again whenever ``defends`` is (half time)
+        # the goal it defends, their picker), made again whenever ``defends`` is (half
+        # time)
         self._geometry: tuple[tuple[Any, ...], ...] = ()
         self._geometry_of: Mapping[str, Side] | None = None
 
@@ -755,7 +766,8 @@ class Referee:
 
     def _team_geometry(self) -> tuple[tuple[Any, ...], ...]:
         """Per team, in TEAMS order: (team, ids, goal-area box, goalkeeper id, opponent
-        ids, the side it defends); rebuilt only when :attr:`defends` is a new dict."""
+        ids, the side it defends, a picker of values by opponent id); rebuilt only when
+        :attr:`defends` is a new dict."""
         if self._geometry_of is not self.defends:
             out = []
             for team in TEAMS:
@@ -763,7 +775,7 @@ class Referee:
                 side = self.defends[team]
                 out.append((team, ids, self._area_box(side),
                             ids[min(self.rules.goalkeeper, len(ids) - 1)],
-                            self._opponents[team], side))
+                            self._opponents[team], side, self._opponents_of[team]))
             self._geometry = tuple(out)
             self._geometry_of = self.defends
         return self._geometry
@@ -783,7 +795,7 @@ class Referee:
         most = self._area_most
         geometry = self._geometry if self._geometry_of is self.defends \
             else self._team_geometry()
-        for team, ids, (lo_x, lo_y, hi_x, hi_y), _, _, side in geometry:
+        for team, ids, (lo_x, lo_y, hi_x, hi_y), _, _, side, _ in geometry:
             inside_ids = [i for i in ids if lo_x <= xs[i] <= hi_x and lo_y <= ys[i] <= hi_y]
             # The team's robot timers are those of the robots inside when they were last
             # brought up to date: with the same robots inside, there is nothing to do.
@@ -820,14 +832,19 @@ class Referee:
         reach = self._reach
         geometry = self._geometry if self._geometry_of is self.defends \
             else self._team_geometry()
-        for team, _, (lo_x, lo_y, hi_x, hi_y), gk, opponents, side in geometry:
+        for team, _, (lo_x, lo_y, hi_x, hi_y), gk, opponents, side, opponents_x in geometry:
             gx, gy = xs[gk], ys[gk]
             in_area = lo_x <= gx <= hi_x and lo_y <= gy <= hi_y
             if not since:
                 if not in_area:
                     continue  # no push can start, and none is being timed
                 # nothing timed: only an opponent within reach on both axes can start one
-                # (the test the loop below makes first, on the same numbers)
+                # (the test the loop below makes first, on the same numbers). Along x
+                # first, in C: gx - x only falls as x grows (rounded too), so when the
+                # opponents nearest on either side are out of reach, all are.
+                ox = opponents_x(xs)
+                if not ox or gx - min(ox) < -reach or gx - max(ox) > reach:
+                    continue
                 if not any(-reach <= gx - xs[o] <= reach and -reach <= gy - ys[o] <= reach
                            for o in opponents):
                     continue
