@@ -738,6 +738,7 @@ class Referee:
         reach = self._reach
         team_of = self.team_of
         opponents = self._opponents
+        opponents_of = self._opponents_of
         for i in candidates:
             x, y = xs[i], ys[i]
             lo, hi = footprint_x(spec.shape, spec.size, x, thetas[i])
@@ -745,10 +746,15 @@ class Referee:
             team = team_of[i]
             # A robot an opponent is pushing (a goalkeeper shoved in with the ball) is
             # not at fault: the call is for a robot that stays in on its own.
-            # (hypot >= |dx|, |dy|: only an opponent within reach on both axes can push)
-            pushed = side is not None and any(
-                -reach <= xs[o] - x <= reach and -reach <= ys[o] - y <= reach
-                and math.hypot(xs[o] - x, ys[o] - y) <= reach for o in opponents[team])
+            # (hypot >= |dx|, |dy|: only an opponent within reach on both axes can push;
+            # along x first, in C: x' - x only grows with x', so when the opponents
+            # nearest on either side are out of reach, all are)
+            pushed = False
+            if side is not None:
+                ox = opponents_of[team](xs)
+                pushed = bool(ox) and min(ox) - x <= reach and max(ox) - x >= -reach and any(
+                    -reach <= xs[o] - x <= reach and -reach <= ys[o] - y <= reach
+                    and math.hypot(xs[o] - x, ys[o] - y) <= reach for o in opponents[team])
             inside = side is not None and not pushed
             if not self._held(since, i, inside, limit) or side is None:
                 continue
