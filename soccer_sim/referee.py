@@ -2,7 +2,7 @@
 
 The referee owns no physics: it reads the world's state and events after each
 control tick and, when the rules say so, puts the ball and the robots back
-with :meth:`World.place_ball` / :meth:`World.place_robot`. Every decision is a
+with :meth:`World.place_ball` / :meth:`World.place_robots`. Every decision is a
 function of the world's state and ``world.rng``, so a re-simulation from the
 same seed and commands makes the same calls.
 
@@ -533,8 +533,7 @@ class Referee:
     def _restart(self, poses: dict[int, Pose], ball: tuple[float, float],
                  event: MatchEvent) -> None:
         """Put robots and the ball in place (by robot id, in order) and log the restart."""
-        for robot_id in sorted(poses):
-            self.world.place_robot(robot_id, poses[robot_id])
+        self.world.place_robots(poses)
         self.world.place_ball(ball)
         self._reset_stuck(ball)
         for timers in self._timers:

@@ -952,6 +952,20 @@ class World:
 
     def place_robot(self, robot_id: int, pose: Pose, speed: float = 0.0) -> None:
         """Teleport a robot (referee restarts); its drive restarts at ``speed``."""
+        self._place(robot_id, pose, speed)
+        self._snapshot = self._read_bodies()
+
+    def place_robots(self, poses: Mapping[int, Pose]) -> None:
+        """Teleport several robots at rest, in id order: the same as :meth:`place_robot`
+        for each, with the bodies read once at the end (a restart places every robot)."""
+        try:
+            for robot_id in sorted(poses):
+                self._place(robot_id, poses[robot_id], 0.0)
+        finally:
+            self._snapshot = self._read_bodies()
+
+    def _place(self, robot_id: int, pose: Pose, speed: float) -> None:
+        """Set one robot's body and drive as :meth:`place_robot` does (no read)."""
         robot = self._robot(robot_id)
         x, y, theta = (float(p) for p in pose)
         if not all(math.isfinite(p) for p in (x, y, theta, speed)):
@@ -968,7 +982,6 @@ class World:
         # settled before the teleport must ramp again from the new (v, ω)
         robot.settled = None
         robot.arc = None
-        self._snapshot = self._read_bodies()
 
     # ----------------------------------------------------------------- step
     def _on_goal_sensor(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
