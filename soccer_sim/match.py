@@ -288,6 +288,9 @@ class Match:
         self.external: set[int] = set(world.robot_ids) if scripted else set(external)
         self.commands: list[Command] = [Command() for _ in world.robot_ids]
         self.listeners: list[Callable[[Match, TickRecord], None]] = []
+        # Called after each tick, after the listeners, with the match alone (no
+        # TickRecord is built for them: a recorder reads the world and :attr:`commands`).
+        self.tick_hooks: list[Callable[[Match], None]] = []
         self.wall_time = 0.0
         # Imperfect sensing changes only what controllers are handed (see sensing.py).
         self.sensors = Sensors(spec.sensing, spec.seed, list(world.robot_ids))
@@ -516,6 +519,9 @@ class Match:
             record = TickRecord(self.world.tick, list(self.commands), events)
             for listener in self.listeners:
                 listener(self, record)
+        if self.tick_hooks:
+            for hook in self.tick_hooks:
+                hook(self)
         return events
 
     def _ask_controllers(self, given: Mapping[int, Command]) -> None:

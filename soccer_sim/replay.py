@@ -41,7 +41,7 @@ from . import __version__
 from .errors import one_line
 from .field import FieldSpec
 from .files import open_partial
-from .match import Match, MatchSpec, TickRecord
+from .match import Match, MatchSpec
 from .observation import Command
 from .world import WorldState
 
@@ -114,7 +114,7 @@ class Recorder:
         room = capacity - 1  # the last tick that fits
         chained = chain.from_iterable
 
-        def on_tick(match: Match, record: TickRecord) -> None:
+        def on_tick(match: Match) -> None:
             # hot: once per tick, so everything it needs is bound here; the row's hash
             # is taken later, with the others in one loop (see _hash_rows)
             nonlocal rows_b, room
@@ -124,12 +124,12 @@ class Recorder:
                 rows_b = self._rows.data.cast("B")
                 room = self._rows.shape[0] - 1
             pack(rows_b, k * row_size, world.time, *world.state_values(),
-                 *chained(record.commands))
+                 *chained(match.commands))  # by robot id, as held this tick
 
         pack(rows_b, 0, world.time, *world.state_values(), *([0.0] * (3 * n)))
         hashes_b[0:32] = sha256(rows_b[0:state_size]).digest()
         self._hashed = 0  # the last row whose hash is taken
-        match.listeners.append(on_tick)
+        match.tick_hooks.append(on_tick)  # a hook: no TickRecord built per tick
 
     def _hash_rows(self) -> None:
         """Take the hash of every row packed since the last call: each one the SHA-256
