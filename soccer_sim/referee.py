@@ -892,13 +892,15 @@ class Referee:
                 since.clear()  # nobody can be too near: every timer resets
             return False
         assert last is not None
+        kicking = last.team
+        assert kicking is not None
         # Measured to the restart's spot: the ball is at rest there until kicked.
         bx, by = last.position
         near = rule.distance - 0.01
         # Only the other team's robots (at a penalty, not its goalkeeper) can be too
         # near: the kicking team's never start a timer, so the others are judged alone,
         # in id order as ever (the first one due is called).
-        ids = self._opponents[last.team]
+        ids = self._opponents[kicking]
         keeper = -1
         if last.kind == "penalty_kick" and ids:
             own = self.teams[self.team_of[ids[0]]]
@@ -912,8 +914,6 @@ class Referee:
             self._call("foul", "restart_distance", team, robot_id,
                        f"robot {robot_id} ({team}) within {rule.distance:g} m of the ball "
                        f"at a {last.kind.replace('_', ' ')}")
-            kicking = last.team
-            assert kicking is not None
             if last.kind == "kickoff":
                 self.kickoff(kicking, "restart_distance")
             else:
