@@ -45,7 +45,11 @@ def checked_command(value: Any) -> Command:
             if isinstance(part, bool) or not isinstance(part, numbers.Real):
                 raise BadCommand(f"act returned {short_repr(value)}: v, omega and kick "
                                  "must be numbers")
-        v, omega, kick = float(v), float(omega), float(kick)
+        try:  # a Real's own __float__ may overflow (10**400) or raise anything
+            v, omega, kick = float(v), float(omega), float(kick)
+        except Exception:
+            raise BadCommand(f"act returned {short_repr(value)}: v, omega and kick "
+                             "must be numbers a float can hold") from None
         value = Command(v, omega, kick)
     elif type(value) is not Command:
         value = Command(v, omega, kick)
@@ -60,9 +64,13 @@ def checked_team_commands(value: Any, team_ids: Sequence[int]) -> dict[int, Comm
     """A team controller's answer as robot id -> Command, for its own robots only."""
     if type(value) is dict or isinstance(value, Mapping):
         out: dict[int, Command] = {}
-        for robot_id, command in value.items():
-            if isinstance(robot_id, bool) or robot_id not in team_ids:
-                raise BadCommand(f"act returned a command for robot {short_repr(robot_id)}, "
+        # Only an integer is a robot id (numpy's too, kept as an int): 3.0 == 3, and an
+        # object can claim to equal any id, but neither may reach the world as an index.
+        for key, command in value.items():
+            robot_id = int(key) if isinstance(key, numbers.Integral) \
+                and not isinstance(key, bool) else None
+            if robot_id is None or robot_id not in team_ids:
+                raise BadCommand(f"act returned a command for robot {short_repr(key)}, "
                                  f"which is not one of its robots {tuple(team_ids)}")
             out[robot_id] = checked_command(command)
         return out
@@ -119,6 +127,10 @@ class Guard:
             if self.strict:
                 raise
             return None, Failure(failure_of(exc).exception, None)
+        except Exception as exc:  # the answer's own code raised (a Mapping's __iter__...)
+            if self.strict:
+                raise
+            return None, failure_of(exc)
 
     def ask_each(self, controllers: Iterable[tuple[int, Any]], observations: Sequence[Any],
                  skip: Container[int],
@@ -193,6 +205,6 @@ class Guard:
                         and isfinite(v) and isfinite(omega) and isfinite(kick)
                         and kick >= 0):
                     break
-            else:
-                return answer, None  # every key one of its robots, every value plain
+            else:  # every key one of its robots, every value plain: a copy, as ask gives
+                return dict(answer), None
         return self._checked(answer, lambda value: checked_team_commands(value, team_ids))

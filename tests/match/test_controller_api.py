@@ -243,6 +243,77 @@ def test_a_team_controller_cannot_command_the_other_team() -> None:
     assert m.world.driven(4) == (0.0, 0.0)
 
 
+class _EqualsAnything:
+    def __eq__(self, other: object) -> bool:
+        return True
+
+    def __hash__(self) -> int:
+        return 1
+
+
+class _RaisingMapping(Mapping[int, Command]):
+    def __getitem__(self, key: int) -> Command:
+        raise KeyError(key)
+
+    def __iter__(self) -> Any:
+        raise RuntimeError("iter boom")
+
+    def __len__(self) -> int:
+        return 1
+
+
+class Answering(CountingTeam):
+    """A team controller that answers ``answer(ids)`` every tick."""
+
+    def __init__(self, answer: Any) -> None:
+        super().__init__()
+        self.answer = answer
+
+    def act(self, observations: Sequence[Observation]) -> Any:
+        return self.answer([o.me.id for o in observations])
+
+
+@pytest.mark.parametrize(("answer", "detail"), [
+    (lambda ids: {float(i): Command(0.1, 0.0) for i in ids}, "robot 0.0, which is not one"),
+    (lambda ids: {_EqualsAnything(): Command(0.1, 0.0)}, "which is not one of its robots"),
+    (lambda ids: _RaisingMapping(), "RuntimeError: iter boom"),
+    (lambda ids: [Command(10 ** 400, 0.0)] * len(ids), "numbers a float can hold"),
+], ids=["float ids", "an id equal to any", "a mapping that raises", "a huge int"])
+def test_a_hostile_team_answer_benches_the_team_and_the_match_plays_on(
+        answer: Any, detail: str) -> None:
+    m = Match(MatchSpec(yellow="idle", duration=0.5), controllers={"blue": Answering(answer)})
+    assert m.run().sim_time == 0.5
+    errors = [e for e in m.events if e.kind == "controller_error"]
+    assert [e.robot for e in errors] == [0, 1, 2]
+    assert detail in (errors[0].detail or ""), errors[0].detail
+    assert all(m.world.driven(i) == (0.0, 0.0) for i in (0, 1, 2))
+
+
+class HugeCommand:
+    """A robot controller whose speed is an int no float can hold."""
+
+    def reset(self, observation: Observation, *, seed: int = 0) -> None:
+        pass
+
+    def act(self, observation: Observation) -> Command:
+        return Command(10 ** 400, 0.0)
+
+
+def test_a_huge_int_command_benches_the_robot_and_numpy_ids_are_robot_ids() -> None:
+    import numpy as np
+
+    m = Match(MatchSpec(duration=0.5), controllers={0: HugeCommand()})
+    assert m.run().sim_time == 0.5
+    errors = [e for e in m.events if e.kind == "controller_error"]
+    assert [e.robot for e in errors] == [0] and "a float can hold" in (errors[0].detail or "")
+    # numpy integers are ids (kept as ints), unlike floats that equal one
+    team = Answering(lambda ids: {np.int64(i): Command(0.3, 0.0) for i in ids})
+    m = Match(MatchSpec(yellow="idle", duration=0.5), controllers={"blue": team})
+    m.run()
+    assert not [e for e in m.events if e.kind == "controller_error"]
+    assert m.world.driven(0)[0] > 0.2
+
+
 def test_step_takes_commands_as_world_step_does() -> None:
     m = Match(MatchSpec(duration=2.0), external=[0])
     assert m.controller_of(0) is None
