@@ -366,7 +366,7 @@ class Referee:
         # the goal it defends, their picker), made again whenever ``defends`` is (half
         # time)
         self._geometry: tuple[tuple[Any, ...], ...] = ()
-        self._geometry_of: Mapping[str, Side] | None = None
+        self._geometry_of: tuple[Side, Side] | None = None  # (blue's side, yellow's)
 
     def _sides_changed(self) -> None:
         self.scorer_of = {side: next(t for t in TEAMS if self.defends[t] != side)
@@ -772,8 +772,10 @@ class Referee:
     def _team_geometry(self) -> tuple[tuple[Any, ...], ...]:
         """Per team, in TEAMS order: (team, ids, goal-area box, goalkeeper id, opponent
         ids, the side it defends, a picker of values by opponent id); rebuilt only when
-        :attr:`defends` is a new dict."""
-        if self._geometry_of is not self.defends:
+        the sides in :attr:`defends` change (half time), however they are changed."""
+        defends = self.defends
+        key = (defends["blue"], defends["yellow"])
+        if self._geometry_of != key:
             out = []
             for team in TEAMS:
                 ids = self.teams[team]
@@ -782,7 +784,7 @@ class Referee:
                             ids[min(self.rules.goalkeeper, len(ids) - 1)],
                             self._opponents[team], side, self._opponents_of[team]))
             self._geometry = tuple(out)
-            self._geometry_of = self.defends
+            self._geometry_of = key
         return self._geometry
 
     def _area_box(self, side: Side) -> tuple[float, float, float, float]:
@@ -798,8 +800,7 @@ class Referee:
         since = self._area_since  # robot id -> when it went in; team -> too many since
         inside_last = self._area_inside
         most = self._area_most
-        geometry = self._geometry if self._geometry_of is self.defends \
-            else self._team_geometry()
+        geometry = self._team_geometry()
         for team, ids, (lo_x, lo_y, hi_x, hi_y), _, _, side, _ in geometry:
             inside_ids = [i for i in ids if lo_x <= xs[i] <= hi_x and lo_y <= ys[i] <= hi_y]
             # The team's robot timers are those of the robots inside when they were last
@@ -835,8 +836,7 @@ class Referee:
         rule = self.rules.fouls.pushing_goalkeeper
         since = self._push_since  # attacker id -> pushing since
         reach = self._reach
-        geometry = self._geometry if self._geometry_of is self.defends \
-            else self._team_geometry()
+        geometry = self._team_geometry()
         for team, _, (lo_x, lo_y, hi_x, hi_y), gk, opponents, side, opponents_x in geometry:
             gx, gy = xs[gk], ys[gk]
             in_area = lo_x <= gx <= hi_x and lo_y <= gy <= hi_y

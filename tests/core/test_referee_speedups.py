@@ -70,9 +70,10 @@ def test_the_recorders_rows_hold_the_commands_a_listener_is_handed() -> None:
     assert any(c != Command() for r in records for c in r.commands)  # they did drive
 
 
-def _penalty_calls(distance: float) -> list[str]:
+def _penalty_calls(distance: float, intruder: bool = False) -> list[str]:
     """Reasons of the calls after a penalty where only the defending goalkeeper (on its
-    goal line) is nearer the mark than ``distance``: it may be, so no call."""
+    goal line) is nearer the mark than ``distance``: it may be, so no call. With
+    ``intruder`` a defending field player is put near the mark too: that is a call."""
     data = MatchSpec(field="vss").rules_for(MatchSpec(field="vss").load_field()).model_dump()
     data["restarts"]["distance"] = distance
     data["fouls"]["restart_distance"] = {"enabled": True, "distance": distance, "time": 0.1}
@@ -83,6 +84,9 @@ def _penalty_calls(distance: float) -> list[str]:
     keeper = m.referee.teams["yellow"][m.referee.rules.goalkeeper]
     k, (bx, by) = m.world.robot_state(keeper), m.referee.last_restart.position  # type: ignore[union-attr]
     assert math.hypot(k.x - bx, k.y - by) < distance - 0.01  # the keeper is near the mark
+    if intruder:
+        field_player = next(i for i in m.referee.teams["yellow"] if i != keeper)
+        m.world.place_robot(field_player, (bx - 0.15, by + 0.15, 0.0))
     m.run()
     return [e.reason for e in m.events if e.kind == "foul"]  # type: ignore[misc]
 
@@ -90,3 +94,5 @@ def _penalty_calls(distance: float) -> list[str]:
 def test_the_defending_goalkeeper_near_the_penalty_mark_is_no_restart_foul() -> None:
     assert _penalty_calls(0.6) == []
     assert _penalty_calls(0.45) == []
+    # the rule is on in this scene: a defending field player as near is called
+    assert _penalty_calls(0.45, intruder=True) == ["restart_distance"]

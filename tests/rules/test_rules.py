@@ -94,6 +94,35 @@ def test_one_defender_in_and_one_just_outside_is_no_foul() -> None:
     assert not calls(run(m, 3.0))
 
 
+def test_defenders_in_area_are_timed_again_from_a_restart() -> None:
+    # A restart empties the area timers; the same robots still inside are timed anew
+    # (the referee keeps who was inside to skip unchanged ticks: it must forget it too).
+    m = scene(rules=rules(defenders_in_area={"time": 2.0}))
+    x0, _, x1, _ = m.field.bounds
+    park(m, {1: (x0 + 0.07, 0.0, 0.0), 2: (x0 + 0.10, 0.2, 0.0)})
+    assert not calls(run(m, 1.5))
+    m.referee.set_piece("free_kick", "yellow", (x1 - 0.3, 0.0), "test")  # far away
+    restart = m.world.time
+    assert not calls(run(m, 1.9))
+    foul, = calls(run(m, 0.2))
+    assert foul.reason == "defenders_in_area" and foul.time - restart == pytest.approx(
+        2.0, abs=1.5 * m.spec.control_dt)
+
+
+def test_defenders_in_area_after_half_time_are_judged_at_the_new_end() -> None:
+    data = rules(defenders_in_area={"time": 2.0}).model_dump()
+    data["halves"] = {"count": 2, "length": 5.0, "swap_sides": True}
+    m = scene(rules=RulesSpec.model_validate(data))
+    assert not calls(run(m, 5.0))  # (to half time: blue now defends the right goal)
+    assert m.referee.defends["blue"] == "right"
+    x0, _, x1, _ = m.field.bounds
+    park(m, {0: (x0 + 0.07, 0.0, 0.0), 2: (x0 + 0.10, 0.2, 0.0)})  # in yellow's area now
+    assert not calls(run(m, 2.5))
+    park(m, {1: (x1 - 0.07, 0.0, 0.0), 2: (x1 - 0.10, 0.2, 0.0)})  # in their own
+    foul, = calls(run(m, 2.1))
+    assert (foul.reason, foul.team) == ("defenders_in_area", "blue")
+
+
 # ------------------------------------------------------------- pushing the goalkeeper
 def _push_scene(gk: tuple[float, float], attacker: tuple[float, float, float],
                 v: float) -> list[MatchEvent]:
