@@ -310,7 +310,8 @@ class TeamView:
         grid = self._grid
         if grid is None:
             # Both teams' views of a tick share one robots tuple: the grid made for it
-            # is kept (one, the last) and found again by identity.
+            # is kept (one, the last) and found again by identity (a tuple's, which
+            # cannot change; a list handed in by a caller could, so it is not kept).
             last = _last_grid[0]
             if last is not None and last[0] is robots and last[1] == _CELL:
                 grid = last[2]
@@ -327,7 +328,8 @@ class TeamView:
                             row[j] = [r]
                         else:
                             cell.append(r)
-                _last_grid[0] = (robots, _CELL, grid)
+                if type(robots) is tuple:
+                    _last_grid[0] = (robots, _CELL, grid)
             self._grid = grid
         i, j = int(x // _CELL), int(y // _CELL)
         found: list[RobotState] = []
@@ -669,11 +671,6 @@ class RoleAI:
             wy = hi_y
         return wx, wy
 
-    def _in_own_area(self, x: float, y: float, margin: float) -> bool:
-        """Is (x, y) inside our goal area grown by ``margin`` (m)?"""
-        x0, y0, x1, y1 = self.own_area
-        return x0 - margin < x < x1 + margin and y0 - margin < y < y1 + margin
-
     def _out_of_area(self, x: float, y: float, margin: float) -> tuple[float, float]:
         """(x, y), or the nearest point ``margin`` (m) outside our goal area when it
         is inside: where a field player may go (the area is the goalkeeper's)."""
@@ -706,13 +703,6 @@ class RoleAI:
         x0, y0, x1, y1 = self.their_area
         return not (x0 < rival.x < x1 and y0 < rival.y < y1) \
             or rival.vx * rival.vx + rival.vy * rival.vy > _PRESS_SPEED * _PRESS_SPEED
-
-    def _note_active(self, obs: Observation) -> None:
-        """Add the opponents moving on their own (fast, none of us near) to ``_active``."""
-        active = self._active
-        if len(active) + len(self.team_ids) >= len(obs.robots):
-            return  # every opponent seen moving already
-        active.update(self._view(obs).moving_on_their_own)
 
     def _head_on(self, obs: Observation) -> bool:
         """Is an opponent at the ball on its far side from us (hitting it now would be
@@ -862,19 +852,10 @@ class RoleAI:
         return self._drive_to(me, tx, ty, 0.0, 0.0, self.v_max)
 
     # ----------------------------------------------------------------- roles
-    def _since_their_kickoff(self, obs: Observation) -> float:
-        """Seconds since the last restart if it was the opponents' kickoff, else inf."""
-        info = obs.match
-        if info is None:
-            return math.inf
-        last = info.last_restart
-        if last is None or last.kind != "kickoff" or last.team == info.team:
-            return math.inf
-        return obs.time - last.time
-
     def _striker(self, obs: Observation, view: TeamView,
                  since: float) -> tuple[float, float, float]:
-        """``since``: seconds since their kickoff (:meth:`_since_their_kickoff`)."""
+        """``since``: seconds since their kickoff (inf when the last restart was not
+        theirs)."""
         if since < self._aside_time and (self._train_seen or since < _TRAIN_GRACE) \
                 and self._pressed(obs, seen_moving=False):
             return self._aside(obs)
@@ -884,6 +865,7 @@ class RoleAI:
             self._aim_until = t + 0.1
         aim_x, aim_y = self._aim_xy
         return self._attack(obs, view, aim_x, aim_y)
+
     def _train(self, obs: Observation) -> bool:
         """Do two or more opponents come at the ball from its far side, moving (a train
         of chasers)? A still kicker (an idle team) or a lone one (an AI's striker,
@@ -1135,7 +1117,7 @@ class RoleAI:
         x, y = me.x, me.y
         if (x - self._area_reach_x) * self.dir > 0.0:
             return v, w  # too far from the area to get into it within the look-ahead
-        x0, y0, x1, y1 = self._area_in  # _in_own_area(x, y, _AREA_GAP)
+        x0, y0, x1, y1 = self._area_in  # our goal area grown by _AREA_GAP
         if x0 < x < x1 and y0 < y < y1:
             tx, ty = self._out_of_area(x, y, _AREA_GAP + 0.03)
             self.mode = "leave_area"
@@ -1165,7 +1147,7 @@ class RoleAI:
             self._backoff_until = -1.0
             self._train_seen = False
         role = self.role
-        # seconds since their kickoff (_since_their_kickoff), asked once per tick
+        # seconds since the last restart if it was their kickoff, else inf (once a tick)
         since = math.inf if info is None or last is None or last.kind != "kickoff" \
             or last.team == info.team else t - last.time
         view = self.view
@@ -1177,7 +1159,8 @@ class RoleAI:
         if t < self._backoff_until:
             return _new_command(Command, (self._backoff_v, 0.0, 0.0))
         active = self._active
-        if len(active) + self._n_team < len(obs.robots):  # _note_active(obs)
+        # the opponents seen moving on their own, until every one has been
+        if len(active) + self._n_team < len(obs.robots):
             active.update(view.moving_on_their_own)
         if t < self._dodge_until:
             return _new_command(Command, (0.6 * self.v_max,

@@ -97,8 +97,9 @@ class Recorder:
         # x, y, θ, vx, vy, ω, the ball's x, y, vx, vy; then the commands of the tick
         # that led to it (none in row 0). Rows are preallocated for the whole match
         # (doubled if it runs longer) and filled by one pack of the world's flat state
-        # values, which it builds anyway for the observations: a tick costs one pack
-        # and allocates nothing; each row's hash is taken when the arrays are.
+        # values (built alongside the robot states once a recorder has asked for them):
+        # a tick costs one pack and allocates no row; each row's hash is taken when
+        # the arrays are.
         self._state_width = 1 + 6 * n + 4
         self._width = self._state_width + 3 * n
         capacity = round(match.spec.duration / match.spec.control_dt) + 2

@@ -187,9 +187,9 @@ def _anchor_memory(pivot: pymunk.PivotJoint) -> tuple[Any, int] | None:
     The place is found by setting two unusual values through the setter and finding
     them, once; then a write there must read back through Chipmunk's own getter.
     """
-    if _ffi is None:  # pragma: no cover - other pymunk builds
+    joint = getattr(pivot, "_constraint", None)
+    if _ffi is None or joint is None:  # pragma: no cover - other pymunk builds
         return None
-    joint = pivot._constraint
     saved = _get_pivot_anchor_a(joint)
     probe = (0.1234567890123 * math.pi, -0.9876543210987 * math.e)
     _set_pivot_anchor_a(joint, probe)
@@ -205,6 +205,8 @@ def _anchor_memory(pivot: pymunk.PivotJoint) -> tuple[Any, int] | None:
         back = _get_pivot_anchor_a(joint)
         if (back.x, back.y) == (0.25, -0.5):
             found = (memory, k)
+        else:  # not the anchor after all: put back what the probe's write replaced
+            memory[k], memory[k + 1] = probe
     _set_pivot_anchor_a(joint, (saved.x, saved.y))
     return found
 
