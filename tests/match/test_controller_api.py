@@ -338,3 +338,31 @@ def test_a_robot_handed_away_and_back_returns_to_its_team_controller() -> None:
     assert m.controller_of(0) is team
     m.step()
     assert m.result().controllers["blue"] == "default_ai"
+
+
+class Interrupted(CountingTeam):
+    """A team controller whose act is where the user's Ctrl-C lands."""
+
+    def act(self, observations: Sequence[Observation]) -> Any:
+        raise KeyboardInterrupt
+
+
+class InterruptedRobot:
+    def reset(self, observation: Observation, *, seed: int = 0) -> None:
+        pass
+
+    def act(self, observation: Observation) -> Command:
+        raise KeyboardInterrupt
+
+
+@pytest.mark.parametrize("act_timeout", [None, 0.5])
+@pytest.mark.parametrize("who", ["robot", "team"])
+def test_the_users_ctrl_c_in_an_act_stops_the_match_and_benches_no_one(
+        who: str, act_timeout: float | None) -> None:
+    controllers: dict[Any, Any] = {0: InterruptedRobot()} if who == "robot" \
+        else {"blue": Interrupted()}
+    m = Match(MatchSpec(yellow="idle", duration=0.5), controllers=controllers,
+              act_timeout=act_timeout)
+    with pytest.raises(KeyboardInterrupt):
+        m.run()
+    assert not [e for e in m.events if e.kind == "controller_error"]
