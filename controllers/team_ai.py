@@ -140,6 +140,36 @@ _Grid = dict[int, dict[int, list[RobotState]]]  # x cell -> y cell -> robots the
 _last_grid: list[tuple[tuple[RobotState, ...], float, _Grid] | None] = [None]
 
 
+def _clamp_box(x: float, y: float,
+               box: tuple[float, float, float, float]) -> tuple[float, float]:
+    """(x, y) moved into ``box`` = (lo_x, hi_x, lo_y, hi_y), a box worked out at reset
+    (comparisons only: the point is unchanged when inside)."""
+    lo_x, hi_x, lo_y, hi_y = box
+    if x < lo_x:
+        x = lo_x
+    elif x > hi_x:
+        x = hi_x
+    if y < lo_y:
+        y = lo_y
+    elif y > hi_y:
+        y = hi_y
+    return x, y
+
+
+def _is_train(robots: Sequence[RobotState], team: str, bx: float, by: float,
+              d: float) -> bool:
+    """Do two or more opponents of ``team`` move at the ball (bx, by) from its far side
+    (a team attacking toward ``d``, +1: x_max), within ``_TRAIN_REACH`` of it?"""
+    reach2, fast2 = _TRAIN_REACH * _TRAIN_REACH, _PRESS_SPEED * _PRESS_SPEED
+    n = 0
+    for r in robots:
+        if r.team != team and (r.x - bx) * d > 0.0 \
+                and (r.x - bx) ** 2 + (r.y - by) ** 2 < reach2 \
+                and r.vx * r.vx + r.vy * r.vy > fast2:
+            n += 1
+    return n >= 2
+
+
 def role_for_index(index: int) -> str:
     """The default role of a team's robot ``index``."""
     if index < 2:
@@ -246,41 +276,29 @@ class TeamView:
             # _SELF_CLEAR (with room for rounding): the exact test is skipped for it.
             off = _SELF_CLEAR + 1e-9 * (1.0 + _SELF_CLEAR)
             found = []
-            if self.small:
-                ours = [(o.x, o.y) for o in robots if o.team == team]
-                for r in robots:
-                    if r.team != team:
-                        vx, vy = r.vx, r.vy
-                        if vx * vx + vy * vy >= fast:
-                            rx, ry = r.x, r.y
-                            for x, y in ours:
-                                dx = x - rx
-                                if dx > off or dx < -off:
-                                    continue
-                                if not dx ** 2 + (y - ry) ** 2 > clear:
-                                    break
-                            else:
-                                found.append(r.id)
-            else:
+            ours = [(o.x, o.y) for o in robots if o.team == team]
+            small = self.small
+            if not small:
                 # Many robots: we are sorted by x once, and only those of us within
                 # ``off`` along x of a fast opponent are tested (a window found by
                 # bisection; the rest are surely farther than _SELF_CLEAR).
-                ours = sorted((o.x, o.y) for o in robots if o.team == team)
+                ours.sort()
                 xs = [x for x, _ in ours]
-                for r in robots:
-                    if r.team != team:
-                        vx, vy = r.vx, r.vy
-                        if vx * vx + vy * vy >= fast:
-                            rx, ry = r.x, r.y
-                            for k in range(bisect_left(xs, rx - off), bisect_right(xs, rx + off)):
-                                x, y = ours[k]
-                                dx = x - rx
-                                if dx > off or dx < -off:
-                                    continue
-                                if not dx ** 2 + (y - ry) ** 2 > clear:
-                                    break
-                            else:
-                                found.append(r.id)
+            for r in robots:
+                if r.team != team:
+                    vx, vy = r.vx, r.vy
+                    if vx * vx + vy * vy >= fast:
+                        rx, ry = r.x, r.y
+                        near = ours if small else \
+                            ours[bisect_left(xs, rx - off):bisect_right(xs, rx + off)]
+                        for x, y in near:
+                            dx = x - rx
+                            if dx > off or dx < -off:
+                                continue
+                            if not dx ** 2 + (y - ry) ** 2 > clear:
+                                break
+                        else:
+                            found.append(r.id)
             moving = self._self_moving = tuple(found)
         return moving
 
@@ -289,16 +307,7 @@ class TeamView:
         toward ``d`` (+1: x_max), found once per tick."""
         found = self._train
         if found is None or found[0] != d:
-            bx, by = self._bx, self._by
-            team = self.team
-            reach2, fast2 = _TRAIN_REACH * _TRAIN_REACH, _PRESS_SPEED * _PRESS_SPEED
-            n = 0
-            for r in self.robots:
-                if r.team != team and (r.x - bx) * d > 0.0 \
-                        and (r.x - bx) ** 2 + (r.y - by) ** 2 < reach2 \
-                        and r.vx * r.vx + r.vy * r.vy > fast2:
-                    n += 1
-            found = self._train = (d, n >= 2)
+            found = self._train = (d, _is_train(self.robots, self.team, self._bx, self._by, d))
         return found[1]
 
     def near(self, x: float, y: float) -> Sequence[RobotState]:
@@ -660,15 +669,7 @@ class RoleAI:
             wx, wy = rx - uy * turn * g, ry + ux * turn * g
         if best_t == math.inf:
             return tx, ty
-        lo_x, hi_x, lo_y, hi_y = self._in_body
-        if wx < lo_x:
-            wx = lo_x
-        elif wx > hi_x:
-            wx = hi_x
-        if wy < lo_y:
-            wy = lo_y
-        elif wy > hi_y:
-            wy = hi_y
+        wx, wy = _clamp_box(wx, wy, self._in_body)
         return wx, wy
 
     def _out_of_area(self, x: float, y: float, margin: float) -> tuple[float, float]:
@@ -744,15 +745,7 @@ class RoleAI:
         if _LEAD_CAP < lead:
             lead = _LEAD_CAP
         px, py = bx + bvx * lead, by + bvy * lead
-        lo_x, hi_x, lo_y, hi_y = self._in_ball
-        if px < lo_x:
-            px = lo_x
-        elif px > hi_x:
-            px = hi_x
-        if py < lo_y:
-            py = lo_y
-        elif py > hi_y:
-            py = hi_y
+        px, py = _clamp_box(px, py, self._in_ball)
         ux, uy = aim_x - px, aim_y - py
         n = math.hypot(ux, uy) or 1.0
         ux, uy = ux / n, uy / n
@@ -806,15 +799,7 @@ class RoleAI:
             tx = px - ux * behind * 0.7 - uy * side * clear
             ty = py - uy * behind * 0.7 + ux * side * clear
             mode = "around"
-        lo_x, hi_x, lo_y, hi_y = self._in_body
-        if tx < lo_x:
-            tx = lo_x
-        elif tx > hi_x:
-            tx = hi_x
-        if ty < lo_y:
-            ty = lo_y
-        elif ty > hi_y:
-            ty = hi_y
+        tx, ty = _clamp_box(tx, ty, self._in_body)
         if self.role != "goalkeeper":
             ax0, ay0, ax1, ay1 = self._area_way
             if ax0 < tx < ax1 and ay0 < ty < ay1:
@@ -874,16 +859,7 @@ class RoleAI:
         if view is not None and view.time == obs.time and view.ball is obs.ball \
                 and view.robots is obs.robots and view.team == obs.me.team:
             return view.train(self.dir)  # the team's robots see the same: asked once
-        bx, by = obs.ball.x, obs.ball.y
-        team, d = obs.me.team, self.dir
-        reach2, fast2 = _TRAIN_REACH * _TRAIN_REACH, _PRESS_SPEED * _PRESS_SPEED
-        n = 0
-        for r in obs.robots:
-            if r.team != team and (r.x - bx) * d > 0.0 \
-                    and (r.x - bx) ** 2 + (r.y - by) ** 2 < reach2 \
-                    and r.vx * r.vx + r.vy * r.vy > fast2:
-                n += 1
-        return n >= 2
+        return _is_train(obs.robots, obs.me.team, obs.ball.x, obs.ball.y, self.dir)
 
     def _aside(self, obs: Observation) -> tuple[float, float, float]:
         """Stand beside the ball's path to our goal (their kickoff: see _KICKOFF_ASIDE),
@@ -1076,15 +1052,7 @@ class RoleAI:
         if most < keep:
             keep = most
         tx, ty = ox + gx / dist * keep, cy + gy / dist * keep
-        lo_x, hi_x, lo_y, hi_y = self._in_guard
-        if tx < lo_x:
-            tx = lo_x
-        elif tx > hi_x:
-            tx = hi_x
-        if ty < lo_y:
-            ty = lo_y
-        elif ty > hi_y:
-            ty = hi_y
+        tx, ty = _clamp_box(tx, ty, self._in_guard)
         v, w = self._hold(obs, view, tx, ty)
         self.mode = "guard"
         return v, w, 0.0
@@ -1097,15 +1065,7 @@ class RoleAI:
         side = -1.0 if ball.y >= self.cy else 1.0
         tx = ball.x + self._support_dx
         ty = self.cy + side * 0.25 * self._width_y
-        lo_x, hi_x, lo_y, hi_y = self._in_support
-        if tx < lo_x:
-            tx = lo_x
-        elif tx > hi_x:
-            tx = hi_x
-        if ty < lo_y:
-            ty = lo_y
-        elif ty > hi_y:
-            ty = hi_y
+        tx, ty = _clamp_box(tx, ty, self._in_support)
         v, w = self._hold(obs, view, tx, ty)
         self.mode = "support"
         return v, w, 0.0
