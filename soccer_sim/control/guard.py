@@ -26,14 +26,20 @@ class BadCommand(ValueError):
     """A controller's answer that is not a valid command."""
 
 
+def _plain(value: Any, isfinite: Callable[[float], bool] = math.isfinite) -> bool:
+    """Is ``value`` a plain :class:`Command` of finite floats with a kick >= 0, the
+    common answer, taken as it is (checked in one go: it runs for every robot and tick)?"""
+    if type(value) is not Command:
+        return False
+    v, omega, kick = value
+    return type(v) is float and type(omega) is float and type(kick) is float \
+        and isfinite(v) and isfinite(omega) and isfinite(kick) and kick >= 0
+
+
 def checked_command(value: Any) -> Command:
     """``value`` as a finite :class:`Command` of floats with a kick >= 0, else BadCommand."""
-    if type(value) is Command:  # the common answer, checked in one go (runs every tick)
-        v, omega, kick = value
-        if type(v) is float and type(omega) is float and type(kick) is float \
-                and math.isfinite(v) and math.isfinite(omega) and math.isfinite(kick) \
-                and kick >= 0:
-            return value
+    if _plain(value):
+        return value  # type: ignore[no-any-return]
     if not isinstance(value, Command):
         raise BadCommand(f"act returned {short_repr(value)}, not a Command")
     # Read the tuple's own slots: a subclass cannot answer one thing here and
@@ -156,24 +162,20 @@ class Guard:
                 elif command is not None:
                     out[robot_id] = command
             return failures
-        isfinite = math.isfinite
         for robot_id, ctrl in controllers:
             if robot_id in skip:
                 continue
             act = ctrl.act  # (looked up outside the try, as ``ask(ctrl.act, ...)`` does)
-            try:
+            try:  # :meth:`call`, inline: this runs for every robot every tick
                 answer = act(observations[robot_id])
             except BaseException as exc:
                 if self.strict or is_users_interrupt(exc):
                     raise
                 failures.append((robot_id, failure_of(exc)))
                 continue
-            if type(answer) is Command:  # checked_command's own fast path, inline
-                v, omega, kick = answer
-                if type(v) is float and type(omega) is float and type(kick) is float \
-                        and isfinite(v) and isfinite(omega) and isfinite(kick) and kick >= 0:
-                    out[robot_id] = answer
-                    continue
+            if _plain(answer):
+                out[robot_id] = answer
+                continue
             command, failure = self._checked(answer, checked_command)
             if failure is not None:
                 failures.append((robot_id, failure))
@@ -188,22 +190,13 @@ class Guard:
         if self.budget is not None:
             return self.ask(act, observations,
                             lambda value: checked_team_commands(value, team_ids))
-        try:
-            answer = act(observations)
-        except BaseException as exc:
-            if self.strict or is_users_interrupt(exc):
-                raise
-            return None, failure_of(exc)
+        answer, failure = self.call(act, observations)
+        if failure is not None:
+            return None, failure
         if type(answer) is dict:
-            isfinite = math.isfinite
             for robot_id, command in answer.items():
                 if type(robot_id) is not int or robot_id not in team_ids \
-                        or type(command) is not Command:
-                    break
-                v, omega, kick = command
-                if not (type(v) is float and type(omega) is float and type(kick) is float
-                        and isfinite(v) and isfinite(omega) and isfinite(kick)
-                        and kick >= 0):
+                        or not _plain(command):
                     break
             else:  # every key one of its robots, every value plain: a copy, as ask gives
                 return dict(answer), None
