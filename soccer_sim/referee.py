@@ -514,8 +514,7 @@ class Referee:
         band: dict[int, tuple[float, float]] = {}
         if kind == "penalty_kick":
             other = _other(team)
-            oids = self.teams[other]
-            gk = oids[min(self.rules.goalkeeper, len(oids) - 1)]
+            gk = self._goalkeeper(other)
             inward = 1.0 if attack == "left" else -1.0
             gxk = gx + inward * (r + 0.005)  # on its line, wholly in the field
             new[gk] = (gxk, cy, math.pi / 2)
@@ -769,6 +768,11 @@ class Referee:
             return True
         return False
 
+    def _goalkeeper(self, team: str) -> int:
+        """The id of ``team``'s goalkeeper (the rules' index, or its last robot)."""
+        ids = self.teams[team]
+        return ids[min(self.rules.goalkeeper, len(ids) - 1)]
+
     def _team_geometry(self) -> tuple[tuple[Any, ...], ...]:
         """Per team, in TEAMS order: (team, ids, goal-area box, goalkeeper id, opponent
         ids, the side it defends, a picker of values by opponent id); rebuilt only when
@@ -780,8 +784,7 @@ class Referee:
             for team in TEAMS:
                 ids = self.teams[team]
                 side = self.defends[team]
-                out.append((team, ids, self._area_box(side),
-                            ids[min(self.rules.goalkeeper, len(ids) - 1)],
+                out.append((team, ids, self._area_box(side), self._goalkeeper(team),
                             self._opponents[team], side, self._opponents_of[team]))
             self._geometry = tuple(out)
             self._geometry_of = key
@@ -901,10 +904,8 @@ class Referee:
         # near: the kicking team's never start a timer, so the others are judged alone,
         # in id order as ever (the first one due is called).
         ids = self._opponents[kicking]
-        keeper = -1
-        if last.kind == "penalty_kick" and ids:
-            own = self.teams[self.team_of[ids[0]]]
-            keeper = own[min(self.rules.goalkeeper, len(own) - 1)]
+        keeper = self._goalkeeper(_other(kicking)) if last.kind == "penalty_kick" and ids \
+            else -1
         for robot_id in ids:
             close = robot_id != keeper and math.hypot(xs[robot_id] - bx,
                                                       ys[robot_id] - by) < near
