@@ -1015,26 +1015,13 @@ class RoleAI:
         self.mode = "line"
         return v, (w if w > -limit else -limit), 0.0
 
-    def _nearest_is_me(self, obs: Observation, roles: tuple[str, ...]) -> bool:
-        """Am I nearer the ball than every teammate playing one of ``roles``?"""
-        view = self._view(obs)
-        if self.role not in roles:
-            nearest = view.nearest(roles)
-            if nearest is None:
-                return True
-            # Am I nearer than the nearest of them?
-            me, bx, by = obs.me, obs.ball.x, obs.ball.y
-            other = view._by_id[nearest]
-            return (me.x - bx) ** 2 + (me.y - by) ** 2 < (other.x - bx) ** 2 + (other.y - by) ** 2
-        return view.nearest(roles) == obs.me.id
-
     def _defender(self, obs: Observation, view: TeamView,
                   since: float) -> tuple[float, float, float]:
         ball = obs.ball
         bx, by = ball.x, ball.y
         if (bx - self.cx) * self.dir < self._own_half_x:
             # In our half: clear it when we are nearer it than the striker and support
-            # (_nearest_is_me(obs, _ATTACKERS), with the team's nearest found once).
+            # (the team's nearest of them found once a tick).
             other = view.nearest_attacker()[1]
             me = obs.me
             if other is None or (me.x - bx) ** 2 + (me.y - by) ** 2 \
@@ -1059,7 +1046,7 @@ class RoleAI:
 
     def _support(self, obs: Observation, view: TeamView,
                  since: float) -> tuple[float, float, float]:
-        if view.nearest_attacker()[0] == obs.me.id:  # _nearest_is_me(obs, _ATTACKERS)
+        if view.nearest_attacker()[0] == obs.me.id:  # nearer the ball than the striker
             return self._striker(obs, view, since)
         ball = obs.ball
         side = -1.0 if ball.y >= self.cy else 1.0
@@ -1110,9 +1097,7 @@ class RoleAI:
         # seconds since the last restart if it was their kickoff, else inf (once a tick)
         since = math.inf if info is None or last is None or last.kind != "kickoff" \
             or last.team == info.team else t - last.time
-        view = self.view
-        if view is None or view.time != t:  # _view(obs)
-            view = self.view = TeamView(obs, self.team_roles)
+        view = self._view(obs)
         if not self._train_seen and role != "goalkeeper" and since < self._aside_time:
             # Their kickoff: is it a chasers' train? (seen once holds for the window)
             self._train_seen = self._train(obs)
