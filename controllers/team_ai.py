@@ -193,7 +193,7 @@ class TeamView:
     """
 
     __slots__ = ("time", "roles", "robots", "team", "ball_xy", "small", "_bx", "_by",
-                 "_nearest", "_grid", "_by_id_map", "_rival", "_near_rival",
+                 "_nearest", "_grid", "_rival", "_near_rival",
                  "_self_moving", "_attackers", "ball", "_train")
 
     def __init__(self, observation: Observation, roles: Mapping[int, str]) -> None:
@@ -211,21 +211,12 @@ class TeamView:
         self._nearest: dict[tuple[str, ...], int | None] = {}
         # Built on first use: most ticks need only some of them.
         self._grid: _Grid | None = None
-        self._by_id_map: dict[int, RobotState] | None = None
         self._rival: float | None = None
         self._near_rival: RobotState | bool | None = False  # False: not computed yet
         self._self_moving: tuple[int, ...] | None = None
         # (id, robot) of the striker or support nearest the ball; False: not computed yet
         self._attackers: tuple[int | None, RobotState | None] | bool = False
         self._train: tuple[float, bool] | None = None  # (direction, a train) once asked
-
-    @property
-    def _by_id(self) -> dict[int, RobotState]:
-        """This team's robots by id."""
-        if self._by_id_map is None:
-            roles = self.roles
-            self._by_id_map = {r.id: r for r in self.robots if r.id in roles}
-        return self._by_id_map
 
     @property
     def rival_distance(self) -> float:
