@@ -1198,6 +1198,7 @@ class DefaultAI:
         self.players: dict[int, RoleAI] = {}
         self.striker: int | None = None
         self.roles: dict[int, str] = {}
+        self.attack_costs: dict[int, float] = {}  # s, this tick's attack_cost per field player
 
     def reset(self, observations: Sequence[Observation], *, seed: int = 0) -> None:
         """One :class:`RoleAI` per robot, seeded apart, roles by team index to start."""
@@ -1208,6 +1209,7 @@ class DefaultAI:
             self.players[obs.me.id] = player
         self.striker = None
         self.roles = {rid: p.role for rid, p in self.players.items()}
+        self.attack_costs = {}
 
     def assign_roles(self, observations: Sequence[Observation]) -> dict[int, str]:
         """Robot id -> role for this tick (see the module docstring)."""
@@ -1221,6 +1223,7 @@ class DefaultAI:
         current = self.striker
         current_cost: float | None = None
         field: list[tuple[int, float]] = []  # (id, x) of the field players
+        costs = self.attack_costs = {}
         best, best_cost = -1, math.inf
         atan2, hypot = math.atan2, math.hypot
         for o in observations:
@@ -1243,6 +1246,7 @@ class DefaultAI:
             c = dist / v_max + turn / w_max
             if dx * dir_x < 0:  # the ball is between us and our own goal
                 c += _WRONG_SIDE
+            costs[rid] = c
             if c < best_cost or (c == best_cost and rid < best):
                 best, best_cost = rid, c
             if rid == current:
@@ -1292,5 +1296,5 @@ class DefaultAI:
 
     @property
     def last_telemetry(self) -> dict[str, object]:
-        """This tick's roles (robot id -> role)."""
-        return {"roles": dict(self.roles)}
+        """This tick's roles (robot id -> role) and the field players' attack costs (s)."""
+        return {"roles": dict(self.roles), "attack_costs": dict(self.attack_costs)}

@@ -47,6 +47,33 @@ def blue_cost(obs: object, player: RoleAI) -> float:
     return attack_cost(obs, player.dir, player.v_max, player.w_max)  # type: ignore[arg-type]
 
 
+def test_assign_roles_costs_are_attack_cost_exactly() -> None:
+    # assign_roles works the attack cost out inline for speed; it must be attack_cost
+    # to the bit, and the striker the cheapest field player (ties: the lower id) unless
+    # the current one is within the hysteresis.
+    from soccer_sim.controllers.team_ai import _STRIKER_HYST, attack_cost
+    m = Match(MatchSpec(duration=12.0, seed=5, yellow="pure_pursuit"))
+    blue = m.team_controllers["blue"]
+    assert isinstance(blue, DefaultAI)
+    kept = 0
+    while not m.finished:
+        obs = m.observations()
+        current = blue.striker
+        m.step()
+        player = blue.players[0]
+        ids = m.teams["blue"]
+        want = {i: attack_cost(obs[i], player.dir, player.v_max, player.w_max)
+                for i in ids if i != ids[1]}  # team index 1 keeps goal
+        assert blue.attack_costs == want  # == on floats: the same bits
+        assert blue.last_telemetry["attack_costs"] == want
+        best = min(want, key=lambda rid: (want[rid], rid))
+        if current is not None and want[current] <= want[best] + _STRIKER_HYST:
+            kept += current != best
+            best = current
+        assert blue.striker == best
+    assert kept > 0  # the hysteresis was exercised, not only the plain minimum
+
+
 def test_default_ai_beats_idle_over_seeds() -> None:
     margins = []
     for seed in range(3):
