@@ -22,7 +22,8 @@ def register(sub: Any) -> None:
     p.add_argument("spec", metavar="SPEC", help="a tournament YAML file or a bundled name "
                    "(quick, interception_laws, ai_laws, ai_vs_chasers)")
     p.add_argument("--workers", type=int, default=0, metavar="N",
-                   help="worker processes (default, or 0: every core)")
+                   help="worker processes (default, or 0: every core; never more than "
+                        "the games left to play)")
     p.add_argument("--dask", metavar="ADDRESS|local",
                    help="play on dask.distributed: 'local' starts a LocalCluster on "
                         "127.0.0.1, an address (tcp://host:8786) joins a running scheduler")
@@ -44,10 +45,11 @@ def run(args: argparse.Namespace) -> int:
     from ..tournament import RunOptions, load_tournament, run_tournament
     from ..tournament.executors import StrictStop
     from ..tournament.report import terminal, write_all
-    from ..tournament.runner import check_sprt
+    from ..tournament.runner import MAX_WORKERS, check_sprt
 
-    if args.workers < 0:
-        raise ConfigError("must be >= 0", key_path="--workers")
+    if not 0 <= args.workers <= MAX_WORKERS:
+        raise ConfigError(f"must be between 0 (every core) and {MAX_WORKERS}",
+                          key_path="--workers")
     if args.sprt is not None and not args.sprt[0] < args.sprt[1]:
         raise ConfigError("ELO0 must be below ELO1", key_path="--sprt")
     tournament = load_tournament(args.spec)

@@ -27,6 +27,10 @@ from .spec import Tournament
 from .standings import Standings, compute, game_points, leader
 from .store import ResultStore, read_results
 
+# Local worker processes a run starts at most: each is a whole Python process with the game
+# code, so thousands of them only thrash a machine (and fork until it stalls).
+MAX_WORKERS = 256
+
 
 @dataclass(frozen=True)
 class RunOptions:
@@ -171,6 +175,8 @@ def run_tournament(tournament: Tournament, options: RunOptions,
         return True
 
     workers = options.workers or os.cpu_count() or 1
+    # never more processes than games left to play (nor than MAX_WORKERS)
+    workers = max(1, min(workers, MAX_WORKERS, total - skipped))
     executor: ProcessPool | DaskExecutor
     if options.dask is not None:
         executor = DaskExecutor(tournament, options.dask, workers, strict=options.strict)

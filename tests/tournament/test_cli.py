@@ -256,3 +256,48 @@ def test_the_readme_shows_the_quick_tournament_as_it_comes_out(quick_run: Path) 
                          "quick --out DIR` and paste DIR/standings.md's tables and "
                          f"standings.png (docs/tournament_quick.png); first stale row: "
                          f"{missing[0]}")
+
+
+class _PoolStarted(Exception):
+    """Raised by the stand-in pool below instead of forking any process."""
+
+
+def _refusing_pool(seen: list[int]) -> type:
+    class Pool:
+        def __init__(self, tournament: object, workers: int, **kwargs: object) -> None:
+            seen.append(workers)
+            raise _PoolStarted
+
+    return Pool
+
+
+def test_a_huge_worker_count_is_one_line_before_anything_starts(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # --workers 100000 used to fork 100,000 processes (load 50 on 2 cores, no end in sight)
+    import soccer_sim.tournament.runner as runner
+
+    seen: list[int] = []
+    monkeypatch.setattr(runner, "ProcessPool", _refusing_pool(seen))
+    out = tmp_path / "o"
+    assert main(["tournament", "quick", "--out", str(out), "--workers", "100000",
+                 "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert err == ("soccer-sim tournament: error: --workers: must be between 0 (every core) "
+                   "and 256\n")
+    assert seen == [] and not out.exists()
+
+
+def test_no_more_worker_processes_than_games_left(tmp_path: Path,
+                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    import soccer_sim.tournament.runner as runner
+    from soccer_sim.tournament import RunOptions, run_tournament
+
+    tournament = load_tournament(SPECS / "tiny.yaml")
+    total = len(list(games(tournament)))
+    assert total < 200
+    seen: list[int] = []
+    monkeypatch.setattr(runner, "ProcessPool", _refusing_pool(seen))
+    with pytest.raises(_PoolStarted):
+        run_tournament(tournament, RunOptions(out=tmp_path / "o", workers=200, progress=False))
+    assert seen == [total]
