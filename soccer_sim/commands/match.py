@@ -108,8 +108,13 @@ def _spec(args: argparse.Namespace) -> MatchSpec:
         from ..field import rules_problem
         problem = rules_problem(field_spec, spec.rules)
         if problem is not None:
+            from ..config import load_yaml
+
+            # the key at fault in the rules file (the file itself was read fine)
+            line, column = load_yaml(args.rules)[1].value_position(problem[0]) or (1, 1)
             raise ConfigError(f"{problem[1]} (on field {field_spec.name!r})",
-                              file=args.rules, key_path=".".join(problem[0]))
+                              file=args.rules, line=line, column=column,
+                              key_path=".".join(problem[0]))
     return spec
 
 

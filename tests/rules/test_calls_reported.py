@@ -150,7 +150,10 @@ def test_a_rules_file_plays_and_bad_ones_fail_in_one_located_line(tmp_path: Path
         "halves:\n  count: 0\n": ":2:10: halves.count: Input should be greater",
         "fouls:\n  holding: {time: -1}\n": ":2:19: fouls.holding.time: Input should be",
         "fouls:\n  pushing: {}\n": ":2:3: fouls.pushing: unknown key",
-        "restarts: {ball_out: true}\n": ": restarts.ball_out: needs a field without closed",
+        # checks against the field are located at their key too, not at 1:1
+        "restarts: {ball_out: true}\n": ":1:22: restarts.ball_out: needs a field without closed",
+        "halves: {count: 1}\nrestarts:\n  penalty_mark: 0.9\n":
+            ":3:17: restarts.penalty_mark: must be less than half the field's length",
     }
     for k, (text, needle) in enumerate(cases.items()):
         bad = tmp_path / f"bad{k}.yaml"
