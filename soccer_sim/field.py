@@ -211,6 +211,18 @@ class FieldSpec(Spec):
         x0, y0, x1, y1 = self.bounds
         return x0 + margin <= point[0] <= x1 - margin and y0 + margin <= point[1] <= y1 - margin
 
+    def match_problem(self) -> str | None:
+        """Why no match can be played here, to follow ``field 'NAME'`` in a message, or
+        None. The referee places the ball and robots for kickoffs and set pieces on the
+        open field: it needs goals, and it does not place around obstacles (a kickoff
+        put the ball inside one at the centre spot)."""
+        if self.goal is None:
+            return "has no goals; matches need goals"
+        if self.obstacles:
+            return ("has obstacles, which the referee does not place the ball and robots "
+                    "around; matches need a field without obstacles")
+        return None
+
     def goal_mouth(self, side: Literal["left", "right"]) -> tuple[Vec2, Vec2]:
         """The two posts of one goal, (x, y_low) and (x, y_high), in metres."""
         if self.goal is None:

@@ -237,9 +237,9 @@ class Match:
                  act_timeout: float | None = None, act_wall: float | None = None) -> None:
         self.spec = spec
         self.field = field_spec or spec.load_field()
-        if self.field.goal is None:
-            raise ConfigError(f"field {self.field.name!r} has no goals; matches need goals",
-                              key_path="field")
+        unplayable = self.field.match_problem()
+        if unplayable is not None:
+            raise ConfigError(f"field {self.field.name!r} {unplayable}", key_path="field")
         self.world = World(self.field, physics_dt=spec.physics_dt, control_dt=spec.control_dt,
                            seed=spec.seed)
         world = self.world

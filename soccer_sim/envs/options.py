@@ -68,9 +68,9 @@ def step_seconds(options: MatchOptions) -> float:
 def load_match_field(options: MatchOptions) -> FieldSpec:
     """The field of the options, checked to be a match field."""
     field = load_field(options.field)  # a bad name or file is its own located error
-    if field.goal is None:
-        raise ConfigError(f"field {field.name!r} has no goals; matches need goals",
-                          key_path="field")
+    problem = field.match_problem()
+    if problem is not None:
+        raise ConfigError(f"field {field.name!r} {problem}", key_path="field")
     # the spec checks the match keys and the rates once, before any episode
     match_spec(options, ControllerSpec(name="idle"), ControllerSpec(name="idle"), 0)
     return field

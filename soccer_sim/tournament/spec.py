@@ -282,9 +282,10 @@ def load_tournament(path: str | Path) -> Tournament:
             if exc.file == match_event.field:
                 raise error(exc.message, "events", "matches", k, "field") from None
             raise
-        if field_spec.goal is None:
-            raise error(f"field {match_event.field!r} has no goals; matches need goals",
-                        "events", "matches", k, "field")
+        problem = field_spec.match_problem()
+        if problem is not None:
+            raise error(f"field {match_event.field!r} {problem}", "events", "matches", k,
+                        "field")
         field_files[match_event.field] = str(found)
         fields[match_event.field] = field_spec
     tournament = Tournament(spec, spec.name or file_path.stem, file,
