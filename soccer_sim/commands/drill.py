@@ -331,7 +331,7 @@ def run(args: argparse.Namespace) -> int:
         drill = replace(drill, spec=drill.spec.model_copy(update={"sensing": sensing}))
     controller: ControllerSpec | None = None
     several: list[ControllerSpec] = []
-    if args.controller:
+    if args.controller is not None:  # `--controller ''` is an empty name, not "none given"
         # an unknown name, a bad parameter or a failing __init__ fails before any run
         speed = {"speed": drill.spec.robot.speed} if drill.spec.robot.speed else {}
         try:

@@ -66,6 +66,7 @@ def test_compare_is_summarize_of_the_runs() -> None:
 @pytest.mark.parametrize("args, message", [
     (["--controller", "pure_pursuit,nope"], "nope"),
     (["--controller", "pure_pursuit,,constant_bearing"], "empty name"),
+    (["--controller", ""], "controller: empty controller name"),  # was: the drill's own ran
     (["--controller", "pure_pursuit,constant_bearing", "--gif", "x.gif"], "--gif"),
 ])
 def test_bad_lists_exit_2(args: list[str], message: str,
