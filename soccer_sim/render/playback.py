@@ -123,7 +123,14 @@ class Playback:
         pygame.font.init()
         self._font = pygame.font.Font(None, _STATUS_FONT)
         bar = self._font.get_linesize() * len(self.status()) + 2 * (_STATUS_FONT // 3) + 12
-        self.window_size = (self.size[0], self.size[1] + bar)
+        # As wide as the strip's widest line, so a tall, narrow scene (a drill) does not
+        # cut its caption off; the picture is centred on the backdrop.
+        lines = [*(caption(0) if caption is not None else ()),
+                 *(caption(len(self.times) - 1) if caption is not None else ()),
+                 "x0.125  END: any key closes", *HELP_PLAYBACK]
+        strip = max(self._font.size(line)[0] for line in lines) + 2 * (_STATUS_FONT // 3) + 12
+        self.window_size = (max(self.size[0], strip), self.size[1] + bar)
+        self.picture_x = (self.window_size[0] - self.size[0]) // 2  # px, where the picture starts
         self._window: pygame.Surface | None = None
         if display_available() if window is None else window:
             self._window = pygame.display.set_mode(self.window_size)
@@ -212,7 +219,7 @@ class Playback:
             self._canvas.blit(_to_surface(self.draw(k)), (0, 0))
             self._shown = k
         self.screen.fill(self.style.backdrop)
-        self.screen.blit(self._canvas, (0, 0))
+        self.screen.blit(self._canvas, (self.picture_x, 0))
         blit_hud(self.screen, Hud(self.status(), corner="bottomleft", size=_STATUS_FONT),
                  self._font, self.style)
         if self._window is not None:

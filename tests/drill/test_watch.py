@@ -28,7 +28,8 @@ def count(image: np.ndarray, colour: tuple[int, int, int]) -> int:
 def picture(pb: object, size: tuple[int, int]) -> np.ndarray:
     """The scene part of the playback's screen as an (H, W, 3) array."""
     rgb = pygame.surfarray.array3d(pb.screen).swapaxes(0, 1)  # type: ignore[attr-defined]
-    return rgb[:size[1], :size[0]]
+    left = pb.picture_x  # type: ignore[attr-defined]
+    return rgb[:size[1], left:left + size[0]]
 
 
 def test_watch_plays_the_trace_in_real_time() -> None:

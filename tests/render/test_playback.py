@@ -31,7 +31,8 @@ def make(seconds: float = 1.0, **options: object) -> tuple[Playback, list[int]]:
 
 
 def shown(pb: Playback) -> tuple[int, int, int]:
-    return tuple(pb.screen.get_at((SIZE[0] // 2, SIZE[1] // 2)))[:3]  # type: ignore[return-value]
+    at = (pb.picture_x + SIZE[0] // 2, SIZE[1] // 2)
+    return tuple(pb.screen.get_at(at))[:3]  # type: ignore[return-value]
 
 
 def key(k: int) -> None:
@@ -42,7 +43,7 @@ def test_frames_follow_the_clock_at_the_speed() -> None:
     pb, drawn = make()
     assert not pb.has_window  # dummy driver: off-screen, same pixels
     assert pb.screen.get_size() == pb.window_size
-    assert pb.window_size[0] == SIZE[0] and pb.window_size[1] > SIZE[1]  # the status strip
+    assert pb.window_size[0] >= SIZE[0] and pb.window_size[1] > SIZE[1]  # the status strip
     pb.run(max_frames=10, realtime=False)
     # 10 refreshes at 60 fps = 1/6 s = frame 40 of a 240 Hz sequence
     assert pb.index == 40 and shown(pb) == colour_of(40)
@@ -118,7 +119,7 @@ def test_a_forced_window_shows_the_frames() -> None:
         pb.run(max_frames=100, realtime=False)
         assert pb.quit and pb.index == 60
         assert pb.status()[0] == "frame 60"
-        assert tuple(display.get_at((5, 5)))[:3] == colour_of(60)
+        assert tuple(display.get_at((pb.picture_x + 5, 5)))[:3] == colour_of(60)
     finally:
         pb.close()
     assert not pb.has_window and shown(pb) == colour_of(60)  # the copy outlives the window
@@ -146,3 +147,17 @@ def test_frame_loop_counts_and_stops() -> None:
     assert seen == [0.02] * 7
     assert frame_loop(lambda e: None, seen.append, fps=50.0, done=lambda: len(seen) >= 9,
                       realtime=False) == 2
+
+
+def test_the_window_is_as_wide_as_its_widest_status_line() -> None:
+    # a tall, narrow drill scene cut its caption (the controller's name) off at the right
+    caption = "paper_obstacles: pursuit_avoid[cell_size=0.2,lookahead=0.15]"
+    pb, _ = make(caption=lambda i: [caption])
+    pygame.font.init()
+    wide = pygame.font.Font(None, 16).size(caption)[0]
+    assert pb.window_size[0] >= wide + 20 > SIZE[0]
+    pb.show()
+    # the picture is centred on the backdrop, whole
+    assert pb.picture_x == (pb.window_size[0] - SIZE[0]) // 2 > 0
+    assert shown(pb) == colour_of(0)
+    assert tuple(pb.screen.get_at((pb.picture_x - 1, SIZE[1] // 2)))[:3] == Style().backdrop
