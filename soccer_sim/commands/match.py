@@ -275,6 +275,10 @@ def _run_window(spec: MatchSpec, args: argparse.Namespace,
                          gif_factory=gif_factory if args.gif or args.mp4 else None)
     try:
         match = window.run()
+    except BaseException:  # --strict, Ctrl-C: the last match's videos are not kept
+        for writer in gifs[-1:]:
+            writer.abort()
+        raise
     finally:
         window.close()
     # Only the last match (after any R restarts) is kept.

@@ -265,9 +265,8 @@ class GifWriter:
         """Drop the unfinished files (a window restarted the match)."""
         if self.gif is not None:
             self.gif.abort()
-        if self.mp4 is not None and self.mp4.frames:
-            self.mp4.close()
-            self.mp4.path.unlink(missing_ok=True)
+        if self.mp4 is not None:
+            self.mp4.abort()
 
 
 def benched_labels(benched: dict[int, float], teams: dict[str, list[int]] | Sequence[str],
@@ -306,11 +305,15 @@ def record_gif_of_match(match: Match, path: str | Path | None, fps: float = 15.0
         return writer.band(match.score, _match_clock(match), call_text(
             match.events, match.time, match.teams))
 
-    writer.add(match.state(), hud())
     start = _time.perf_counter()
-    while not match.finished:
-        match.step()
-        writer.offer(world.tick, match.state(), hud)
+    try:
+        writer.add(match.state(), hud())
+        while not match.finished:
+            match.step()
+            writer.offer(world.tick, match.state(), hud)
+    except BaseException:  # --strict, Ctrl-C: no half video, beside the path or on it
+        writer.abort()
+        raise
     match.wall_time += _time.perf_counter() - start
     return match.result(), writer.save()
 
@@ -690,8 +693,12 @@ def gif_of_recording(rec: Recording, path: str | Path | None, fps: float = 15.0,
     writer = GifWriter(field, rec.teams, [field.robot] * len(rec.teams), fps=fps,
                        control_dt=dt, size=size, path=path, mp4=mp4, gif=path is not None)
     events = rec.meta.get("events", [])
-    for k in range(0, rec.ticks + 1, writer.every):
-        now = float(rec.times[k])
-        writer.add(rec.state(k), writer.band(rec.score_at(k), _recording_clock(rec, k),
-                                             call_text(events, now, rec.teams)))
+    try:
+        for k in range(0, rec.ticks + 1, writer.every):
+            now = float(rec.times[k])
+            writer.add(rec.state(k), writer.band(rec.score_at(k), _recording_clock(rec, k),
+                                                 call_text(events, now, rec.teams)))
+    except BaseException:  # Ctrl-C: no half video left
+        writer.abort()
+        raise
     return writer.save()

@@ -11,6 +11,10 @@ flat however long the match: nothing but the previous frame is kept.
 - :class:`Mp4Stream` pipes frames to the ``ffmpeg`` that the optional
   ``imageio-ffmpeg`` package ships (``pip install 'soccer_sim[video]'``).
 
+Both write beside the target (``.NAME.PID.XXXX.partial``) and rename the file into
+place on ``close``; ``abort`` drops it, so a run that fails or is interrupted leaves
+the file that was at the path before untouched.
+
 Neither imports pygame: they work on (H, W, 3) uint8 arrays.
 """
 
@@ -238,6 +242,10 @@ class Mp4Stream:
         self.frames = 0
         self.size: tuple[int, int] | None = None
         self._writer: Any = None  # imageio-ffmpeg's generator, fed with send()
+        # ffmpeg writes the partial file (as MP4: its name does not say so) and
+        # close() renames it, so a failed match never truncates an earlier video
+        fd, self._tmp = open_partial(self.path)
+        os.close(fd)
 
     def add(self, rgb: np.ndarray) -> None:
         """Append one (H, W, 3) uint8 frame."""
@@ -246,9 +254,9 @@ class Mp4Stream:
         if self._writer is None:
             self.size = (width + width % 2, height + height % 2)
             self._writer = self._ffmpeg.write_frames(
-                str(self.path), self.size, fps=self.fps, codec="libx264",
+                str(self._tmp), self.size, fps=self.fps, codec="libx264",
                 pix_fmt_out="yuv420p", macro_block_size=1, quality=None,
-                output_params=["-crf", "23", "-preset", "veryfast"])
+                output_params=["-crf", "23", "-preset", "veryfast", "-f", "mp4"])
             self._writer.send(None)  # start ffmpeg
         if (width + width % 2, height + height % 2) != self.size:
             raise ValueError(f"frame of {width}x{height} px in a video of {self.size} px")
@@ -258,9 +266,26 @@ class Mp4Stream:
         self.frames += 1
 
     def close(self) -> Path:
-        """Finish the file; returns its path."""
+        """Finish the file and move it to :attr:`path`; returns the path."""
         if self._writer is None:
-            raise ValueError("no frames to write")
-        self._writer.close()
-        self._writer = None
+            if self._tmp.exists():
+                self._tmp.unlink()
+                raise ValueError("no frames to write")
+            return self.path  # closed already
+        try:
+            self._writer.close()
+            os.chmod(self._tmp, 0o666 & ~_umask())
+            os.replace(self._tmp, self.path)
+        finally:
+            self._writer = None
+            self._tmp.unlink(missing_ok=True)
         return self.path
+
+    def abort(self) -> None:
+        """Stop ffmpeg and drop the unfinished file."""
+        writer, self._writer = self._writer, None
+        try:
+            if writer is not None:
+                writer.close()
+        finally:
+            self._tmp.unlink(missing_ok=True)

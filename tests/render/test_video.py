@@ -149,3 +149,77 @@ def test_rgb_array_is_the_surface_as_pygame_converts_it() -> None:
                                  np.uint8).reshape(size[1], size[0], 3)
         assert rgb.shape == (size[1], size[0], 3) and rgb.flags.writeable
         assert np.array_equal(rgb, expected)
+
+
+class _FailsAtHalfASecond:
+    """A robot controller that raises once the match is 0.5 s old."""
+
+    def reset(self, observation: object, *, seed: int = 0) -> None:
+        pass
+
+    def act(self, observation: object) -> object:
+        from soccer_sim import Command
+
+        if observation.time > 0.5:  # type: ignore[attr-defined]
+            raise RuntimeError("late bug")
+        return Command(0.5, 1.0)
+
+
+def test_a_match_that_fails_keeps_the_videos_that_were_there(tmp_path: Path) -> None:
+    # --strict (or Ctrl-C) mid-match: ffmpeg had written over an earlier MP4 at the path,
+    # and the GIF's partial file was left beside it
+    pytest.importorskip("imageio_ffmpeg")
+    from soccer_sim.match import Match, MatchSpec
+    from soccer_sim.render.match_window import record_gif_of_match
+
+    gif, mp4 = tmp_path / "m.gif", tmp_path / "m.mp4"
+    gif.write_bytes(b"earlier gif")
+    mp4.write_bytes(b"earlier mp4")
+    match = Match(MatchSpec(duration=2.0), controllers={0: _FailsAtHalfASecond()},
+                  strict=True)
+    with pytest.raises(RuntimeError, match="late bug"):
+        record_gif_of_match(match, gif, fps=10, size=(160, 120), mp4=mp4)
+    assert gif.read_bytes() == b"earlier gif" and mp4.read_bytes() == b"earlier mp4"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.gif", "m.mp4"]
+
+
+def test_an_mp4_appears_under_its_name_only_when_closed(tmp_path: Path) -> None:
+    pytest.importorskip("imageio_ffmpeg")
+    out = tmp_path / "v.mp4"
+    out.write_bytes(b"earlier")
+    stream = Mp4Stream(out, fps=10.0)
+    for k in range(5):
+        stream.add(synthetic(k))
+    assert out.read_bytes() == b"earlier"  # ffmpeg writes beside it
+    stream.abort()
+    assert out.read_bytes() == b"earlier" and [p.name for p in tmp_path.iterdir()] == ["v.mp4"]
+    stream = Mp4Stream(out, fps=10.0)
+    for k in range(5):
+        stream.add(synthetic(k))
+    assert stream.close() == out and out.read_bytes()[4:8] == b"ftyp"
+    assert [p.name for p in tmp_path.iterdir()] == ["v.mp4"]
+
+
+def test_a_window_match_that_fails_keeps_the_gif_that_was_there(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # the same in the window (off-screen under the dummy driver): the partial GIF went
+    import argparse
+
+    from soccer_sim.commands.match import _run_window
+    from soccer_sim.match import MatchSpec
+
+    (tmp_path / "late.py").write_text(
+        "from soccer_sim import Command\n\n\nclass Late:\n"
+        "    def reset(self, observation, *, seed=0):\n        pass\n\n"
+        "    def act(self, observation):\n        if observation.time > 0.3:\n"
+        "            raise RuntimeError('late bug')\n        return Command(0.5, 1.0)\n")
+    monkeypatch.chdir(tmp_path)
+    gif = tmp_path / "w.gif"
+    gif.write_bytes(b"earlier gif")
+    args = argparse.Namespace(strict=True, act_limits={}, speed=4.0, record=None,
+                              gif=str(gif), mp4=None, gif_fps=10.0, video_size=(160, 120))
+    with pytest.raises(RuntimeError, match="late bug"):
+        _run_window(MatchSpec(duration=2.0, blue="late.py:Late"), args, None)
+    assert gif.read_bytes() == b"earlier gif"
+    assert sorted(p.name for p in tmp_path.iterdir() if p.suffix != ".py"
+                  and p.name != "__pycache__") == ["w.gif"]
