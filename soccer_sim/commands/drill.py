@@ -204,9 +204,11 @@ def _hud(result: DrillResult) -> list[str]:
 
 def run_with_pictures(drill: Drill, *, seed: int | None, controller: ControllerSpec | None,
                       png: str | None, gif: str | None, strict: bool = False,
-                      **limits: Any) -> DrillResult:
+                      **limits: Any) -> tuple[DrillResult, list[str]]:
     """One run, then its final frame and/or an animation (the run is repeated, bit
-    for bit, with a frame hook, so the view can be fitted to the whole path)."""
+    for bit, with a frame hook, so the view can be fitted to the whole path); returns
+    the result and the files written (none when the run failed before its first
+    tick: there is no scene to draw)."""
     from PIL import Image
 
     last: dict[str, World] = {}
@@ -217,7 +219,8 @@ def run_with_pictures(drill: Drill, *, seed: int | None, controller: ControllerS
                        **limits)
     world = last.get("world")
     if world is None:
-        return result
+        return result, []
+    written: list[str] = []
     if gif:
         from ..render.video import GifStream
 
@@ -241,6 +244,7 @@ def run_with_pictures(drill: Drill, *, seed: int | None, controller: ControllerS
             for _ in range(max(1, round(1.0 / stream.interval))):  # the end, for a second
                 stream.add(final)
             stream.close()
+            written.append(gif)
         except BaseException:
             stream.abort()  # no half-written GIF is left, under its name or beside it
             raise
@@ -250,7 +254,8 @@ def run_with_pictures(drill: Drill, *, seed: int | None, controller: ControllerS
         Path(png).parent.mkdir(parents=True, exist_ok=True)
         Image.fromarray(view.frame(world, overlays(drill, result.trace), _hud(result)),
                         "RGB").save(png, format="PNG")
-    return result
+        written.append(png)
+    return result, written
 
 
 def _state_at(trace: Trace, k: int) -> WorldState:
@@ -367,14 +372,15 @@ def run(args: argparse.Namespace) -> int:
     first_result: DrillResult | None = None
     results: list[DrillResult] = []
     failed = False
+    written: list[str] = []
     seeds: Sequence[int] = range(first, first + args.runs)
     for k, seed in enumerate(seeds):
         draw = k == 0 and (args.png or args.gif)
         if draw:
             try:
-                result = run_with_pictures(drill, seed=seed, controller=controller,
-                                           png=args.png, gif=args.gif, strict=args.strict,
-                                           **timeout)
+                result, written = run_with_pictures(
+                    drill, seed=seed, controller=controller, png=args.png, gif=args.gif,
+                    strict=args.strict, **timeout)
             except OSError as exc:  # e.g. a file system that refuses the file (disk full)
                 print(write_failed("a picture", args.png or args.gif, exc), file=sys.stderr)
                 return 1
@@ -397,8 +403,12 @@ def run(args: argparse.Namespace) -> int:
         print(runs_summary(results))
     if not args.json:
         for out in (args.png, args.gif):
-            if out:
+            if out and out in written:
                 print(f"wrote {out}")
+    unwritten = [out for out in (args.png, args.gif) if out and out not in written]
+    if unwritten:
+        print(f"soccer-sim drill: wrote no {' or '.join(unwritten)}: the first run failed "
+              "before its first tick (nothing to draw)", file=sys.stderr)
     if first_result is not None and _use_window(args):
         sys.stdout.flush()  # the metrics are on the terminal while the window plays
         watch(drill, first_result, speed=args.speed)

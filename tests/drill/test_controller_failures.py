@@ -80,6 +80,26 @@ def test_cli_says_it_in_one_line_and_exits_1(bots: Path,
     assert "Traceback" not in err
 
 
+def test_cli_says_wrote_only_for_the_pictures_it_wrote(
+        bots: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # a reset that fails leaves no scene to draw: it said "wrote a.png" all the same,
+    # and the file at the path was the one from before
+    png, gif = tmp_path / "a.png", tmp_path / "a.gif"
+    png.write_bytes(b"earlier png")
+    assert main(["drill", "paper_line", "--headless", "--controller", f"{bots}:BadReset",
+                 "--png", str(png), "--gif", str(gif)]) == 1
+    out, err = capsys.readouterr()
+    assert not [line for line in out.splitlines() if line.startswith("wrote")]
+    assert png.read_bytes() == b"earlier png" and not gif.exists()
+    assert f"wrote no {png} or {gif}: the first run failed before its first tick" in err
+    # a run that fails later is drawn as far as it went
+    assert main(["drill", "paper_line", "--headless", "--controller", f"{bots}:Boom",
+                 "--png", str(png), "--gif", str(gif)]) == 1
+    out, err = capsys.readouterr()
+    assert f"wrote {png}\nwrote {gif}\n" in out and "wrote no" not in err
+    assert png.read_bytes()[:4] == b"\x89PNG" and gif.read_bytes()[:6] == b"GIF89a"
+
+
 def test_cli_strict_shows_the_traceback(bots: Path) -> None:
     run = subprocess.run([sys.executable, "-m", "soccer_sim", "drill", "paper_line",
                           "--controller", f"{bots}:Boom", "--strict", "--headless"],
