@@ -33,7 +33,7 @@ from ..config import Spec, SpecValueError, load_yaml, validate
 from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
 from ..drill import Drill
 from ..errors import ConfigError
-from ..families import DrillFamily, SensingRanges, load_family
+from ..families import DrillFamily, SensingRanges, check_family, load_family
 from ..field import FieldSpec
 from ..resources import data_dir
 from ..resources import resolve as resolve_file
@@ -208,6 +208,9 @@ def _inline_family_files(data: Mapping[str, Any], base: Path,
             if not found.is_file():
                 raise error(f"family file not found: {ref}", "events", "drills", k, "family")
             family = load_family(found)
+            # its first draw too, so that a family that gives no drill is located in
+            # the family file, as its other errors are (and as Intercept-v0 does)
+            check_family(family, found)
             if Path(family.field).is_absolute():
                 family = family.model_copy(update={
                     "field": os.path.relpath(family.field, base.resolve())})

@@ -145,6 +145,22 @@ def test_a_family_that_cannot_draw_is_located_at_distance(tmp_path: Path) -> Non
         check_family(load_family(path), path)
 
 
+def test_a_tournament_locates_a_family_file_that_cannot_draw_in_that_file(
+        tmp_path: Path) -> None:
+    # the env said far.yaml:2:11: distance, the tournament said cup.yaml:4:15 (its own
+    # `family:` key) although every other error of a named family file is located in it
+    from soccer_sim.tournament import load_tournament
+
+    (tmp_path / "far.yaml").write_text("field: vss\ndistance: [50, 60]\n")
+    spec = tmp_path / "cup.yaml"
+    spec.write_text("entrants: {a: pure_pursuit, b: idle}\n"
+                    "events:\n  drills:\n    - {family: far.yaml, seeds: 2}\n")
+    with pytest.raises(ConfigError) as caught:
+        load_tournament(spec)
+    assert str(caught.value).startswith(
+        f"{tmp_path / 'far.yaml'}:2:11: distance: no valid drill in 1000 draws"), caught.value
+
+
 FAMILY_FILE = """\
 # one family, for Intercept-v0 (family="chase.yaml") and a tournament (family: ...)
 field: pitch.yaml            # beside this file
