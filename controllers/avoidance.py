@@ -81,6 +81,9 @@ class PursuitAvoid:
         self.angle_step = check_param("angle_step", angle_step, strict=True)  # rad
         self.margin = check_param("margin", margin)  # m
         self.law = build_law(law, gain=self.gain, speed=self.speed)
+        # a law is anything with steer (is_law); only SteeringLaw's subclasses keep a
+        # scripted target's velocity between ticks, so a plug-in law may have no note
+        self._note_target = getattr(self.law, "note_target", None)
         self.grid: CellGrid | None = None
         self._grid_key: tuple[Any, ...] | None = None
         self.last_telemetry: dict[str, Any] = {}
@@ -124,7 +127,8 @@ class PursuitAvoid:
         # from consecutive ones), not only the tracking ticks.
         target = target_of(observation)
         ball = observation.target is None
-        self.law.note_target(observation, target, ball)
+        if self._note_target is not None:
+            self._note_target(observation, target, ball)
         if tracking:
             out = self.law.steer(observation, me.theta, heading_velocity(observation), v,
                                  target, limit, ball)

@@ -127,3 +127,42 @@ def test_avoid_angle_is_the_smallest_free_deviation() -> None:
         for sign in (1, -1):
             a = sign * j * math.radians(1.0)
             assert not ok(0.0, 0.0, reach * math.cos(a), reach * math.sin(a))
+
+
+DUCK_LAW = '''
+from soccer_sim import Command
+from soccer_sim.controllers.pursuit_law import Steer, los_to, pursuit_turn_rate
+
+
+class SteerOnly:
+    """A law by its protocol alone (steer, plus a controller's reset and act): no
+    SteeringLaw base, so no note_target."""
+
+    def __init__(self, gain: float = 30.0, speed: float | None = None) -> None:
+        self.gain = gain
+
+    def reset(self, observation, *, seed=0):
+        pass
+
+    def act(self, observation):
+        return Command()
+
+    def steer(self, observation, heading, velocity, speed, target, limit, ball):
+        los = los_to(observation, velocity, target)
+        omega, saturated = pursuit_turn_rate(heading, los, self.gain, limit)
+        return Steer(omega, saturated, los, "pursuit")
+'''
+
+
+def test_a_law_with_steer_only_tracks_as_pure_pursuit(tmp_path: Any) -> None:
+    # accepted as a law (is_law: it has steer), it failed at the first tick with
+    # AttributeError: no attribute 'note_target' (avoidance.py in act)
+    from soccer_sim.drill import load_drill
+
+    path = tmp_path / "duck_law.py"
+    path.write_text(DUCK_LAW)
+    drill = load_drill("paper_obstacles")
+    duck = run_drill(drill, controller=f"pursuit_avoid[law={path}:SteerOnly]")
+    assert duck.controller_error is None and duck.success
+    plain = run_drill(drill)  # pursuit_avoid with pure pursuit, the same law
+    assert duck.intercept_time == plain.intercept_time
