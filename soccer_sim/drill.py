@@ -273,6 +273,11 @@ def check_drill_controller(spec: ControllerSpec | str, *, key_path: str = "",
     """:func:`~soccer_sim.control.check_buildable`, and a robot controller: a drill
     has one robot, which a team controller cannot drive (ControllerNameError)."""
     checked = check_buildable(spec, key_path=key_path, defaults=defaults)
+    if checked.name == "keyboard":
+        # a drill is simulated before it is shown: no key is ever held, the robot idles
+        raise ControllerNameError("keyboard: nobody can drive a drill (it is simulated "
+                                  "before it is shown); drive in a match with --human",
+                                  key_path=key_path)
     if resolve_controller(checked.name).kind == "team":
         raise ControllerNameError(f"{checked.label!r} is a team controller, which cannot run "
                                   "a drill (one robot): give a robot controller",

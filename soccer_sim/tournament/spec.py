@@ -244,6 +244,9 @@ def load_tournament(path: str | Path) -> Tournament:
             kinds[name] = resolve(ref.name).kind
         except ControllerNameError as exc:
             raise error(exc.message, "entrants", name) from None
+        if ref.name == "keyboard":  # headless games: no key is ever held
+            raise error("keyboard: nobody drives in a tournament (its robots would stand "
+                        "still)", "entrants", name)
     if spec.events.drills:
         for name, kind in kinds.items():
             if kind == "team":

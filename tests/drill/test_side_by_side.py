@@ -67,6 +67,7 @@ def test_compare_is_summarize_of_the_runs() -> None:
     (["--controller", "pure_pursuit,nope"], "nope"),
     (["--controller", "pure_pursuit,,constant_bearing"], "empty name"),
     (["--controller", ""], "controller: empty controller name"),  # was: the drill's own ran
+    (["--controller", "keyboard"], "controller: keyboard: nobody can drive a drill"),  # idled
     (["--controller", "pure_pursuit,constant_bearing", "--gif", "x.gif"], "--gif"),
 ])
 def test_bad_lists_exit_2(args: list[str], message: str,

@@ -203,6 +203,8 @@ def test_a_changed_entrant_code_is_refused_unless_restart(
      "events: {drills: [{drill: paper_line}]}\n", "2:9: format: format gauntlet needs"),
     ("entrants: {a: default_ai, b: idle}\nevents: {drills: [{drill: paper_line}]}\n",
      "1:15: entrants.a: a team controller cannot run drills"),
+    ("entrants: {a: idle, b: keyboard}\nevents: {matches: [{}]}\n",  # played as idle
+     "1:24: entrants.b: keyboard: nobody drives in a tournament"),
     ("entrants: {a: idle, b: idle}\nevents: {matches: [{field: arena}]}\n",
      "2:28: events.matches[0].field: field 'arena' has no goals"),
     ("entrants: {a: idle, b: idle}\nevents: {matches: [{pairs: 0}]}\n",
