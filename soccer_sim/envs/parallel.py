@@ -66,10 +66,11 @@ class MatchParallelEnv(ParallelEnv[AgentID, np.ndarray, np.ndarray]):
         names = [robot_name(i, n) for i in range(2 * n)]
         chosen = list(names if agents is None else agents)
         unknown = [a for a in chosen if a not in names]
-        if unknown or len(set(chosen)) != len(chosen) or not chosen:
-            bad = unknown[0] if unknown else "(duplicate or none)"
-            raise ConfigError(f"unknown agent {bad!r} (agents are {', '.join(names)})",
-                              key_path="agents")
+        twice = [a for k, a in enumerate(chosen) if a in chosen[:k]]
+        if unknown or twice or not chosen:
+            problem = (f"unknown agent {unknown[0]!r}" if unknown else
+                       f"agent {twice[0]!r} is listed twice" if twice else "no agent given")
+            raise ConfigError(f"{problem} (agents are {', '.join(names)})", key_path="agents")
         self.possible_agents: list[AgentID] = [a for a in names if a in chosen]  # id order
         self.robot_of = {a: names.index(a) for a in self.possible_agents}
         ids = [self.robot_of[a] for a in self.possible_agents]

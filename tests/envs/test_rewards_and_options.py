@@ -147,6 +147,11 @@ def test_bad_intercept_and_parallel_options() -> None:
         envs.InterceptEnv(reward={"speed": 1.0})
     with pytest.raises(ConfigError, match="unknown agent 'green_0'"):
         envs.match_parallel_env(agents=["green_0"])
+    # said as what it is (it was "unknown agent '(duplicate or none)'")
+    with pytest.raises(ConfigError, match=r"^agents: agent 'blue_1' is listed twice \(agents"):
+        envs.match_parallel_env(agents=["blue_1", "yellow_0", "blue_1"])
+    with pytest.raises(ConfigError, match=r"^agents: no agent given \(agents are blue_0, "):
+        envs.match_parallel_env(agents=[])
     with pytest.raises(ConfigError, match="unknown drill name"):
         envs.InterceptEnv(drill="no_such_drill")
 
