@@ -12,7 +12,9 @@ from __future__ import annotations
 import os
 import re
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
+from typing import BinaryIO
 
 
 def _alive(pid: int) -> bool:
@@ -53,3 +55,26 @@ def open_partial(target: Path) -> tuple[int, Path]:
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".partial",
                                dir=target.parent)
     return fd, Path(tmp)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def write_file(target: str | Path, write: Callable[[BinaryIO], object]) -> Path:
+    """Write ``target`` by ``write(file)`` into a partial file beside it, then rename it
+    into place (parent folders are made): a failure on the way (a full disk, an
+    exception in ``write``, Ctrl-C) leaves what was at ``target`` before. Returns it."""
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, partial = open_partial(target)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            write(fh)
+        os.chmod(partial, 0o666 & ~_umask())
+        os.replace(partial, target)
+    finally:
+        partial.unlink(missing_ok=True)
+    return target

@@ -388,9 +388,11 @@ def figure_scan(rep: Reproduction, out: Path) -> Path:
 
 
 def _save(fig: Any, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
+    from .files import write_file
+
     fig.tight_layout()
-    fig.savefig(path, dpi=110, bbox_inches="tight")  # (legends beside the axes included)
+    # (legends beside the axes included)
+    write_file(path, lambda fh: fig.savefig(fh, format="png", dpi=110, bbox_inches="tight"))
     _plt().close(fig)
     return path
 

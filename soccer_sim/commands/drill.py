@@ -7,7 +7,6 @@ import json
 import math
 import sys
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 from ..control import ControllerSpec
@@ -23,6 +22,7 @@ from ..drill import (
     run_drill,
 )
 from ..errors import ConfigError
+from ..files import write_file
 from ..observation import PointTarget
 from ..world import World, WorldState
 from .common import (
@@ -251,9 +251,9 @@ def run_with_pictures(drill: Drill, *, seed: int | None, controller: ControllerS
     if png:
         view = _View(drill, result)
         _place_final(world, result)
-        Path(png).parent.mkdir(parents=True, exist_ok=True)
-        Image.fromarray(view.frame(world, overlays(drill, result.trace), _hud(result)),
-                        "RGB").save(png, format="PNG")
+        image = Image.fromarray(view.frame(world, overlays(drill, result.trace),
+                                           _hud(result)), "RGB")
+        write_file(png, lambda fh: image.save(fh, format="PNG"))
         written.append(png)
     return result, written
 
@@ -500,8 +500,7 @@ def side_by_side_png(drill: Drill, rows: Sequence[Comparison], out: str) -> None
         if k:
             draw.line([(8, y + 10), (30, y + 10)], fill=colour, width=4)
         draw.text((38 if k else 8, y), text, fill=colour, font=font)
-    Path(out).parent.mkdir(parents=True, exist_ok=True)
-    picture.save(out, format="PNG")
+    write_file(out, lambda fh: picture.save(fh, format="PNG"))
 
 
 def run_side_by_side(args: argparse.Namespace, drill: Drill,

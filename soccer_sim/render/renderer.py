@@ -951,10 +951,10 @@ class Renderer:
         """Write the last drawn frame as a PNG (parent folders are created)."""
         from PIL import Image
 
-        out = Path(path)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        Image.fromarray(self.rgb_array(), "RGB").save(out, format="PNG")
-        return out
+        from ..files import write_file
+
+        image = Image.fromarray(self.rgb_array(), "RGB")
+        return write_file(path, lambda fh: image.save(fh, format="PNG"))
 
 
 def render_world_png(world: World, path: str | Path, *, trails: TrailsLike | None = None,

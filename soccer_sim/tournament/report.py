@@ -11,6 +11,7 @@ import csv
 import io
 from pathlib import Path
 
+from ..files import write_file
 from .standings import Standings
 from .stats import PENTANOMIAL
 from .store import STANDINGS
@@ -212,14 +213,15 @@ def plot(s: Standings, path: Path) -> None:
         ax.set_title("Drills: intercept time")
     fig.suptitle(f"{s.tournament.name}: {s.games} games")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    write_file(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
     plt.close(fig)
 
 
 def write_all(s: Standings, directory: Path) -> list[Path]:
     """Write standings.md, standings.csv and standings.png into ``directory``."""
     md, table, png = (directory / name for name in STANDINGS)
-    md.write_text(markdown(s), encoding="utf-8")
-    table.write_text(csv_text(s), encoding="utf-8")
+    # each renamed into place when whole: a full disk leaves the previous standings
+    write_file(md, lambda fh: fh.write(markdown(s).encode("utf-8")))
+    write_file(table, lambda fh: fh.write(csv_text(s).encode("utf-8")))
     plot(s, png)
     return [md, table, png]
