@@ -76,15 +76,12 @@ class CallBudget:
                              f"of its {_ms(self.seconds)} CPU budget)")
         self._main = threading.main_thread()
         self._installed = False
-        self._watchdog: _Watchdog | None = None
 
     def call(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
         """``fn(*args, **kwargs)``, interrupted by :class:`BudgetExceeded` past a limit."""
         if threading.current_thread() is self._main:
             return self._call_with_timers(fn, *args, **kwargs)
-        if self._watchdog is None or self._watchdog.thread_id != threading.get_ident():
-            self._watchdog = _Watchdog(threading.get_ident())
-        return self._watchdog.call(self, fn, *args, **kwargs)
+        return _thread_watchdog().call(self, fn, *args, **kwargs)
 
     def _call_with_timers(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
         global _armed
@@ -105,10 +102,27 @@ class CallBudget:
             signal.setitimer(signal.ITIMER_PROF, 0.0)
 
     def close(self) -> None:
-        """Stop the watchdog thread, if one was started."""
-        if self._watchdog is not None:
-            self._watchdog.close()
-            self._watchdog = None
+        """Stop the calling thread's watchdog thread, if one was started (the next call
+        from this thread starts another); a watchdog also stops by itself once the
+        thread it watches has ended."""
+        dog = getattr(_local, "watchdog", None)
+        if dog is not None:
+            dog.close()
+            _local.watchdog = None
+
+
+# One watchdog per thread, shared by every budget used in it: a dask worker thread
+# plays game after game, each with budgets of its own, and a watchdog per budget
+# left one idle thread behind per game.
+_local = threading.local()
+_IDLE_CHECK = 1.0  # s: how often an idle watchdog looks whether its thread has ended
+
+
+def _thread_watchdog() -> _Watchdog:
+    dog: _Watchdog | None = getattr(_local, "watchdog", None)
+    if dog is None:
+        dog = _local.watchdog = _Watchdog(threading.get_ident())
+    return dog
 
 
 # The signal handlers are installed once per process (installing them per call costs
@@ -153,6 +167,7 @@ class _Watchdog:
 
     def __init__(self, thread_id: int) -> None:
         self.thread_id = thread_id
+        self._owner = threading.current_thread()  # built in the thread it watches
         self._clock = time.pthread_getcpuclockid(thread_id)
         self._cv = threading.Condition()
         self._armed: CallBudget | None = None
@@ -168,7 +183,9 @@ class _Watchdog:
             while not self._closed:
                 budget = self._armed
                 if budget is None:
-                    self._cv.wait()
+                    if not self._owner.is_alive():
+                        return  # the thread it watched has ended: nothing more to watch
+                    self._cv.wait(_IDLE_CHECK)
                     continue
                 cpu_left = self._cpu_end - time.clock_gettime(self._clock)
                 wall_left = self._wall_end - time.monotonic()
