@@ -498,7 +498,7 @@ def run_drill(drill: Drill, *, seed: int | None = None,
     trace = Trace()
     point, tx, ty, tvx, tvy = target_now(0.0)
     if ctrl is not None:
-        _, failure = guard.call(ctrl.reset, world.observe(me, target=point), seed=seed)
+        _, failure = guard.setup(ctrl.reset, world.observe(me, target=point), seed=seed)
         failure = failure and failure.during("reset")
     path = 0.0
     min_dist = math.inf

@@ -334,8 +334,8 @@ class Match:
                 self._reset_robot(robot_id, observations)
         for team, team_ctrl in self.team_controllers.items():
             ids = self._team_driven(team)
-            _, failure = self.guard.call(team_ctrl.reset, tuple(observations[i] for i in ids),
-                                         seed=self._seed_for(self.teams[team][0]))
+            _, failure = self.guard.setup(team_ctrl.reset, tuple(observations[i] for i in ids),
+                                          seed=self._seed_for(self.teams[team][0]))
             if failure is not None:
                 self._bench(ids, failure, "reset")
 
@@ -375,8 +375,8 @@ class Match:
 
     def _reset_robot(self, robot_id: int, observations: list[Observation]) -> None:
         ctrl = self.robot_controllers[robot_id]
-        _, failure = self.guard.call(ctrl.reset, observations[robot_id],
-                                     seed=self._seed_for(robot_id))
+        _, failure = self.guard.setup(ctrl.reset, observations[robot_id],
+                                      seed=self._seed_for(robot_id))
         if failure is not None:
             self._bench([robot_id], failure, "reset")
 

@@ -64,16 +64,18 @@ class CallBudget:
     """Runs calls with a CPU-time budget of ``seconds`` and a wall-time backstop
     ``wall`` each (see the module docstring)."""
 
-    def __init__(self, seconds: float, wall: float | None = None) -> None:
+    def __init__(self, seconds: float, wall: float | None = None, *, what: str = "act") -> None:
         if not seconds > 0:
             raise ValueError(f"a time budget must be > 0 s, got {seconds!r}")
         self.seconds = float(seconds)  # s of CPU time per call
         self.wall = float(wall) if wall is not None else default_wall(self.seconds)  # s
         if not self.wall > 0:
             raise ValueError(f"a wall-time limit must be > 0 s, got {wall!r}")
-        self.cpu_message = f"act used more than its time budget of {_ms(self.seconds)} of CPU time"
-        self.wall_message = (f"act took more than {_ms(self.wall)} of wall time (the backstop "
-                             f"of its {_ms(self.seconds)} CPU budget)")
+        # ``what`` the calls are, for the messages: "act", "reset"
+        self.cpu_message = (f"{what} used more than its time budget of {_ms(self.seconds)} "
+                            "of CPU time")
+        self.wall_message = (f"{what} took more than {_ms(self.wall)} of wall time (the "
+                             f"backstop of its {_ms(self.seconds)} CPU budget)")
         self._main = threading.main_thread()
         self._installed = False
 

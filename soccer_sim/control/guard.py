@@ -88,6 +88,12 @@ def checked_team_commands(value: Any, team_ids: Sequence[int]) -> dict[int, Comm
     raise BadCommand(f"act returned {short_repr(value)}, not a mapping of robot id to Command")
 
 
+# s of CPU time (and of wall time) a controller's reset may take when acts have a budget:
+# enough to build a grid or load a policy, and a reset that never returns cannot hang
+# a match or a tournament (process isolation gives its child as long for setting up)
+SETUP_TIMEOUT = 30.0
+
+
 class Guard:
     """Runs controller code; ``call`` returns (result, None) or (None, Failure).
 
@@ -101,6 +107,8 @@ class Guard:
         # s of CPU time per ``ask`` (a controller's act), see budget.py; None: no limit.
         # ``act_wall`` (s) replaces the budget's default wall-time backstop.
         self.budget = None if act_timeout is None else CallBudget(act_timeout, act_wall)
+        self.setup_budget = None if act_timeout is None else CallBudget(
+            SETUP_TIMEOUT, SETUP_TIMEOUT, what="reset")
 
     def call(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> tuple[T | None,
                                                                             Failure | None]:
@@ -111,6 +119,14 @@ class Guard:
             if self.strict or is_users_interrupt(exc):
                 raise
             return None, failure_of(exc)
+
+    def setup(self, reset: Callable[..., Any], *args: Any,
+              **kwargs: Any) -> tuple[Any, Failure | None]:
+        """:meth:`call` for a controller's ``reset``: with an act budget, bounded by
+        :data:`SETUP_TIMEOUT` s, so that one that never returns fails instead."""
+        if self.setup_budget is None:
+            return self.call(reset, *args, **kwargs)
+        return self.call(self.setup_budget.call, reset, *args, **kwargs)
 
     def ask(self, act: Callable[[Any], Any], observation: Any,
             check: Callable[[Any], R]) -> tuple[R | None, Failure | None]:

@@ -67,3 +67,47 @@ def test_a_thread_keeps_one_watchdog_however_many_budgets_and_it_ends_with_it() 
     while _watchdogs() > before and time.monotonic() < end:
         time.sleep(0.05)
     assert _watchdogs() == before  # gone once the thread it watched had ended
+
+
+SLOW_RESET = '''
+import time
+from soccer_sim import Command
+
+
+class SlowReset:
+    """A reset that computes for 3 s (stands in for one that never returns)."""
+
+    def reset(self, observation, *, seed=0):
+        end = time.process_time() + 3.0
+        while time.process_time() < end:
+            pass
+
+    def act(self, observation):
+        return Command(0.5, 0.0)
+'''
+
+
+def test_a_reset_that_does_not_return_fails_instead_of_hanging(
+        tmp_path: object, monkeypatch: pytest.MonkeyPatch) -> None:
+    # only act had a budget: a reset looping for ever hung `soccer-sim match` and an
+    # in-process tournament for good (process isolation gave it 30 s)
+    from pathlib import Path
+
+    import soccer_sim.control.guard as guard
+    from soccer_sim.drill import load_drill, run_drill
+    from soccer_sim.match import Match, MatchSpec
+
+    monkeypatch.setattr(guard, "SETUP_TIMEOUT", 0.2, raising=False)
+    path = Path(str(tmp_path)) / "slow.py"
+    path.write_text(SLOW_RESET)
+    start = time.monotonic()
+    result = Match(MatchSpec(duration=0.5, blue=f"{path}:SlowReset"),
+                   act_timeout=0.05).run()
+    errors = [e.detail for e in result.events if e.kind == "controller_error"]
+    # the CPU budget, or on a loaded machine its wall-time backstop (both 200 ms here)
+    assert len(errors) == 3 and all(d.startswith("reset failed: BudgetExceeded: reset ")
+                                    and "200 ms" in d and "slow.py:" in d for d in errors), errors
+    drill = run_drill(load_drill("paper_line"), controller=f"{path}:SlowReset",
+                      act_timeout=0.05)
+    assert (drill.controller_error or "").startswith("reset failed: BudgetExceeded: reset")
+    assert time.monotonic() - start < 2.5  # 4 resets of 0.2 s, not of 3 s
