@@ -16,7 +16,9 @@ a scripted target on the robot). It checks that ``reset`` and ``act`` work;
 that every command is a finite :class:`~soccer_sim.observation.Command`
 within the robot's limits; that two instances given the same seed answer the
 same observations identically; that it changes nothing in its observation;
-and it reports the cost of ``act`` in microseconds.
+and it reports the cost of ``act`` in microseconds. An ``act`` that overruns
+``act_timeout`` (a ``reset`` that takes more than 30 s) is a problem that ends
+the check, so a controller that hangs fails the test instead of hanging it.
 """
 
 from __future__ import annotations
@@ -40,6 +42,8 @@ from .control import (
     controller_spec,
     kind_of,
 )
+from .control import guard as _guard
+from .control.budget import BudgetExceeded, CallBudget
 from .field import FieldSpec, load_field
 from .observation import Command, MatchInfo, Observation, PointTarget, Restart, Side
 from .world import World
@@ -166,10 +170,16 @@ def _match_info(world: World, robot_id: int, phase: str) -> MatchInfo:
 class _Harness:
     """Runs one controller (robot or team kind) against observations and checks it."""
 
-    def __init__(self, make: Callable[[], Any], kind: str, report: ConformanceReport) -> None:
+    def __init__(self, make: Callable[[], Any], kind: str, report: ConformanceReport,
+                 act_timeout: float | None = None) -> None:
         self.make = make
         self.kind = kind
         self.report = report
+        # as in a match: act_timeout s per act (CPU, and wall time), SETUP_TIMEOUT per reset
+        self.budgets = (None, None) if act_timeout is None else (
+            CallBudget(act_timeout, act_timeout),
+            CallBudget(_guard.SETUP_TIMEOUT, _guard.SETUP_TIMEOUT, what="reset"))
+        self.stalled = False  # a call overran its budget: the check stops there
         self.times: list[float] = []
         self.found: dict[str, tuple[str, set[str]]] = {}
 
@@ -214,12 +224,23 @@ class _Harness:
             self.problem(f"{where}: kick {command.kick:g} m/s exceeds the kicker's "
                          f"{spec.kicker.max_speed:g} m/s", "kick")
 
+    def _call(self, which: int, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+        budget = self.budgets[which]
+        return fn(*args, **kwargs) if budget is None else budget.call(fn, *args, **kwargs)
+
+    def _overran(self, where: str, exc: BudgetExceeded) -> None:
+        self.stalled = True
+        self.problem(f"{where}: {exc} (the check stopped there)", "budget")
+
     def reset(self, ctrl: Any, observations: list[Observation], seed: int, where: str) -> bool:
         try:
             if self.kind == "team":
-                ctrl.reset(tuple(observations), seed=seed)
+                self._call(1, ctrl.reset, tuple(observations), seed=seed)
             else:
-                ctrl.reset(observations[0], seed=seed)
+                self._call(1, ctrl.reset, observations[0], seed=seed)
+        except BudgetExceeded as exc:
+            self._overran(where, exc)
+            return False
         except Exception as exc:
             self.problem(f"{where}: reset raised {type(exc).__name__}: {exc}",
                          f"reset raised {type(exc).__name__}")
@@ -232,7 +253,11 @@ class _Harness:
         before = copy.deepcopy(observations)
         start = time.perf_counter()
         try:
-            answer = ctrl.act(tuple(observations) if self.kind == "team" else observations[0])
+            answer = self._call(0, ctrl.act,
+                                tuple(observations) if self.kind == "team" else observations[0])
+        except BudgetExceeded as exc:
+            self._overran(where, exc)
+            return None
         except Exception as exc:
             self.problem(f"{where}: act raised {type(exc).__name__}: {exc}",
                          f"act raised {type(exc).__name__}")
@@ -262,6 +287,8 @@ class _Harness:
                 target: PointTarget | None = None) -> list[tuple[float, ...]] | None:
         """Reset a fresh instance, then play ``ticks`` ticks with its own commands; returns
         what it answered (for the determinism check)."""
+        if self.stalled:
+            return None
         try:
             ctrl = self.make()
         except Exception as exc:
@@ -283,15 +310,16 @@ class _Harness:
 
 def check_controller(factory: Callable[..., Any] | str | ControllerSpec, field: str = "vss",
                      *, params: dict[str, Any] | None = None, seed: int = 0, episodes: int = 4,
-                     ticks: int = 90, team_size: int = 3,
-                     raise_on_problem: bool = True) -> ConformanceReport:
+                     ticks: int = 90, team_size: int = 3, raise_on_problem: bool = True,
+                     act_timeout: float | None = 1.0) -> ConformanceReport:
     """Check a controller against the protocol on ``field`` (a bundled name or a path).
 
     ``factory`` is a controller class (or factory function), or a name as
     anywhere else (``"pure_pursuit[gain=10]"``); ``params`` are keyword
     arguments for it. Returns a :class:`ConformanceReport`; with
     ``raise_on_problem`` (the default) any problem raises ``AssertionError``
-    with the whole report.
+    with the whole report. ``act_timeout`` (s of CPU and of wall time per ``act``,
+    the match's default; None: no limit) bounds each call.
     """
     field_spec = load_field(field)
     if isinstance(factory, str | ControllerSpec):
@@ -311,7 +339,7 @@ def check_controller(factory: Callable[..., Any] | str | ControllerSpec, field: 
     probe = make()
     kind = kind_of(probe)
     report = ConformanceReport(label, kind, field_spec.name)
-    harness = _Harness(make, kind, report)
+    harness = _Harness(make, kind, report, act_timeout)
     scenes = _Scenes(field_spec, team_size, seed)
     for k in range(episodes):
         phase = ("kickoff", "play", "free_ball", "play")[k % 4]

@@ -110,3 +110,54 @@ def test_each_misbehaviour_is_reported(factory: type, problem: str) -> None:
 
 def test_a_seeded_random_controller_is_deterministic() -> None:
     assert check_controller(Seeded, episodes=2, ticks=30).ok
+
+
+class _SlowFirst:
+    """Its first act (or reset) computes for 2 s: stands in for one that never returns."""
+
+    spin_in = "act"
+
+    def __init__(self) -> None:
+        self.slow = True
+
+    def _spin(self) -> None:
+        import time
+
+        if self.slow:
+            self.slow = False
+            end = time.process_time() + 2.0
+            while time.process_time() < end:
+                pass
+
+    def reset(self, observation: Observation, *, seed: int = 0) -> None:
+        if self.spin_in == "reset":
+            self._spin()
+
+    def act(self, observation: Observation) -> Command:
+        if self.spin_in == "act":
+            self._spin()
+        return Command(0.5, 0.0)
+
+
+class _SlowReset(_SlowFirst):
+    spin_in = "reset"
+
+
+def test_an_act_or_reset_that_hangs_is_a_problem_not_a_hung_check(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # check_controller called act and reset bare: one that looped for ever hung the
+    # author's test suite
+    import time
+
+    import soccer_sim.control.guard as guard
+
+    start = time.monotonic()
+    report = check_controller(_SlowFirst, act_timeout=0.1, raise_on_problem=False)
+    assert [p for p in report.problems if "act used more than its time budget of 100 ms" in p
+            or "act took more than 100 ms of wall time" in p], report.problems
+    assert "(the check stopped there)" in report.problems[0]
+    monkeypatch.setattr(guard, "SETUP_TIMEOUT", 0.1)
+    report = check_controller(_SlowReset, raise_on_problem=False)
+    assert report.problems and report.problems[0].startswith("random scene 0: reset "), \
+        report.problems
+    assert time.monotonic() - start < 1.5  # two budgets of 0.1 s, not two spins of 2 s
