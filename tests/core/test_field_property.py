@@ -100,8 +100,12 @@ def test_any_field_that_validates_plays(data: dict[str, Any], team_size: int,
     path = folder / "drawn.yaml"
     path.write_text(yaml.safe_dump(data))
 
-    match = Match(MatchSpec(field=str(path), team_size=team_size, duration=1.0),
-                  field_spec=field)
+    spec = MatchSpec(field=str(path), team_size=team_size, duration=1.0)
+    if field.obstacles:  # drills only: the referee does not place around obstacles
+        with pytest.raises(ConfigError, match="has obstacles"):
+            Match(spec, field_spec=field)
+    # the match plays on the same field without them
+    match = Match(spec, field_spec=field.model_copy(update={"obstacles": ()}))
     match.run()
     assert _finite(match.world)
     render_world_png(match.world, folder / "frame.png", size=(160, 120))
