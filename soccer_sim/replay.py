@@ -278,7 +278,8 @@ class Recording:
             if recorded.get(key) != here[key]:
                 notes.append(f"recorded with {key} {recorded.get(key)}, this is {here[key]}")
         if recorded.get("sim_code") != here["sim_code"]:
-            notes.append("recorded with other simulation code (soccer_sim's "
+            # one digest covers them all: which of them changed is not recorded
+            notes.append("recorded with other simulation code (one or more of soccer_sim's "
                          f"{', '.join(m + '.py' for m in _SIM_MODULES)} differ from this "
                          "install's), so the re-simulation may not match")
         spec = self.spec

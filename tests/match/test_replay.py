@@ -90,6 +90,8 @@ def test_other_version_or_config_is_reported(recording: Path, tmp_path: Path) ->
     assert any("config differs" in n for n in notes)
     # Same version number, edited simulation code (world.py, ...): said too.
     assert any("other simulation code" in n for n in notes)
+    # not "world.py, field.py, ... differ" as if all had: the digest cannot tell which
+    assert any("(one or more of soccer_sim's world.py, " in n for n in notes)
     assert not any("other simulation code" in n for n in rec.compatibility())
 
 
