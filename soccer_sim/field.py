@@ -246,6 +246,18 @@ def rules_problem(field: FieldSpec, rules: RulesSpec) -> tuple[tuple[str, ...], 
                 f"({field.length / 2:g} m)")
     if rules.restarts.margin * 2 >= min(field.length, field.width):
         return (("restarts", "margin"), "is too large for the field")
+    # the other team is put this far from a set piece's ball: farther than half the short
+    # side there is no room for it (5 m on vss ended a match in a ValueError traceback)
+    half_short = min(field.length, field.width) / 2
+    if rules.restarts.distance >= half_short:
+        return (("restarts", "distance"), f"must be less than half the field's short side "
+                f"({half_short:g} m): the other team could not be placed that far from "
+                "the ball")
+    foul = rules.fouls.restart_distance
+    if foul.enabled and foul.distance > rules.restarts.distance:
+        return (("fouls", "restart_distance", "distance"), f"must be at most "
+                f"restarts.distance ({rules.restarts.distance:g} m), where the other team "
+                "is placed: every set piece would be retaken")
     return None
 
 

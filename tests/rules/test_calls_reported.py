@@ -154,6 +154,12 @@ def test_a_rules_file_plays_and_bad_ones_fail_in_one_located_line(tmp_path: Path
         "restarts: {ball_out: true}\n": ":1:22: restarts.ball_out: needs a field without closed",
         "halves: {count: 1}\nrestarts:\n  penalty_mark: 0.9\n":
             ":3:17: restarts.penalty_mark: must be less than half the field's length",
+        # 5 m on vss: a ValueError traceback at the first free kick ("no room on field")
+        "restarts: {distance: 5}\n": ":1:22: restarts.distance: must be less than half the "
+            "field's short side (0.65 m)",
+        # more than where the other team is put: every set piece retaken (600 in 20 s)
+        "fouls:\n  restart_distance: {enabled: true, distance: 10, time: 0.01}\n":
+            ":2:47: fouls.restart_distance.distance: must be at most restarts.distance",
     }
     for k, (text, needle) in enumerate(cases.items()):
         bad = tmp_path / f"bad{k}.yaml"
