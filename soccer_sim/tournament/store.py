@@ -12,6 +12,7 @@ changed spec is refused (one line, exit status 2) unless the run restarts.
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 from collections.abc import Iterator, Mapping
@@ -22,6 +23,7 @@ from ..errors import ConfigError
 
 RESULTS = "results.jsonl"
 HEADER = "tournament.json"
+LOCK = ".lock"  # held (flock) by the run writing DIR; the kernel drops it when that run ends
 # what the report writes beside the results (standings.md, .csv, .png): a restart drops
 # them with the results, so no old standings sit next to new, partial results
 STANDINGS = ("standings.md", "standings.csv", "standings.png")
@@ -52,6 +54,23 @@ class ResultStore:
         self.digest = digest
         self.torn = False  # a torn last line was found (and cut off)
         self.dir.mkdir(parents=True, exist_ok=True)
+        # One run per directory: two at once both played every game, each line twice,
+        # and the standings counted every game double.
+        self._lock = os.open(self.dir / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(self._lock)
+            raise ConfigError(f"{self.dir} is in use by another tournament run; wait for it "
+                              "to end, or use another --out", key_path="--out") from None
+        try:
+            self._open(digest, restart, name, code)
+        except BaseException:
+            os.close(self._lock)  # and with it the lock
+            raise
+
+    def _open(self, digest: str, restart: bool, name: str,
+              code: Mapping[str, str] | None) -> None:
         header = self.dir / HEADER
         if restart:
             for stale in (self.path, header, *(self.dir / name for name in STANDINGS)):
@@ -136,20 +155,30 @@ class ResultStore:
         self._done.add(record["game"])
 
     def close(self) -> None:
-        """Close the file."""
+        """Close the file and let another run have the directory."""
         self._file.close()
+        if self._lock >= 0:
+            os.close(self._lock)
+            self._lock = -1
 
 
 def read_results(directory: str | Path) -> Iterator[dict[str, Any]]:
-    """Every complete result line in ``DIR/results.jsonl`` (a torn last one skipped)."""
+    """Every complete result line in ``DIR/results.jsonl`` (a torn last one skipped), each
+    game once: a game written twice (two runs that once shared a directory) counts once."""
     path = Path(directory) / RESULTS
     if not path.is_file():
         return
+    seen: set[Any] = set()
     with open(path, "rb") as f:
         for line in f:
             if not line.endswith(b"\n"):
                 return
             try:
-                yield json.loads(line)
+                record = json.loads(line)
             except ValueError:
                 return
+            game = record.get("game") if isinstance(record, dict) else None
+            if game is not None and game in seen:
+                continue
+            seen.add(game)
+            yield record

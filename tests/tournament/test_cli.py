@@ -303,3 +303,37 @@ def test_no_more_worker_processes_than_games_left(tmp_path: Path,
     with pytest.raises(_PoolStarted):
         run_tournament(tournament, RunOptions(out=tmp_path / "o", workers=200, progress=False))
     assert seen == [total]
+
+
+def test_two_runs_cannot_share_an_out_directory(tmp_path: Path,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    # two runs on one --out both played every game: each line twice, standings counting
+    # 84 games of 42 (every W/D/L doubled)
+    from soccer_sim.tournament.store import ResultStore
+
+    out = tmp_path / "run"
+    tournament = load_tournament("quick")
+    first = ResultStore(out, tournament.digest, name="quick", code=tournament.code)
+    try:
+        assert main(["tournament", "quick", "--out", str(out), "--no-progress"]) == 2
+        err = capsys.readouterr().err
+        assert err == (f"soccer-sim tournament: error: --out: {out} is in use by another "
+                       "tournament run; wait for it to end, or use another --out\n")
+        assert not (out / "results.jsonl").read_bytes()  # the other run wrote nothing
+    finally:
+        first.close()
+    ResultStore(out, tournament.digest, name="quick", code=tournament.code).close()  # free
+
+
+def test_a_game_written_twice_counts_once(quick_run: Path, tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    import shutil
+
+    out = tmp_path / "twice"
+    shutil.copytree(quick_run, out)
+    lines = (out / "results.jsonl").read_text().splitlines(keepends=True)
+    (out / "results.jsonl").write_text("".join(lines + lines))  # as two runs left it
+    capsys.readouterr()
+    assert main(["tournament", "quick", "--out", str(out), "--no-progress"]) == 0
+    assert "0 games played, 42 already done" in capsys.readouterr().out
+    assert (out / "standings.md").read_bytes() == (quick_run / "standings.md").read_bytes()
