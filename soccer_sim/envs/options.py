@@ -36,6 +36,9 @@ class MatchOptions(Spec):
     shaping: bool | dict[str, float] = True  # True, False or {term: weight} (rewards.py)
     match: dict[str, Any] = Field(default_factory=dict)  # more MatchSpec keys (stuck_time, ...)
     render_size: tuple[int, int] | None = None  # px (width, height); None: about 640 px wide
+    # s of CPU time (and of wall time) per act of the opponents and team-mates (their
+    # reset: 30 s); None, the default, costs nothing but lets one that hangs hang the env
+    act_timeout: float | None = Field(None, ge=0.001, le=3600.0)
 
 
 def validate_options(model: type[Spec], values: Mapping[str, Any]) -> Any:

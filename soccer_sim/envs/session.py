@@ -95,8 +95,9 @@ class MatchSession:
         given: dict[int | str, Any] = {t: g for t, g in (("blue", given_blue),
                                                          ("yellow", given_yellow))
                                        if g is not None}
+        timeout = self.options.act_timeout
         self.match = Match(spec, controllers=given, field_spec=self.field,
-                           external=self.external)
+                           external=self.external, act_timeout=timeout, act_wall=timeout)
         if self.options.start == "random":
             self._scatter(rng)
         self.goal_scored = False

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -171,3 +172,22 @@ def test_opponent_as_a_class_or_team_instance_and_not_a_robot_instance() -> None
     with pytest.raises(ConfigError) as caught:
         envs.MatchEnv(opponent=Forward())
     assert caught.value.key_path == "opponent" and "class" in caught.value.message
+
+
+def test_act_timeout_benches_an_opponent_that_hangs(tmp_path: Path,
+                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    # without a budget the env's own opponents ran bare: one looping for ever hung
+    # env.step for good; act_timeout (off by default, it costs two timer calls an act)
+    # bounds them as a match's --act-timeout does
+    (tmp_path / "loops.py").write_text(
+        "class Loops:\n    def reset(self, observation, *, seed=0):\n        pass\n\n"
+        "    def act(self, observation):\n        while True:\n            pass\n")
+    monkeypatch.chdir(tmp_path)
+    env = envs.MatchEnv(team_size=1, opponent="loops.py:Loops", act_timeout=0.05)
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(np.zeros(2, dtype=np.float32))
+    errors = [e for e in info["events"] if e["kind"] == "controller_error"]
+    assert len(errors) == 1 and errors[0]["robot"] == 1, info["events"]
+    assert "BudgetExceeded: act " in errors[0]["detail"] and "50 ms" in errors[0]["detail"]
+    with pytest.raises(ConfigError, match="act_timeout"):
+        envs.MatchEnv(act_timeout=0)
