@@ -273,6 +273,11 @@ def check_drill_controller(spec: ControllerSpec | str, *, key_path: str = "",
     """:func:`~soccer_sim.control.check_buildable`, and a robot controller: a drill
     has one robot, which a team controller cannot drive (ControllerNameError)."""
     checked = check_buildable(spec, key_path=key_path, defaults=defaults)
+    if checked.name == "keyboard":
+        # a drill is simulated before it is shown: no key is ever held, the robot idles
+        raise ControllerNameError("keyboard: nobody can drive a drill (it is simulated "
+                                  "before it is shown); drive in a match with --human",
+                                  key_path=key_path)
     if resolve_controller(checked.name).kind == "team":
         raise ControllerNameError(f"{checked.label!r} is a team controller, which cannot run "
                                   "a drill (one robot): give a robot controller",
@@ -493,7 +498,7 @@ def run_drill(drill: Drill, *, seed: int | None = None,
     trace = Trace()
     point, tx, ty, tvx, tvy = target_now(0.0)
     if ctrl is not None:
-        _, failure = guard.call(ctrl.reset, world.observe(me, target=point), seed=seed)
+        _, failure = guard.setup(ctrl.reset, world.observe(me, target=point), seed=seed)
         failure = failure and failure.during("reset")
     path = 0.0
     min_dist = math.inf

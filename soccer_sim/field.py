@@ -211,6 +211,18 @@ class FieldSpec(Spec):
         x0, y0, x1, y1 = self.bounds
         return x0 + margin <= point[0] <= x1 - margin and y0 + margin <= point[1] <= y1 - margin
 
+    def match_problem(self) -> str | None:
+        """Why no match can be played here, to follow ``field 'NAME'`` in a message, or
+        None. The referee places the ball and robots for kickoffs and set pieces on the
+        open field: it needs goals, and it does not place around obstacles (a kickoff
+        put the ball inside one at the centre spot)."""
+        if self.goal is None:
+            return "has no goals; matches need goals"
+        if self.obstacles:
+            return ("has obstacles, which the referee does not place the ball and robots "
+                    "around; matches need a field without obstacles")
+        return None
+
     def goal_mouth(self, side: Literal["left", "right"]) -> tuple[Vec2, Vec2]:
         """The two posts of one goal, (x, y_low) and (x, y_high), in metres."""
         if self.goal is None:
@@ -234,6 +246,18 @@ def rules_problem(field: FieldSpec, rules: RulesSpec) -> tuple[tuple[str, ...], 
                 f"({field.length / 2:g} m)")
     if rules.restarts.margin * 2 >= min(field.length, field.width):
         return (("restarts", "margin"), "is too large for the field")
+    # the other team is put this far from a set piece's ball: farther than half the short
+    # side there is no room for it (5 m on vss ended a match in a ValueError traceback)
+    half_short = min(field.length, field.width) / 2
+    if rules.restarts.distance >= half_short:
+        return (("restarts", "distance"), f"must be less than half the field's short side "
+                f"({half_short:g} m): the other team could not be placed that far from "
+                "the ball")
+    foul = rules.fouls.restart_distance
+    if foul.enabled and foul.distance > rules.restarts.distance:
+        return (("fouls", "restart_distance", "distance"), f"must be at most "
+                f"restarts.distance ({rules.restarts.distance:g} m), where the other team "
+                "is placed: every set piece would be retaken")
     return None
 
 

@@ -108,8 +108,13 @@ def _spec(args: argparse.Namespace) -> MatchSpec:
         from ..field import rules_problem
         problem = rules_problem(field_spec, spec.rules)
         if problem is not None:
+            from ..config import load_yaml
+
+            # the key at fault in the rules file (the file itself was read fine)
+            line, column = load_yaml(args.rules)[1].value_position(problem[0]) or (1, 1)
             raise ConfigError(f"{problem[1]} (on field {field_spec.name!r})",
-                              file=args.rules, key_path=".".join(problem[0]))
+                              file=args.rules, line=line, column=column,
+                              key_path=".".join(problem[0]))
     return spec
 
 
@@ -270,6 +275,10 @@ def _run_window(spec: MatchSpec, args: argparse.Namespace,
                          gif_factory=gif_factory if args.gif or args.mp4 else None)
     try:
         match = window.run()
+    except BaseException:  # --strict, Ctrl-C: the last match's videos are not kept
+        for writer in gifs[-1:]:
+            writer.abort()
+        raise
     finally:
         window.close()
     # Only the last match (after any R restarts) is kept.

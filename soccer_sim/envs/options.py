@@ -36,6 +36,9 @@ class MatchOptions(Spec):
     shaping: bool | dict[str, float] = True  # True, False or {term: weight} (rewards.py)
     match: dict[str, Any] = Field(default_factory=dict)  # more MatchSpec keys (stuck_time, ...)
     render_size: tuple[int, int] | None = None  # px (width, height); None: about 640 px wide
+    # s of CPU time (and of wall time) per act of the opponents and team-mates (their
+    # reset: 30 s); None, the default, costs nothing but lets one that hangs hang the env
+    act_timeout: float | None = Field(None, ge=0.001, le=3600.0)
 
 
 def validate_options(model: type[Spec], values: Mapping[str, Any]) -> Any:
@@ -68,9 +71,9 @@ def step_seconds(options: MatchOptions) -> float:
 def load_match_field(options: MatchOptions) -> FieldSpec:
     """The field of the options, checked to be a match field."""
     field = load_field(options.field)  # a bad name or file is its own located error
-    if field.goal is None:
-        raise ConfigError(f"field {field.name!r} has no goals; matches need goals",
-                          key_path="field")
+    problem = field.match_problem()
+    if problem is not None:
+        raise ConfigError(f"field {field.name!r} {problem}", key_path="field")
     # the spec checks the match keys and the rates once, before any episode
     match_spec(options, ControllerSpec(name="idle"), ControllerSpec(name="idle"), 0)
     return field

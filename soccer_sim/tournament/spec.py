@@ -33,7 +33,7 @@ from ..config import Spec, SpecValueError, load_yaml, validate
 from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
 from ..drill import Drill
 from ..errors import ConfigError
-from ..families import DrillFamily, SensingRanges, load_family
+from ..families import DrillFamily, SensingRanges, check_family, load_family
 from ..field import FieldSpec
 from ..resources import data_dir
 from ..resources import resolve as resolve_file
@@ -208,6 +208,9 @@ def _inline_family_files(data: Mapping[str, Any], base: Path,
             if not found.is_file():
                 raise error(f"family file not found: {ref}", "events", "drills", k, "family")
             family = load_family(found)
+            # its first draw too, so that a family that gives no drill is located in
+            # the family file, as its other errors are (and as Intercept-v0 does)
+            check_family(family, found)
             if Path(family.field).is_absolute():
                 family = family.model_copy(update={
                     "field": os.path.relpath(family.field, base.resolve())})
@@ -241,6 +244,9 @@ def load_tournament(path: str | Path) -> Tournament:
             kinds[name] = resolve(ref.name).kind
         except ControllerNameError as exc:
             raise error(exc.message, "entrants", name) from None
+        if ref.name == "keyboard":  # headless games: no key is ever held
+            raise error("keyboard: nobody drives in a tournament (its robots would stand "
+                        "still)", "entrants", name)
     if spec.events.drills:
         for name, kind in kinds.items():
             if kind == "team":
@@ -282,9 +288,10 @@ def load_tournament(path: str | Path) -> Tournament:
             if exc.file == match_event.field:
                 raise error(exc.message, "events", "matches", k, "field") from None
             raise
-        if field_spec.goal is None:
-            raise error(f"field {match_event.field!r} has no goals; matches need goals",
-                        "events", "matches", k, "field")
+        problem = field_spec.match_problem()
+        if problem is not None:
+            raise error(f"field {match_event.field!r} {problem}", "events", "matches", k,
+                        "field")
         field_files[match_event.field] = str(found)
         fields[match_event.field] = field_spec
     tournament = Tournament(spec, spec.name or file_path.stem, file,

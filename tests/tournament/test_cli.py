@@ -203,6 +203,8 @@ def test_a_changed_entrant_code_is_refused_unless_restart(
      "events: {drills: [{drill: paper_line}]}\n", "2:9: format: format gauntlet needs"),
     ("entrants: {a: default_ai, b: idle}\nevents: {drills: [{drill: paper_line}]}\n",
      "1:15: entrants.a: a team controller cannot run drills"),
+    ("entrants: {a: idle, b: keyboard}\nevents: {matches: [{}]}\n",  # played as idle
+     "1:24: entrants.b: keyboard: nobody drives in a tournament"),
     ("entrants: {a: idle, b: idle}\nevents: {matches: [{field: arena}]}\n",
      "2:28: events.matches[0].field: field 'arena' has no goals"),
     ("entrants: {a: idle, b: idle}\nevents: {matches: [{pairs: 0}]}\n",
@@ -256,3 +258,82 @@ def test_the_readme_shows_the_quick_tournament_as_it_comes_out(quick_run: Path) 
                          "quick --out DIR` and paste DIR/standings.md's tables and "
                          f"standings.png (docs/tournament_quick.png); first stale row: "
                          f"{missing[0]}")
+
+
+class _PoolStarted(Exception):
+    """Raised by the stand-in pool below instead of forking any process."""
+
+
+def _refusing_pool(seen: list[int]) -> type:
+    class Pool:
+        def __init__(self, tournament: object, workers: int, **kwargs: object) -> None:
+            seen.append(workers)
+            raise _PoolStarted
+
+    return Pool
+
+
+def test_a_huge_worker_count_is_one_line_before_anything_starts(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str],
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    # --workers 100000 used to fork 100,000 processes (load 50 on 2 cores, no end in sight)
+    import soccer_sim.tournament.runner as runner
+
+    seen: list[int] = []
+    monkeypatch.setattr(runner, "ProcessPool", _refusing_pool(seen))
+    out = tmp_path / "o"
+    assert main(["tournament", "quick", "--out", str(out), "--workers", "100000",
+                 "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert err == ("soccer-sim tournament: error: --workers: must be between 0 (every core) "
+                   "and 256\n")
+    assert seen == [] and not out.exists()
+
+
+def test_no_more_worker_processes_than_games_left(tmp_path: Path,
+                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    import soccer_sim.tournament.runner as runner
+    from soccer_sim.tournament import RunOptions, run_tournament
+
+    tournament = load_tournament(SPECS / "tiny.yaml")
+    total = len(list(games(tournament)))
+    assert total < 200
+    seen: list[int] = []
+    monkeypatch.setattr(runner, "ProcessPool", _refusing_pool(seen))
+    with pytest.raises(_PoolStarted):
+        run_tournament(tournament, RunOptions(out=tmp_path / "o", workers=200, progress=False))
+    assert seen == [total]
+
+
+def test_two_runs_cannot_share_an_out_directory(tmp_path: Path,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    # two runs on one --out both played every game: each line twice, standings counting
+    # 84 games of 42 (every W/D/L doubled)
+    from soccer_sim.tournament.store import ResultStore
+
+    out = tmp_path / "run"
+    tournament = load_tournament("quick")
+    first = ResultStore(out, tournament.digest, name="quick", code=tournament.code)
+    try:
+        assert main(["tournament", "quick", "--out", str(out), "--no-progress"]) == 2
+        err = capsys.readouterr().err
+        assert err == (f"soccer-sim tournament: error: --out: {out} is in use by another "
+                       "tournament run; wait for it to end, or use another --out\n")
+        assert not (out / "results.jsonl").read_bytes()  # the other run wrote nothing
+    finally:
+        first.close()
+    ResultStore(out, tournament.digest, name="quick", code=tournament.code).close()  # free
+
+
+def test_a_game_written_twice_counts_once(quick_run: Path, tmp_path: Path,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    import shutil
+
+    out = tmp_path / "twice"
+    shutil.copytree(quick_run, out)
+    lines = (out / "results.jsonl").read_text().splitlines(keepends=True)
+    (out / "results.jsonl").write_text("".join(lines + lines))  # as two runs left it
+    capsys.readouterr()
+    assert main(["tournament", "quick", "--out", str(out), "--no-progress"]) == 0
+    assert "0 games played, 42 already done" in capsys.readouterr().out
+    assert (out / "standings.md").read_bytes() == (quick_run / "standings.md").read_bytes()
