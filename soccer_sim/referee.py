@@ -457,7 +457,18 @@ class Referee:
                 dx, dy = x - spot[0], y - spot[1]
                 d = math.hypot(dx, dy) or 1.0
                 want = (spot[0] + dx / d * (need + r), spot[1] + dy / d * (need + r))
-                x, y = _free_spot(f, want, placed, spot, need, half)
+                try:
+                    x, y = _free_spot(f, want, placed, spot, need, half)
+                except ValueError:
+                    # The search around a point far off the field or outside the band
+                    # never reaches them (a long restart distance on a big field): start
+                    # from the nearest point of both.
+                    fx0, fy0, fx1, fy1 = f.bounds
+                    lo, hi = (fx0, fx1) if half is None else \
+                        (max(fx0, half[0]), min(fx1, half[1]))
+                    inside = (min(max(want[0], lo + r), hi - r),
+                              min(max(want[1], fy0 + r), fy1 - r))
+                    x, y = _free_spot(f, inside, placed, spot, need, half)
             new[i] = (x, y, theta)
             placed.append((x, y))
 

@@ -254,6 +254,28 @@ def test_an_opponent_at_the_distance_is_no_foul() -> None:
     assert not calls(_ssl_free_kick(0.52)[1])
 
 
+@pytest.mark.parametrize("distance", [2.9, 2.99])
+def test_a_long_restart_distance_still_places_everyone(distance: float) -> None:
+    # 22 robots on ssl and a penalty with everyone else kept 2.9 m behind the mark: a
+    # robot at the far corner wanted a spot off the field, from which the search for a
+    # free one never reached the band behind the mark (a ValueError ended the match).
+    m = scene("ssl", 11, rules=RulesSpec.model_validate(
+        {"restarts": {"distance": distance}}))
+    _, y0, x1, _ = m.field.bounds
+    for k, i in enumerate(m.world.robot_ids):  # crowd the right end, beside its goal
+        m.world.place_robot(i, (x1 - 0.15 - 0.25 * (k % 4), y0 + 0.3 + 0.25 * (k // 4), 0.0))
+    spot = m.referee.penalty_spot("right")
+    m.referee.set_piece("penalty_kick", "blue", spot, "test")
+    ball = m.world.ball_state().position
+    assert placement_problems(m.field, poses(m), ball) == []
+    keeper = m.teams["yellow"][1]
+    for i in m.world.robot_ids:
+        if i not in (keeper, m.teams["blue"][0]):  # all but the kicker and the keeper
+            s = m.world.robot_state(i)
+            assert math.hypot(s.x - ball[0], s.y - ball[1]) >= distance - 1e-9
+            assert s.x <= spot[0] - distance  # behind the mark, away from the goal
+
+
 # ------------------------------------------------------------------ SSL: ball out
 def _roll(field: str, ball: tuple[float, float], velocity: tuple[float, float],
           toucher: int | None = None) -> tuple[Match, list[MatchEvent]]:
