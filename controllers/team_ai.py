@@ -36,8 +36,9 @@ first (VSS robots are symmetric) except when pushing with a kicker.
   at once when shoved into it (robot_in_goal).
 - Defender: holds a point between the ball and its goal; clears when the ball
   is in its half and it is nearer the ball than the striker.
-- Support: waits ahead of the ball on the far side; attacks when it is the
-  attacker nearest the ball.
+- Support: waits ahead of the ball on the far side, or, with the ball near their
+  goal and nobody keeping it (a team of ball chasers keeps none), in front of the
+  middle of its mouth (a poacher); attacks when it is the attacker nearest the ball.
 - The rules (the bundled vss fouls): field players keep out of their own goal
   area, which is the goalkeeper's (defenders_in_area): their way points are
   moved out of it, one inside leaves by the nearest edge, and one about to
@@ -120,6 +121,13 @@ _TRAIN_REACH = 0.5  # m from the ball within which two moving opponents make a t
 # head start counts (waiting until the chasers move won 64-66 % of 200 seeds, not 72 %)
 _TRAIN_GRACE = 0.02
 _KEEPER_CLEAR_SPEED = 0.5  # m/s: the keeper clears a ball in its area slower than this
+# A poacher: with the ball this near their goal line (m), the support waits this far (m) in
+# front of the middle of their goal mouth to put in what comes near, instead of ahead of
+# the ball on the far side, unless an opponent keeps that goal (its centre within the
+# third number, m, of the goal line in front of the mouth): a team of ball chasers keeps
+# none, and in front of a keeper the poacher only stands in our own shots' way. Attackers
+# may stand in the opponents' goal area (the rules judge only its defenders there).
+_POACH = (0.5, 0.1, 0.08)  # m, m, m
 # The defender's guard point on the ball–goal line: its share of the ball–goal distance,
 # and its least and largest distance from the goal in field lengths. (0.3, 0.06, 0.12),
 # close to the mouth, won 4-5 more of 50 against chasers but jams self-play.
@@ -544,6 +552,9 @@ class RoleAI:
         self._own_half_x = 0.1 * self.length
         self._guard = (_GUARD[0], _GUARD[1] * self.length, _GUARD[2] * self.length)
         self._support_dx = d * 0.2 * self.length
+        self._poach_near = _POACH[0]  # m from their goal line
+        self._poach_x = self.goal_x - d * _POACH[1]  # the poacher's spot (its y: cy)
+        self._kept = (_POACH[2], self.cy - self.goal_w / 2, self.cy + self.goal_w / 2)
         self._width_y = y1 - y0
 
     def _inner(self, margin: float) -> tuple[float, float, float, float]:
@@ -1040,6 +1051,12 @@ class RoleAI:
         if view.nearest_attacker()[0] == obs.me.id:  # nearer the ball than the striker
             return self._striker(obs, view, since)
         ball = obs.ball
+        if (self.goal_x - ball.x) * self.dir <= self._poach_near \
+                and not self._goal_kept(obs):
+            # Near their goal: wait in front of the middle of its mouth (see _POACH).
+            v, w = self._hold(obs, view, self._poach_x, self.cy)
+            self.mode = "poach"
+            return v, w, 0.0
         side = -1.0 if ball.y >= self.cy else 1.0
         tx = ball.x + self._support_dx
         ty = self.cy + side * 0.25 * self._width_y
@@ -1047,6 +1064,16 @@ class RoleAI:
         v, w = self._hold(obs, view, tx, ty)
         self.mode = "support"
         return v, w, 0.0
+
+    def _goal_kept(self, obs: Observation) -> bool:
+        """Does an opponent keep the goal we attack (its centre within ``_POACH[2]`` of
+        the goal line, in front of the mouth)?"""
+        line, lo, hi = self._kept
+        gx, team = self.goal_x, obs.me.team
+        for r in obs.robots:
+            if r.team != team and -line < r.x - gx < line and lo < r.y < hi:
+                return True
+        return False
 
     def _stay_out(self, obs: Observation, v: float, w: float) -> tuple[float, float]:
         """A field player's command kept out of its own goal area: inside it, leave by
