@@ -29,9 +29,11 @@ from soccer_sim.render.renderer import score_band_height
 from soccer_sim.rules import HalvesSpec, RulesSpec
 from soccer_sim.world import WorldState
 
-# default_ai v pure_pursuit chasers: a yellow foul (defenders in area) at 3.53 s, the
-# penalty and blue's goal at 3.94 s (the default AI itself no longer fouls there)
-GOAL_SPEC = MatchSpec(duration=7.0, seed=1, yellow="pure_pursuit")
+# default_ai v pure_pursuit chasers: a yellow foul (a robot in its own goal) at 2.97 s,
+# the penalty and blue's goal at 3.40 s (the default AI itself no longer fouls there).
+# (Seed 1, a yellow defenders-in-area foul and the goal from its penalty, was used until
+# the default AI's support learnt to poach in front of an unkept goal.)
+GOAL_SPEC = MatchSpec(duration=7.0, seed=15, yellow="pure_pursuit")
 
 
 def near(rgb: np.ndarray, colour: tuple[int, int, int], tol: int = 0) -> np.ndarray:

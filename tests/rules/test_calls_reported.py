@@ -20,12 +20,14 @@ from soccer_sim.observation import Observation
 from soccer_sim.replay import Recorder, load, verify
 from soccer_sim.rules import RulesSpec
 
-# 60 s of default_ai v pure_pursuit chasers on vss, seed 53: yellow is called for pushing
-# the goalkeeper, a robot in blue's goal and holding, blue for two robots in its goal area
-# (yellow's penalty). (Self-play seed 1 was used until the default AI learnt to keep its
-# field players out of its own area; seed 27 until its striker learnt to stand aside at
-# the chasers' kickoff.)
-SPEC = MatchSpec(seed=53, yellow="pure_pursuit")
+# 60 s of default_ai v pure_pursuit chasers on vss, seed 76: yellow is called for two
+# robots in its goal area (blue's penalty), pushing the goalkeeper, a robot in blue's goal
+# and holding, blue for two robots in its goal area (yellow's penalty). (Self-play seed 1
+# was used until the default AI learnt to keep its field players out of its own area;
+# seed 27 until its striker learnt to stand aside at the chasers' kickoff; seed 53 until
+# its support learnt to poach in front of an unkept goal, after which seed 53 had a
+# holding call on both teams.)
+SPEC = MatchSpec(seed=76, yellow="pure_pursuit")
 
 
 class Watcher:
@@ -197,7 +199,7 @@ def test_every_restart_of_real_matches_is_placed_legally() -> None:
     # default-AI self-play on ssl; on vss against pure pursuit chasers, which give the
     # penalties now that the default AI keeps out of its own goal area
     for field, seed, yellow in (("ssl", 0, "default_ai"), ("ssl", 2, "default_ai"),
-                                ("vss", 1, "pure_pursuit")):
+                                ("vss", 0, "pure_pursuit")):
         match = Match(MatchSpec(field=field, seed=seed, duration=40.0, yellow=yellow))
         match.listeners.append(check)
         match.run()
