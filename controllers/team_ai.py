@@ -202,7 +202,7 @@ class TeamView:
 
     __slots__ = ("time", "roles", "robots", "team", "ball_xy", "small", "_bx", "_by",
                  "_nearest", "_grid", "_rival", "_near_rival",
-                 "_self_moving", "_attackers", "ball", "_train")
+                 "_self_moving", "_attackers", "ball", "_train", "_kept")
 
     def __init__(self, observation: Observation, roles: Mapping[int, str]) -> None:
         self.time = observation.time  # s, the tick this view is of
@@ -225,6 +225,7 @@ class TeamView:
         # (id, robot) of the striker or support nearest the ball; False: not computed yet
         self._attackers: tuple[int | None, RobotState | None] | bool = False
         self._train: tuple[float, bool] | None = None  # (direction, a train) once asked
+        self._kept: tuple[float, bool] | None = None  # (goal line x, kept) once asked
 
     @property
     def rival_distance(self) -> float:
@@ -307,6 +308,19 @@ class TeamView:
         found = self._train
         if found is None or found[0] != d:
             found = self._train = (d, _is_train(self.robots, self.team, self._bx, self._by, d))
+        return found[1]
+
+    def goal_kept(self, gx: float, line: float, lo: float, hi: float) -> bool:
+        """Does an opponent keep the goal whose line is at x = ``gx`` (its centre within
+        ``line`` m of that line, with ``lo`` < y < ``hi``)? Found once per tick."""
+        found = self._kept
+        if found is None or found[0] != gx:
+            team, kept = self.team, False
+            for r in self.robots:
+                if r.team != team and -line < r.x - gx < line and lo < r.y < hi:
+                    kept = True
+                    break
+            found = self._kept = (gx, kept)
         return found[1]
 
     def near(self, x: float, y: float) -> Sequence[RobotState]:
@@ -554,6 +568,7 @@ class RoleAI:
         self._support_dx = d * 0.2 * self.length
         self._poach_near = _POACH[0]  # m from their goal line
         self._poach_x = self.goal_x - d * _POACH[1]  # the poacher's spot (its y: cy)
+        # an opponent keeps that goal: its centre this near the line (m), between these y
         self._kept = (_POACH[2], self.cy - self.goal_w / 2, self.cy + self.goal_w / 2)
         self._width_y = y1 - y0
 
@@ -1052,7 +1067,7 @@ class RoleAI:
             return self._striker(obs, view, since)
         ball = obs.ball
         if (self.goal_x - ball.x) * self.dir <= self._poach_near \
-                and not self._goal_kept(obs):
+                and not view.goal_kept(self.goal_x, *self._kept):
             # Near their goal: wait in front of the middle of its mouth (see _POACH).
             v, w = self._hold(obs, view, self._poach_x, self.cy)
             self.mode = "poach"
@@ -1064,16 +1079,6 @@ class RoleAI:
         v, w = self._hold(obs, view, tx, ty)
         self.mode = "support"
         return v, w, 0.0
-
-    def _goal_kept(self, obs: Observation) -> bool:
-        """Does an opponent keep the goal we attack (its centre within ``_POACH[2]`` of
-        the goal line, in front of the mouth)?"""
-        line, lo, hi = self._kept
-        gx, team = self.goal_x, obs.me.team
-        for r in obs.robots:
-            if r.team != team and -line < r.x - gx < line and lo < r.y < hi:
-                return True
-        return False
 
     def _stay_out(self, obs: Observation, v: float, w: float) -> tuple[float, float]:
         """A field player's command kept out of its own goal area: inside it, leave by
