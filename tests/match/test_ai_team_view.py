@@ -2,8 +2,9 @@
 
 What a :class:`TeamView` finds once per team and tick (the nearest teammate of some
 roles, the opponent nearest the ball, the opponents moving on their own, a kickoff
-train, the robots near a point) must be what every robot would have found by reading
-every robot itself, on small fields (plain scans) and on big ones (the grid).
+train, whether an opponent keeps a goal, the robots near a point) must be what every
+robot would have found by reading every robot itself, on small fields (plain scans) and
+on big ones (the grid).
 """
 
 from __future__ import annotations
@@ -50,6 +51,7 @@ def test_the_views_answers_are_those_of_a_scan_of_every_robot(
     base = _observation(team_size, field)
     clear2 = team_ai._SELF_CLEAR * team_ai._SELF_CLEAR
     checked_moving = 0
+    kept_seen: set[bool] = set()
     for _ in range(150):
         obs = _scatter(base, rng, spread)
         ours = _ours(obs)
@@ -82,7 +84,15 @@ def test_the_views_answers_are_those_of_a_scan_of_every_robot(
                         and (r.x - bx) ** 2 + (r.y - by) ** 2 < team_ai._TRAIN_REACH ** 2
                         and r.vx * r.vx + r.vy * r.vy > team_ai._PRESS_SPEED ** 2) >= 2
             assert view.train(d) == train
+        # a goal kept: an opponent's centre within `line` of the goal line x = gx, with
+        # lo < y < hi (lines inside the scatter, so that both answers come up)
+        line, lo, hi = 0.25 * spread, -0.5 * spread, 0.5 * spread
+        for gx in (0.6 * spread, -0.6 * spread):
+            kept = any(abs(r.x - gx) < line and lo < r.y < hi for r in opponents)
+            assert view.goal_kept(gx, line, lo, hi) == kept
+            kept_seen.add(kept)
     assert checked_moving > 20  # the scenes did have opponents moving on their own
+    assert kept_seen == {True, False}
 
 
 def test_moving_on_their_own_at_the_edge_of_the_clear_distance() -> None:
