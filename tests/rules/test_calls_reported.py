@@ -20,12 +20,13 @@ from soccer_sim.observation import Observation
 from soccer_sim.replay import Recorder, load, verify
 from soccer_sim.rules import RulesSpec
 
-# 60 s of default_ai v pure_pursuit chasers on vss, seed 53: yellow is called for pushing
-# the goalkeeper, a robot in blue's goal and holding, blue for two robots in its goal area
-# (yellow's penalty). (Self-play seed 1 was used until the default AI learnt to keep its
-# field players out of its own area; seed 27 until its striker learnt to stand aside at
-# the chasers' kickoff.)
-SPEC = MatchSpec(seed=53, yellow="pure_pursuit")
+# 60 s of default_ai v pure_pursuit chasers on vss, seed 58: yellow is called for holding,
+# blue for two robots in its goal area (yellow's penalty). (Self-play seed 1 was used until
+# the default AI learnt to keep its field players out of its own area; seed 27 until its
+# striker learnt to stand aside at the chasers' kickoff; seed 53, where yellow was also
+# called for pushing the goalkeeper and a robot in blue's goal, until its keeper learnt to
+# spin a ball squeezed along its end wall off it, after which blue kept out of its area there.)
+SPEC = MatchSpec(seed=58, yellow="pure_pursuit")
 
 
 class Watcher:
