@@ -33,10 +33,10 @@ first (VSS robots are symmetric) except when pushing with a kicker.
   ball's y, within the goal mouth; it clears a slow ball out of its area
   (also one resting on the end wall beside the mouth), pushes back at the
   post against a ball squeezed along its end wall, and drives out of its goal
-  at once when shoved into it (robot_in_goal). Against a train of opponents
-  squeezing the ball along its end wall into it beside the mouth it does not
-  go round the ball to clear it but stands and spins, sweeping the ball off
-  the wall into the field.
+  at once when shoved into it (robot_in_goal). It does not go round a ball an
+  opponent squeezes along its end wall beside the mouth to clear it, and
+  against a train of opponents squeezing the ball into it there it stands
+  and spins, sweeping the ball off the wall into the field.
 - Defender: holds a point between the ball and its goal; clears when the ball
   is in its half and it is nearer the ball than the striker.
 - Support: waits ahead of the ball on the far side; attacks when it is the
@@ -114,14 +114,14 @@ _DODGE_TIME = 0.3  # s of the dodge (a fast turn away from the ball while drivin
 _KEEPER_IN_GOAL = 0.0  # × half size: a keeper centre behind its goal line by more is in goal
 _KEEPER_WALL_REACH = 0.12  # m: a ball on our end wall this near the keeper is pushed back
 # A ball squeezed along our end wall beside the mouth (beyond the keeper's span, up to this
-# far (m) past the goal area's side) by a train of opponents (_SPIN_TRAIN: this many within
-# this far (m) of it), the nearest within _SPIN_PRESS (m) of it on its corner side, is not
-# cleared (going round it, the keeper left the post); the keeper touching it (within
-# _SPIN_TOUCH m beyond its corner's reach, the ball on its far side from the mouth) stands
-# and spins at full rate, its side sweeping the ball off the wall into the field. Pushing
-# back along the wall lost to the train; standing, it holds its place as hard while it
-# turns. A lone opponent (an AI's striker dribbling along the wall) is met as before: the
-# spin lost goals to it.
+# far (m) past the goal area's side) by an opponent within _SPIN_PRESS (m) of it on its
+# corner side is not cleared (going round it, the keeper left the post). Against a train
+# (_SPIN_TRAIN: this many opponents within this far (m) of the ball) the keeper touching it
+# (within _SPIN_TOUCH m beyond its corner's reach, the ball on its far side from the mouth)
+# stands and spins at full rate, its side sweeping the ball off the wall into the field.
+# Pushing back along the wall lost to the train; standing, it holds its place as hard while
+# it turns. A lone opponent (an AI's striker dribbling along the wall) is met with the push
+# back as before: the spin lost goals to it.
 _SPIN_REACH = 0.05
 _SPIN_PRESS = 0.16
 _SPIN_TOUCH = 0.012
@@ -956,7 +956,8 @@ class RoleAI:
         squeezed = from_end <= self._wall_ball and self._squeezed(view, bx, by)
         if squeezed:
             cx, cyy = bx - me.x, by - me.y
-            if cx * cx + cyy * cyy < self._spin_touch2 and cyy * (by - cy) > 0.0:
+            if cx * cx + cyy * cyy < self._spin_touch2 and cyy * (by - cy) > 0.0 \
+                    and self._train_at(view, bx, by):
                 # touching it: spin so that our side at the ball moves into the field
                 self._clearing = False
                 self.mode = "spin_clear"
@@ -1038,7 +1039,7 @@ class RoleAI:
     def _squeezed(self, view: TeamView, bx: float, by: float) -> bool:
         """Is the ball (at bx, by, against our end wall: the caller checked) beside the
         mouth beyond the keeper's span, with an opponent at it on its corner side
-        pushing it toward the mouth and another behind (a train: see ``_SPIN_PRESS``)?"""
+        pushing it toward the mouth (see ``_SPIN_PRESS``)?"""
         off = by - self.cy
         lo, hi = self._spin_side
         if not lo < (off if off >= 0.0 else -off) < hi:
@@ -1046,8 +1047,10 @@ class RoleAI:
         rival = view.nearest_rival
         if rival is None or (rival.x - bx) ** 2 + (rival.y - by) ** 2 > self._spin_press2:
             return False
-        if (rival.y - self.cy) * (1.0 if off >= 0.0 else -1.0) < abs(off) - 0.02:
-            return False
+        return (rival.y - self.cy) * (1.0 if off >= 0.0 else -1.0) >= abs(off) - 0.02
+
+    def _train_at(self, view: TeamView, bx: float, by: float) -> bool:
+        """Are there a train's worth of opponents near the ball (see ``_SPIN_TRAIN``)?"""
         least, reach2 = self._spin_train
         team = view.team
         n = 0
