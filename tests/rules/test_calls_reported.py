@@ -20,15 +20,14 @@ from soccer_sim.observation import Observation
 from soccer_sim.replay import Recorder, load, verify
 from soccer_sim.rules import RulesSpec
 
-# 60 s of default_ai v pure_pursuit chasers on vss, seed 70: both teams are called for
-# two robots in their goal area (a penalty each) and yellow for pushing the goalkeeper.
-# (Self-play seed 1 was used until the default AI learnt to keep its field players out
-# of its own area; seed 27 until its striker learnt to stand aside at the chasers'
-# kickoff; seed 53 until its support learnt to poach in front of an unkept goal and its
-# keeper to spin a ball squeezed along its end wall off it; seed 76 had the poacher
-# alone, seed 58 the spin alone; with both, seed 58 has a holding call on both teams,
-# which names no team.)
-SPEC = MatchSpec(seed=70, yellow="pure_pursuit")
+# 60 s of default_ai v pure_pursuit chasers on vss, seed 76: yellow is called for two
+# robots in its goal area (blue's penalty), pushing the goalkeeper, a robot in blue's goal
+# and holding, blue for two robots in its goal area (yellow's penalty). (Self-play seed 1
+# was used until the default AI learnt to keep its field players out of its own area;
+# seed 27 until its striker learnt to stand aside at the chasers' kickoff; seed 53 until
+# its support learnt to poach in front of an unkept goal, after which seed 53 had a
+# holding call on both teams.)
+SPEC = MatchSpec(seed=76, yellow="pure_pursuit")
 
 
 class Watcher:
