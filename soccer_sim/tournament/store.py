@@ -12,7 +12,6 @@ changed spec is refused (one line, exit status 2) unless the run restarts.
 
 from __future__ import annotations
 
-import fcntl
 import json
 import os
 from collections.abc import Iterator, Mapping
@@ -20,6 +19,11 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ConfigError
+
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - Windows has no flock: one run per DIR is unguarded
+    fcntl = None  # type: ignore[assignment]
 
 RESULTS = "results.jsonl"
 HEADER = "tournament.json"
@@ -58,7 +62,8 @@ class ResultStore:
         # and the standings counted every game double.
         self._lock = os.open(self.dir / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
         try:
-            fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            if fcntl is not None:
+                fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             os.close(self._lock)
             raise ConfigError(f"{self.dir} is in use by another tournament run; wait for it "

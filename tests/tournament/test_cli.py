@@ -325,6 +325,20 @@ def test_two_runs_cannot_share_an_out_directory(tmp_path: Path,
     ResultStore(out, tournament.digest, name="quick", code=tournament.code).close()  # free
 
 
+def test_the_results_store_works_without_flock(tmp_path: Path) -> None:
+    # fcntl is POSIX only: where it is missing (Windows) the store must still import and
+    # write, without the one-run-per-directory guard, instead of breaking the package
+    code = ("import sys; sys.modules['fcntl'] = None\n"
+            "from soccer_sim.tournament.store import ResultStore, read_results\n"
+            f"s = ResultStore({str(tmp_path / 'o')!r}, 'abc')\n"
+            "s.append({'game': 0, 'score': [1, 0]}); s.close()\n"
+            f"print(list(read_results({str(tmp_path / 'o')!r})))\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[{'game': 0, 'score': [1, 0]}]"
+
+
 def test_a_game_written_twice_counts_once(quick_run: Path, tmp_path: Path,
                                           capsys: pytest.CaptureFixture[str]) -> None:
     import shutil
