@@ -167,8 +167,27 @@ def _free_spot(field: FieldSpec, want: tuple[float, float], placed: Sequence[tup
                half: tuple[float, float] | None = None) -> tuple[float, float]:
     """The legal point nearest ``want`` on a spiral search (deterministic).
 
-    ``half`` = (x_low, x_high) keeps the point in a band of x (a team's half).
+    ``half`` = (x_low, x_high) keeps the point in a band of x (a team's half). When the
+    spiral around ``want`` finds nothing (``want`` far off the field or outside the band,
+    as a long restart distance on a big field asks), it searches again from the nearest
+    point of both.
     """
+    spot = _spiral_spot(field, want, placed, ball, ball_gap, half)
+    if spot is None:
+        r = field.robot.radius
+        x0, y0, x1, y1 = field.bounds
+        lo, hi = (x0, x1) if half is None else (max(x0, half[0]), min(x1, half[1]))
+        inside = (min(max(want[0], lo + r), hi - r), min(max(want[1], y0 + r), y1 - r))
+        spot = _spiral_spot(field, inside, placed, ball, ball_gap, half)
+    if spot is None:
+        raise ValueError(f"no room on field {field.name!r} to place a robot near {want}")
+    return spot
+
+
+def _spiral_spot(field: FieldSpec, want: tuple[float, float],
+                 placed: Sequence[tuple[float, float]], ball: tuple[float, float],
+                 ball_gap: float, half: tuple[float, float] | None) -> tuple[float, float] | None:
+    """The first legal point of the spiral around ``want``, or None (see _free_spot)."""
     r = field.robot.radius
     need = clearance(field)
     step = r
@@ -186,7 +205,7 @@ def _free_spot(field: FieldSpec, want: tuple[float, float], placed: Sequence[tup
                 continue
             if all(math.hypot(x - px, y - py) >= need for px, py in placed):
                 return (x, y)
-    raise ValueError(f"no room on field {field.name!r} to place a robot near {want}")
+    return None
 
 
 def kickoff_formation(field: FieldSpec, team_size: int, defends: Side,
@@ -457,18 +476,7 @@ class Referee:
                 dx, dy = x - spot[0], y - spot[1]
                 d = math.hypot(dx, dy) or 1.0
                 want = (spot[0] + dx / d * (need + r), spot[1] + dy / d * (need + r))
-                try:
-                    x, y = _free_spot(f, want, placed, spot, need, half)
-                except ValueError:
-                    # The search around a point far off the field or outside the band
-                    # never reaches them (a long restart distance on a big field): start
-                    # from the nearest point of both.
-                    fx0, fy0, fx1, fy1 = f.bounds
-                    lo, hi = (fx0, fx1) if half is None else \
-                        (max(fx0, half[0]), min(fx1, half[1]))
-                    inside = (min(max(want[0], lo + r), hi - r),
-                              min(max(want[1], fy0 + r), fy1 - r))
-                    x, y = _free_spot(f, inside, placed, spot, need, half)
+                x, y = _free_spot(f, want, placed, spot, need, half)
             new[i] = (x, y, theta)
             placed.append((x, y))
 
