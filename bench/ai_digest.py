@@ -17,10 +17,13 @@ rewritten to ``soccer_sim.controllers``.
 from __future__ import annotations
 
 import argparse
+import functools
 import hashlib
 import json
 import time
 from typing import Any
+
+from instrument import Hooked  # bench/instrument.py
 
 from soccer_sim.match import Match, MatchSpec
 from soccer_sim.sensing import SensingSpec
@@ -53,22 +56,20 @@ def digest(field: str, team_size: int, blue: str, yellow: str, duration: float,
     m = Match(MatchSpec(field=field, team_size=team_size, blue=blue, yellow=yellow,
                         duration=duration, seed=seed, **extra))
     h = hashlib.sha256()
-    controllers: list[Any] = [*m.team_controllers.values(), *m.robot_controllers.values()]
-    for ctrl in controllers:
-        inner = ctrl.act
 
-        def act(observation: Any, inner: Any = inner, ctrl: Any = ctrl) -> Any:
-            answer = inner(observation)
-            h.update(repr(answer).encode())
-            players = getattr(ctrl, "players", None)
-            if players is not None:
-                h.update(repr(sorted((k, p.mode, p.role) for k, p in players.items()))
-                         .encode())
-            elif hasattr(ctrl, "mode"):
-                h.update(str(ctrl.mode).encode())
-            return answer
+    def hashed(ctrl: Any, inner: Any, observation: Any) -> Any:
+        answer = inner(observation)
+        h.update(repr(answer).encode())
+        players = getattr(ctrl, "players", None)
+        if players is not None:
+            h.update(repr(sorted((k, p.mode, p.role) for k, p in players.items())).encode())
+        elif hasattr(ctrl, "mode"):
+            h.update(str(ctrl.mode).encode())
+        return answer
 
-        ctrl.act = act
+    for controllers in (m.team_controllers, m.robot_controllers):
+        for key, ctrl in controllers.items():  # type: ignore[attr-defined]
+            controllers[key] = Hooked(ctrl, "act", functools.partial(hashed, ctrl))
     result = m.run()
     events = [e.to_dict() for e in result.events]
     errors = [e for e in events if e["kind"] == "controller_error"]

@@ -44,6 +44,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from instrument import Hooked  # bench/instrument.py
+
 from soccer_sim.match import Match, MatchSpec
 from soccer_sim.observation import Command
 from soccer_sim.replay import Recorder
@@ -68,22 +70,22 @@ def match_cpu(spec: MatchSpec, record: bool = False) -> float:
     return (CPU() - start) / spec.duration
 
 
-def share(spec: MatchSpec, parts: Callable[[Match], list[Any]], method: str) -> float:
-    """Share of a match's CPU time spent in ``method`` of the objects ``parts(match)``
-    (each call timed, in a separate instrumented run)."""
+def share(spec: MatchSpec, swap: Callable[[Match, Callable[[Any], Any]], None],
+          method: str) -> float:
+    """Share of a match's CPU time spent in ``method`` of the objects that ``swap(match,
+    hooked)`` replaces in ``match`` with ``hooked(obj)`` (each call timed, in a separate
+    instrumented run)."""
     match = Match(spec)
     spent = 0.0
-    for part in parts(match):
-        inner = getattr(part, method)
 
-        def timed(arg: Any, inner: Any = inner) -> Any:
-            nonlocal spent
-            t = CPU()
-            out = inner(arg)
-            spent += CPU() - t
-            return out
+    def timed(inner: Callable[..., Any], *args: Any) -> Any:
+        nonlocal spent
+        t = CPU()
+        out = inner(*args)
+        spent += CPU() - t
+        return out
 
-        setattr(part, method, timed)
+    swap(match, lambda obj: Hooked(obj, method, timed))
     start = CPU()
     match.run()
     return spent / (CPU() - start)
@@ -91,12 +93,19 @@ def share(spec: MatchSpec, parts: Callable[[Match], list[Any]], method: str) -> 
 
 def ai_share(spec: MatchSpec) -> float:
     """Share of a match's CPU time spent in the team controllers' act."""
-    return share(spec, lambda m: list(m.team_controllers.values()), "act")
+    def swap(match: Match, hooked: Callable[[Any], Any]) -> None:
+        for team, ctrl in match.team_controllers.items():
+            match.team_controllers[team] = hooked(ctrl)
+
+    return share(spec, swap, "act")
 
 
 def referee_share(spec: MatchSpec) -> float:
     """Share of a match's CPU time spent in the referee's judging (``Referee.update``)."""
-    return share(spec, lambda m: [m.referee], "update")
+    def swap(match: Match, hooked: Callable[[Any], Any]) -> None:
+        match.referee = hooked(match.referee)
+
+    return share(spec, swap, "update")
 
 
 def _warm(match: Match) -> Any:

@@ -14,6 +14,9 @@ explode at a standstill).
 from __future__ import annotations
 
 import math
+from typing import ClassVar
+
+from mypy_extensions import mypyc_attr
 
 from soccer_sim.observation import Observation
 
@@ -21,10 +24,11 @@ from .proportional_navigation import ProportionalNavigation
 from .pursuit_law import Target
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class AugmentedPN(ProportionalNavigation):
     """ω = N·λ' + (N/2)·a_⊥/v_r (parameters as proportional navigation's)."""
 
-    name = "augmented_pn"
+    name: ClassVar[str] = "augmented_pn"
 
     def extra_rate(self, observation: Observation, target: Target, los_angle: float,
                    speed: float, ball: bool) -> float:

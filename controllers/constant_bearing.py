@@ -18,16 +18,20 @@ to pure pursuit, θ* = λ ("pursuit" mode).
 from __future__ import annotations
 
 import math
+from typing import ClassVar
+
+from mypy_extensions import mypyc_attr
 
 from soccer_sim.observation import Observation
 
 from .pursuit_law import Steer, SteeringLaw, Target, clamp, los_to, wrap_angle
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class ConstantBearing(SteeringLaw):
     """The collision-course heading at constant speed: ``gain`` k (1/s), ``speed`` (m/s)."""
 
-    name = "constant_bearing"
+    name: ClassVar[str] = "constant_bearing"
 
     def steer(self, observation: Observation, heading: float, velocity: tuple[float, float],
               speed: float, target: Target, limit: float, ball: bool) -> Steer:

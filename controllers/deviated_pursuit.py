@@ -12,7 +12,9 @@ asin((v_b/v_r)·sin(θ_b − λ)) would be parallel navigation.
 from __future__ import annotations
 
 import math
-from typing import Annotated
+from typing import Annotated, ClassVar
+
+from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
 from soccer_sim.observation import Observation
@@ -32,10 +34,11 @@ from .pursuit_law import (
 _CROSSING = 1e-3  # m/s, normal speed below which the target counts as moving along the LOS
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class DeviatedPursuit(SteeringLaw):
     """θ = λ + s·δ at constant speed: ``lead`` δ (rad), ``gain`` k (1/s), ``speed`` (m/s)."""
 
-    name = "deviated_pursuit"
+    name: ClassVar[str] = "deviated_pursuit"
 
     def __init__(self,
                  lead: Annotated[float, Param("rad", "lead angle δ ahead of the LOS",

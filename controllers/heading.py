@@ -10,7 +10,9 @@ with no heading error. The switch time is reported in the telemetry.
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any
+from typing import Annotated, Any, ClassVar
+
+from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
@@ -19,6 +21,7 @@ from .pure_pursuit import PurePursuit, los_of
 from .pursuit_law import Speed, check_param, drive_speed, wrap_angle
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class HeadingRegulation:
     """The paper's two phases: a constant-ω arc onto the line of sight, then pure pursuit.
 
@@ -31,7 +34,7 @@ class HeadingRegulation:
     taken once, at ``reset``: a robot already on the LOS pursues from t = 0.
     """
 
-    name = "heading_regulation"
+    name: ClassVar[str] = "heading_regulation"
 
     def __init__(self,
                  tolerance: Annotated[float, Param(

@@ -31,7 +31,9 @@ qualifies the robot pursues the target itself ("pursuit" mode).
 from __future__ import annotations
 
 import math
-from typing import Annotated
+from typing import Annotated, ClassVar
+
+from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
 from soccer_sim.observation import Observation
@@ -125,6 +127,7 @@ def _on_path(segments: list[Segment], decel: float, at: float) -> tuple[float, f
     return x + dx * d, y + dy * d
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class PredictiveIntercept(SteeringLaw):
     """Steers at the earliest reachable point of the target's predicted path.
 
@@ -132,7 +135,7 @@ class PredictiveIntercept(SteeringLaw):
     far ahead a scripted target is predicted; ``speed`` (m/s) as in pure pursuit.
     """
 
-    name = "predictive_intercept"
+    name: ClassVar[str] = "predictive_intercept"
 
     def __init__(self,
                  gain: Gain = 30.0,

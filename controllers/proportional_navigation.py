@@ -17,7 +17,9 @@ then switches to PN.
 from __future__ import annotations
 
 import math
-from typing import Annotated
+from typing import Annotated, ClassVar
+
+from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
 from soccer_sim.observation import Observation
@@ -35,6 +37,7 @@ from .pursuit_law import (
 )
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class ProportionalNavigation(SteeringLaw):
     """ω = N·λ' at constant speed, after turning toward a target behind the robot.
 
@@ -43,7 +46,7 @@ class ProportionalNavigation(SteeringLaw):
     (feedback ``gain``, 1/s); ``speed`` (m/s) as in pure pursuit.
     """
 
-    name = "proportional_navigation"
+    name: ClassVar[str] = "proportional_navigation"
 
     def __init__(self,
                  n: Annotated[float, Param("", "navigation constant N", ge=1.0, le=100.0)] = 3.0,

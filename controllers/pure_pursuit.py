@@ -13,10 +13,15 @@ docs/laws.md.
 
 from __future__ import annotations
 
+from typing import ClassVar, cast
+
+from mypy_extensions import mypyc_attr
+
 from soccer_sim.geometry import LineOfSight
 from soccer_sim.observation import Observation
 
 from .pursuit_law import (
+    Law,
     Steer,
     SteeringLaw,
     Target,
@@ -39,6 +44,7 @@ def los_of(observation: Observation) -> LineOfSight:
     return line_of_sight((me.x, me.y), heading_velocity(observation), (x, y), (vx, vy))
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class PurePursuit(SteeringLaw):
     """The paper's pure pursuit: ω = λ' + k·wrap(λ − θ) at constant speed (θ → λ).
 
@@ -49,7 +55,7 @@ class PurePursuit(SteeringLaw):
     ``last_telemetry["saturated"]`` says when it was.
     """
 
-    name = "pure_pursuit"
+    name: ClassVar[str] = "pure_pursuit"
 
     def steer(self, observation: Observation, heading: float, velocity: tuple[float, float],
               speed: float, target: Target, limit: float, ball: bool) -> Steer:
@@ -59,7 +65,7 @@ class PurePursuit(SteeringLaw):
         return Steer(omega, saturated, los, "pursuit")
 
 
-def build_law(law: str | None, *, gain: float, speed: float | None = None) -> SteeringLaw:
+def build_law(law: str | None, *, gain: float, speed: float | None = None) -> Law:
     """The steering law a wrapper uses: ``law`` (a controller spec such as
     ``proportional_navigation[n=4]``), given ``gain`` and ``speed`` unless the spec
     sets them, or pure pursuit with them when None. ValueError when it is not a law."""
@@ -75,7 +81,7 @@ def build_law(law: str | None, *, gain: float, speed: float | None = None) -> St
     if not is_law(built):
         raise ParamError(f"law {law!r} is not a steering law (it has no steer method)",
                          param="law")
-    return built  # type: ignore[return-value]
+    return cast(Law, built)
 
 
 __all__ = ["PurePursuit", "build_law", "check_param", "drive_speed", "los_of", "target_of"]

@@ -14,7 +14,9 @@ the AI's interception law.
 from __future__ import annotations
 
 import math
-from typing import Annotated, Any, NamedTuple
+from typing import Annotated, Any, ClassVar, NamedTuple, Protocol
+
+from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
 from soccer_sim.field import GRAVITY
@@ -104,6 +106,22 @@ def ball_deceleration(observation: Observation) -> float:
     return observation.field.ball.rolling_friction * GRAVITY
 
 
+class Law(Protocol):
+    """What a wrapper (the match AI, obstacle avoidance) asks of a steering law. A
+    plug-in law need not subclass :class:`SteeringLaw` (and compiled code checks no
+    more than this)."""
+
+    def reset(self, observation: Observation, *, seed: int = 0) -> None:
+        """Forget the previous episode: see :meth:`SteeringLaw.reset`."""
+        ...
+
+    def steer(self, observation: Observation, heading: float, velocity: tuple[float, float],
+              speed: float, target: Target, limit: float, ball: bool) -> Steer:
+        """The turn rate toward ``target``: see :meth:`SteeringLaw.steer`."""
+        ...
+
+
+@mypyc_attr(allow_interpreted_subclasses=True)  # plug-in laws subclass it
 class SteeringLaw:
     """Base of the interception laws: constant forward speed, ω from :meth:`steer`.
 
@@ -115,7 +133,7 @@ class SteeringLaw:
     field's rolling friction along its velocity.
     """
 
-    name = ""
+    name: ClassVar[str] = ""
 
     def __init__(self, gain: Gain = 30.0, speed: Speed = None) -> None:
         self.gain = check_param("gain", gain)  # 1/s
@@ -191,6 +209,6 @@ def is_law(obj: object) -> bool:
     return callable(getattr(obj, "steer", None))
 
 
-__all__ = ["LineOfSight", "Steer", "SteeringLaw", "Target", "ball_deceleration",
+__all__ = ["Law", "LineOfSight", "Steer", "SteeringLaw", "Target", "ball_deceleration",
            "check_param", "clamp", "drive_speed", "heading_velocity", "is_law",
            "line_of_sight", "los_to", "pursuit_turn_rate", "target_of", "wrap_angle"]

@@ -2,16 +2,19 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, ClassVar
+
+from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class Idle:
     """Stands still."""
 
-    name = "idle"
+    name: ClassVar[str] = "idle"
 
     def reset(self, observation: Observation, *, seed: int = 0) -> None:
         """Nothing to prepare."""
@@ -21,10 +24,11 @@ class Idle:
         return Command(0.0, 0.0)
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class Constant:
     """Drives a constant (v, ω): a straight line or a circle."""
 
-    name = "constant"
+    name: ClassVar[str] = "constant"
 
     def __init__(self, v: Annotated[float, Param("m/s", "forward speed")] = 0.5,
                  omega: Annotated[float, Param("rad/s", "turn rate")] = 0.0) -> None:

@@ -59,15 +59,16 @@ from __future__ import annotations
 import math
 from bisect import bisect_left, bisect_right
 from collections.abc import Mapping, Sequence
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
 import numpy as np
+from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
 from soccer_sim.observation import Command, Observation, RobotState
 
 from .pure_pursuit import PurePursuit, build_law
-from .pursuit_law import SteeringLaw
+from .pursuit_law import Law
 
 ROLES = ("striker", "goalkeeper", "defender", "support")
 DEFAULT_LAW = "pure_pursuit"  # the default AI's ball-interception law
@@ -414,10 +415,11 @@ class TeamView:
         return best, robot
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class RoleAI:
     """One robot of the default AI, playing a fixed role (or its team index's role)."""
 
-    name = "role_ai"
+    name: ClassVar[str] = "role_ai"
 
     def __init__(self, role: Annotated[Role | None, Param(
                      "", "the role to play; null: by team index")] = None,
@@ -433,7 +435,7 @@ class RoleAI:
         self.role: str = role or "striker"
         self.gain = gain  # 1/s, heading feedback of the pursuit law
         self.law_spec = law
-        self.law: SteeringLaw = build_law(law, gain=gain)
+        self.law: Law = build_law(law, gain=gain)
         # Pure pursuit steers on the line of sight _drive_to has already found: use it
         # directly (the same ω, without a second line of sight per tick).
         self._pursuit_gain: float | None = self.law.gain \
@@ -1212,11 +1214,12 @@ def attack_cost(obs: Observation, dir_x: float, v_max: float, w_max: float) -> f
     return cost
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class DefaultAI:
     """The default match team: roles assigned every tick, then each robot plays its role."""
 
-    name = "default_ai"
-    kind = "team"
+    name: ClassVar[str] = "default_ai"
+    kind: ClassVar[str] = "team"
 
     def __init__(self, gain: Annotated[float, Param(
             "1/s", "heading feedback k of the pursuit law", ge=0.0, le=1000.0)] = _GAIN,

@@ -4,6 +4,12 @@ The core (fields, world, observations) never imports pygame; the renderer
 lives in :mod:`soccer_sim.render` and is imported only when drawing.
 """
 
+# ruff: noqa: E402 (the imports below come after choosing the build)
+from . import native
+
+native.choose_build()  # before any compiled module is imported
+
+
 from .errors import ConfigError, SimulationError, SoccerSimError
 from .field import FieldSpec, RobotSpec, load_field
 from .observation import BallState, Command, Observation, PointTarget, RobotState

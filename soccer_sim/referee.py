@@ -35,6 +35,8 @@ from dataclasses import dataclass
 from operator import itemgetter
 from typing import Any, Literal
 
+from mypy_extensions import mypyc_attr
+
 from .field import FieldSpec
 from .observation import Call, Restart
 from .rules import RulesSpec, footprint_x, goal_area_box
@@ -57,6 +59,7 @@ _JITTER = 0.01  # m, random offset of robots at a kickoff (makes seeds differ)
 _JITTER_ANGLE = 0.15  # rad
 
 
+@mypyc_attr(native_class=False)  # a plain class: copied, pickled, compared
 @dataclass(frozen=True, slots=True)
 class MatchEvent:
     """Something the referee decided, with the match time it happened."""
@@ -294,6 +297,7 @@ def _picker(ids: Sequence[int]) -> Callable[[Sequence[float]], tuple[float, ...]
     return itemgetter(*ids) if ids else lambda values: ()
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class Referee:
     """Applies the rules to a :class:`World` after each control tick.
 

@@ -30,6 +30,7 @@ from typing import Any, Literal, cast
 import numpy as np
 import pymunk
 import pymunk.batch as batch
+from mypy_extensions import mypyc_attr
 
 try:  # pymunk's setters and steps are one C call behind Python checks; call them directly
     from pymunk._chipmunk_cffi import ffi as _ffi
@@ -72,6 +73,7 @@ _ANGVEL = _LAYOUT[batch.BodyFields.ANGULAR_VELOCITY][0]
 _PLAIN_LAYOUT = (_STRIDE, _ANGLE, _POS, _VEL, _ANGVEL) == (6, 0, 1, 3, 5)
 
 
+@mypyc_attr(native_class=False)  # a plain class: copied, pickled, compared
 @dataclass(frozen=True, slots=True)
 class Event:
     """Something the world noticed during a physics step."""
@@ -82,6 +84,7 @@ class Event:
     robot: int | None = None  # for "kick": who kicked
 
 
+@mypyc_attr(native_class=False)  # a plain class: copied, pickled, compared
 @dataclass(frozen=True)
 class WorldState:
     """A snapshot of every body, as numpy arrays (copies, safe to keep)."""
@@ -260,6 +263,7 @@ class _Robot:
         self.anchor = _anchor_memory(pivot)
 
 
+@mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
 class World:
     """One episode of simulation on one field.
 

@@ -29,6 +29,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal, Union
 
+from .. import native
 from ..errors import short_repr
 
 REQUIRED = inspect.Parameter.empty
@@ -138,7 +139,11 @@ def parse_scalar(text: str) -> Any:
 
 
 def _signature_target(factory: Callable[..., Any]) -> Callable[..., Any]:
-    return factory.__init__ if inspect.isclass(factory) else factory  # type: ignore[misc]
+    if not inspect.isclass(factory):
+        return factory
+    # a compiled __init__ keeps no signature: its class's source twin has it
+    owner = next(c for c in factory.__mro__ if "__init__" in vars(c))
+    return native.source_class(owner).__init__  # type: ignore[misc]
 
 
 def _strip_annotated(hint: Any) -> tuple[Any, Param]:

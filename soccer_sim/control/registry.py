@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from .. import native
 from ..errors import ConfigError
 from .failure import ControllerCrash, failure_of, is_users_interrupt
 from .names import ControllerSpec, controller_spec
@@ -364,7 +365,9 @@ class ControllerInfo:
 
 
 def _summary(factory: Factory) -> str:
-    doc = inspect.getdoc(factory) or ""
+    # a compiled class keeps no docstring: its source twin does
+    doc = inspect.getdoc(native.source_class(factory) if inspect.isclass(factory)
+                         else factory) or ""
     return doc.strip().splitlines()[0] if doc.strip() else ""
 
 

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import math
+import sys
 from typing import Any
 
 import numpy as np
 import pytest
 
+from soccer_sim import native
 from soccer_sim.control import make_controller
 from soccer_sim.controllers import LAWS
 from soccer_sim.drill import (
@@ -51,12 +53,15 @@ def collision_time(drill: Drill) -> float:
 
 
 def test_registered_and_documented() -> None:
-    from soccer_sim.control import REGISTRY
+    from soccer_sim.control import REGISTRY, catalog
+    summaries = {info.name: info.summary for info in catalog()}
     for name in LAWS:
         law = make_controller(name)
         assert law.name == name and REGISTRY.is_builtin(name)
-        module = __import__(type(law).__module__, fromlist=["_"])
-        assert type(law).__doc__ and "ω" in (module.__doc__ or "")  # the equation
+        # what `soccer-sim controllers` shows, and the module's source (a compiled
+        # class or module keeps no docstring itself)
+        module = sys.modules[native.source_class(type(law)).__module__]
+        assert summaries[name] and "ω" in (module.__doc__ or "")  # the equation
 
 
 @pytest.mark.parametrize("seed", [None, *range(8)])

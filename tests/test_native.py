@@ -1,0 +1,91 @@
+"""The native build (mypyc, setup.py): the same results as pure Python, and never stale."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from soccer_sim import native
+from soccer_sim.control import catalog
+from soccer_sim.match import Match, MatchSpec
+
+_PLAY = """
+import json, sys
+from soccer_sim import native
+from soccer_sim.match import Match, MatchSpec
+spec = MatchSpec.model_validate_json(sys.argv[1])
+result = Match(spec).run()
+print(json.dumps({"compiled": native.compiled_modules(), "hash": result.final_hash,
+                  "score": result.score, "events": [e.to_dict() for e in result.events]}))
+"""
+
+SPECS = [
+    MatchSpec(field="vss", blue="default_ai", yellow="pure_pursuit", duration=12.0, seed=3),
+    MatchSpec(field="ssl", team_size=4, blue="default_ai[law=predictive_intercept]",
+              yellow="default_ai[law=proportional_navigation]", duration=6.0, seed=5),
+]
+
+
+def _play_in_subprocess(spec: MatchSpec, *, pure: bool) -> dict[str, object]:
+    env = {k: v for k, v in os.environ.items() if k != native.PURE_PYTHON_VARIABLE}
+    if pure:
+        env[native.PURE_PYTHON_VARIABLE] = "1"
+    done = subprocess.run([sys.executable, "-c", _PLAY, spec.model_dump_json()], env=env,
+                          capture_output=True, text=True, check=True, timeout=300)
+    answer: dict[str, object] = json.loads(done.stdout)
+    return answer
+
+
+@pytest.mark.parametrize("spec", SPECS, ids=["vss", "ssl"])
+def test_compiled_and_pure_python_play_the_same_match_bit_for_bit(spec: MatchSpec) -> None:
+    pure = _play_in_subprocess(spec, pure=True)
+    assert pure["compiled"] == []
+    here = Match(spec).run()  # compiled when this install has the native build
+    assert (here.final_hash, here.score, [e.to_dict() for e in here.events]) \
+        == (pure["hash"], pure["score"], pure["events"])
+
+
+def test_an_install_with_a_native_build_runs_it() -> None:
+    # the acceptance runs (CI, bench) use the compiled modules when the build made them
+    built = native.read_manifest(Path(native.__file__).with_name("native_build.json"))
+    if native.pure_python_requested() or not built:
+        pytest.skip("no native build in this install, or pure Python requested")
+    answer = _play_in_subprocess(SPECS[0], pure=False)
+    assert answer["compiled"] == sorted(built)
+
+
+def _fake_build(folder: Path) -> Path:
+    (folder / "pkg").mkdir()
+    source = folder / "pkg" / "mod.py"
+    source.write_text("X = 1\n")
+    (folder / "pkg" / "mod.cpython-311-x86_64-linux-gnu.so").write_bytes(b"\0")
+    manifest = folder / "native_build.json"
+    manifest.write_text(json.dumps({"modules": {"soccer_sim.pkg.mod": {
+        "extension": "pkg/mod.cpython-311-x86_64-linux-gnu.so",
+        "source_sha256": hashlib.sha256(source.read_bytes()).hexdigest()}}}))
+    return manifest
+
+
+def test_an_edited_or_missing_module_makes_the_build_stale(tmp_path: Path) -> None:
+    manifest = _fake_build(tmp_path)
+    assert native.stale_reason(manifest) is None
+    source = tmp_path / "pkg" / "mod.py"
+    source.write_text("X = 2\n")
+    assert native.stale_reason(manifest) == "mod.py changed since it was compiled"
+    (tmp_path / "pkg" / "mod.cpython-311-x86_64-linux-gnu.so").unlink()
+    assert native.stale_reason(manifest) == "soccer_sim.pkg.mod is not compiled"
+
+
+def test_compiled_controllers_keep_their_parameters_and_summaries() -> None:
+    # read from the source twin of a compiled class; the same either way
+    info = {i.name: i for i in catalog()}
+    assert {p.name for p in info["default_ai"].params} == {"gain", "law"}
+    assert info["default_ai"].kind == "team" and info["default_ai"].summary
+    gain = next(p for p in info["pure_pursuit"].params if p.name == "gain")
+    assert gain.meta.unit == "1/s" and gain.default == 30.0
