@@ -32,8 +32,10 @@ def _plain(value: Any, isfinite: Callable[[float], bool] = math.isfinite) -> boo
     if type(value) is not Command:
         return False
     v, omega, kick = value
+    # the sum of floats is finite only when each one is (a NaN or an infinity carries
+    # through); a sum that overflows is merely sent the slow way, which accepts it
     return type(v) is float and type(omega) is float and type(kick) is float \
-        and isfinite(v) and isfinite(omega) and isfinite(kick) and kick >= 0
+        and kick >= 0 and isfinite(v + omega + kick)
 
 
 def checked_command(value: Any) -> Command:
@@ -210,9 +212,15 @@ class Guard:
         if failure is not None:
             return None, failure
         if type(answer) is dict:
-            for robot_id, command in answer.items():
+            isfinite = math.isfinite
+            for robot_id, command in answer.items():  # _plain(command), inline
                 if type(robot_id) is not int or robot_id not in team_ids \
-                        or not _plain(command):
+                        or type(command) is not Command:
+                    break
+                v, omega, kick = command
+                if type(v) is not float or type(omega) is not float \
+                        or type(kick) is not float or not kick >= 0 \
+                        or not isfinite(v + omega + kick):
                     break
             else:  # every key one of its robots, every value plain: a copy, as ask gives
                 return dict(answer), None
