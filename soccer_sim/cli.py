@@ -35,8 +35,9 @@ def build_parser() -> argparse.ArgumentParser:
     """The full argument parser (all subcommands)."""
     parser = _Parser(prog="soccer-sim",
                      description="A 2D robot-soccer simulator (pymunk + pygame).")
-    from . import __version__
-    parser.add_argument("--version", action="version", version=f"soccer-sim {__version__}")
+    from . import __version__, native
+    parser.add_argument("--version", action="version",
+                        version=f"soccer-sim {__version__}, {native.build_status()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMAND_MODULES:
         importlib.import_module(name).register(sub)

@@ -116,6 +116,18 @@ def choose_build() -> None:
         use_pure_python()
 
 
+def build_status() -> str:
+    """Whether this process runs the compiled modules, and if not why (for
+    ``soccer-sim --version``: pip shows no build output when compiling fails)."""
+    if pure_python_requested():
+        return f"pure Python ({PURE_PYTHON_VARIABLE}=1)"
+    if not _manifest():
+        return "pure Python (this install has no native build)"
+    reason = stale_reason(_MANIFEST)
+    return f"pure Python ({reason})" if reason else \
+        f"compiled with mypyc ({len(_manifest())} modules)"
+
+
 @functools.cache
 def _source_module(name: str) -> ModuleType:
     """A private pure-Python copy of the compiled module ``name``, from its source."""

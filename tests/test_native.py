@@ -89,3 +89,16 @@ def test_compiled_controllers_keep_their_parameters_and_summaries() -> None:
     assert info["default_ai"].kind == "team" and info["default_ai"].summary
     gain = next(p for p in info["pure_pursuit"].params if p.name == "gain")
     assert gain.meta.unit == "1/s" and gain.default == 30.0
+
+
+def test_version_says_whether_the_compiled_modules_run() -> None:
+    env = {k: v for k, v in os.environ.items() if k != native.PURE_PYTHON_VARIABLE}
+    here = subprocess.run([sys.executable, "-m", "soccer_sim", "--version"], env=env,
+                          capture_output=True, text=True, check=True).stdout
+    built = native.read_manifest(Path(native.__file__).with_name("native_build.json"))
+    assert ("compiled with mypyc" in here) == (bool(built) and native.stale_reason(
+        Path(native.__file__).with_name("native_build.json")) is None)
+    env[native.PURE_PYTHON_VARIABLE] = "1"
+    pure = subprocess.run([sys.executable, "-m", "soccer_sim", "--version"], env=env,
+                          capture_output=True, text=True, check=True).stdout
+    assert pure.strip().endswith("pure Python (SOCCER_SIM_PURE_PYTHON=1)")
