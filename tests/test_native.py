@@ -52,9 +52,14 @@ def test_compiled_and_pure_python_play_the_same_match_bit_for_bit(spec: MatchSpe
 
 
 def test_an_install_with_a_native_build_runs_it() -> None:
-    # the acceptance runs (CI, bench) use the compiled modules when the build made them
-    built = native.read_manifest(Path(native.__file__).with_name("native_build.json"))
-    if native.pure_python_requested() or not built:
+    # the acceptance runs (CI, bench) use the compiled modules when the build made them;
+    # CI sets SOCCER_SIM_REQUIRE_NATIVE=1, so that a compile that fails (and leaves a
+    # working pure-Python install, as it should for users) fails CI
+    manifest = Path(native.__file__).with_name("native_build.json")
+    built = native.read_manifest(manifest)
+    if os.environ.get("SOCCER_SIM_REQUIRE_NATIVE") == "1":
+        assert built and native.stale_reason(manifest) is None, native.build_status()
+    elif native.pure_python_requested() or not built:
         pytest.skip("no native build in this install, or pure Python requested")
     answer = _play_in_subprocess(SPECS[0], pure=False)
     assert answer["compiled"] == sorted(built)
