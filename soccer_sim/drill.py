@@ -461,8 +461,8 @@ def run_drill(drill: Drill, *, seed: int | None = None,
     guard = Guard(strict=strict, act_timeout=act_timeout, act_wall=act_wall)
     failure: Failure | None = None
     try:
-        ctrl: Any = (build(ref, defaults=_speed_default(spec)) if make_controller is None
-                     else make_controller(ref, _speed_default(spec)))
+        ctrl: Any = (guard.construct(build, ref, defaults=_speed_default(spec))
+                     if make_controller is None else make_controller(ref, _speed_default(spec)))
     except ControllerCrash as exc:
         if strict:
             raise exc.__cause__ or exc from None

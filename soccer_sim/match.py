@@ -362,7 +362,7 @@ class Match:
         out: list[AnyController] = []
         for _ in ids:
             try:
-                ctrl = build(ref)
+                ctrl = self.guard.construct(build, ref)
             except ControllerCrash as exc:
                 if self.guard.strict:
                     raise exc.__cause__ or exc from None

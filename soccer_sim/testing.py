@@ -336,6 +336,12 @@ def check_controller(factory: Callable[..., Any] | str | ControllerSpec, field: 
         def make() -> Any:
             return factory(**given)
         label = getattr(factory, "__name__", type(factory).__name__)
+    if act_timeout is not None:  # as in a match: an __init__ that never returns fails
+        init_budget = CallBudget(_guard.SETUP_TIMEOUT, _guard.SETUP_TIMEOUT, what="__init__")
+        unbounded = make
+
+        def make() -> Any:
+            return init_budget.call(unbounded)
     probe = make()
     kind = kind_of(probe)
     report = ConformanceReport(label, kind, field_spec.name)

@@ -111,6 +111,8 @@ class Guard:
         self.budget = None if act_timeout is None else CallBudget(act_timeout, act_wall)
         self.setup_budget = None if act_timeout is None else CallBudget(
             SETUP_TIMEOUT, SETUP_TIMEOUT, what="reset")
+        self.init_budget = None if act_timeout is None else CallBudget(
+            SETUP_TIMEOUT, SETUP_TIMEOUT, what="__init__")
 
     def call(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> tuple[T | None,
                                                                             Failure | None]:
@@ -129,6 +131,14 @@ class Guard:
         if self.setup_budget is None:
             return self.call(reset, *args, **kwargs)
         return self.call(self.setup_budget.call, reset, *args, **kwargs)
+
+    def construct(self, make: Callable[..., T], *args: Any, **kwargs: Any) -> T:
+        """``make(*args, **kwargs)``, a controller's construction (its exceptions raised
+        as they are): with an act budget, bounded by :data:`SETUP_TIMEOUT` s, so that
+        an ``__init__`` that never returns fails (``build`` reports it as a crash)."""
+        if self.init_budget is None:
+            return make(*args, **kwargs)
+        return self.init_budget.call(make, *args, **kwargs)
 
     def ask(self, act: Callable[[Any], Any], observation: Any,
             check: Callable[[Any], R]) -> tuple[R | None, Failure | None]:

@@ -111,3 +111,50 @@ def test_a_reset_that_does_not_return_fails_instead_of_hanging(
                       act_timeout=0.05)
     assert (drill.controller_error or "").startswith("reset failed: BudgetExceeded: reset")
     assert time.monotonic() - start < 2.5  # 4 resets of 0.2 s, not of 3 s
+
+
+SLOW_INIT = '''
+import time
+from soccer_sim import Command
+
+
+class SlowInit:
+    """An __init__ that computes for 3 s (stands in for one that never returns)."""
+
+    def __init__(self):
+        end = time.process_time() + 3.0
+        while time.process_time() < end:
+            pass
+
+    def reset(self, observation, *, seed=0):
+        pass
+
+    def act(self, observation):
+        return Command(0.5, 0.0)
+'''
+
+
+def test_an_init_that_does_not_return_fails_instead_of_hanging(
+        tmp_path: object, monkeypatch: pytest.MonkeyPatch) -> None:
+    # with an act budget the controller's construction is bounded as its reset is
+    from pathlib import Path
+
+    import soccer_sim.control.guard as guard
+    from soccer_sim.drill import load_drill, run_drill
+    from soccer_sim.match import Match, MatchSpec
+    from soccer_sim.testing import check_controller
+
+    monkeypatch.setattr(guard, "SETUP_TIMEOUT", 0.2, raising=False)
+    path = Path(str(tmp_path)) / "slow_init.py"
+    path.write_text(SLOW_INIT)
+    start = time.monotonic()
+    result = Match(MatchSpec(duration=0.5, blue=f"{path}:SlowInit"), act_timeout=0.05).run()
+    errors = [e.detail for e in result.events if e.kind == "controller_error"]
+    assert len(errors) == 3 and all(d.startswith("__init__ failed: BudgetExceeded: __init__ ")
+                                    and "200 ms" in d for d in errors), errors
+    drill = run_drill(load_drill("paper_line"), controller=f"{path}:SlowInit",
+                      act_timeout=0.05)
+    assert (drill.controller_error or "").startswith("__init__ failed: BudgetExceeded")
+    with pytest.raises(Exception, match=r"__init__ failed: BudgetExceeded: __init__ (used|took)"):
+        check_controller(f"{path}:SlowInit", act_timeout=0.05)
+    assert time.monotonic() - start < 2.5  # constructions of 0.2 s, not of 3 s
