@@ -4,10 +4,14 @@ must fail the call it guards and nothing after it."""
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import pytest
 
 from soccer_sim.control.budget import BudgetExceeded, CallBudget
+from soccer_sim.drill import load_drill, run_drill
+from soccer_sim.match import Match, MatchSpec
+from soccer_sim.testing import check_controller
 
 
 def test_a_timer_that_fires_at_once_never_escapes_the_call() -> None:
@@ -69,92 +73,76 @@ def test_a_thread_keeps_one_watchdog_however_many_budgets_and_it_ends_with_it() 
     assert _watchdogs() == before  # gone once the thread it watched had ended
 
 
-SLOW_RESET = '''
+SLOW = '''
 import time
 from soccer_sim import Command
+
+
+def _compute(seconds):
+    end = time.process_time() + seconds
+    while time.process_time() < end:
+        pass
 
 
 class SlowReset:
     """A reset that computes for 3 s (stands in for one that never returns)."""
 
     def reset(self, observation, *, seed=0):
-        end = time.process_time() + 3.0
-        while time.process_time() < end:
-            pass
+        _compute(3.0)
 
     def act(self, observation):
         return Command(0.5, 0.0)
+
+
+class SlowInit(SlowReset):
+    """An __init__ that computes for 3 s (stands in for one that never returns)."""
+
+    def __init__(self):
+        _compute(3.0)
+
+    def reset(self, observation, *, seed=0):
+        pass
 '''
 
 
-def test_a_reset_that_does_not_return_fails_instead_of_hanging(
-        tmp_path: object, monkeypatch: pytest.MonkeyPatch) -> None:
-    # only act had a budget: a reset looping for ever hung `soccer-sim match` and an
-    # in-process tournament for good (process isolation gave it 30 s)
-    from pathlib import Path
-
+@pytest.fixture
+def slow_bots(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """SLOW's controllers in slow.py, with a setup budget of 0.2 s instead of 30 s."""
     import soccer_sim.control.guard as guard
-    from soccer_sim.drill import load_drill, run_drill
-    from soccer_sim.match import Match, MatchSpec
 
     monkeypatch.setattr(guard, "SETUP_TIMEOUT", 0.2, raising=False)
-    path = Path(str(tmp_path)) / "slow.py"
-    path.write_text(SLOW_RESET)
+    path = tmp_path / "slow.py"
+    path.write_text(SLOW)
+    return path
+
+
+def test_a_reset_that_does_not_return_fails_instead_of_hanging(slow_bots: Path) -> None:
+    # only act had a budget: a reset looping for ever hung `soccer-sim match` and an
+    # in-process tournament for good (process isolation gave it 30 s)
     start = time.monotonic()
-    result = Match(MatchSpec(duration=0.5, blue=f"{path}:SlowReset"),
+    result = Match(MatchSpec(duration=0.5, blue=f"{slow_bots}:SlowReset"),
                    act_timeout=0.05).run()
     errors = [e.detail for e in result.events if e.kind == "controller_error"]
     # the CPU budget, or on a loaded machine its wall-time backstop (both 200 ms here)
     assert len(errors) == 3 and all(d.startswith("reset failed: BudgetExceeded: reset ")
                                     and "200 ms" in d and "slow.py:" in d for d in errors), errors
-    drill = run_drill(load_drill("paper_line"), controller=f"{path}:SlowReset",
+    drill = run_drill(load_drill("paper_line"), controller=f"{slow_bots}:SlowReset",
                       act_timeout=0.05)
     assert (drill.controller_error or "").startswith("reset failed: BudgetExceeded: reset")
     assert time.monotonic() - start < 2.5  # 4 resets of 0.2 s, not of 3 s
 
 
-SLOW_INIT = '''
-import time
-from soccer_sim import Command
-
-
-class SlowInit:
-    """An __init__ that computes for 3 s (stands in for one that never returns)."""
-
-    def __init__(self):
-        end = time.process_time() + 3.0
-        while time.process_time() < end:
-            pass
-
-    def reset(self, observation, *, seed=0):
-        pass
-
-    def act(self, observation):
-        return Command(0.5, 0.0)
-'''
-
-
-def test_an_init_that_does_not_return_fails_instead_of_hanging(
-        tmp_path: object, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_an_init_that_does_not_return_fails_instead_of_hanging(slow_bots: Path) -> None:
     # with an act budget the controller's construction is bounded as its reset is
-    from pathlib import Path
-
-    import soccer_sim.control.guard as guard
-    from soccer_sim.drill import load_drill, run_drill
-    from soccer_sim.match import Match, MatchSpec
-    from soccer_sim.testing import check_controller
-
-    monkeypatch.setattr(guard, "SETUP_TIMEOUT", 0.2, raising=False)
-    path = Path(str(tmp_path)) / "slow_init.py"
-    path.write_text(SLOW_INIT)
     start = time.monotonic()
-    result = Match(MatchSpec(duration=0.5, blue=f"{path}:SlowInit"), act_timeout=0.05).run()
+    result = Match(MatchSpec(duration=0.5, blue=f"{slow_bots}:SlowInit"),
+                   act_timeout=0.05).run()
     errors = [e.detail for e in result.events if e.kind == "controller_error"]
     assert len(errors) == 3 and all(d.startswith("__init__ failed: BudgetExceeded: __init__ ")
                                     and "200 ms" in d for d in errors), errors
-    drill = run_drill(load_drill("paper_line"), controller=f"{path}:SlowInit",
+    drill = run_drill(load_drill("paper_line"), controller=f"{slow_bots}:SlowInit",
                       act_timeout=0.05)
     assert (drill.controller_error or "").startswith("__init__ failed: BudgetExceeded")
     with pytest.raises(Exception, match=r"__init__ failed: BudgetExceeded: __init__ (used|took)"):
-        check_controller(f"{path}:SlowInit", act_timeout=0.05)
+        check_controller(f"{slow_bots}:SlowInit", act_timeout=0.05)
     assert time.monotonic() - start < 2.5  # constructions of 0.2 s, not of 3 s
