@@ -33,7 +33,10 @@ first (VSS robots are symmetric) except when pushing with a kicker.
   ball's y, within the goal mouth; it clears a slow ball out of its area
   (also one resting on the end wall beside the mouth), pushes back at the
   post against a ball squeezed along its end wall, and drives out of its goal
-  at once when shoved into it (robot_in_goal).
+  at once when shoved into it (robot_in_goal). It does not go round a ball an
+  opponent squeezes along its end wall toward the mouth to clear it, and
+  against a train of opponents squeezing it into the keeper there it stands
+  and spins, sweeping the ball off the wall into the field.
 - Defender: holds a point between the ball and its goal; clears when the ball
   is in its half and it is nearer the ball than the striker.
 - Support: waits ahead of the ball on the far side, or, with the ball near their
@@ -44,7 +47,9 @@ first (VSS robots are symmetric) except when pushing with a kicker.
   moved out of it, one inside leaves by the nearest edge, and one about to
   drive in stops. A field player that is shoved backwards while driving
   forward dodges out of the line for 0.3 s instead of being pushed into its
-  own area and keeper.
+  own area and keeper. By its own end wall a field player's spin kick sweeps
+  the ball toward the corner, except a ball a train of opponents squeezes
+  along that wall toward the mouth: that one it sweeps into the field.
 - Restarts come from the referee (``observation.match.last_restart``): a new
   kickoff or free ball resets the aim and any back-off.
 - Every role backs off for a moment when it has been blocked (commanded to
@@ -64,7 +69,7 @@ from typing import Annotated, Literal
 import numpy as np
 
 from soccer_sim.control import Param
-from soccer_sim.observation import Command, Observation, RobotState
+from soccer_sim.observation import BallState, Command, Observation, RobotState
 
 from .pure_pursuit import PurePursuit, build_law
 from .pursuit_law import SteeringLaw
@@ -111,6 +116,26 @@ _SHOVED_TIME = 0.1  # s of being shoved before a field player dodges out of the 
 _DODGE_TIME = 0.3  # s of the dodge (a fast turn away from the ball while driving)
 _KEEPER_IN_GOAL = 0.0  # × half size: a keeper centre behind its goal line by more is in goal
 _KEEPER_WALL_REACH = 0.12  # m: a ball on our end wall this near the keeper is pushed back
+# A ball squeezed along our end wall: against it beside the mouth (beyond the keeper's span,
+# up to _SPIN_REACH (m) past the goal area's side) with the opponent nearest it within
+# _SPIN_PRESS (m) on its corner side. Against a train (_SPIN_TRAIN: this many opponents
+# within this far (m) of the ball) the keeper touching it (within _SPIN_TOUCH m beyond its
+# corner's reach, the ball on its far side from the mouth) stands and spins at full rate,
+# its side sweeping the ball off the wall into the field: pushing back along the wall lost
+# to the train, and standing it holds its place as hard while it turns. While such a ball
+# rolls along the wall toward the mouth (faster than _SQUEEZE_ALONG, m/s) the keeper does
+# not go round it to clear it (it left the post); a ball pushed straight into the wall is
+# cleared as any other (round 5 did not clear it: self-play's strikers pinned balls there
+# and the keeper watched until the referee's free ball). A field player within _END_ZONE of
+# our goal line at a ball by that wall that a train pushes along it toward the mouth (the
+# nearest within _SPIN_PRESS on its corner side) spins it into the field too, instead of
+# toward the corner (into the pusher's face: the train shoved it, spinning, down the wall
+# into the keeper). A lone pusher is not swept off (an AI's dribbler: that lost to main's AI).
+_SPIN_REACH = 0.05
+_SPIN_PRESS = 0.16
+_SPIN_TOUCH = 0.012
+_SPIN_TRAIN = (2, 0.3)
+_SQUEEZE_ALONG = 0.05
 # At their kickoff the chasers' train pushes the ball straight at our goal: for this long
 # after it the striker, while the ball is pressed, stands beside the ball's path (this far
 # to the side of the ball–goal line and this far toward our goal from the ball) instead of
@@ -562,6 +587,11 @@ class RoleAI:
         lim = self._keeper_lim = self.goal_w / 2 - _KEEPER_LIM * half
         self._keeper_span = (self.cy - lim, self.cy + lim)
         self._in_goal = _KEEPER_IN_GOAL * half
+        self._spin_side = (lim, width / 2 + _SPIN_REACH)  # |y - centre| of the squeeze zone, m
+        # (m², keeper centre to ball centre) touching it, from its corner's reach
+        self._spin_touch2 = (half * math.sqrt(2.0) + ball_r + _SPIN_TOUCH) ** 2
+        self._spin_press2 = _SPIN_PRESS * _SPIN_PRESS
+        self._spin_train = (_SPIN_TRAIN[0], _SPIN_TRAIN[1] * _SPIN_TRAIN[1])  # (count, m²)
         # the defender's and the support's
         self._own_half_x = 0.1 * self.length
         self._guard = (_GUARD[0], _GUARD[1] * self.length, _GUARD[2] * self.length)
@@ -774,6 +804,13 @@ class RoleAI:
         heading = th + _PI if (self.reverse and not kicker) else th
         facing = math.cos(heading) * ux + math.sin(heading) * uy
         kick = 0.0
+        if d_ball < self._wall_reach and (bx - self.own_x) * self.dir < _END_ZONE \
+                and self.role != "goalkeeper" and self._near_wall(bx, by, self._wall_gap) \
+                and self._pushed_along(view, ball):
+            # Squeezed along our end wall toward the mouth: sweep it into the field
+            # (toward the corner is into the pusher, which wins that shove).
+            self.mode = "spin_out"
+            return 0.0, (self.w_max if (y - by) * self.dir > 0.0 else -self.w_max), 0.0
         if d_ball < self._wall_reach and facing < 0.6 \
                 and self._near_wall(bx, by, self._wall_gap):
             # The ball is against our side by a wall, where we cannot get behind it:
@@ -958,10 +995,22 @@ class RoleAI:
         bx, by, bvx, bvy = ball.x, ball.y, ball.vx, ball.vy
         depth, half_width = self._keeper_area
         from_end = (bx - own_x) * d  # m from our goal line into the field
+        squeezed = from_end <= self._wall_ball and self._squeezed(view, bx, by)
+        if squeezed:
+            cx, cyy = bx - me.x, by - me.y
+            if cx * cx + cyy * cyy < self._spin_touch2 and cyy * (by - cy) > 0.0 \
+                    and self._train_at(view, bx, by):
+                # touching it: spin so that our side at the ball moves into the field
+                self._clearing = False
+                self.mode = "spin_clear"
+                return 0.0, (self.w_max if -cyy * d > 0 else -self.w_max), 0.0
+            # not cleared only while it rolls along the wall toward the mouth
+            along = -bvy if by >= cy else bvy
+            squeezed = along > _SQUEEZE_ALONG
         # A ball against our end wall in front of the goal mouth stays blocked, not
         # played (a push from there may put it in); beside the mouth it is cleared (the
         # spin kick sweeps it to the corner): only we may go into the area for it.
-        if from_end < depth and abs(by - cy) < half_width \
+        if not squeezed and from_end < depth and abs(by - cy) < half_width \
                 and (bvx * bvx + bvy * bvy < self._clear2 or self._clearing) \
                 and (bx - x_line) * d > -self.ball_r \
                 and not (from_end < self._end_wall and abs(by - cy) < self._mouth_half):
@@ -1031,6 +1080,48 @@ class RoleAI:
         w = w if w < limit else limit
         self.mode = "line"
         return v, (w if w > -limit else -limit), 0.0
+
+    def _squeezed(self, view: TeamView, bx: float, by: float) -> bool:
+        """Is the ball (at bx, by, against our end wall: the caller checked) beside the
+        mouth beyond the keeper's span, with an opponent at it on its corner side
+        (see ``_SPIN_PRESS``)?"""
+        off = by - self.cy
+        lo, hi = self._spin_side
+        if not lo < (off if off >= 0.0 else -off) < hi:
+            return False
+        rival = view.nearest_rival
+        if rival is None or (rival.x - bx) ** 2 + (rival.y - by) ** 2 > self._spin_press2:
+            return False
+        return (rival.y - self.cy) * (1.0 if off >= 0.0 else -1.0) >= abs(off) - 0.02
+
+    def _train_at(self, view: TeamView, bx: float, by: float) -> bool:
+        """Are there a train's worth of opponents near the ball (see ``_SPIN_TRAIN``)?"""
+        least, reach2 = self._spin_train
+        team = view.team
+        n = 0
+        for r in view.robots:
+            if r.team != team and (r.x - bx) ** 2 + (r.y - by) ** 2 < reach2:
+                n += 1
+                if n >= least:
+                    return True
+        return False
+
+    def _pushed_along(self, view: TeamView, ball: BallState) -> bool:
+        """Does a train of opponents (see ``_SPIN_TRAIN``), the one nearest the ball
+        within ``_SPIN_PRESS`` of it on its corner side, push it along the wall toward
+        the mouth (see ``_SQUEEZE_ALONG``)? The caller checked that the ball is by our
+        end wall. (A lone opponent, an AI's striker dribbling along the wall, is not
+        swept off: that lost matches to main's AI.)"""
+        bx, by = ball.x, ball.y
+        rival = view.nearest_rival
+        if rival is None or (rival.x - bx) ** 2 + (rival.y - by) ** 2 >= self._spin_press2:
+            return False
+        if by >= self.cy:
+            if not (rival.y > by and -ball.vy > _SQUEEZE_ALONG):
+                return False
+        elif not (rival.y < by and ball.vy > _SQUEEZE_ALONG):
+            return False
+        return self._train_at(view, bx, by)
 
     def _defender(self, obs: Observation, view: TeamView,
                   since: float) -> tuple[float, float, float]:
