@@ -206,9 +206,10 @@ def test_every_restart_of_real_matches_is_placed_legally() -> None:
                     assert keeper or d >= distance - 1e-9, (e, i, d)
 
     # default-AI self-play on ssl; on vss against pure pursuit chasers, which give the
-    # penalties now that the default AI keeps out of its own goal area
+    # penalties now that the default AI keeps out of its own goal area (seed 4: since
+    # the AI's keeper spins squeezed balls off its end wall seed 0 has no penalty in 40 s)
     for field, seed, yellow in (("ssl", 0, "default_ai"), ("ssl", 2, "default_ai"),
-                                ("vss", 0, "pure_pursuit")):
+                                ("vss", 4, "pure_pursuit")):
         match = Match(MatchSpec(field=field, seed=seed, duration=40.0, yellow=yellow))
         match.listeners.append(check)
         match.run()
