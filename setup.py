@@ -4,8 +4,8 @@
 type-annotated Python sources, so a build without them (no C compiler, or
 ``SOCCER_SIM_PURE_PYTHON=1`` at install) runs the same code, only slower, and
 gives the same results bit for bit (``tests/test_native.py``). A failed native
-build never fails the install: it prints why and installs the pure-Python
-package.
+build never fails the install: it installs the pure-Python package, and
+``soccer-sim --version`` says so (pip shows this script's output only with -v).
 """
 
 from __future__ import annotations
@@ -24,8 +24,9 @@ from setuptools.command.build_ext import build_ext
 HERE = Path(__file__).resolve().parent
 STAGE = HERE / "build" / "mypyc-src"
 # What a match spends its time in (bench/bench_match.py): the physics wrapper, the
-# referee, the control loop's guard and the controllers. Modules that define pydantic
-# models are not compiled: mypyc checks class attributes' types, and Field() is not one.
+# referee and the controllers. Modules that define pydantic models are not compiled
+# (mypyc checks class attributes' types, and Field() is not one), nor is the guard
+# that checks what hostile controllers answer (compiled code trusts its annotations).
 NATIVE_MODULES = [
     "soccer_sim.geometry",
     "soccer_sim.world",
