@@ -135,8 +135,13 @@ _previous: dict[int, Any] = {}
 
 
 def _on_signal(signum: int, frame: Any) -> None:
+    global _armed
     budget = _armed
     if budget is not None:
+        # once per call: the other timer runs on until the call's finally, and must
+        # not raise again inside the code that handles this one (a build reporting
+        # the controller's failure, say)
+        _armed = None
         raise BudgetExceeded(budget.cpu_message if signum == signal.SIGPROF
                              else budget.wall_message)
     previous = _previous.get(signum)

@@ -146,3 +146,22 @@ def test_an_init_that_does_not_return_fails_instead_of_hanging(slow_bots: Path) 
     with pytest.raises(Exception, match=r"__init__ failed: BudgetExceeded: __init__ (used|took)"):
         check_controller(f"{slow_bots}:SlowInit", act_timeout=0.05)
     assert time.monotonic() - start < 2.5  # constructions of 0.2 s, not of 3 s
+
+
+def test_a_budget_fires_once_per_call() -> None:
+    # CPU time and wall time run out together in a busy loop: the second timer must not
+    # raise again inside the code that handles the first (build reporting a crashed
+    # __init__ did, and the crash escaped as a bare BudgetExceeded)
+    def overrun_then_handle() -> str:
+        try:
+            end = time.process_time() + 5.0
+            while time.process_time() < end:
+                pass
+        except BudgetExceeded:
+            end = time.process_time() + 0.3  # past the other timer's expiry, too
+            while time.process_time() < end:
+                pass
+            return "handled"
+        return "not interrupted"
+
+    assert CallBudget(0.05, 0.05).call(overrun_then_handle) == "handled"
