@@ -222,15 +222,9 @@ class Guard:
         if failure is not None:
             return None, failure
         if type(answer) is dict:
-            isfinite = math.isfinite
-            for robot_id, command in answer.items():  # _plain(command), inline
+            for robot_id, command in answer.items():
                 if type(robot_id) is not int or robot_id not in team_ids \
-                        or type(command) is not Command:
-                    break
-                v, omega, kick = command
-                if type(v) is not float or type(omega) is not float \
-                        or type(kick) is not float or not kick >= 0 \
-                        or not isfinite(v + omega + kick):
+                        or not _plain(command):
                     break
             else:  # every key one of its robots, every value plain: a copy, as ask gives
                 return dict(answer), None
