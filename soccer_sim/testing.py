@@ -42,8 +42,8 @@ from .control import (
     controller_spec,
     kind_of,
 )
-from .control import guard as _guard
-from .control.budget import BudgetExceeded, CallBudget
+from .control.budget import BudgetExceeded
+from .control.guard import Guard
 from .field import FieldSpec, load_field
 from .observation import Command, MatchInfo, Observation, PointTarget, Restart, Side
 from .world import World
@@ -171,14 +171,12 @@ class _Harness:
     """Runs one controller (robot or team kind) against observations and checks it."""
 
     def __init__(self, make: Callable[[], Any], kind: str, report: ConformanceReport,
-                 act_timeout: float | None = None) -> None:
+                 guard: Guard) -> None:
         self.make = make
         self.kind = kind
         self.report = report
-        # as in a match: act_timeout s per act (CPU, and wall time), SETUP_TIMEOUT per reset
-        self.budgets = (None, None) if act_timeout is None else (
-            CallBudget(act_timeout, act_timeout),
-            CallBudget(_guard.SETUP_TIMEOUT, _guard.SETUP_TIMEOUT, what="reset"))
+        # the match's budgets: per act, and SETUP_TIMEOUT per reset (None: no limit)
+        self.budgets = (guard.budget, guard.setup_budget)
         self.stalled = False  # a call overran its budget: the check stops there
         self.times: list[float] = []
         self.found: dict[str, tuple[str, set[str]]] = {}
@@ -336,16 +334,13 @@ def check_controller(factory: Callable[..., Any] | str | ControllerSpec, field: 
         def make() -> Any:
             return factory(**given)
         label = getattr(factory, "__name__", type(factory).__name__)
-    if act_timeout is not None:  # as in a match: an __init__ that never returns fails
-        init_budget = CallBudget(_guard.SETUP_TIMEOUT, _guard.SETUP_TIMEOUT, what="__init__")
-        unbounded = make
-
-        def make() -> Any:
-            return init_budget.call(unbounded)
-    probe = make()
+    # as in a match: act_timeout s of CPU and of wall time per act, and an __init__ or a
+    # reset that never returns fails
+    guard = Guard(act_timeout=act_timeout, act_wall=act_timeout)
+    probe = guard.construct(make)
     kind = kind_of(probe)
     report = ConformanceReport(label, kind, field_spec.name)
-    harness = _Harness(make, kind, report, act_timeout)
+    harness = _Harness(lambda: guard.construct(make), kind, report, guard)
     scenes = _Scenes(field_spec, team_size, seed)
     for k in range(episodes):
         phase = ("kickoff", "play", "free_ball", "play")[k % 4]
