@@ -101,6 +101,13 @@ def stale_reason(manifest: Path) -> str | None:
     return None
 
 
+@functools.cache
+def _stale() -> str | None:
+    """:func:`stale_reason` of this install's build, found once per process (it reads
+    and hashes every compiled module's source)."""
+    return stale_reason(_MANIFEST)
+
+
 def choose_build() -> None:
     """Run the compiled modules only when they are all there and all built from the
     sources beside them; otherwise (or when asked) run every module from source."""
@@ -109,7 +116,7 @@ def choose_build() -> None:
         return
     if not _manifest():
         return  # no native build: there is only source to import
-    reason = stale_reason(_MANIFEST)
+    reason = _stale()
     if reason is not None:
         warnings.warn(f"soccer_sim runs as pure Python: {reason} (reinstall to compile "
                       f"it again)", RuntimeWarning, stacklevel=2)
@@ -123,7 +130,7 @@ def build_status() -> str:
         return f"pure Python ({PURE_PYTHON_VARIABLE}=1)"
     if not _manifest():
         return "pure Python (this install has no native build)"
-    reason = stale_reason(_MANIFEST)
+    reason = _stale()
     return f"pure Python ({reason})" if reason else \
         f"compiled with mypyc ({len(_manifest())} modules)"
 
