@@ -116,36 +116,29 @@ def slow_bots(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     return path
 
 
-def test_a_reset_that_does_not_return_fails_instead_of_hanging(slow_bots: Path) -> None:
-    # only act had a budget: a reset looping for ever hung `soccer-sim match` and an
-    # in-process tournament for good (process isolation gave it 30 s)
+@pytest.mark.parametrize(("bot", "call"), [("SlowReset", "reset"), ("SlowInit", "__init__")])
+def test_a_setup_call_that_does_not_return_fails_instead_of_hanging(
+        slow_bots: Path, bot: str, call: str) -> None:
+    # only act had a budget: a reset (or an __init__) looping for ever hung `soccer-sim
+    # match` and an in-process tournament for good (process isolation gave it 30 s)
     start = time.monotonic()
-    result = Match(MatchSpec(duration=0.5, blue=f"{slow_bots}:SlowReset"),
-                   act_timeout=0.05).run()
+    result = Match(MatchSpec(duration=0.5, blue=f"{slow_bots}:{bot}"), act_timeout=0.05).run()
     errors = [e.detail for e in result.events if e.kind == "controller_error"]
+    failed = f"{call} failed: BudgetExceeded: {call} "
     # the CPU budget, or on a loaded machine its wall-time backstop (both 200 ms here)
-    assert len(errors) == 3 and all(d.startswith("reset failed: BudgetExceeded: reset ")
-                                    and "200 ms" in d and "slow.py:" in d for d in errors), errors
-    drill = run_drill(load_drill("paper_line"), controller=f"{slow_bots}:SlowReset",
+    assert len(errors) == 3 and all(d.startswith(failed) and "200 ms" in d
+                                    and "slow.py:" in d for d in errors), errors
+    drill = run_drill(load_drill("paper_line"), controller=f"{slow_bots}:{bot}",
                       act_timeout=0.05)
-    assert (drill.controller_error or "").startswith("reset failed: BudgetExceeded: reset")
-    assert time.monotonic() - start < 2.5  # 4 resets of 0.2 s, not of 3 s
+    assert (drill.controller_error or "").startswith(failed)
+    assert time.monotonic() - start < 2.5  # 4 calls of 0.2 s, not of 3 s
 
 
-def test_an_init_that_does_not_return_fails_instead_of_hanging(slow_bots: Path) -> None:
-    # with an act budget the controller's construction is bounded as its reset is
+def test_a_conformance_check_of_an_init_that_does_not_return_fails(slow_bots: Path) -> None:
     start = time.monotonic()
-    result = Match(MatchSpec(duration=0.5, blue=f"{slow_bots}:SlowInit"),
-                   act_timeout=0.05).run()
-    errors = [e.detail for e in result.events if e.kind == "controller_error"]
-    assert len(errors) == 3 and all(d.startswith("__init__ failed: BudgetExceeded: __init__ ")
-                                    and "200 ms" in d for d in errors), errors
-    drill = run_drill(load_drill("paper_line"), controller=f"{slow_bots}:SlowInit",
-                      act_timeout=0.05)
-    assert (drill.controller_error or "").startswith("__init__ failed: BudgetExceeded")
     with pytest.raises(Exception, match=r"__init__ failed: BudgetExceeded: __init__ (used|took)"):
         check_controller(f"{slow_bots}:SlowInit", act_timeout=0.05)
-    assert time.monotonic() - start < 2.5  # constructions of 0.2 s, not of 3 s
+    assert time.monotonic() - start < 2.5
 
 
 def test_a_budget_fires_once_per_call() -> None:
