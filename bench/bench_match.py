@@ -23,7 +23,7 @@ loaded machine moves the x-real-time figures more than the ratios. Rows:
   second of default-AI (and fixed-command) matches on ``ssl`` with 1 … 11
   robots a side; its slope is the cost of one more robot;
 - ``record``: the CPU cost of ``--record`` (a Recorder attached, its arrays
-  taken at the end; not the file's compression) as a share of the match
+  taken and hashed at the end; not the file's compression) as a share of the match
   without it, from 2 x ``--repeats`` interleaved runs of each.
 
 ``--before REF`` also runs this script on the sources of git revision REF
@@ -60,13 +60,15 @@ def best(fn: Callable[[], float], repeats: int) -> float:
 
 def match_cpu(spec: MatchSpec, record: bool = False) -> float:
     """CPU seconds per simulated second of one match (with ``record``: a Recorder
-    attached, and its arrays taken at the end, as a save does before compressing)."""
+    attached, and its arrays taken and hashed at the end, as a save does before
+    compressing)."""
     match = Match(spec)
-    recorder = Recorder(match) if record else None
     start = CPU()
+    recorder = Recorder(match) if record else None  # (its preallocation counted too)
     match.run()
     if recorder is not None:
         recorder.arrays()
+        recorder.digest()
     return (CPU() - start) / spec.duration
 
 

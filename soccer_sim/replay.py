@@ -4,16 +4,20 @@ A recording is one ``.npz`` file (no pickle) holding:
 
 - ``meta``: a JSON string: format, soccer_sim / pymunk / numpy versions, the
   match spec (seed included), its config hash (spec + full field definition),
-  per-robot team and controller names, the score and the referee's events;
+  per-robot team and controller names, the score and the referee's events, and
+  ``arrays_crc32``, a CRC-32 of the arrays' raw bytes (:func:`arrays_digest`);
 - ``commands``: (T, N, 3) float64, every robot's (v, ω, kick) on each tick;
 - ``robots``: (T+1, N, 6) and ``ball``: (T+1, 4) float64, the state before the
-  first tick and after each tick; ``times``: (T+1,) float64;
-- ``hashes``: (T+1, 32) uint8, the SHA-256 of each of those states
-  (:meth:`WorldState.digest`).
+  first tick and after each tick; ``times``: (T+1,) float64.
 
 Verification rebuilds the match from the spec and seed, feeds it the recorded
 commands (the controllers are not run again, so a human's match verifies too)
-and compares the state hash on every tick.
+and compares the state after every tick with the recorded one, bit for bit.
+
+Format 1 recordings (written before the recorder stopped hashing every state) hold ``hashes``, (T+1,
+32) uint8, the SHA-256 of each state (:meth:`WorldState.digest`) and no
+``arrays_crc32``: they are read and verified as before, each state checked
+against its hash.
 """
 
 from __future__ import annotations
@@ -26,7 +30,8 @@ import os
 import platform
 import struct
 import zipfile
-from collections.abc import Callable
+import zlib
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from itertools import chain
 from pathlib import Path
@@ -43,10 +48,38 @@ from .field import FieldSpec
 from .files import open_partial
 from .match import Match, MatchSpec
 from .observation import Command
-from .world import WorldState
+from .world import RecordLayout, World, WorldState, record_columns, turn_back_velocities
 
-FORMAT = "soccer_sim.replay/1"
-_ARRAYS = {"commands": 3, "robots": 3, "ball": 2, "times": 1, "hashes": 2}  # name -> ndim
+FORMAT = "soccer_sim.replay/2"
+FORMAT_1 = "soccer_sim.replay/1"  # per-state hashes (read and verified, no longer written)
+_ARRAYS = {"commands": 3, "robots": 3, "ball": 2, "times": 1}  # name -> ndim
+_ARRAYS_1 = {**_ARRAYS, "hashes": 2}
+
+
+def arrays_digest(arrays: Mapping[str, np.ndarray]) -> int:
+    """CRC-32 of a recording's numbers, which the metadata's ``arrays_crc32`` holds:
+    of the bytes of the rows the :class:`Recorder` keeps (:meth:`Recorder.digest`),
+    laid out again from the arrays a bounded part at a time. Row k is state k's time,
+    every robot's 6 numbers, the ball's 4, then the commands of the tick that led to it
+    (zeros in row 0), float64 in native byte order.
+
+    It tells a file changed after it was recorded from a simulation that differs. It
+    is a checksum, not a seal: whoever edits a file can recompute any hash stored in
+    it, so a CRC (as zip's own) does what a cryptographic hash would, for less.
+    """
+    times, robots, ball, commands = (arrays[k] for k in ("times", "robots", "ball",
+                                                         "commands"))
+    crc = 0
+    for at in range(0, len(times), 4096):
+        count = len(times[at:at + 4096])
+        moves = commands[max(at - 1, 0):at - 1 + count]
+        if at == 0:
+            moves = np.concatenate([np.zeros((1, *commands.shape[1:])), moves])
+        crc = zlib.crc32(np.concatenate([times[at:at + count, None],
+                                         robots[at:at + count].reshape(count, -1),
+                                         ball[at:at + count], moves.reshape(count, -1)],
+                                        axis=1).astype(np.float64).data, crc)
+    return crc
 
 
 def _umask() -> int:
@@ -76,6 +109,9 @@ def versions() -> dict[str, str]:
             "python": platform.python_version(), "sim_code": sim_code_digest()}
 
 
+_STAGED = 256  # ticks staged as raw rows before their states are taken out
+
+
 class Recorder:
     """Collects a match tick by tick; attach it before the first tick.
 
@@ -93,63 +129,79 @@ class Recorder:
         self.match = match
         world = match.world
         self._n = n = len(world.robot_ids)
-        # One row per state, laid out as its hash reads it: time, every robot's
-        # x, y, θ, vx, vy, ω, the ball's x, y, vx, vy; then the commands of the tick
-        # that led to it (none in row 0). Rows are preallocated for the whole match
-        # (doubled if it runs longer) and filled by one pack of the world's flat state
-        # values (built alongside the robot states once a recorder has asked for them):
-        # a tick costs one pack and allocates no row; each row's hash is taken when
-        # the arrays are.
-        self._state_width = 1 + 6 * n + 4
-        self._width = self._state_width + 3 * n
+        # One row per state, preallocated for the whole match (doubled if it runs
+        # longer): time, every robot's x, y, θ, vx, vy, ω, the ball's x, y, vx, vy, then
+        # the commands of the tick that led to it (none in row 0); the arrays are views
+        # of its columns. A tick costs one copy of the world's native body buffer into a
+        # row of a small staging block (a memmove: no number of it is read in Python)
+        # and one pack of the time and the held commands after it; every _STAGED ticks
+        # one numpy take moves the block's numbers into the rows. Robots' velocities
+        # stay as pymunk holds them, so no cos or sin is taken here (see load).
         capacity = round(match.spec.duration / match.spec.control_dt) + 2
-        self._rows = np.zeros((capacity, self._width), dtype=np.float64)
-        self._hashes = np.zeros((capacity, 32), dtype=np.uint8)
+        self._rows = np.zeros((capacity, 1 + 6 * n + 4 + 3 * n), dtype=np.float64)
         self._ticks = 0
-        pack = struct.Struct(f"={self._width}d").pack_into
-        row_size = 8 * self._width
-        state_size = 8 * self._state_width
-        sha256 = hashlib.sha256
-        rows_b = self._rows.data.cast("B")
-        hashes_b = self._hashes.data.cast("B")
-        room = capacity - 1  # the last tick that fits
+        self._taken = -1  # the last row taken out of the stage
+        self._stage(*world.raw_records())
+        layout = self._layout
+        self._block_b[:layout.size] = self._raw[layout.start:layout.start + layout.size]
+        self._block[0, layout.size // 8] = world.time  # (and no commands: zeros)
+        self._take_out(clear=True)
+        match.tick_hooks.append(self._hook())  # a hook: no TickRecord built per tick
+
+    def _stage(self, raw: memoryview, layout: RecordLayout) -> None:
+        """Stage from ``raw`` as ``layout`` says (at the start, and after a re-index):
+        a staged row is the body records, then the time and 3 numbers a robot."""
+        self._raw, self._layout = raw, layout
+        end = layout.size // 8
+        self._gather = np.array([end, *record_columns(layout),
+                                 *range(end + 1, end + 1 + 3 * self._n)], dtype=np.intp)
+        self._block = np.zeros((_STAGED, end + 1 + 3 * self._n), dtype=np.float64)
+        self._block_b = self._block.data.cast("B")
+
+    def _hook(self) -> Callable[[Match], None]:
+        world = self.match.world
         chained = chain.from_iterable
+        pack = struct.Struct(f"={1 + 3 * self._n}d").pack_into
+
+        def layout() -> tuple[int, int, memoryview, memoryview, int]:
+            size = self._layout.size
+            span = self._raw[self._layout.start:self._layout.start + size]
+            return self._layout.generation, size, span, self._block_b, 8 * self._block.shape[1]
+
+        generation, size, span, block_b, row = layout()
+        full = _STAGED * row
+        at = 0  # bytes staged
 
         def on_tick(match: Match) -> None:
-            # hot: once per tick, so everything it needs is bound here; the row's hash
-            # is taken later, with the others in one loop (see _hash_rows)
-            nonlocal rows_b, room
-            k = self._ticks = self._ticks + 1
-            if k > room:
-                self._grow()
-                rows_b = self._rows.data.cast("B")
-                room = self._rows.shape[0] - 1
-            pack(rows_b, k * row_size, world.time, *world.state_values(),
-                 *chained(match.commands))  # by robot id, as held this tick
+            # hot: once per tick, so everything it needs is bound here
+            nonlocal at, generation, size, span, block_b, row, full
+            if world.layout_generation != generation:  # re-indexed: span is freed
+                self._take_out(clear=True)
+                self._stage(*world.raw_records())
+                generation, size, span, block_b, row = layout()
+                full, at = _STAGED * row, 0
+            self._ticks += 1
+            block_b[at:at + size] = span
+            pack(block_b, at + size, world.time, *chained(match.commands))  # by robot id
+            at += row
+            if at == full:
+                self._take_out(clear=True)
+                at = 0
 
-        pack(rows_b, 0, world.time, *world.state_values(), *([0.0] * (3 * n)))
-        hashes_b[0:32] = sha256(rows_b[0:state_size]).digest()
-        self._hashed = 0  # the last row whose hash is taken
-        match.tick_hooks.append(on_tick)  # a hook: no TickRecord built per tick
+        return on_tick
 
-    def _hash_rows(self) -> None:
-        """Take the hash of every row packed since the last call: each one the SHA-256
-        of its state's bytes (time, robots, ball), as it was packed."""
-        first, last = self._hashed + 1, self._ticks
-        if last < first:
+    def _take_out(self, clear: bool) -> None:
+        """Move the staged ticks' numbers into the rows; with ``clear``, empty the
+        stage (else the same rows are written again later)."""
+        first = self._taken + 1
+        last = self._ticks + 1  # one past
+        if last <= first:
             return
-        row_size, state_size = 8 * self._width, 8 * self._state_width
-        rows_b, hashes_b = self._rows.data.cast("B"), self._hashes.data.cast("B")
-        sha256 = hashlib.sha256
-        for k in range(first, last + 1):
-            at = k * row_size
-            hashes_b[32 * k:32 * k + 32] = sha256(rows_b[at:at + state_size]).digest()
-        self._hashed = last
-
-    def _grow(self) -> None:
-        """Double the room (a match stepped past its planned length)."""
-        self._rows = np.concatenate([self._rows, np.zeros_like(self._rows)])
-        self._hashes = np.concatenate([self._hashes, np.zeros_like(self._hashes)])
+        while last > self._rows.shape[0]:
+            self._rows = np.concatenate([self._rows, np.zeros_like(self._rows)])
+        np.take(self._block[:last - first], self._gather, axis=1, out=self._rows[first:last])
+        if clear:
+            self._taken = last - 1
 
     @property
     def ticks(self) -> int:
@@ -180,21 +232,23 @@ class Recorder:
             "score": dict(match.score),
             "events": [e.to_dict() for e in match.events],
             "ticks": self.ticks,
+            "arrays_crc32": self.digest(),
         }
 
+    def digest(self) -> int:
+        """The CRC-32 of the recorded numbers, as :func:`arrays_digest` takes it of
+        :meth:`arrays` (here in one pass over the rows, as they are held)."""
+        self._take_out(clear=False)
+        return zlib.crc32(self._rows[:self._ticks + 1].data)
+
     def arrays(self) -> dict[str, np.ndarray]:
-        """The recorded arrays (see the module docstring)."""
-        self._hash_rows()
-        n, t = self._n, self._ticks
-        rows = self._rows[:t + 1]
-        w = self._state_width
-        return {
-            "commands": np.ascontiguousarray(rows[1:, w:]).reshape(-1, n, 3),
-            "robots": np.ascontiguousarray(rows[:, 1:1 + 6 * n]).reshape(-1, n, 6),
-            "ball": np.ascontiguousarray(rows[:, 1 + 6 * n:w]),
-            "times": np.ascontiguousarray(rows[:, 0]),
-            "hashes": self._hashes[:t + 1],
-        }
+        """The recorded arrays (see the module docstring): views of the recorder's
+        rows, which later ticks do not change (do not write to them)."""
+        self._take_out(clear=False)
+        n, t, rows = self._n, self._ticks, self._rows
+        return {"commands": rows[1:t + 1, 5 + 6 * n:].reshape(t, n, 3),
+                "robots": rows[:t + 1, 1:1 + 6 * n].reshape(t + 1, n, 6),
+                "ball": rows[:t + 1, 1 + 6 * n:5 + 6 * n], "times": rows[:t + 1, 0]}
 
     def save(self, path: str | Path) -> Path:
         """Write the recording (compressed ``.npz``); returns the path written."""
@@ -206,7 +260,7 @@ class Recorder:
         fd, partial = open_partial(path)
         try:
             with os.fdopen(fd, "wb") as fh:
-                arrays = {"meta": np.array(meta), **self.arrays()}
+                arrays = {"meta": np.array(meta), **self.arrays()}  # meta first, as before
                 np.savez_compressed(fh, **arrays)  # type: ignore[arg-type]
             os.chmod(partial, 0o666 & ~_umask())
             os.replace(partial, path)
@@ -224,8 +278,10 @@ class Recording:
     robots: np.ndarray  # (T+1, N, 6)
     ball: np.ndarray  # (T+1, 4)
     times: np.ndarray  # (T+1,)
-    hashes: np.ndarray  # (T+1, 32) uint8
+    hashes: np.ndarray | None = None  # (T+1, 32) uint8: format 1 only
     path: Path | None = None
+    # format 2: whether the arrays, as stored, match the metadata's arrays_crc32
+    digest_ok: bool | None = None
 
     @property
     def spec(self) -> MatchSpec:
@@ -315,14 +371,16 @@ class ReplayFormatError(ValueError):
 # the metadata are checked against each other and against these caps before anything
 # is decompressed, so a crafted file costs at most what its declared sizes allow.
 MAX_RECORDING_BYTES = 2 * 1024**3  # uncompressed, all arrays: a day of 3 v 3 at 60 Hz
-# Every tick stores a 32-byte SHA-256, which does not compress: a genuine recording of
-# up to 22 robots expands at most about 52 times. A file that declares far more than
-# that is a zip bomb, refused from its sizes (a 1 MB file may hold at most 164 MB).
-MAX_EXPANSION = 100
+# A genuine recording expands at most about 105 times: a 60 s 3 v 3 match of idle
+# robots, whose states barely change (format 1, with a 32-byte SHA-256 a tick that
+# does not compress: 14 times). A file that declares far more than that is a zip bomb,
+# refused from its sizes (a 1 MB file may hold at most 314 MB).
+MAX_EXPANSION = 250
 MIN_ALLOWANCE = 64 * 1024**2  # bytes any recording may expand to, whatever its size
 MAX_META_BYTES = 64 * 1024**2  # the JSON metadata, uncompressed
 MAX_STATE_VALUE = 1e6  # m, m/s, rad: anything larger is not a state of any valid field
 _MEMBERS = {"meta.npy", *(f"{k}.npy" for k in _ARRAYS)}
+_MEMBERS_1 = {"meta.npy", *(f"{k}.npy" for k in _ARRAYS_1)}
 _NPY_HEADER_MAX = 4096
 
 
@@ -358,6 +416,7 @@ class _Meta(BaseModel):
     score: dict[Literal["blue", "yellow"], int] | None = None
     events: list[_EventMeta] = []
     ticks: int | None = PField(None, ge=0)
+    arrays_crc32: int | None = PField(None, ge=0, lt=2**32)  # format 2: required
 
 
 def _npy_header(zf: zipfile.ZipFile, info: zipfile.ZipInfo) -> tuple[tuple[int, ...], np.dtype]:
@@ -398,9 +457,12 @@ def load(path: str | Path) -> Recording:
     try:
         with zipfile.ZipFile(path) as zf:
             infos = {info.filename: info for info in zf.infolist()}
-            if set(infos) != _MEMBERS:
-                extra = sorted(set(infos) - _MEMBERS)
-                missing = sorted(m.removesuffix(".npy") for m in _MEMBERS - set(infos))
+            # the members say which format's layout to check (the metadata, read
+            # after the sizes are, must then name that format)
+            members = _MEMBERS_1 if "hashes.npy" in infos else _MEMBERS
+            if set(infos) != members:
+                extra = sorted(set(infos) - members)
+                missing = sorted(m.removesuffix(".npy") for m in members - set(infos))
                 raise bad(f"missing {', '.join(missing)}" if missing
                           else f"unexpected members {', '.join(extra)[:200]}")
             headers = {name.removesuffix(".npy"): _npy_header(zf, info)
@@ -409,7 +471,7 @@ def load(path: str | Path) -> Recording:
             with zf.open(infos["meta.npy"]) as member:
                 meta_arr = np.lib.format.read_array(member, allow_pickle=False)
             arrays = {}
-            for k in _ARRAYS:
+            for k in (_ARRAYS_1 if members is _MEMBERS_1 else _ARRAYS):
                 with zf.open(infos[f"{k}.npy"]) as member:
                     arrays[k] = np.lib.format.read_array(member, allow_pickle=False)
     except ReplayFormatError:
@@ -419,9 +481,15 @@ def load(path: str | Path) -> Recording:
     except Exception as exc:  # zlib.error, BadZipFile, a bad npy header, EOF, ...
         raise bad(f"unreadable ({type(exc).__name__}: {exc})") from None
     meta = _parse_meta(meta_arr, path, bad)
+    if meta["format"] == FORMAT and meta.get("arrays_crc32") is None:
+        raise bad("bad metadata (arrays_crc32: missing)")
+    if (meta["format"] == FORMAT_1) != ("hashes" in arrays):
+        raise bad(f"a {meta['format']!r} recording " + ("without" if meta["format"] == FORMAT_1
+                                                         else "with") + " per-state hashes")
     _check_arrays(arrays, meta, bad)
     try:
-        rec = Recording(meta, path=path, **arrays)
+        rec = Recording(meta, arrays["commands"], arrays["robots"], arrays["ball"],
+                        arrays["times"], arrays.get("hashes"), path=path)
         spec = rec.spec
         if len(meta["robots"]) != 2 * spec.team_size \
                 or [r["id"] for r in meta["robots"]] != list(range(2 * spec.team_size)):
@@ -430,6 +498,10 @@ def load(path: str | Path) -> Recording:
             raise bad(f"the arrays hold {arrays['commands'].shape[1]} robots, the spec "
                       f"{2 * spec.team_size}")
         rec.field_spec  # noqa: B018 - validates the stored field definition
+        if meta["format"] == FORMAT:
+            rec.digest_ok = arrays_digest(arrays) == meta["arrays_crc32"]
+            # stored as pymunk holds it (see Recorder): made the unicycle's, as states are
+            turn_back_velocities(rec.robots, spec.physics_dt)
     except ReplayFormatError:
         raise
     except (ValueError, KeyError, TypeError) as exc:
@@ -450,11 +522,11 @@ def _check_sizes(headers: dict[str, tuple[tuple[int, ...], np.dtype]],
     if total > allowance and total > 0:
         raise bad(f"its members declare {total} bytes, {total / max(file_size, 1):.0f} times "
                   "the file: more than any recording expands to")
-    total = sum(infos[f"{k}.npy"].file_size for k in _ARRAYS)
+    total = sum(info.file_size for name, info in infos.items() if name != "meta.npy")
     if total > MAX_RECORDING_BYTES:
         raise bad(f"its arrays declare {total} bytes, more than the {MAX_RECORDING_BYTES} "
                   "a recording may hold")
-    for k, ndim in _ARRAYS.items():
+    for k, ndim in (_ARRAYS_1 if "hashes" in headers else _ARRAYS).items():
         shape, dtype = headers[k]
         want = np.dtype(np.uint8 if k == "hashes" else np.float64)
         if len(shape) != ndim or dtype != want:
@@ -465,6 +537,8 @@ def _check_sizes(headers: dict[str, tuple[tuple[int, ...], np.dtype]],
     expected = {"commands": (ticks, robots, 3), "robots": (ticks + 1, robots, 6),
                 "ball": (ticks + 1, 4), "times": (ticks + 1,), "hashes": (ticks + 1, 32)}
     for k, shape in expected.items():
+        if k not in headers:  # format 2: no hashes
+            continue
         if headers[k][0] != shape:
             raise bad(f"{k} has shape {headers[k][0]}, expected {shape} for {ticks} ticks "
                       f"of {robots} robots")
@@ -480,10 +554,10 @@ def _parse_meta(meta_arr: np.ndarray, path: Path, bad: Callable[[str], Exception
         raise bad(f"meta is not valid JSON ({exc})") from None
     if not isinstance(meta, dict):
         raise bad("meta is not a JSON object")
-    if meta.get("format") != FORMAT:
+    if meta.get("format") not in (FORMAT, FORMAT_1):
         raise ReplayFormatError(one_line(
             f"{path}: unknown recording format {str(meta.get('format'))[:80]!r} "
-            f"(this soccer_sim reads {FORMAT!r})"))
+            f"(this soccer_sim reads {FORMAT!r} and {FORMAT_1!r})"))
     try:
         _Meta.model_validate(meta)
     except ValidationError as exc:
@@ -527,21 +601,29 @@ class VerifyResult:
 
 
 def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> VerifyResult:
-    """Re-simulate from seed + spec + recorded commands; compare every tick's hash.
+    """Re-simulate from seed + spec + recorded commands; compare every tick's state
+    with the recorded one, bit for bit.
 
-    Also checks that each recorded state matches its recorded hash, so a file
-    whose states were edited fails as well as one whose commands were.
+    Also checks the arrays against their recorded CRC-32 (format 1: each state
+    against its recorded hash), so a file whose states were edited is told apart
+    from a simulation that differs.
     """
     notes = rec.compatibility()
     n_ticks = rec.ticks
-    if rec.hashes.shape[0] != n_ticks + 1 or rec.robots.shape[0] != n_ticks + 1:
+    if rec.robots.shape[0] != n_ticks + 1 or rec.ball.shape[0] != n_ticks + 1 \
+            or rec.times.shape[0] != n_ticks + 1 \
+            or (rec.hashes is not None and rec.hashes.shape[0] != n_ticks + 1):
         return VerifyResult(False, 0, 0, "the recording's arrays have inconsistent lengths",
                             notes)
-    hashes = [bytes(h) for h in rec.hashes]
-    for k in range(n_ticks + 1):
-        if bytes.fromhex(rec.state(k).digest()) != hashes[k]:
-            return VerifyResult(False, k, k, f"recorded state {k} does not match its hash",
-                                notes)
+    edited = ""  # said with the first difference, when the arrays are not as recorded
+    if rec.hashes is not None:  # format 1
+        for k in range(n_ticks + 1):
+            if bytes.fromhex(rec.state(k).digest()) != bytes(rec.hashes[k]):
+                return VerifyResult(False, k, k, f"recorded state {k} does not match its "
+                                    "hash", notes)
+    elif rec.digest_ok is False:
+        edited = " (and the arrays do not match their recorded CRC-32: the file was " \
+            "changed after it was recorded)"
     if not np.isfinite(rec.commands).all():
         k = int(np.argwhere(~np.isfinite(rec.commands))[0][0])
         return VerifyResult(False, k + 1, k + 1, f"recorded commands of tick {k + 1} "
@@ -561,18 +643,28 @@ def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> Ver
         return VerifyResult(False, 0, 0, f"cannot rebuild the match: {exc}", notes)
     if len(match.world.robot_ids) != rec.commands.shape[1]:
         return VerifyResult(False, 0, 0, "robot count differs from the recording", notes)
-    if bytes.fromhex(match.world.state_hash()) != hashes[0]:
-        return VerifyResult(False, 0, 0, "initial state differs", notes)
+    # every recorded state as the bytes World.state_values packs to: time, robots, ball
+    n = rec.robots.shape[1]
+    states = np.concatenate([rec.times[:, None], rec.robots.reshape(-1, 6 * n), rec.ball],
+                            axis=1).astype(np.float64)
+    pack = struct.Struct(f"={states.shape[1]}d").pack
+    world = match.world
+    if pack(world.time, *world.state_values()) != states[0].tobytes():
+        return VerifyResult(False, 0, 0, "initial state differs" + edited, notes)
     commands = rec.commands.tolist()
     for k in range(n_ticks):
         match.step({i: Command(v, w, kick) for i, (v, w, kick) in enumerate(commands[k])})
-        if bytes.fromhex(match.world.state_hash()) != hashes[k + 1]:
+        if pack(world.time, *world.state_values()) != states[k + 1].tobytes():
             return VerifyResult(False, k + 1, k + 1,
                                 f"re-simulated state after tick {k + 1} "
-                                f"(t={rec.times[k + 1]:.4f} s) differs from the recording",
-                                notes)
+                                f"(t={rec.times[k + 1]:.4f} s) differs from the recording: "
+                                f"{_first_difference(world, states[k + 1])}" + edited, notes)
         if progress is not None:
             progress(k + 1)
+    if edited:
+        return VerifyResult(False, n_ticks + 1, None, "every state re-simulates, but the arrays "
+                            "do not match their recorded CRC-32: the file was changed after "
+                            "it was recorded", notes)
     if rec.meta.get("score") is not None and match.score != rec.meta["score"]:
         return VerifyResult(False, n_ticks, n_ticks, "final score differs", notes)
     # The referee's calls must come out the same too (controller errors are not the
@@ -587,3 +679,17 @@ def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> Ver
         return VerifyResult(False, tick, tick, f"the referee's events differ from the "
                             f"recorded ones from event {k} (t={t:.4f} s) on", notes)
     return VerifyResult(True, n_ticks + 1, None, "", notes)
+
+
+def _first_difference(world: World, recorded: np.ndarray) -> str:
+    """Which number of a re-simulated state first differs from the recorded one."""
+    here = np.array([world.time, *world.state_values()], dtype=np.float64)
+    i = int(np.flatnonzero(here.view(np.uint64) != recorded.view(np.uint64))[0])
+    if i == 0:
+        return "the time"
+    names = ("x", "y", "θ", "vx", "vy", "ω")
+    robot, part = divmod(i - 1, 6)
+    if robot < len(world.robot_ids):
+        return f"robot {robot}'s {names[part]} ({recorded[i]!r} recorded, {here[i]!r} here)"
+    return f"the ball's {('x', 'y', 'vx', 'vy')[i - 1 - 6 * robot]} ({recorded[i]!r} " \
+        f"recorded, {here[i]!r} here)"

@@ -25,7 +25,7 @@ import struct
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from itertools import chain, pairwise
-from typing import Any, Literal, cast
+from typing import Any, Literal, NamedTuple, cast
 
 import numpy as np
 import pymunk
@@ -127,7 +127,7 @@ class _BodyIO:
     re-indexes.
     """
 
-    __slots__ = ("_cspace", "_data", "_floats", "_ints", "size", "view")
+    __slots__ = ("_cspace", "_data", "_floats", "_ints", "raw", "size", "view")
 
     def __init__(self, space: pymunk.Space, rows: int) -> None:
         self.size = rows * _STRIDE
@@ -141,9 +141,10 @@ class _BodyIO:
             self._data.fields = _FIELDS.value
             self._data.floatArray = self._floats
             self._data.intArray = self._ints
-            self.view: Any = memoryview(_ffi.buffer(floats.arr, 8 * (self.size + 4))).cast("d")
+            self.raw: Any = memoryview(_ffi.buffer(floats.arr, 8 * (self.size + 4)))
         else:  # pragma: no cover - other pymunk builds
-            self.view = memoryview(array.array("d", bytes(8 * (self.size + 4))))
+            self.raw = memoryview(bytearray(8 * (self.size + 4)))
+        self.view: Any = self.raw.cast("d")
 
     def read(self, space: pymunk.Space) -> list[float] | None:
         """Fill the buffer from every body (pymunk's native order); returns it as a
@@ -160,7 +161,7 @@ class _BodyIO:
         floats.num = 0
         _each_body(self._cspace, _get_bodies, self._data)
         if floats.num != self.size:  # other bodies: the view may even point to freed memory
-            self.view = None
+            self.view = self.raw = None
             return None
         return cast(list[float], self.view.tolist())
 
@@ -173,6 +174,50 @@ class _BodyIO:
             return
         self._floats.num = 0
         _each_body(self._cspace, _set_bodies, self._data)
+
+
+class RecordLayout(NamedTuple):
+    """Where a state's numbers sit in a copy of the world's body records (see
+    :meth:`World.raw_records`)."""
+
+    generation: int  # the World.layout_generation it holds for
+    start: int  # byte offset in the buffer of the part that holds the state
+    size: int  # bytes in that part
+    robots: tuple[int, ...]  # float offset of each robot's record in that part, by id
+    ball: int  # float offset of the ball's record in that part
+    physics_dt: float  # s: a robot's velocity is turned back by ω·dt/2 (World._robot_row)
+
+
+def record_columns(layout: RecordLayout) -> list[int]:
+    """The float offsets, in a copy of the body records ``layout`` describes, of the
+    numbers :meth:`World.state_values` gives, in its order: x, y, θ, vx, vy, ω of every
+    robot by id, then the ball's x, y, vx, vy. A robot's vx, vy there are pymunk's,
+    along the chord of its arc: :func:`turn_back_velocities` makes them the unicycle's.
+    """
+    columns = [a + offset for a in layout.robots
+               for offset in (_POS, _POS + 1, _ANGLE, _VEL, _VEL + 1, _ANGVEL)]
+    b = layout.ball
+    return [*columns, b + _POS, b + _POS + 1, b + _VEL, b + _VEL + 1]
+
+
+def turn_back_velocities(robots: np.ndarray, physics_dt: float) -> np.ndarray:
+    """Robot rows (..., 6) of x, y, θ, vx, vy, ω holding pymunk's body velocity, turned
+    back in place to the unicycle's, as :meth:`World.robot_states` turns it, bit for
+    bit: the same float operations in the same order (numpy's elementwise ones round
+    as Python's do) and the C library's cos and sin called one value at a time, since
+    numpy's own may round differently. Returns ``robots``."""
+    w = robots[..., 5]
+    turning = w != 0.0  # as robot_states' ``if w:``
+    count = int(np.count_nonzero(turning))
+    if count:
+        angle = (-0.5 * w[turning] * physics_dt).tolist()
+        c = np.fromiter(map(math.cos, angle), dtype=np.float64, count=count)
+        s = np.fromiter(map(math.sin, angle), dtype=np.float64, count=count)
+        vx, vy = robots[..., 3], robots[..., 4]  # views
+        px, py = vx[turning], vy[turning]
+        vx[turning] = px * c - py * s
+        vy[turning] = px * s + py * c
+    return robots
 
 
 # RobotState is id, team, then the six numbers of a row of state_values()
@@ -329,6 +374,9 @@ class World:
         # state_values() has been asked for (a recorder asks every tick): robot_states
         # then builds it in the same pass, which is cheaper than after
         self._values_wanted = False
+        # bumped whenever the bodies are re-indexed (a robot added, bodies added to the
+        # space): raw_records() from before then points into a freed buffer
+        self.layout_generation = 0
         self._index_bodies()
         self._snapshot = self._read_bodies()
 
@@ -475,6 +523,7 @@ class World:
         ids = batch.Buffer()
         batch.get_space_bodies(self.space, batch.BodyFields.BODY_ID, ids)
         self._n_bodies = len(self.space.bodies)
+        self.layout_generation += 1
         order = list(memoryview(ids.int_buf()).cast("P"))
         row_of = {body_id: row for row, body_id in enumerate(order)}
         self._io = _BodyIO(self.space, len(order))
@@ -571,6 +620,25 @@ class World:
             flat += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
             values = self._values = tuple(flat)
         return values
+
+    def raw_records(self) -> tuple[memoryview, RecordLayout]:
+        """The native buffer of every body's record, as bytes, and where the state's
+        numbers are in it: for a reader that copies it whole every tick (one memmove)
+        and takes the states out later (:func:`record_columns`).
+
+        Between ticks it holds the snapshot that :meth:`state_values` is made of.
+        It is valid only while :attr:`layout_generation` is what ``layout`` says:
+        a re-index (a robot or body added) frees it.
+        """
+        raw = self._io.raw
+        if raw is None:  # pragma: no cover - only inside a re-index
+            raise SimulationError("the world's bodies are being re-indexed")
+        starts = [*self._at_robot, self._at_ball]
+        first, last = min(starts), max(starts) + _STRIDE
+        layout = RecordLayout(self.layout_generation, 8 * first, 8 * (last - first),
+                              tuple(a - first for a in self._at_robot),
+                              self._at_ball - first, self.physics_dt)
+        return raw, layout
 
     def positions(self) -> tuple[Sequence[float], Sequence[float], Sequence[float],
                                  tuple[float, float, float, float]]:

@@ -73,7 +73,8 @@ def run(args: argparse.Namespace) -> int:
         elif result.ok:
             print(f"verify: OK, {result.ticks} states match bit for bit")
         else:
-            print(f"verify: FAILED at tick {result.first_divergence}: {result.reason}")
+            at = "" if result.first_divergence is None else f" at tick {result.first_divergence}"
+            print(f"verify: FAILED{at}: {result.reason}")
             if notes:
                 print("verify: the recording comes from a different version or config "
                       "(see the notes above); that may be why", file=sys.stderr)

@@ -61,10 +61,10 @@ def _refused_or_fails(path: Path, good: Path | None = None) -> str:
         return "refused"
     result = verify(rec)
     if result.ok and good is not None:
-        original = _members(good)
-        assert rec.meta == json.loads(str(original["meta"]))
+        original = load(good)
+        assert rec.meta == original.meta
         for k in ("commands", "robots", "ball", "times", "hashes"):
-            assert np.array_equal(getattr(rec, k), original[k]), k
+            assert np.array_equal(getattr(rec, k), getattr(original, k)), k
         return "unchanged"
     assert not result.ok, path
     return "failed"
@@ -108,7 +108,8 @@ def test_deeply_nested_meta_is_refused(good: Path, tmp_path: Path) -> None:
 ARRAY_CHANGES = {
     "robots shorter than the robot count": lambda a: a.update(robots=a["robots"][:, :1]),
     "ball one state short": lambda a: a.update(ball=a["ball"][:-1]),
-    "hashes of floats": lambda a: a.update(hashes=a["hashes"].astype(np.float64)),
+    "hashes in a format 2 file": lambda a: a.update(hashes=np.zeros((len(a["times"]), 32),
+                                                                     dtype=np.uint8)),
     "NaN state": lambda a: a["robots"].__setitem__((3, 0, 0), np.nan),
     "1e300 state": lambda a: a["ball"].__setitem__((2, 0), 1e300),
     "times that stand still": lambda a: a["times"].__setitem__(2, a["times"][1]),
@@ -119,11 +120,31 @@ ARRAY_CHANGES = {
 }
 
 
+# format 1 recordings (with a SHA-256 of every state) are read as warily
+FORMAT_1_CHANGES = {
+    **{case: change for case, change in ARRAY_CHANGES.items() if "format 2" not in case},
+    "hashes of floats": lambda a: a.update(hashes=a["hashes"].astype(np.float64)),
+    "hashes missing": lambda a: a.pop("hashes"),
+    "edited hash": lambda a: a["hashes"].__setitem__((7, 0), a["hashes"][7, 0] ^ 1),
+}
+FORMAT_1 = Path(__file__).parent / "data" / "recorded_before_11.npz"
+
+
 @pytest.mark.parametrize("case", sorted(ARRAY_CHANGES))
 def test_arrays_that_disagree_are_refused_or_fail(case: str, good: Path,
                                                  tmp_path: Path) -> None:
+    _check_array_change(ARRAY_CHANGES[case], case, good, tmp_path)
+
+
+@pytest.mark.parametrize("case", sorted(FORMAT_1_CHANGES))
+def test_format_1_arrays_that_disagree_are_refused_or_fail(case: str, tmp_path: Path) -> None:
+    assert _meta(FORMAT_1)["format"] == "soccer_sim.replay/1"
+    _check_array_change(FORMAT_1_CHANGES[case], case, FORMAT_1, tmp_path)
+
+
+def _check_array_change(change: Any, case: str, good: Path, tmp_path: Path) -> None:
     members = _members(good)
-    ARRAY_CHANGES[case](members)
+    change(members)
     path = tmp_path / "bad.npz"
     if case == "object array":  # np.savez refuses nothing: write the pickle by hand
         with zipfile.ZipFile(path, "w") as zf:
@@ -182,7 +203,7 @@ def test_a_zip_bomb_is_refused_from_its_declared_sizes(good: Path, tmp_path: Pat
 def test_a_small_file_that_expands_past_any_recording_is_refused(good: Path,
                                                                tmp_path: Path) -> None:
     # 200 MB of zeros in a file of about 200 kB: under the 2 GiB cap, but no recording
-    # (a 32-byte hash per tick does not compress) expands 1000 times
+    # (at most about 105 times, idle robots) expands 1000 times
     members = _members(good)
     members["commands"] = np.zeros((4_000_000, 2, 3))
     path = _write(tmp_path / "bomb.npz", members)

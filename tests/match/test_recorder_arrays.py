@@ -1,5 +1,6 @@
-"""The Recorder's preallocated arrays (#11): same contents as the world's own states,
-memory within twice the raw arrays, and recordings made before it still verify."""
+"""The Recorder's preallocated arrays (#11): the world's own states bit for bit (taken
+out of raw copies of its body buffer), memory within twice the raw arrays, and
+recordings made before it still verify."""
 
 from __future__ import annotations
 
@@ -7,10 +8,12 @@ import tracemalloc
 from pathlib import Path
 
 import numpy as np
+import pymunk
 
 from soccer_sim.match import Match, MatchSpec
 from soccer_sim.observation import Command
-from soccer_sim.replay import Recorder, load, verify
+from soccer_sim.replay import Recorder, arrays_digest, load, verify
+from soccer_sim.world import WorldState, turn_back_velocities
 
 DATA = Path(__file__).parent / "data"
 
@@ -29,10 +32,47 @@ def test_recorded_arrays_are_the_states_and_commands_of_every_tick() -> None:
     a = recorder.arrays()
     assert recorder.ticks == 240
     assert np.array_equal(a["commands"], np.array(commands))
-    assert np.array_equal(a["robots"], np.stack([s.robots for s in states]))
+    robots = np.stack([s.robots for s in states])
+    assert np.array_equal(a["robots"][..., :3], robots[..., :3])  # x, y, θ
+    assert np.array_equal(a["robots"][..., 5], robots[..., 5])  # ω
     assert np.array_equal(a["ball"], np.stack([s.ball for s in states]))
     assert np.array_equal(a["times"], np.array([s.time for s in states]))
-    assert [bytes(h).hex() for h in a["hashes"]] == hashes
+    # the velocities, turned back, too; and all bit for bit (array_equal takes -0.0 for 0.0)
+    assert _digests(a) == hashes
+    # and stored as pymunk holds them: a turning robot's are not the unicycle's
+    turning = robots[..., 5] != 0
+    assert turning.sum() > 100 and not np.array_equal(a["robots"][..., 3:5][turning],
+                                                      robots[..., 3:5][turning])
+
+
+def _digests(a: dict[str, np.ndarray], physics_dt: float = 1 / 240) -> list[str]:
+    """Each recorded state's digest, its robots' velocities turned back from pymunk's
+    (as they are stored) to the unicycle's (as the world's states hold them)."""
+    robots = turn_back_velocities(a["robots"].copy(), physics_dt)
+    return [WorldState(float(t), r, b).digest()
+            for t, r, b in zip(a["times"], robots, a["ball"], strict=True)]
+
+
+def test_arrays_taken_mid_match_and_a_re_index_keep_every_state() -> None:
+    # arrays() part way through a stage, then a body added to the space (the world
+    # re-indexes: the recorder's copy of the old buffer must not be read again)
+    match = Match(MatchSpec(duration=8.0, seed=4))
+    recorder = Recorder(match)
+    hashes = [match.world.state_hash()]
+    for _ in range(100):
+        match.step()
+        hashes.append(match.world.state_hash())
+    assert _digests(recorder.arrays()) == hashes
+    generation = match.world.layout_generation
+    extra = pymunk.Body(1.0, 1.0)
+    extra.position = (0.0, 5.0)  # far outside the field: it touches nothing
+    match.world.space.add(extra, pymunk.Circle(extra, 0.01))
+    while not match.finished:
+        match.step()
+        hashes.append(match.world.state_hash())
+    assert match.world.layout_generation > generation
+    a = recorder.arrays()
+    assert recorder.ticks == 480 and _digests(a) == hashes
 
 
 def test_the_recorder_grows_past_its_planned_length() -> None:
@@ -47,7 +87,7 @@ def test_the_recorder_grows_past_its_planned_length() -> None:
     assert recorder.ticks == 300 and recorder._rows.shape[0] > planned
     a = recorder.arrays()
     assert a["robots"].shape == (301, 6, 6) and a["commands"].shape == (300, 6, 3)
-    assert [bytes(h).hex() for h in a["hashes"]] == states
+    assert _digests(a) == states
     assert np.array_equal(a["commands"][-1], np.array([tuple(c) for c in match.commands]))
 
 
@@ -87,5 +127,22 @@ def test_a_recording_made_before_the_preallocated_recorder_still_verifies() -> N
     recorder = Recorder(match)
     for k in range(rec.ticks):
         match.step({i: Command(*map(float, c)) for i, c in enumerate(rec.commands[k])})
-    for key, value in recorder.arrays().items():
-        assert np.array_equal(value, getattr(rec, key)), key
+    arrays = recorder.arrays()
+    assert arrays.keys() == {"commands", "robots", "ball", "times"}  # format 2: no hashes
+    assert rec.hashes is not None
+    assert _digests(arrays) == [bytes(h).hex() for h in rec.hashes]
+    for key in ("commands", "ball", "times"):
+        assert np.array_equal(arrays[key], getattr(rec, key)), key
+
+
+def test_the_digest_of_the_rows_is_the_digest_of_the_arrays() -> None:
+    # the recorder hashes its rows in one pass; a reader lays them out again from the
+    # arrays, 4096 rows at a time: both must give the same SHA-256 (here over 2 parts)
+    match = Match(MatchSpec(duration=80.0, seed=3, blue="idle", yellow="idle"))
+    recorder = Recorder(match)
+    match.run()
+    arrays = {k: np.ascontiguousarray(v) for k, v in recorder.arrays().items()}
+    assert len(arrays["times"]) > 4096
+    assert recorder.digest() == arrays_digest(arrays)
+    arrays["commands"][-1, 0, 2] = 1.0  # the last tick's commands count too
+    assert recorder.digest() != arrays_digest(arrays)

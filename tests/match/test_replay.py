@@ -35,8 +35,10 @@ def test_recording_holds_what_resimulation_needs(recording: Path) -> None:
     n = 6
     assert rec.commands.shape == (720, n, 3)
     assert rec.robots.shape == (721, n, 6) and rec.ball.shape == (721, 4)
-    assert rec.hashes.shape == (721, 32) and rec.hashes.dtype == np.uint8
+    assert rec.times.shape == (721,) and rec.hashes is None  # format 2: no per-state hash
     meta = rec.meta
+    assert meta["format"] == "soccer_sim.replay/2"
+    assert rec.digest_ok is True
     assert meta["spec"]["seed"] == 3 and meta["versions"]["pymunk"]
     assert meta["config_hash"] == rec.spec.config_hash()
     assert [r["controller"] for r in meta["robots"]] == ["default_ai"] * 3 + ["idle"] * 3
@@ -77,6 +79,17 @@ def test_verify_fails_on_tampered_states(recording: Path, tmp_path: Path) -> Non
     bad = rewrite(recording, tmp_path / "bad_state.npz", ball=ball)
     result = verify(load(bad))
     assert not result.ok and result.first_divergence == 200
+    # it says which number, and that the file (not the simulation) was changed
+    assert "the ball's x" in result.reason and "changed after it was recorded" in result.reason
+
+
+def test_verify_fails_when_only_the_digest_disagrees(recording: Path, tmp_path: Path) -> None:
+    meta = dict(load(recording).meta)
+    meta["arrays_crc32"] = (meta["arrays_crc32"] + 1) % 2**32
+    bad = rewrite(recording, tmp_path / "digest.npz", meta=np.array(json.dumps(meta)))
+    result = verify(load(bad))
+    assert not result.ok and result.first_divergence is None
+    assert result.reason.startswith("every state re-simulates, but the arrays do not match")
 
 
 def test_other_version_or_config_is_reported(recording: Path, tmp_path: Path) -> None:
@@ -137,7 +150,7 @@ def _broken_files(good: Path, tmp: Path) -> dict[str, Path]:
                                                                  "team_size": 0}})))
     write("flat_commands", commands=arrays["commands"].ravel())
     missing = dict(arrays)
-    del missing["hashes"]
+    del missing["ball"]
     np.savez(tmp / "missing.npz", **missing)  # type: ignore[arg-type]
     out["missing"] = tmp / "missing.npz"
     return out
