@@ -68,7 +68,8 @@ def match_cpu(spec: MatchSpec, record: bool = False) -> float:
     match.run()
     if recorder is not None:
         recorder.arrays()
-        recorder.digest()
+        if hasattr(recorder, "digest"):  # (format 2; a --before revision may have none)
+            recorder.digest()
     return (CPU() - start) / spec.duration
 
 

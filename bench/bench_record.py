@@ -1,0 +1,87 @@
+"""The recorder's cost against another revision's recorder, on this tree's engine.
+
+    python bench/bench_record.py [--before REF] [--seconds 20] [--repeats 4]
+
+``bench_match.py --before`` runs the other revision's whole package from its
+sources (pure Python); this script instead loads only ``soccer_sim/replay.py``
+of revision REF (default: the commit before format 2) as a module of its own and
+attaches its ``Recorder`` to matches of this tree's engine, compiled or not. So
+both recorders are measured in one process, on the same matches, interleaved
+with plain runs: CPU time of ``Recorder(match)``, ``match.run()``, the arrays
+taken and, as a save does, hashed (``arrays`` then, for format 2, ``digest``),
+as a share of the plain match. Best of ``--repeats`` for each.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+from soccer_sim import replay
+from soccer_sim.match import Match, MatchSpec
+from soccer_sim.native import build_status
+
+CPU = time.process_time
+
+
+def recorder_of(ref: str) -> ModuleType:
+    """``soccer_sim/replay.py`` of revision ``ref``, loaded as ``soccer_sim._replay_before``
+    (its relative imports resolve to this tree's package)."""
+    root = Path(__file__).resolve().parent.parent
+    source = subprocess.run(["git", "-C", str(root), "show", f"{ref}:soccer_sim/replay.py"],
+                            check=True, capture_output=True, text=True).stdout
+    path = Path(tempfile.mkdtemp(prefix="bench-record-")) / "replay.py"
+    path.write_text(source)
+    spec = importlib.util.spec_from_file_location("soccer_sim._replay_before", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def cpu_per_tick(spec: MatchSpec, module: Any | None) -> float:
+    """µs of CPU per tick of one match, recorded by ``module``'s Recorder (None: not)."""
+    match = Match(spec)
+    start = CPU()
+    recorder = module.Recorder(match) if module is not None else None
+    match.run()
+    if recorder is not None:
+        recorder.arrays()
+        if hasattr(recorder, "digest"):
+            recorder.digest()
+    return (CPU() - start) / match.world.tick * 1e6
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--before", default="1f8ccfc", metavar="REF")
+    parser.add_argument("--seconds", type=float, default=20.0)
+    parser.add_argument("--repeats", type=int, default=4)
+    args = parser.parse_args()
+    before = recorder_of(args.before)
+    print(f"engine: {build_status()}; {args.seconds:g} s matches, CPU time, best of "
+          f"{args.repeats}")
+    print(f"{'':24s}{'plain':>10s}{'before ' + args.before:>22s}{'this tree':>18s}")
+    for field, size in (("vss", 3), ("ssl", 6)):
+        spec = MatchSpec(field=field, team_size=size, duration=args.seconds, seed=1)
+        runs: dict[str, list[float]] = {"plain": [], "before": [], "now": []}
+        for _ in range(args.repeats):  # interleaved, so load changes hit all alike
+            runs["plain"].append(cpu_per_tick(spec, None))
+            runs["before"].append(cpu_per_tick(spec, before))
+            runs["now"].append(cpu_per_tick(spec, replay))
+        plain, old, new = (min(runs[k]) for k in ("plain", "before", "now"))
+        print(f"{field} {size} v {size}, µs / tick     {plain:8.2f}"
+              f"{old:12.2f} (+{100 * (old / plain - 1):4.1f} %)"
+              f"{new:10.2f} (+{100 * (new / plain - 1):4.1f} %)")
+
+
+if __name__ == "__main__":
+    main()
