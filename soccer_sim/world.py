@@ -185,7 +185,6 @@ class RecordLayout(NamedTuple):
     size: int  # bytes in that part
     robots: tuple[int, ...]  # float offset of each robot's record in that part, by id
     ball: int  # float offset of the ball's record in that part
-    physics_dt: float  # s: a robot's velocity is turned back by ω·dt/2 (World._robot_row)
 
 
 def record_columns(layout: RecordLayout) -> list[int]:
@@ -371,7 +370,7 @@ class World:
         self._states: tuple[RobotState, ...] | None = None  # robot states of this snapshot
         self._ball: BallState | None = None  # ball_state() of this snapshot
         self._values: tuple[float, ...] | None = None  # state_values() of this snapshot
-        # state_values() has been asked for (a recorder asks every tick): robot_states
+        # state_values() has been asked for (verify asks every tick): robot_states
         # then builds it in the same pass, which is cheaper than after
         self._values_wanted = False
         # bumped whenever the bodies are re-indexed (a robot added, bodies added to the
@@ -637,7 +636,7 @@ class World:
         first, last = min(starts), max(starts) + _STRIDE
         layout = RecordLayout(self.layout_generation, 8 * first, 8 * (last - first),
                               tuple(a - first for a in self._at_robot),
-                              self._at_ball - first, self.physics_dt)
+                              self._at_ball - first)
         return raw, layout
 
     def positions(self) -> tuple[Sequence[float], Sequence[float], Sequence[float],
