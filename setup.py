@@ -24,13 +24,14 @@ from setuptools.command.build_ext import build_ext
 HERE = Path(__file__).resolve().parent
 STAGE = HERE / "build" / "mypyc-src"
 # What a match spends its time in (bench/bench_match.py): the physics wrapper, the
-# referee and the controllers. Modules that define pydantic models are not compiled
+# referee, the controllers, and the recorder's per-tick stage. Modules that define pydantic models are not compiled
 # (mypyc checks class attributes' types, and Field() is not one), nor is the guard
 # that checks what hostile controllers answer (compiled code trusts its annotations).
 NATIVE_MODULES = [
     "soccer_sim.geometry",
     "soccer_sim.world",
     "soccer_sim.referee",
+    "soccer_sim.record_stage",
     "soccer_sim.controllers.pursuit_law",
     "soccer_sim.controllers.pure_pursuit",
     "soccer_sim.controllers.proportional_navigation",

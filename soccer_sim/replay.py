@@ -33,7 +33,6 @@ import zipfile
 import zlib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from itertools import chain
 from pathlib import Path
 from typing import Any, Literal
 
@@ -48,7 +47,8 @@ from .field import FieldSpec
 from .files import open_partial
 from .match import Match, MatchSpec
 from .observation import Command
-from .world import RecordLayout, World, WorldState, record_columns, turn_back_velocities
+from .record_stage import RecordStage
+from .world import World, WorldState, record_columns, turn_back_velocities
 
 FORMAT = "soccer_sim.replay/2"
 FORMAT_1 = "soccer_sim.replay/1"  # per-state hashes (read and verified, no longer written)
@@ -132,81 +132,74 @@ class Recorder:
         # One row per state, preallocated for the whole match (doubled if it runs
         # longer): time, every robot's x, y, θ, vx, vy, ω, the ball's x, y, vx, vy, then
         # the commands of the tick that led to it (none in row 0); the arrays are views
-        # of its columns. A tick costs one copy of the world's native body buffer into a
-        # row of a small staging block (a memmove: no number of it is read in Python)
-        # and one pack of the time and the held commands after it; every _STAGED ticks
-        # one numpy take moves the block's numbers into the rows. Robots' velocities
-        # stay as pymunk holds them, so no cos or sin is taken here (see load).
+        # of its columns. A tick only stages its numbers (RecordStage, compiled: one copy
+        # of the world's native body buffer, and references to the time and the
+        # commands); every _STAGED ticks the block is taken out into the rows at once:
+        # a numpy take of the records' columns, one struct pack of the numbers, and the
+        # CRC of the new rows while they are in cache. Robots' velocities stay as pymunk
+        # holds them, so no cos or sin is taken here (see load).
         capacity = round(match.spec.duration / match.spec.control_dt) + 2
         self._rows = np.zeros((capacity, 1 + 6 * n + 4 + 3 * n), dtype=np.float64)
-        self._ticks = 0
         self._taken = -1  # the last row taken out of the stage
-        self._stage(*world.raw_records())
-        layout = self._layout
-        self._block_b[:layout.size] = self._raw[layout.start:layout.start + layout.size]
-        self._block[0, layout.size // 8] = world.time  # (and no commands: zeros)
-        self._take_out(clear=True)
-        match.tick_hooks.append(self._hook())  # a hook: no TickRecord built per tick
+        self._crc = 0  # of the rows taken out
+        self._kept = (-1, 0)  # (_taken, ticks staged) when staged rows were last written
+        self._stage = RecordStage(world, n, _STAGED, self._take_out, self._attach)
+        self._numbers = np.zeros((_STAGED, self._stage.width), dtype=np.float64)
+        self._pack = struct.Struct(f"={self._numbers.size}d").pack_into
+        self._attach()
+        # row 0: the state before the first tick (with no commands: zeros)
+        stage = self._stage
+        stage.records[:stage.span_bytes] = stage.span
+        stage.numbers[:stage.width] = [world.time] + [0.0] * (3 * n)
+        stage.staged = 1
+        self._take_out()
+        match.tick_hooks.append(stage)  # a hook: no TickRecord built per tick
 
-    def _stage(self, raw: memoryview, layout: RecordLayout) -> None:
-        """Stage from ``raw`` as ``layout`` says (at the start, and after a re-index):
-        a staged row is the body records, then the time and 3 numbers a robot."""
-        self._raw, self._layout = raw, layout
-        end = layout.size // 8
-        self._gather = np.array([end, *record_columns(layout),
-                                 *range(end + 1, end + 1 + 3 * self._n)], dtype=np.intp)
-        self._block = np.zeros((_STAGED, end + 1 + 3 * self._n), dtype=np.float64)
-        self._block_b = self._block.data.cast("B")
+    def _attach(self) -> None:
+        """Stage from the world's native buffer as it is now (at the start, and after a
+        re-index, which frees the old one), once the ticks staged are taken out."""
+        self._take_out()
+        raw, layout = self.match.world.raw_records()
+        self._gather = np.array(record_columns(layout), dtype=np.intp)
+        self._records = np.zeros((_STAGED, layout.size // 8), dtype=np.float64)
+        self._stage.attach(raw[layout.start:layout.start + layout.size],
+                           self._records.data.cast("B"), layout.generation)
 
-    def _hook(self) -> Callable[[Match], None]:
-        world = self.match.world
-        chained = chain.from_iterable
-        pack = struct.Struct(f"={1 + 3 * self._n}d").pack_into
-
-        def layout() -> tuple[int, int, memoryview, memoryview, int]:
-            size = self._layout.size
-            span = self._raw[self._layout.start:self._layout.start + size]
-            return self._layout.generation, size, span, self._block_b, 8 * self._block.shape[1]
-
-        generation, size, span, block_b, row = layout()
-        full = _STAGED * row
-        at = 0  # bytes staged
-
-        def on_tick(match: Match) -> None:
-            # hot: once per tick, so everything it needs is bound here
-            nonlocal at, generation, size, span, block_b, row, full
-            if world.layout_generation != generation:  # re-indexed: span is freed
-                self._take_out(clear=True)
-                self._stage(*world.raw_records())
-                generation, size, span, block_b, row = layout()
-                full, at = _STAGED * row, 0
-            self._ticks += 1
-            block_b[at:at + size] = span
-            pack(block_b, at + size, world.time, *chained(match.commands))  # by robot id
-            at += row
-            if at == full:
-                self._take_out(clear=True)
-                at = 0
-
-        return on_tick
-
-    def _take_out(self, clear: bool) -> None:
-        """Move the staged ticks' numbers into the rows; with ``clear``, empty the
-        stage (else the same rows are written again later)."""
+    def _take_out(self, keep: bool = False) -> None:
+        """Move the staged ticks' numbers into the rows and empty the stage; with
+        ``keep``, leave them staged (the same rows are written again later)."""
+        stage = self._stage
+        count = stage.staged
+        if count == 0 or (keep and self._kept == (self._taken, count)):
+            return  # (nothing staged, or nothing since these rows were written)
         first = self._taken + 1
-        last = self._ticks + 1  # one past
-        if last <= first:
-            return
+        last = first + count  # one past
         while last > self._rows.shape[0]:
             self._rows = np.concatenate([self._rows, np.zeros_like(self._rows)])
-        np.take(self._block[:last - first], self._gather, axis=1, out=self._rows[first:last])
-        if clear:
+        rows = self._rows[first:last]
+        n = self._n
+        # (mode "clip": the columns are valid, and "raise" would copy through a buffer)
+        np.take(self._records[:count], self._gather, axis=1, out=rows[:, 1:5 + 6 * n],
+                mode="clip")
+        numbers = stage.numbers
+        if count == _STAGED:
+            self._pack(self._numbers.data, 0, *numbers)
+        else:
+            size = count * stage.width
+            struct.pack_into(f"={size}d", self._numbers.data, 0, *numbers[:size])
+        rows[:, 0] = self._numbers[:count, 0]
+        rows[:, 5 + 6 * n:] = self._numbers[:count, 1:]
+        if keep:
+            self._kept = (self._taken, count)
+        else:
+            self._crc = zlib.crc32(rows.data, self._crc)
             self._taken = last - 1
+            stage.restart()
 
     @property
     def ticks(self) -> int:
         """Ticks recorded so far."""
-        return self._ticks
+        return self._taken + self._stage.staged
 
     def metadata(self) -> dict[str, Any]:
         """The JSON metadata of the recording."""
@@ -238,14 +231,14 @@ class Recorder:
     def digest(self) -> int:
         """The CRC-32 of the recorded numbers, as :func:`arrays_digest` takes it of
         :meth:`arrays` (here in one pass over the rows, as they are held)."""
-        self._take_out(clear=False)
-        return zlib.crc32(self._rows[:self._ticks + 1].data)
+        self._take_out(keep=True)
+        return zlib.crc32(self._rows[self._taken + 1:self.ticks + 1].data, self._crc)
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The recorded arrays (see the module docstring): views of the recorder's
         rows, which later ticks do not change (do not write to them)."""
-        self._take_out(clear=False)
-        n, t, rows = self._n, self._ticks, self._rows
+        self._take_out(keep=True)
+        n, t, rows = self._n, self.ticks, self._rows
         return {"commands": rows[1:t + 1, 5 + 6 * n:].reshape(t, n, 3),
                 "robots": rows[:t + 1, 1:1 + 6 * n].reshape(t + 1, n, 6),
                 "ball": rows[:t + 1, 1 + 6 * n:5 + 6 * n], "times": rows[:t + 1, 0]}

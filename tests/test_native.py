@@ -14,15 +14,20 @@ import pytest
 from soccer_sim import native
 from soccer_sim.control import catalog
 from soccer_sim.match import Match, MatchSpec
+from soccer_sim.replay import Recorder
 
 _PLAY = """
 import json, sys
 from soccer_sim import native
 from soccer_sim.match import Match, MatchSpec
+from soccer_sim.replay import Recorder
 spec = MatchSpec.model_validate_json(sys.argv[1])
-result = Match(spec).run()
+match = Match(spec)
+recorder = Recorder(match)
+result = match.run()
 print(json.dumps({"compiled": native.compiled_modules(), "hash": result.final_hash,
-                  "score": result.score, "events": [e.to_dict() for e in result.events]}))
+                  "score": result.score, "events": [e.to_dict() for e in result.events],
+                  "recording": recorder.digest()}))
 """
 
 SPECS = [
@@ -46,9 +51,12 @@ def _play_in_subprocess(spec: MatchSpec, *, pure: bool) -> dict[str, object]:
 def test_compiled_and_pure_python_play_the_same_match_bit_for_bit(spec: MatchSpec) -> None:
     pure = _play_in_subprocess(spec, pure=True)
     assert pure["compiled"] == []
-    here = Match(spec).run()  # compiled when this install has the native build
-    assert (here.final_hash, here.score, [e.to_dict() for e in here.events]) \
-        == (pure["hash"], pure["score"], pure["events"])
+    match = Match(spec)  # compiled when this install has the native build
+    recorder = Recorder(match)  # (its per-tick stage is compiled too)
+    here = match.run()
+    assert (here.final_hash, here.score, [e.to_dict() for e in here.events],
+            recorder.digest()) == (pure["hash"], pure["score"], pure["events"],
+                                   pure["recording"])
 
 
 def test_an_install_with_a_native_build_runs_it() -> None:

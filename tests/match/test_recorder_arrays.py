@@ -6,9 +6,11 @@ from __future__ import annotations
 
 import tracemalloc
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pymunk
+import pytest
 
 from soccer_sim.match import Match, MatchSpec
 from soccer_sim.observation import Command
@@ -146,3 +148,31 @@ def test_the_digest_of_the_rows_is_the_digest_of_the_arrays() -> None:
     assert recorder.digest() == arrays_digest(arrays)
     arrays["commands"][-1, 0, 2] = 1.0  # the last tick's commands count too
     assert recorder.digest() != arrays_digest(arrays)
+
+
+def test_digests_and_arrays_taken_between_blocks_stay_those_of_every_tick() -> None:
+    # the recorder stages ticks in blocks and keeps a running CRC of the rows taken out:
+    # asking for the digest or the arrays part way through a block (twice, to reuse
+    # the rows written), then recording on past the block, must change neither
+    match = Match(MatchSpec(duration=10.0, seed=5))  # (600 ticks: it plays on throughout)
+    recorder = Recorder(match)
+    hashes = [match.world.state_hash()]
+    digests = []
+    for ticks in (300, 1, 211, 0, 4):  # (past the first block of 256, then around it)
+        for _ in range(ticks):
+            match.step()
+            hashes.append(match.world.state_hash())
+        digests.append(recorder.digest())
+        arrays = recorder.arrays()
+        assert recorder.digest() == digests[-1] == arrays_digest(arrays)
+        assert _digests(arrays) == hashes
+    assert len(set(digests)) == 4  # (the 0-tick ask gave the same one again)
+
+
+def test_the_stage_refuses_a_match_whose_commands_are_not_one_per_robot() -> None:
+    match = Match(MatchSpec(duration=2.0, seed=1))
+    recorder = Recorder(match)
+    stage = match.tick_hooks[-1]
+    with pytest.raises(ValueError, match="holds 5 commands, not one for each of the 6"):
+        stage(SimpleNamespace(commands=match.commands[:5]))
+    assert recorder.ticks == 0  # nothing staged
