@@ -61,6 +61,9 @@ class RecordStage:
     def restart(self) -> None:
         """Empty the block (its ticks were taken out)."""
         self.staged = 0
+        # A new list: the old one's floats are freed now, just after the recorder read
+        # them, not one at a time as later ticks overwrite them (by then each a cache miss).
+        self.numbers = [0.0] * (self.size * self.width)
 
     def __call__(self, match: Match) -> None:
         world = self.world
