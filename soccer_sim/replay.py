@@ -109,7 +109,7 @@ def versions() -> dict[str, str]:
             "python": platform.python_version(), "sim_code": sim_code_digest()}
 
 
-_STAGED = 256  # ticks staged as raw rows before their states are taken out
+_STAGED = 256  # ticks staged before they are taken out into the rows (at most)
 
 
 class Recorder:
@@ -134,7 +134,8 @@ class Recorder:
         # the commands of the tick that led to it (none in row 0); the arrays are views
         # of its columns. A tick only stages its numbers (RecordStage, compiled: one copy
         # of the world's native body buffer, and references to the time and the
-        # commands); every _STAGED ticks the block is taken out into the rows at once:
+        # commands); a full block (_STAGED ticks, or the whole match when it is shorter)
+        # is taken out into the rows at once:
         # a numpy take of the records' columns, one struct pack of the numbers, and the
         # CRC of the new rows while they are in cache. Robots' velocities stay as pymunk
         # holds them, so no cos or sin is taken here (see load).
@@ -143,8 +144,10 @@ class Recorder:
         self._taken = -1  # the last row taken out of the stage
         self._crc = 0  # of the rows taken out
         self._kept = (-1, 0)  # (_taken, ticks staged) when staged rows were last written
-        self._stage = RecordStage(world, n, _STAGED, self._take_out, self._attach)
-        self._numbers = np.zeros((_STAGED, self._stage.width), dtype=np.float64)
+        # (a short match's block is no longer than it: memory stays in proportion)
+        self._stage = RecordStage(world, n, min(_STAGED, capacity), self._take_out,
+                                  self._attach)
+        self._numbers = np.zeros((self._stage.size, self._stage.width), dtype=np.float64)
         self._pack = struct.Struct(f"={self._numbers.size}d").pack_into
         self._attach()
         # row 0: the state before the first tick (with no commands: zeros)
@@ -161,7 +164,7 @@ class Recorder:
         self._take_out()
         raw, layout = self.match.world.raw_records()
         self._gather = np.array(record_columns(layout), dtype=np.intp)
-        self._records = np.zeros((_STAGED, layout.size // 8), dtype=np.float64)
+        self._records = np.zeros((self._stage.size, layout.size // 8), dtype=np.float64)
         self._stage.attach(raw[layout.start:layout.start + layout.size],
                            self._records.data.cast("B"), layout.generation)
 
@@ -182,7 +185,7 @@ class Recorder:
         np.take(self._records[:count], self._gather, axis=1, out=rows[:, 1:5 + 6 * n],
                 mode="clip")
         numbers = stage.numbers
-        if count == _STAGED:
+        if count == stage.size:
             self._pack(self._numbers.data, 0, *numbers)
         else:
             size = count * stage.width
