@@ -133,27 +133,26 @@ class Recorder:
         # longer): time, every robot's x, y, θ, vx, vy, ω, the ball's x, y, vx, vy, then
         # the commands of the tick that led to it (none in row 0); the arrays are views
         # of its columns. A tick only stages its numbers (RecordStage, compiled: one copy
-        # of the world's native body buffer, and references to the time and the
-        # commands); a full block (_STAGED ticks, or the whole match when it is shorter)
-        # is taken out into the rows at once:
-        # a numpy take of the records' columns, one struct pack of the numbers, and the
-        # CRC of the new rows while they are in cache. Robots' velocities stay as pymunk
-        # holds them, so no cos or sin is taken here (see load).
+        # of the world's native body buffer, one pack of the time and the commands); a
+        # full block (_STAGED ticks, or the whole match when it is shorter) is taken
+        # out into the rows at once: a numpy take of the records' columns, a copy of
+        # the numbers, and the CRC of the new rows while they are in cache. Robots'
+        # velocities stay as pymunk holds them, so no cos or sin is taken here (see load).
         capacity = round(match.spec.duration / match.spec.control_dt) + 2
         self._rows = np.zeros((capacity, 1 + 6 * n + 4 + 3 * n), dtype=np.float64)
         self._taken = -1  # the last row taken out of the stage
         self._crc = 0  # of the rows taken out
         self._kept = (-1, 0)  # (_taken, ticks staged) when staged rows were last written
         # (a short match's block is no longer than it: memory stays in proportion)
-        self._stage = RecordStage(world, n, min(_STAGED, capacity), self._take_out,
-                                  self._attach)
-        self._numbers = np.zeros((self._stage.size, self._stage.width), dtype=np.float64)
-        self._pack = struct.Struct(f"={self._numbers.size}d").pack_into
+        size = min(_STAGED, capacity)
+        self._numbers = np.zeros((size, 1 + 3 * n), dtype=np.float64)
+        self._stage = RecordStage(world, n, size, self._numbers.data.cast("B"),
+                                  self._take_out, self._attach)
         self._attach()
         # row 0: the state before the first tick (with no commands: zeros)
         stage = self._stage
         stage.records[:stage.span_bytes] = stage.span
-        stage.numbers[:stage.width] = [world.time] + [0.0] * (3 * n)
+        self._numbers[0, 0] = world.time
         stage.staged = 1
         self._take_out()
         match.tick_hooks.append(stage)  # a hook: no TickRecord built per tick
@@ -184,12 +183,6 @@ class Recorder:
         # (mode "clip": the columns are valid, and "raise" would copy through a buffer)
         np.take(self._records[:count], self._gather, axis=1, out=rows[:, 1:5 + 6 * n],
                 mode="clip")
-        numbers = stage.numbers
-        if count == stage.size:
-            self._pack(self._numbers.data, 0, *numbers)
-        else:
-            size = count * stage.width
-            struct.pack_into(f"={size}d", self._numbers.data, 0, *numbers[:size])
         rows[:, 0] = self._numbers[:count, 0]
         rows[:, 5 + 6 * n:] = self._numbers[:count, 1:]
         if keep:
