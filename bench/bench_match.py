@@ -1,6 +1,7 @@
 """Match engine speed against bare physics of the same scene, measured in one run.
 
-    python bench/bench_match.py [--seconds 30] [--repeats 3] [--before REF]
+    python bench/bench_match.py [--seconds 30] [--repeats 3] [--record-pairs 30]
+                                [--before REF]
 
 Every figure is CPU time (``time.process_time``), best of ``--repeats``, and
 every ratio is taken against a baseline measured in the same process, so a
@@ -24,7 +25,10 @@ loaded machine moves the x-real-time figures more than the ratios. Rows:
   robots a side; its slope is the cost of one more robot;
 - ``record``: the CPU cost of ``--record`` (a Recorder attached, its arrays
   taken and hashed at the end; not the file's compression) as a share of the match
-  without it, from 2 x ``--repeats`` interleaved runs of each.
+  without it, from ``--record-pairs`` (at least 2 x ``--repeats``) interleaved runs
+  of each: the best recorded run against the best plain one, and the median of
+  the pairs' differences (a cost of 2 µs a tick is within the runs' noise, so a
+  best-of-6 swings by a point or more from run to run).
 
 ``--before REF`` also runs this script on the sources of git revision REF
 (exported to a temporary directory) and prints both columns side by side.
@@ -36,6 +40,7 @@ import argparse
 import json
 import math
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -217,7 +222,7 @@ def fit(xs: list[float], ys: list[float]) -> tuple[float, float]:
     return slope, my - slope * mx
 
 
-def measure(seconds: float, repeats: int) -> dict[str, float]:
+def measure(seconds: float, repeats: int, record_pairs: int = 30) -> dict[str, float]:
     out: dict[str, float] = {}
     for field, n in (("vss", 3), ("ssl", 6)):
         key = f"{field}{n}"
@@ -225,10 +230,14 @@ def measure(seconds: float, repeats: int) -> dict[str, float]:
         fixed = MatchSpec(field=field, team_size=n, duration=seconds, blue=FIXED, yellow=FIXED)
         # plain and recorded matches interleaved, so that load changes hit both alike
         plain, recorded = [], []
-        for _ in range(2 * repeats):
+        for _ in range(max(2 * repeats, record_pairs)):
             plain.append(match_cpu(spec))
             recorded.append(match_cpu(spec, record=True))
-        out[f"{key}_match"], out[f"{key}_record"] = min(plain), min(recorded)
+        # (the match row is the best of the first 2 x repeats, as it always was)
+        out[f"{key}_match"] = min(plain[:2 * repeats])
+        out[f"{key}_record"] = min(recorded) / min(plain) - 1
+        out[f"{key}_record_paired"] = statistics.median(
+            r - p for r, p in zip(recorded, plain, strict=True)) / min(plain)
         out[f"{key}_fixed"] = best(lambda s=fixed: match_cpu(s), repeats)
         out[f"{key}_bare"] = best(lambda s=spec: bare_cpu(s), repeats)
         out[f"{key}_ai"] = ai_share(spec)
@@ -278,7 +287,10 @@ def report(cols: dict[str, dict[str, float]]) -> None:
         row(f"{label}: World.step, new commands each tick / ph.",
             lambda c, k=key: f"{c[k + '_plan'] / c[k + '_plan_physics']:.2f}")
         row(f"{label}: --record costs (share of match)",
-            lambda c, k=key: f"{100 * (c[k + '_record'] / c[k + '_match'] - 1):.1f} %", "<= 5 %")
+            lambda c, k=key: f"{100 * c[k + '_record']:.1f} %", "<= 5 %")
+        row(f"{label}: --record, median of paired runs",
+            lambda c, k=key: f"{100 * c[k + '_record_paired']:.1f} %"
+            if k + "_record_paired" in c else "-")
     row("ssl 11 v 11: default-AI match, x real time",
         lambda c: f"{1 / c['ssl11_match']:.0f}", ">= 100")
     row("per added robot, default AI (ms CPU / sim s)",
@@ -306,7 +318,7 @@ def run_child(args: argparse.Namespace, pythonpath: Path | None) -> dict[str, fl
     if pythonpath is not None:
         env["PYTHONPATH"] = str(pythonpath)
     cmd = [sys.executable, __file__, "--json", "--seconds", str(args.seconds),
-           "--repeats", str(args.repeats)]
+           "--repeats", str(args.repeats), "--record-pairs", str(args.record_pairs)]
     out = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True).stdout
     return dict(json.loads(out))
 
@@ -315,18 +327,20 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=30.0, help="simulated s per match")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--record-pairs", type=int, default=30,
+                        help="interleaved plain and recorded matches for the record rows")
     parser.add_argument("--before", metavar="REF", help="also measure git revision REF")
     parser.add_argument("--json", action="store_true", help="print the raw figures as JSON")
     args = parser.parse_args()
     if args.json:
-        print(json.dumps(measure(args.seconds, args.repeats)))
+        print(json.dumps(measure(args.seconds, args.repeats, args.record_pairs)))
         return
     cols: dict[str, dict[str, float]] = {}
     if args.before:
         cols[f"before {args.before}"] = run_child(args, export(args.before))
         cols["this tree"] = run_child(args, None)
     else:
-        cols["this tree"] = measure(args.seconds, args.repeats)
+        cols["this tree"] = measure(args.seconds, args.repeats, args.record_pairs)
     print(f"{args.seconds:g} s simulated per match, CPU time, best of {args.repeats}")
     report(cols)
 
