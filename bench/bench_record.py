@@ -10,6 +10,10 @@ both recorders are measured in one process, on the same matches, interleaved
 with plain runs: CPU time of ``Recorder(match)``, ``match.run()``, the arrays
 taken and, as a save does, hashed (``arrays`` then, for format 2, ``digest``),
 as a share of the plain match. Best of ``--repeats`` for each.
+
+REF's ``replay.py`` runs on this tree's other modules, so REF must be one whose
+recorder they still serve: the revisions before ``record_stage.py`` (8a0b5ce
+and earlier) do, and so do those since its last change.
 """
 
 from __future__ import annotations
