@@ -1,10 +1,10 @@
 """The per-tick half of the match recorder (:class:`soccer_sim.replay.Recorder`).
 
 A tick's numbers are staged here as cheaply as they can be taken: the world's body
-records by one copy of its native buffer, the time and the held commands by one
-``struct`` pack of a list the tick's numbers are gathered in. Every ``size`` ticks,
-and whenever the recorder asks, the recorder takes a whole block out into its rows
-at once. This module is compiled with the simulation (``setup.py``): a tick here is
+records by one copy of its native buffer, the time and the held commands gathered
+in a list, :data:`GATHERED` ticks of them converted by one ``struct`` pack. Every
+``size`` ticks, and whenever the recorder asks, the recorder takes a whole block out
+into its rows at once. This module is compiled with the simulation (``setup.py``): a tick here is
 one compiled call, no interpreted bytecode.
 """
 
@@ -19,6 +19,12 @@ from .world import World
 if TYPE_CHECKING:
     from .match import Match
 
+# Ticks whose numbers are gathered before one pack converts them. A pack call costs
+# about as much as converting 20 numbers, so one a tick doubled its price; holding
+# a whole block's floats (hundreds of ticks) made the match pay for freeing them
+# later, out of cache. 16 ticks' floats stay in cache.
+GATHERED = 16
+
 
 class RecordStage:
     """A block of ``size`` ticks: called once after each tick of a match (a tick hook).
@@ -27,8 +33,10 @@ class RecordStage:
 
     - the world's body records, bytes ``k * span_bytes`` on in :attr:`records`, copied
       from the world's native buffer (see :meth:`World.raw_records`);
-    - ``width`` float64 numbers, bytes ``8 * k * width`` on in ``numbers``: the
+    - ``width`` float64 numbers, bytes ``8 * k * width`` on in ``numbers`` once
+      :meth:`pack` has run (it runs by itself every :data:`GATHERED` ticks): the
       world's time (s), then every robot's command (v, ω, kick), by robot id.
+      ``numbers`` has room for :func:`rows_for` ``(size)`` ticks.
 
     ``on_full`` is called when the block is full and ``on_reindex`` before a tick of a
     world whose bodies were re-indexed (the buffer copied is then freed): each must
@@ -40,15 +48,15 @@ class RecordStage:
         self.world = world
         self.size = size  # ticks a block holds
         self.width = 1 + 3 * robots  # numbers a tick
-        if len(numbers) != 8 * size * self.width:
-            raise ValueError(f"numbers holds {len(numbers)} bytes, not {size} ticks' "
-                             f"{self.width} float64 numbers")
+        if len(numbers) != 8 * rows_for(size) * self.width:
+            raise ValueError(f"numbers holds {len(numbers)} bytes, not {rows_for(size)} "
+                             f"ticks' {self.width} float64 numbers")
         self.numbers = numbers
-        self._pack = struct.Struct(f"={self.width}d").pack_into
-        # This tick's numbers, gathered to be packed at once. The list is the same
-        # every tick, so a command's floats are let go a tick later, still in cache
-        # (kept for a whole block, freeing them cost more than the pack saved).
-        self._gathered: list[object] = [0.0] * self.width
+        self._pack = struct.Struct(f"={GATHERED * self.width}d").pack_into
+        # The numbers of the last GATHERED ticks, from tick `_first` of the block on.
+        # (The same list throughout: a command's floats are let go 16 ticks later.)
+        self._gathered: list[object] = [0.0] * (GATHERED * self.width)
+        self._first = 0
         self.staged = 0  # ticks in the block
         self.on_full = on_full
         self.on_reindex = on_reindex
@@ -65,11 +73,25 @@ class RecordStage:
         self.span, self.records, self.generation = span, records, generation
         self.span_bytes = width = len(span)
         self._slots = [slice(k * width, (k + 1) * width) for k in range(self.size)]
-        self.staged = 0
+        self.staged = self._first = 0
+
+    def start(self) -> None:
+        """Stage the state before the first tick, as tick 0 of an empty block: the
+        records and the time, and no commands (zeros)."""
+        self.records[self._slots[0]] = self.span
+        self._gathered[:self.width] = [self.world.time] + [0.0] * (self.width - 1)
+        self.staged = 1
 
     def restart(self) -> None:
         """Empty the block (its ticks were taken out)."""
-        self.staged = 0
+        self.staged = self._first = 0
+
+    def pack(self) -> None:
+        """Convert the numbers gathered since the last pack into ``numbers``, if any
+        (the whole list: the slots of ticks not staged yet are written too, and
+        overwritten later)."""
+        if self.staged > self._first:
+            self._pack(self.numbers, 8 * self._first * self.width, *self._gathered)
 
     def __call__(self, match: Match) -> None:
         world = self.world
@@ -78,21 +100,29 @@ class RecordStage:
         k = self.staged
         self.records[self._slots[k]] = self.span  # one memmove
         gathered = self._gathered
-        gathered[0] = world.time
+        at = (k - self._first) * self.width
+        gathered[at] = world.time
         # (as tuples of objects: a command's numbers are passed on as they are, not
         # unboxed and boxed again)
         commands = cast("list[tuple[object, ...]]", cast(Any, match).commands)
         if 1 + 3 * len(commands) != self.width:
             raise ValueError(f"the match holds {len(commands)} commands, not one for "
                              f"each of the {(self.width - 1) // 3} robots recorded")
-        at = 1
         for command in commands:
-            gathered[at] = command[0]
-            gathered[at + 1] = command[1]
-            gathered[at + 2] = command[2]
+            gathered[at + 1] = command[0]
+            gathered[at + 2] = command[1]
+            gathered[at + 3] = command[2]
             at += 3
-        self._pack(self.numbers, 8 * k * self.width, *gathered)
         k += 1
         self.staged = k
+        if k - self._first == GATHERED:
+            self.pack()
+            self._first = k
         if k == self.size:
             self.on_full()
+
+
+def rows_for(size: int) -> int:
+    """Ticks of numbers a block of ``size`` ticks needs room for (a whole number of
+    packs of :data:`GATHERED` ticks)."""
+    return -(-size // GATHERED) * GATHERED

@@ -47,7 +47,7 @@ from .field import FieldSpec
 from .files import open_partial
 from .match import Match, MatchSpec
 from .observation import Command
-from .record_stage import RecordStage
+from .record_stage import RecordStage, rows_for
 from .world import World, WorldState, record_columns, turn_back_velocities
 
 FORMAT = "soccer_sim.replay/2"
@@ -145,17 +145,13 @@ class Recorder:
         self._kept = (-1, 0)  # (_taken, ticks staged) when staged rows were last written
         # (a short match's block is no longer than it: memory stays in proportion)
         size = min(_STAGED, capacity)
-        self._numbers = np.zeros((size, 1 + 3 * n), dtype=np.float64)
+        self._numbers = np.zeros((rows_for(size), 1 + 3 * n), dtype=np.float64)
         self._stage = RecordStage(world, n, size, self._numbers.data.cast("B"),
                                   self._take_out, self._attach)
         self._attach()
-        # row 0: the state before the first tick (with no commands: zeros)
-        stage = self._stage
-        stage.records[:stage.span_bytes] = stage.span
-        self._numbers[0, 0] = world.time
-        stage.staged = 1
+        self._stage.start()  # row 0: the state before the first tick
         self._take_out()
-        match.tick_hooks.append(stage)  # a hook: no TickRecord built per tick
+        match.tick_hooks.append(self._stage)  # a hook: no TickRecord built per tick
 
     def _attach(self) -> None:
         """Stage from the world's native buffer as it is now (at the start, and after a
@@ -183,6 +179,7 @@ class Recorder:
         # (mode "clip": the columns are valid, and "raise" would copy through a buffer)
         np.take(self._records[:count], self._gather, axis=1, out=rows[:, 1:5 + 6 * n],
                 mode="clip")
+        stage.pack()  # (the numbers gathered since the last pack)
         rows[:, 0] = self._numbers[:count, 0]
         rows[:, 5 + 6 * n:] = self._numbers[:count, 1:]
         if keep:

@@ -177,8 +177,8 @@ def test_the_stage_refuses_a_match_whose_commands_are_not_one_per_robot() -> Non
     with pytest.raises(ValueError, match="holds 5 commands, not one for each of the 6"):
         stage(SimpleNamespace(commands=match.commands[:5]))
     assert recorder.ticks == 0  # nothing staged
-    # nor is a stage made with room for fewer numbers than its ticks' (its pack would
-    # write past them)
-    with pytest.raises(ValueError, match="not 4 ticks' 19 float64 numbers"):
-        RecordStage(match.world, 6, 4, memoryview(bytearray(8 * 19 * 3)),
+    # nor is a stage made with room for fewer numbers than its packs write (a block of
+    # 4 ticks packs 16 at once)
+    with pytest.raises(ValueError, match="not 16 ticks' 19 float64 numbers"):
+        RecordStage(match.world, 6, 4, memoryview(bytearray(8 * 19 * 4)),
                     lambda: None, lambda: None)
