@@ -46,6 +46,7 @@ from .errors import one_line
 from .field import FieldSpec
 from .files import open_partial
 from .match import Match, MatchSpec
+from .memory import fault_in
 from .observation import Command
 from .record_stage import RecordStage, rows_for
 from .world import World, WorldState, record_columns, turn_back_velocities
@@ -140,6 +141,7 @@ class Recorder:
         # velocities stay as pymunk holds them, so no cos or sin is taken here (see load).
         capacity = round(match.spec.duration / match.spec.control_dt) + 2
         self._rows = np.zeros((capacity, 1 + 6 * n + 4 + 3 * n), dtype=np.float64)
+        fault_in(self._rows)  # (its pages mapped in one call, not a fault at a time)
         self._taken = -1  # the last row taken out of the stage
         self._crc = 0  # of the rows taken out
         self._kept = (-1, 0)  # (_taken, ticks staged) when staged rows were last written

@@ -1,0 +1,36 @@
+"""fault_in (soccer_sim/memory.py): pages mapped at once, numbers unchanged."""
+
+from __future__ import annotations
+
+import resource
+import sys
+
+import numpy as np
+import pytest
+
+from soccer_sim.memory import fault_in
+
+
+def _faults() -> int:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="MADV_POPULATE_WRITE is Linux's")
+def test_a_fresh_array_is_mapped_in_one_call_and_keeps_its_numbers() -> None:
+    rows = np.zeros((4096, 64))  # 2 MiB: a fresh mapping of its own
+    rows[::97] = np.arange(64.0)
+    before = rows.copy()
+    if not fault_in(rows):
+        pytest.skip("this kernel has no MADV_POPULATE_WRITE (Linux 5.14)")
+    assert np.array_equal(rows, before)
+    faults = _faults()
+    rows += 1.0  # every page written: none faults any more
+    assert _faults() - faults < 8, "the pages were not mapped in advance"
+    assert np.array_equal(rows, before + 1.0)
+
+
+def test_what_it_cannot_map_it_leaves_alone() -> None:
+    small = np.arange(8.0)  # less than a page
+    assert fault_in(small) is False and np.array_equal(small, np.arange(8.0))
+    strided = np.zeros((1024, 64))[:, ::2]  # not contiguous
+    assert fault_in(strided) is False
