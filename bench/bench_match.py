@@ -26,9 +26,11 @@ loaded machine moves the x-real-time figures more than the ratios. Rows:
 - ``record``: the CPU cost of ``--record`` (a Recorder attached, its arrays
   taken and hashed at the end; not the file's compression) as a share of the match
   without it, from ``--record-pairs`` (at least 2 x ``--repeats``) interleaved runs
-  of each: the best recorded run against the best plain one, and the median of
-  the pairs' differences (a cost of 2 µs a tick is within the runs' noise, so a
-  best-of-6 swings by a point or more from run to run).
+  of each: the median of the pairs' differences (recorded less plain), and below
+  it the best recorded run against the best plain one. A cost of 2 µs a tick is
+  within the runs' noise: the difference of two best-ofs swung by a point or more
+  from run to run (either way: it read 3.8 % where the median read 5.8 %, and
+  5.2 % where it read 4.2 %), the median of 30 pairs by about half a point.
 
 ``--before REF`` also runs this script on the sources of git revision REF
 (exported to a temporary directory) and prints both columns side by side.
@@ -287,10 +289,10 @@ def report(cols: dict[str, dict[str, float]]) -> None:
         row(f"{label}: World.step, new commands each tick / ph.",
             lambda c, k=key: f"{c[k + '_plan'] / c[k + '_plan_physics']:.2f}")
         row(f"{label}: --record costs (share of match)",
-            lambda c, k=key: f"{100 * c[k + '_record']:.1f} %", "<= 5 %")
-        row(f"{label}: --record, median of paired runs",
             lambda c, k=key: f"{100 * c[k + '_record_paired']:.1f} %"
-            if k + "_record_paired" in c else "-")
+            if k + "_record_paired" in c else "-", "<= 5 %")
+        row(f"{label}: --record, best run against best",
+            lambda c, k=key: f"{100 * c[k + '_record']:.1f} %")
     row("ssl 11 v 11: default-AI match, x real time",
         lambda c: f"{1 / c['ssl11_match']:.0f}", ">= 100")
     row("per added robot, default AI (ms CPU / sim s)",
