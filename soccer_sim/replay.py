@@ -134,11 +134,12 @@ class Recorder:
         # longer): time, every robot's x, y, θ, vx, vy, ω, the ball's x, y, vx, vy, then
         # the commands of the tick that led to it (none in row 0); the arrays are views
         # of its columns. A tick only stages its numbers (RecordStage, compiled: one copy
-        # of the world's native body buffer, one pack of the time and the commands); a
-        # full block (_STAGED ticks, or the whole match when it is shorter) is taken
-        # out into the rows at once: a numpy take of the records' columns, a copy of
-        # the numbers, and the CRC of the new rows while they are in cache. Robots'
-        # velocities stay as pymunk holds them, so no cos or sin is taken here (see load).
+        # of the world's native body buffer, the time and the commands gathered for a
+        # pack every 16 ticks); a full block (_STAGED ticks, or the whole match when it
+        # is shorter) is taken out into the rows at once: a numpy take of the records'
+        # columns, a copy of the numbers, and the CRC of the new rows while they are in
+        # cache. Robots' velocities stay as pymunk holds them, so no cos or sin is taken
+        # here (see load).
         capacity = round(match.spec.duration / match.spec.control_dt) + 2
         self._rows = np.zeros((capacity, 1 + 6 * n + 4 + 3 * n), dtype=np.float64)
         fault_in(self._rows)  # (its pages mapped in one call, not a fault at a time)
