@@ -4,8 +4,8 @@ A tick's numbers are staged here as cheaply as they can be taken: the world's bo
 records by one copy of its native buffer, the time and the held commands gathered
 in a list, :data:`GATHERED` ticks of them converted by one ``struct`` pack. Every
 ``size`` ticks, and whenever the recorder asks, the recorder takes a whole block out
-into its rows at once. This module is compiled with the simulation (``setup.py``): a tick here is
-one compiled call, no interpreted bytecode.
+into its rows at once. This module is compiled with the simulation (``setup.py``):
+a tick here is one compiled call, no interpreted bytecode.
 """
 
 from __future__ import annotations
