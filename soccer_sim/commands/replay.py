@@ -15,10 +15,11 @@ def register(sub: Any) -> None:
     """Add the ``replay`` subcommand."""
     p = sub.add_parser("replay", help="verify, watch or export a recorded match",
                        description="Play back a recording made with `soccer-sim match "
-                       "--record FILE`. --verify re-simulates it and compares state "
-                       "hashes tick by tick (exit 1 at the first divergence).")
+                       "--record FILE`. --verify re-simulates it and compares every "
+                       "state with the recorded one, bit for bit (exit 1 at the first "
+                       "divergence).")
     p.add_argument("file", metavar="FILE", help="a .npz recording")
-    p.add_argument("--verify", action="store_true", help="re-simulate and compare hashes")
+    p.add_argument("--verify", action="store_true", help="re-simulate and compare every state")
     p.add_argument("--gif", metavar="OUT", help="write an animated GIF of the recording")
     p.add_argument("--gif-fps", type=float, default=15.0, metavar="FPS",
                    help="GIF (and MP4) frame rate (default 15)")
