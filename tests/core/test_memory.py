@@ -17,7 +17,12 @@ def _faults() -> int:
 
 @pytest.mark.skipif(sys.platform != "linux", reason="MADV_POPULATE_WRITE is Linux's")
 def test_a_fresh_array_is_mapped_in_one_call_and_keeps_its_numbers() -> None:
-    rows = np.zeros((4096, 64))  # 2 MiB: a fresh mapping of its own
+    control = np.zeros((4096, 64))  # 2 MiB: a fresh mapping of its own
+    faults = _faults()
+    control += 1.0
+    if _faults() - faults < 100:  # (huge pages, say: then there is nothing to save)
+        pytest.skip("this system does not fault a fresh array in a page at a time")
+    rows = np.zeros((4096, 64))
     rows[::97] = np.arange(64.0)
     before = rows.copy()
     if not fault_in(rows):
