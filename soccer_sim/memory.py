@@ -1,7 +1,7 @@
 """Memory about to be filled, mapped in advance.
 
-A recorder's rows are sized for the whole match and come from a fresh mapping
-(glibc maps any block as large as the largest one freed). Left to itself, the kernel
+A recorder's rows are sized for the whole match and nearly always come from a fresh
+mapping (glibc maps any block as large as the largest one freed). Left to itself, the kernel
 maps each page on the first write to it, one page fault at a time in the middle of the
 match: 236 of them in a 20 s vss recording, 2-3 µs each on this project's VMs.
 :func:`fault_in` maps them in one call before the match instead (about 1.3 µs a page
