@@ -65,13 +65,14 @@ def best(fn: Callable[[], float], repeats: int) -> float:
     return min(fn() for _ in range(repeats))
 
 
-def match_cpu(spec: MatchSpec, record: bool = False) -> float:
-    """CPU seconds per simulated second of one match (with ``record``: a Recorder
-    attached, and its arrays taken and hashed at the end, as a save does before
-    compressing)."""
+def match_cpu(spec: MatchSpec, record: bool = False,
+              recorder_class: Callable[[Match], Any] = Recorder) -> float:
+    """CPU seconds per simulated second of one match (with ``record``: a
+    ``recorder_class`` attached, and its arrays taken and hashed at the end, as a save
+    does before compressing)."""
     match = Match(spec)
     start = CPU()
-    recorder = Recorder(match) if record else None  # (its preallocation counted too)
+    recorder = recorder_class(match) if record else None  # (its preallocation counted)
     match.run()
     if recorder is not None:
         recorder.arrays()

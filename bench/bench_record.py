@@ -23,16 +23,15 @@ import importlib.util
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from soccer_sim import replay
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.native import build_status
+from bench_match import match_cpu  # bench/bench_match.py
 
-CPU = time.process_time
+from soccer_sim import replay
+from soccer_sim.match import MatchSpec
+from soccer_sim.native import build_status
 
 
 def recorder_of(ref: str) -> ModuleType:
@@ -52,16 +51,10 @@ def recorder_of(ref: str) -> ModuleType:
 
 
 def cpu_per_tick(spec: MatchSpec, module: Any | None) -> float:
-    """µs of CPU per tick of one match, recorded by ``module``'s Recorder (None: not)."""
-    match = Match(spec)
-    start = CPU()
-    recorder = module.Recorder(match) if module is not None else None
-    match.run()
-    if recorder is not None:
-        recorder.arrays()
-        if hasattr(recorder, "digest"):
-            recorder.digest()
-    return (CPU() - start) / match.world.tick * 1e6
+    """µs of CPU per tick of one match, recorded by ``module``'s Recorder (None: not),
+    timed as bench_match times its record rows."""
+    seconds = match_cpu(spec) if module is None else match_cpu(spec, True, module.Recorder)
+    return seconds * spec.control_dt * 1e6  # (CPU s per simulated s, to µs a tick)
 
 
 def main() -> None:
