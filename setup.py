@@ -29,10 +29,10 @@ STAGE = HERE / "build" / "mypyc-src"
 # is not one), nor is the guard that checks what hostile controllers answer
 # (compiled code trusts its annotations).
 NATIVE_MODULES = [
-    "soccer_sim.geometry",
-    "soccer_sim.world",
-    "soccer_sim.referee",
-    "soccer_sim.record_stage",
+    "soccer_sim.sim.geometry",
+    "soccer_sim.sim.world",
+    "soccer_sim.match.referee",
+    "soccer_sim.replay.record_stage",
     "soccer_sim.controllers.pursuit_law",
     "soccer_sim.controllers.pure_pursuit",
     "soccer_sim.controllers.proportional_navigation",

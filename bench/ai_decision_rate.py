@@ -19,8 +19,8 @@ import time
 from collections.abc import Mapping, Sequence
 
 from soccer_sim.controllers.team_ai import DefaultAI
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.observation import Command, Observation
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.sim.observation import Command, Observation
 
 RATES = (1, 2, 4)  # decide on every k-th tick
 FIXED = "constant[v=0.5,omega=1.5]"

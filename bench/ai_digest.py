@@ -25,8 +25,8 @@ from typing import Any
 
 from instrument import Hooked  # bench/instrument.py
 
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.sensing import SensingSpec
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.sim.sensing import SensingSpec
 
 
 def matches(ai: str, role: str) -> list[tuple[str, int, str, str, float, int,

@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from soccer_sim.match import MatchSpec, play
+from soccer_sim.match.game import MatchSpec, play
 
 
 def record(ai: str, opponent: str, seeds: range, duration: float) -> dict[str, int]:

@@ -29,9 +29,9 @@ from pathlib import Path
 from typing import Any
 
 from soccer_sim.control import make_controller
-from soccer_sim.drill import Drill, Trace, load_drill, run_drill
-from soccer_sim.observation import Observation, PointTarget
-from soccer_sim.world import World
+from soccer_sim.drill.run import Drill, Trace, load_drill, run_drill
+from soccer_sim.sim.observation import Observation, PointTarget
+from soccer_sim.sim.world import World
 
 
 def observations(drill: Drill) -> tuple[list[Observation], float]:
@@ -149,7 +149,7 @@ def time_team_ai(field: str = "vss", team_size: int = 3, duration: float = 20.0,
     """µs per robot of the default AI's team ``act`` over a default-AI match's
     observations (recorded first, then replayed to fresh AIs, both teams'), and of
     ``before``'s ``DefaultAI`` on the same observations, interleaved (None without)."""
-    from soccer_sim.match import Match, MatchSpec
+    from soccer_sim.match.game import Match, MatchSpec
 
     m = Match(MatchSpec(field=field, team_size=team_size, duration=duration, seed=0))
     seen = []

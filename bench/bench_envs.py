@@ -37,7 +37,7 @@ import gymnasium as gym
 import numpy as np
 
 import soccer_sim.envs as envs
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
 
 CONTROL_DT = 1 / 60  # s per env step (action_repeat 1)
 _BLOCK = 100  # steps of one before the same steps of the other

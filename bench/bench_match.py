@@ -53,9 +53,9 @@ from typing import Any
 
 from instrument import Hooked  # bench/instrument.py
 
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.observation import Command
-from soccer_sim.replay import Recorder
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.replay.recording import Recorder
+from soccer_sim.sim.observation import Command
 
 CPU = time.process_time
 FIXED = "constant[v=0.5,omega=1.5]"

@@ -3,17 +3,16 @@
     python bench/bench_record.py [--before REF] [--seconds 20] [--repeats 4]
 
 ``bench_match.py --before`` runs the other revision's whole package from its
-sources (pure Python); this script instead loads only ``soccer_sim/replay.py``
-of revision REF (default: the commit before format 2) as a module of its own and
+sources (pure Python); this script instead loads only ``soccer_sim/replay/recording.py``
+of revision REF as a module of its own and
 attaches its ``Recorder`` to matches of this tree's engine, compiled or not. So
 both recorders are measured in one process, on the same matches, interleaved
 with plain runs: CPU time of ``Recorder(match)``, ``match.run()``, the arrays
 taken and, as a save does, hashed (``arrays`` then, for format 2, ``digest``),
 as a share of the plain match. Best of ``--repeats`` for each.
 
-REF's ``replay.py`` runs on this tree's other modules, so REF must be one whose
-recorder they still serve: the revisions before ``record_stage.py`` (8a0b5ce
-and earlier) do, and so do those since its last change.
+REF's ``recording.py`` runs on this tree's other modules, so REF must be one whose
+recorder they still serve: one since the recorder moved into ``soccer_sim/replay/``.
 """
 
 from __future__ import annotations
@@ -29,20 +28,22 @@ from typing import Any
 
 from bench_match import match_cpu  # bench/bench_match.py
 
-from soccer_sim import replay
-from soccer_sim.match import MatchSpec
+from soccer_sim.match.game import MatchSpec
 from soccer_sim.native import build_status
+from soccer_sim.replay import recording as replay
 
 
 def recorder_of(ref: str) -> ModuleType:
-    """``soccer_sim/replay.py`` of revision ``ref``, loaded as ``soccer_sim._replay_before``
+    """``soccer_sim/replay/recording.py`` of revision ``ref``, loaded as
+    ``soccer_sim.replay._recording_before``
     (its relative imports resolve to this tree's package)."""
     root = Path(__file__).resolve().parent.parent
-    source = subprocess.run(["git", "-C", str(root), "show", f"{ref}:soccer_sim/replay.py"],
+    source = subprocess.run(["git", "-C", str(root), "show",
+                             f"{ref}:soccer_sim/replay/recording.py"],
                             check=True, capture_output=True, text=True).stdout
-    path = Path(tempfile.mkdtemp(prefix="bench-record-")) / "replay.py"
+    path = Path(tempfile.mkdtemp(prefix="bench-record-")) / "recording.py"
     path.write_text(source)
-    spec = importlib.util.spec_from_file_location("soccer_sim._replay_before", path)
+    spec = importlib.util.spec_from_file_location("soccer_sim.replay._recording_before", path)
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module
@@ -59,7 +60,7 @@ def cpu_per_tick(spec: MatchSpec, module: Any | None) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--before", default="1f8ccfc", metavar="REF")
+    parser.add_argument("--before", default="HEAD", metavar="REF")
     parser.add_argument("--seconds", type=float, default=20.0)
     parser.add_argument("--repeats", type=int, default=4)
     args = parser.parse_args()

@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pygame
 
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
 from soccer_sim.render import Renderer
 from soccer_sim.render.video import GifStream
 

@@ -18,7 +18,8 @@ from pathlib import Path
 from typing import Any
 
 from soccer_sim.controllers import LAWS
-from soccer_sim.drill import (
+from soccer_sim.drill.paper import closed_form_drill
+from soccer_sim.drill.run import (
     Comparison,
     build_drill,
     compare,
@@ -27,7 +28,6 @@ from soccer_sim.drill import (
     run_drill,
     straight_line_chase,
 )
-from soccer_sim.paper import closed_form_drill
 
 DRILLS = ("paper_line", "paper_circle", "ball_bounce", "ball_fast", "ball_slow_roll")
 

@@ -18,7 +18,7 @@ from typing import ClassVar
 
 from mypy_extensions import mypyc_attr
 
-from soccer_sim.observation import Observation
+from soccer_sim.sim.observation import Observation
 
 from .proportional_navigation import ProportionalNavigation
 from .pursuit_law import Target

@@ -34,7 +34,7 @@ import math
 from typing import Annotated, Any
 
 from soccer_sim.control import Param
-from soccer_sim.observation import Command, Observation
+from soccer_sim.sim.observation import Command, Observation
 
 from .cells import CellGrid, segment_hits_circles
 from .pure_pursuit import build_law, los_of

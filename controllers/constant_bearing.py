@@ -22,7 +22,7 @@ from typing import ClassVar
 
 from mypy_extensions import mypyc_attr
 
-from soccer_sim.observation import Observation
+from soccer_sim.sim.observation import Observation
 
 from .pursuit_law import Steer, SteeringLaw, Target, clamp, los_to, wrap_angle
 

@@ -15,7 +15,7 @@ from typing import Annotated, Any, ClassVar
 from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
-from soccer_sim.observation import Command, Observation
+from soccer_sim.sim.observation import Command, Observation
 
 from .pure_pursuit import PurePursuit, los_of
 from .pursuit_law import Speed, check_param, drive_speed, wrap_angle

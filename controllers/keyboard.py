@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from typing import Annotated
 
 from soccer_sim.control import Param
-from soccer_sim.observation import Command, Observation
+from soccer_sim.sim.observation import Command, Observation
 
 FORWARD = frozenset({"up", "w"})
 BACKWARD = frozenset({"down", "s"})

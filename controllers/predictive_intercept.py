@@ -36,7 +36,7 @@ from typing import Annotated, ClassVar
 from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
-from soccer_sim.observation import Observation
+from soccer_sim.sim.observation import Observation
 
 from .pursuit_law import (
     Gain,

@@ -17,8 +17,8 @@ from typing import ClassVar, cast
 
 from mypy_extensions import mypyc_attr
 
-from soccer_sim.geometry import LineOfSight
-from soccer_sim.observation import Observation
+from soccer_sim.sim.geometry import LineOfSight
+from soccer_sim.sim.observation import Observation
 
 from .pursuit_law import (
     Law,

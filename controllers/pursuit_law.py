@@ -1,7 +1,7 @@
 """The pursuit law's turn rate and the base every interception law is built on.
 
 The line-of-sight kinematics they steer by are core geometry
-(:mod:`soccer_sim.geometry`), re-exported here for the laws.
+(:mod:`soccer_sim.sim.geometry`), re-exported here for the laws.
 
 A law (:class:`SteeringLaw`) answers one question, :meth:`SteeringLaw.steer`:
 given the robot's pose and velocity and a moving target, what turn rate? Its
@@ -19,9 +19,9 @@ from typing import Annotated, Any, ClassVar, NamedTuple, Protocol
 from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
-from soccer_sim.field import GRAVITY
-from soccer_sim.geometry import LineOfSight, line_of_sight, wrap_angle
-from soccer_sim.observation import Command, Observation
+from soccer_sim.sim.field import GRAVITY
+from soccer_sim.sim.geometry import LineOfSight, line_of_sight, wrap_angle
+from soccer_sim.sim.observation import Command, Observation
 
 Target = tuple[float, float, float, float]  # x m, y m, vx m/s, vy m/s
 

@@ -7,7 +7,7 @@ from typing import Annotated, ClassVar
 from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
-from soccer_sim.observation import Command, Observation
+from soccer_sim.sim.observation import Command, Observation
 
 
 @mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it

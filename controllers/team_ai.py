@@ -70,7 +70,7 @@ import numpy as np
 from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
-from soccer_sim.observation import BallState, Command, Observation, RobotState
+from soccer_sim.sim.observation import BallState, Command, Observation, RobotState
 
 from .pure_pursuit import PurePursuit, build_law
 from .pursuit_law import Law
@@ -633,7 +633,7 @@ class RoleAI:
         point moves with the ball and the team's interception law steers (see
         :class:`~controllers.pursuit_law.SteeringLaw`); otherwise pure pursuit does.
         """
-        # The line of sight (soccer_sim.geometry.line_of_sight, written out: this runs
+        # The line of sight (soccer_sim.sim.geometry.line_of_sight, written out: this runs
         # for every robot on every tick).
         xd = tx - me.x
         yd = ty - me.y

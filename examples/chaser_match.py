@@ -14,8 +14,8 @@ from typing import Annotated
 
 from soccer_sim import Command, Observation
 from soccer_sim.control import REGISTRY, Param
-from soccer_sim.geometry import line_of_sight, wrap_angle
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.sim.geometry import line_of_sight, wrap_angle
 from soccer_sim.testing import check_controller
 
 

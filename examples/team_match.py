@@ -13,8 +13,8 @@ import math
 from collections.abc import Mapping, Sequence
 
 from soccer_sim import Command, Observation
-from soccer_sim.geometry import line_of_sight, wrap_angle
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.sim.geometry import line_of_sight, wrap_angle
 
 
 def drive_to(obs: Observation, x: float, y: float, vx: float = 0.0, vy: float = 0.0,

@@ -24,8 +24,8 @@ except ImportError:  # not one of soccer_sim's extras: it brings torch
 
 import soccer_sim.envs as envs
 from soccer_sim.control import REGISTRY
-from soccer_sim.drill import load_drill, run_drill
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.drill.run import load_drill, run_drill
+from soccer_sim.match.game import Match, MatchSpec
 
 
 def capture_rate(act, episodes: int, seed: int) -> float:

@@ -11,9 +11,9 @@ native.choose_build()  # before any compiled module is imported
 
 
 from .errors import ConfigError, SimulationError, SoccerSimError
-from .field import FieldSpec, RobotSpec, load_field
-from .observation import BallState, Command, Observation, PointTarget, RobotState
-from .world import Event, World, WorldState
+from .sim.field import FieldSpec, RobotSpec, load_field
+from .sim.observation import BallState, Command, Observation, PointTarget, RobotState
+from .sim.world import Event, World, WorldState
 
 __version__ = "0.1.0"
 

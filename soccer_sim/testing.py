@@ -13,7 +13,7 @@ a while with its own commands (so it sees the states it leads itself into),
 and edge cases (the ball on top of the robot, robots against walls and in
 corners, the ball at its maximum speed, no teammates, no match information,
 a scripted target on the robot). It checks that ``reset`` and ``act`` work;
-that every command is a finite :class:`~soccer_sim.observation.Command`
+that every command is a finite :class:`~soccer_sim.sim.observation.Command`
 within the robot's limits; that two instances given the same seed answer the
 same observations identically; that it changes nothing in its observation;
 and it reports the cost of ``act`` in microseconds. An ``act`` that overruns
@@ -44,9 +44,9 @@ from .control import (
 )
 from .control.budget import BudgetExceeded
 from .control.guard import Guard
-from .field import FieldSpec, load_field
-from .observation import Command, MatchInfo, Observation, PointTarget, Restart, Side
-from .world import World
+from .sim.field import FieldSpec, load_field
+from .sim.observation import Command, MatchInfo, Observation, PointTarget, Restart, Side
+from .sim.world import World
 
 _TOLERANCE = 1e-9  # relative slack on the limits
 

@@ -13,8 +13,8 @@ import pytest
 
 from soccer_sim import native
 from soccer_sim.control import catalog
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.replay import Recorder
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.replay.recording import Recorder
 
 _PLAY = """
 import json, sys

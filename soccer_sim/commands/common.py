@@ -15,8 +15,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, TypedDict
 
-from ..config import MAX_SEED
 from ..errors import ConfigError, one_line
+from ..sim.config import MAX_SEED
 
 
 def check_output(flag: str, path: str | None, suffix: str | None = None) -> Path | None:

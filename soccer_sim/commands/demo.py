@@ -8,10 +8,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..field import FieldSpec, load_field
-from ..geometry import line_of_sight, wrap_angle
-from ..observation import Command
-from ..world import World
+from ..sim.field import FieldSpec, load_field
+from ..sim.geometry import line_of_sight, wrap_angle
+from ..sim.observation import Command
+from ..sim.world import World
 from .common import check_output, check_seed, write_failed
 
 # Formation as fractions of the half-length (x, from the centre towards the own goal)

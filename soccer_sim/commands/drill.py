@@ -11,7 +11,7 @@ from typing import Any
 
 from ..control import ControllerSpec
 from ..control.names import split_top_level
-from ..drill import (
+from ..drill.run import (
     Comparison,
     Drill,
     DrillResult,
@@ -23,8 +23,8 @@ from ..drill import (
 )
 from ..errors import ConfigError
 from ..files import write_file
-from ..observation import PointTarget
-from ..world import World, WorldState
+from ..sim.observation import PointTarget
+from ..sim.world import World, WorldState
 from .common import (
     act_limits,
     add_act_timeout,
@@ -331,7 +331,7 @@ def run(args: argparse.Namespace) -> int:
     if args.sensing is not None:
         from dataclasses import replace
 
-        from ..sensing import parse_sensing
+        from ..sim.sensing import parse_sensing
         sensing = parse_sensing(args.sensing, key_path="sensing")
         drill = replace(drill, spec=drill.spec.model_copy(update={"sensing": sensing}))
     controller: ControllerSpec | None = None

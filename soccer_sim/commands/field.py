@@ -6,8 +6,8 @@ import argparse
 import sys
 from typing import Any
 
-from ..field import FieldSpec, load_field
 from ..resources import resolve
+from ..sim.field import FieldSpec, load_field
 from .common import check_output, write_failed
 
 

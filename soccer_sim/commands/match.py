@@ -8,7 +8,7 @@ import sys
 from typing import Any
 
 from ..errors import ConfigError
-from ..match import DEFAULT_DURATION, MAX_DURATION, Match, MatchSpec, parse_robot_ref
+from ..match.game import DEFAULT_DURATION, MAX_DURATION, Match, MatchSpec, parse_robot_ref
 from .common import (
     act_limits,
     add_act_timeout,
@@ -90,10 +90,10 @@ def _spec(args: argparse.Namespace) -> MatchSpec:
         refs[team] = ref
     extra: dict[str, Any] = {}
     if args.sensing is not None:
-        from ..sensing import parse_sensing
+        from ..sim.sensing import parse_sensing
         extra["sensing"] = parse_sensing(args.sensing, key_path="sensing")
     if args.rules is not None:
-        from ..rules import load_rules
+        from ..sim.rules import load_rules
         extra["rules"] = load_rules(args.rules)
     check_seed("seed", args.seed)
     check_number("duration", args.duration, high=MAX_DURATION)
@@ -105,10 +105,10 @@ def _spec(args: argparse.Namespace) -> MatchSpec:
         raise flag_error(exc, _FLAGS) from None
     field_spec = spec.load_field()  # a bad field name fails here, as a ConfigError
     if spec.rules is not None:
-        from ..field import rules_problem
+        from ..sim.field import rules_problem
         problem = rules_problem(field_spec, spec.rules)
         if problem is not None:
-            from ..config import load_yaml
+            from ..sim.config import load_yaml
 
             # the key at fault in the rules file (the file itself was read fine)
             line, column = load_yaml(args.rules)[1].value_position(problem[0]) or (1, 1)
@@ -199,7 +199,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
-    from ..replay import Recorder
+    from ..replay.recording import Recorder
 
     match = Match(spec, strict=args.strict, **args.act_limits)
     recorder = Recorder(match) if args.record else None
@@ -249,7 +249,7 @@ def _say_how_long(match: Match) -> None:
 def _run_window(spec: MatchSpec, args: argparse.Namespace,
                 human: tuple[str, int] | None) -> Any:
     from ..render.match_window import GifWriter, MatchWindow
-    from ..replay import Recorder
+    from ..replay.recording import Recorder
 
     recorders: list[Recorder] = []
     gifs: list[GifWriter] = []

@@ -19,7 +19,7 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the paper's scenarios, write the figures, print the comparison."""
-    from ..paper import reproduce, table, write_figures
+    from ..drill.paper import reproduce, table, write_figures
     from .common import check_output_dir
 
     check_output_dir("out", args.out)  # before the work

@@ -33,7 +33,7 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Verify, export and/or play back."""
-    from ..replay import ReplayFormatError, load, verify
+    from ..replay.recording import ReplayFormatError, load, verify
     from .match import check_video
 
     if not args.file.strip():

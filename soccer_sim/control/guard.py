@@ -13,7 +13,7 @@ import numbers
 from collections.abc import Callable, Container, Iterable, Mapping, MutableSequence, Sequence
 from typing import Any, TypeVar
 
-from ..observation import Command
+from ..sim.observation import Command
 from .budget import CallBudget
 from .failure import Failure, failure_of, is_users_interrupt
 from .params import short_repr

@@ -20,7 +20,7 @@ from typing import Any
 
 from pydantic import ConfigDict, Field, model_validator
 
-from ..config import Spec
+from ..sim.config import Spec
 from .params import format_value, parse_scalar, short_repr
 
 _MAX_TEXT = 10_000  # characters: a controller reference longer than this is refused

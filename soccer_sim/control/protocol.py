@@ -9,7 +9,7 @@ roles and plans are one decision per tick: it declares ``kind = "team"`` and
 receives the team's observations (a tuple, in team order) in
 ``reset(observations, *, seed)`` and ``act(observations)``, which returns a
 command for each of its robots, as a mapping from robot id to
-:class:`~soccer_sim.observation.Command` (or a sequence in team order). A
+:class:`~soccer_sim.sim.observation.Command` (or a sequence in team order). A
 robot it leaves out keeps its last command.
 
 Neither kind may touch the world: everything it may know is in the
@@ -21,7 +21,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal, Protocol, runtime_checkable
 
-from ..observation import Command, Observation
+from ..sim.observation import Command, Observation
 
 Kind = Literal["robot", "team"]
 TeamCommands = Mapping[int, Command] | Sequence[Command]

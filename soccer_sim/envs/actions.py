@@ -15,8 +15,8 @@ from collections.abc import Sequence
 import numpy as np
 from gymnasium import spaces
 
-from ..field import RobotSpec
-from ..observation import Command
+from ..sim.field import RobotSpec
+from ..sim.observation import Command
 
 
 def action_size(robot: RobotSpec) -> int:

@@ -1,7 +1,7 @@
-"""``Intercept-v0``'s drill families: the core :class:`~soccer_sim.families.DrillFamily`,
+"""``Intercept-v0``'s drill families: the core :class:`~soccer_sim.drill.families.DrillFamily`,
 its default family and how the ``family=`` option becomes one.
 
-The spec and the draw are :mod:`soccer_sim.families` (the same keys, the same YAML as a
+The spec and the draw are :mod:`soccer_sim.drill.families` (the same keys, the same YAML as a
 tournament's ``family:``); this module only holds the environment's own default,
 :data:`DEFAULT_FAMILY` (a ball kicked at up to 1 m/s, 0.3–1 m from a robot anywhere on
 the VSS field: the distribution of the environment's default episodes), and
@@ -14,10 +14,10 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from ..config import load_yaml, validate
-from ..drill import Drill
+from ..drill.families import DrillFamily, check_family, draw_drill, load_family
+from ..drill.run import Drill
 from ..errors import ConfigError
-from ..families import DrillFamily, check_family, draw_drill, load_family
+from ..sim.config import load_yaml, validate
 
 # The environment's default episodes: the class's defaults are not used for any key.
 DEFAULT_FAMILY = DrillFamily(

@@ -16,7 +16,7 @@ control tick, see :mod:`soccer_sim.drill`): it terminates the episode;
 reaching the drill's ``duration`` truncates it. Reward: :mod:`.rewards`.
 
 A drill file gives the same start every episode (a random weave still
-follows the episode's seed); a :class:`~soccer_sim.families.DrillFamily` (the
+follows the episode's seed); a :class:`~soccer_sim.drill.families.DrillFamily` (the
 same spec and draw as a tournament's ``family:``) draws a new drill, start
 positions included, from ``self.np_random`` at every reset.
 """
@@ -31,11 +31,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from ..drill import BallTarget, Drill, ScriptedMotion, _first_contact, load_drill
+from ..drill.families import DrillFamily, draw_drill
+from ..drill.run import BallTarget, Drill, ScriptedMotion, _first_contact, load_drill
 from ..errors import ConfigError
-from ..families import DrillFamily, draw_drill
-from ..field import FieldSpec, load_field
-from ..world import World
+from ..sim.field import FieldSpec, load_field
+from ..sim.world import World
 from .actions import ActionDecoder, action_space
 from .family import env_family
 from .observations import InterceptEncoder, clip_rows

@@ -34,7 +34,7 @@ from pydantic import Field
 
 from ..control import ControllerSpec
 from ..errors import ConfigError
-from ..match import Match
+from ..match.game import Match
 from .actions import ActionDecoder, action_space
 from .observations import as_array, match_obs_size
 from .options import (

@@ -1,7 +1,7 @@
 """Observation encodings: what a learning agent sees, as bounded float32 vectors.
 
 Every encoding is a pure function of what a controller's
-:class:`~soccer_sim.observation.Observation` holds, so the same numbers reach a
+:class:`~soccer_sim.sim.observation.Observation` holds, so the same numbers reach a
 policy inside an environment and inside a match or drill through
 :class:`~soccer_sim.envs.PolicyController`. Environments feed the encoders from
 the world's state directly (no Observation objects are built per step: that is
@@ -30,8 +30,8 @@ from typing import Any
 
 import numpy as np
 
-from ..field import FieldSpec, RobotSpec
-from ..observation import Observation, RobotState
+from ..sim.field import FieldSpec, RobotSpec
+from ..sim.observation import Observation, RobotState
 
 # The referee phases, in the order of the one-hot block of a match observation: the
 # restarts (the rules' set pieces included), play and the end. A phase not in this
@@ -135,7 +135,7 @@ class MatchEncoder:
             kickoff_team: str | None, time_left: float, score: Mapping[str, int]) -> Row:
         """The observation as floats, each in [-1, 1], from world-frame states.
 
-        ``robots[i]`` is robot i's :class:`~soccer_sim.observation.RobotState` (any
+        ``robots[i]`` is robot i's :class:`~soccer_sim.sim.observation.RobotState` (any
         tuple laid out as one: id, team, x, y, θ, vx, vy, ω); ``ball`` is (x, y, vx,
         vy); ``kickoff_team`` the team kicking off while the phase is a kickoff;
         ``time_left`` the share of the match still to play (0..1).

@@ -12,11 +12,11 @@ from typing import Any, Literal
 
 from pydantic import Field
 
-from ..config import Spec, validate
 from ..control import ControllerSpec, check_buildable, kind_of
 from ..errors import ConfigError
-from ..field import FieldSpec, load_field
-from ..match import MatchSpec
+from ..match.game import MatchSpec
+from ..sim.config import Spec, validate
+from ..sim.field import FieldSpec, load_field
 
 Team = Literal["blue", "yellow"]
 ControllerOption = Any  # "NAME[k=v]", {name, params}, a ControllerSpec, a class or a team instance

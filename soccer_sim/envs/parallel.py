@@ -30,7 +30,7 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
 from ..errors import ConfigError
-from ..match import Match
+from ..match.game import Match
 from .actions import ActionDecoder, action_space
 from .observations import as_array, match_obs_size
 from .options import (

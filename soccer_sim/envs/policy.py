@@ -31,7 +31,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ..observation import Command, Observation
+from ..sim.observation import Command, Observation
 from .actions import ActionDecoder
 from .observations import InterceptEncoder, MatchEncoder, clip_rows
 

@@ -12,10 +12,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..field import FieldSpec
+from ..sim.field import FieldSpec
 
 if TYPE_CHECKING:
-    from ..world import World
+    from ..sim.world import World
 
 RENDER_MODES = ["human", "rgb_array"]
 _WIDTH = 640  # px, default frame width

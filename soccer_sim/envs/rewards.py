@@ -29,7 +29,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 from ..errors import ConfigError
-from ..observation import RobotState
+from ..sim.observation import RobotState
 
 MATCH_SHAPING: dict[str, float] = {"ball_progress": 1.0, "approach": 0.2, "energy": 0.001}
 INTERCEPT_WEIGHTS: dict[str, float] = {"progress": 1.0, "time": 1.0, "capture": 10.0}

@@ -19,10 +19,10 @@ from typing import Any
 import numpy as np
 
 from ..control import ControllerSpec
-from ..field import FieldSpec
-from ..match import Match
-from ..observation import BallState, Command, RobotState
-from ..referee import DEFENDS_DEFAULT, MatchEvent, clearance, in_play_area
+from ..match.game import Match
+from ..match.referee import DEFENDS_DEFAULT, MatchEvent, clearance, in_play_area
+from ..sim.field import FieldSpec
+from ..sim.observation import BallState, Command, RobotState
 from .observations import MatchEncoder, Row, share_left
 from .options import MatchOptions, match_spec
 from .rewards import MATCH_SHAPING, MatchReward, shaping_weights

@@ -24,9 +24,9 @@ from typing import TYPE_CHECKING, Any
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import pygame
 
-from ..field import FieldSpec, RobotSpec
-from ..referee import MatchEvent
-from ..world import WorldState
+from ..match.referee import MatchEvent
+from ..sim.field import FieldSpec, RobotSpec
+from ..sim.world import WorldState
 from .overlays import Banner, Circle, Hud, Overlay, ScoreBand
 from .playback import frame_loop
 from .playback import speed_step as _speed_step
@@ -35,8 +35,8 @@ from .transform import field_extent
 from .video import MIN_FRAME_INTERVAL, GifStream, Mp4Stream
 
 if TYPE_CHECKING:
-    from ..match import Match, MatchResult
-    from ..replay import Recorder, Recording
+    from ..match.game import Match, MatchResult
+    from ..replay.recording import Recorder, Recording
 
 DEFAULT_SIZE = (900, 820)  # px, window (room for the HUD above the field)
 _MAX_TICKS_PER_FRAME = 64  # a slow frame never makes the sim run away

@@ -25,8 +25,8 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout clean fo
 import pygame
 import pygame.gfxdraw
 
-from ..field import FieldSpec, RobotSpec, load_field
-from ..world import WorldState
+from ..sim.field import FieldSpec, RobotSpec, load_field
+from ..sim.world import WorldState
 from .overlays import (
     Banner,
     Circle,
@@ -45,7 +45,7 @@ from .style import RGB, Style, darken, lighten, luminance
 from .transform import Point, Transform, extent_size, field_extent, wall_thickness
 
 if TYPE_CHECKING:
-    from ..world import World
+    from ..sim.world import World
 
 Mode = Literal["human", "rgb_array"]
 TrailsLike = Trails | Mapping[int | str, Sequence[Point]]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..field import FieldSpec
+from ..sim.field import FieldSpec
 
 Point = tuple[float, float]
 

@@ -1,6 +1,6 @@
 """A tournament's drill families: one drill drawn per seed, the same for every entrant.
 
-The draw is :func:`soccer_sim.families.draw_drill` (the one ``Intercept-v0`` uses
+The draw is :func:`soccer_sim.drill.families.draw_drill` (the one ``Intercept-v0`` uses
 too), from ``numpy`` PCG64 seeded by the game's seed, on the family's field already
 loaded with the tournament: a function of the family and the seed alone, so every
 worker on every machine builds the same drill without the field's file.
@@ -12,9 +12,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..drill import Drill
+from ..drill.families import draw_drill
+from ..drill.run import Drill
 from ..errors import ConfigError
-from ..families import draw_drill
 from .spec import Tournament
 
 

@@ -6,7 +6,7 @@ nothing but the controller, so it cannot reach the world, the referee or the
 other team. The full observations (with the field and the robot's limits)
 cross once, at ``reset``; every tick sends only what changes (time, robot and
 ball states, the match info, a drill's target) and the child rebuilds each
-robot's :class:`~soccer_sim.observation.Observation` around its own copies.
+robot's :class:`~soccer_sim.sim.observation.Observation` around its own copies.
 
 In the child each act runs under the CPU-time budget (a Python loop is
 stopped there, with its file:line); an answer that does not come within the
@@ -32,7 +32,7 @@ from typing import Any
 from ..control import ControllerCrash, ControllerSpec, Failure, build, failure_of
 from ..control.budget import CallBudget, default_wall
 from ..control.failure import ReportedFailure
-from ..observation import Observation
+from ..sim.observation import Observation
 
 _SETUP_TIMEOUT = 30.0  # s for __init__ and reset in the child (grids may be built there)
 _WALL_MARGIN = 0.5  # s past the child's own wall backstop before the parent kills it

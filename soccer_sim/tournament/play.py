@@ -14,8 +14,8 @@ from typing import Any
 
 from ..control import ControllerCrash, ControllerSpec
 from ..control.failure import ReportedFailure
-from ..drill import Drill, run_drill
-from ..match import Match, MatchSpec
+from ..drill.run import Drill, run_drill
+from ..match.game import Match, MatchSpec
 from .families import family_drill
 from .isolation import ProcessController
 from .schedule import Game

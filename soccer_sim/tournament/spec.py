@@ -3,7 +3,7 @@
 Validated like fields and drills: the first problem is one line
 ``file:line:col: key.path: message`` (a :class:`~soccer_sim.errors.ConfigError`,
 exit status 2). Every key, with its unit, is documented in ``docs/tournaments.md``;
-a drill event's ``family`` is the core :class:`soccer_sim.families.DrillFamily` (its
+a drill event's ``family`` is the core :class:`soccer_sim.drill.families.DrillFamily` (its
 keys in ``drills/README.md``), re-exported here with its ``SensingRanges``.
 
 The spec's **digest** (SHA-256) covers the spec itself and the full
@@ -29,14 +29,14 @@ from typing import Any, Literal
 
 from pydantic import Field, model_validator
 
-from ..config import Spec, SpecValueError, load_yaml, validate
 from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
-from ..drill import Drill
+from ..drill.families import DrillFamily, SensingRanges, check_family, load_family
+from ..drill.run import Drill
 from ..errors import ConfigError
-from ..families import DrillFamily, SensingRanges, check_family, load_family
-from ..field import FieldSpec
 from ..resources import data_dir
 from ..resources import resolve as resolve_file
+from ..sim.config import Spec, SpecValueError, load_yaml, validate
+from ..sim.field import FieldSpec
 
 DEFAULT_ACT_TIMEOUT = 0.05  # s of CPU time per act call
 _NAME = re.compile(r"^[A-Za-z0-9_.+-]{1,40}$")
@@ -46,7 +46,7 @@ class DrillEvent(Spec):
     """Drills every entrant runs on the same K seeds: a bundled name or file, or a family."""
 
     drill: str | None = None  # a bundled drill name or a YAML path (relative to the spec)
-    # or a random drill family (soccer_sim.families): its keys, or a family file's path
+    # or a random drill family (soccer_sim.drill.families): its keys, or a family file's path
     # (relative to the spec; load_tournament puts the file's family here)
     family: DrillFamily | None = None
     seeds: int = Field(1, ge=1, le=100_000)  # K seeds
@@ -258,8 +258,8 @@ def load_tournament(path: str | Path) -> Tournament:
     drills: dict[str, Drill] = {}
     fields: dict[str, FieldSpec] = {}
     family_fields: dict[str, str] = {}
-    from ..drill import load_drill
-    from ..field import load_field
+    from ..drill.run import load_drill
+    from ..sim.field import load_field
 
     for k, event in enumerate(spec.events.drills):
         try:

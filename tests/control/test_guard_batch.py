@@ -13,7 +13,7 @@ import pytest
 
 from soccer_sim.control import Guard, checked_command, checked_team_commands
 from soccer_sim.control.guard import BadCommand
-from soccer_sim.observation import Command
+from soccer_sim.sim.observation import Command
 
 
 class Sub(Command):

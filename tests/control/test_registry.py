@@ -20,7 +20,7 @@ from soccer_sim.control import (
     resolve,
 )
 from soccer_sim.controllers.simple import Idle
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
 
 SPINNER = '''
 from soccer_sim import Command

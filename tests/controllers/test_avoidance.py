@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from soccer_sim.controllers.avoidance import PursuitAvoid
-from soccer_sim.drill import build_drill, run_drill
-from soccer_sim.field import load_field
-from soccer_sim.observation import PointTarget
-from soccer_sim.world import World
+from soccer_sim.drill.run import build_drill, run_drill
+from soccer_sim.sim.field import load_field
+from soccer_sim.sim.observation import PointTarget
+from soccer_sim.sim.world import World
 
 ROBOT_RADIUS = 0.2  # the arena robot's (a 0.4 m disc)
 
@@ -108,7 +108,7 @@ def test_avoid_angle_is_the_smallest_free_deviation() -> None:
     world = World(field)
     me = world.add_robot("blue", (0.0, 0.0, 0.0), speed=4.0)
     obs = world.observe(me, target=PointTarget(5.0, 0.0, 0.0, 0.0))
-    from soccer_sim.field import ObstacleSpec
+    from soccer_sim.sim.field import ObstacleSpec
     field = field.model_copy(update={"obstacles": (ObstacleSpec(center=(1.0, 0.0),
                                                                  radius=0.3),)})
     obs = type(obs)(obs.time, obs.me, obs.ball, obs.robots, field, obs.robot_spec,
@@ -157,7 +157,7 @@ class SteerOnly:
 def test_a_law_with_steer_only_tracks_as_pure_pursuit(tmp_path: Any) -> None:
     # accepted as a law (is_law: it has steer), it failed at the first tick with
     # AttributeError: no attribute 'note_target' (avoidance.py in act)
-    from soccer_sim.drill import load_drill
+    from soccer_sim.drill.run import load_drill
 
     path = tmp_path / "duck_law.py"
     path.write_text(DUCK_LAW)

@@ -12,7 +12,8 @@ import pytest
 from soccer_sim import native
 from soccer_sim.control import make_controller
 from soccer_sim.controllers import LAWS
-from soccer_sim.drill import (
+from soccer_sim.drill.paper import closed_form_drill
+from soccer_sim.drill.run import (
     IDEAL_ROBOT,
     Drill,
     build_drill,
@@ -21,7 +22,6 @@ from soccer_sim.drill import (
     run_drill,
     straight_line_chase,
 )
-from soccer_sim.paper import closed_form_drill
 
 IDEAL = IDEAL_ROBOT  # ideal-unicycle limits (pure pursuit's terminal λ' is unbounded)
 
@@ -193,8 +193,8 @@ def test_pursuit_avoid_wraps_any_law() -> None:
 
 
 def test_augmented_pn_uses_the_balls_rolling_friction() -> None:
-    from soccer_sim.field import load_field
-    from soccer_sim.world import World
+    from soccer_sim.sim.field import load_field
+    from soccer_sim.sim.world import World
     world = World(load_field("vss"))
     me = world.add_robot("blue", (-0.5, 0.0, 0.0), speed=1.0)
     world.place_ball((0.0, 0.0), velocity=(0.0, 1.0))

@@ -11,10 +11,10 @@ import pytest
 from soccer_sim.control import make_controller
 from soccer_sim.controllers.pure_pursuit import PurePursuit
 from soccer_sim.controllers.pursuit_law import line_of_sight, wrap_angle
-from soccer_sim.drill import build_drill, run_drill
-from soccer_sim.field import load_field
-from soccer_sim.observation import PointTarget
-from soccer_sim.world import World
+from soccer_sim.drill.run import build_drill, run_drill
+from soccer_sim.sim.field import load_field
+from soccer_sim.sim.observation import PointTarget
+from soccer_sim.sim.world import World
 
 
 def drill(**changes: Any) -> dict[str, Any]:

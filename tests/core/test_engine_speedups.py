@@ -16,10 +16,10 @@ import pymunk
 import pytest
 
 from soccer_sim import Command, World, load_field
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.rules import RulesSpec
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.sim.rules import RulesSpec
+from soccer_sim.sim.world import WorldState, state_digest
 from soccer_sim.testing import facing_lines
-from soccer_sim.world import WorldState, state_digest
 
 PINNED = pymunk.version == "7.4.0" and platform.machine() == "x86_64" \
     and platform.system() == "Linux"

@@ -1,4 +1,4 @@
-"""Drill families (soccer_sim.families): one spec and one draw for Intercept-v0 and
+"""Drill families (soccer_sim.drill.families): one spec and one draw for Intercept-v0 and
 tournaments. Draws follow the generator (in any process), the fast draw on a loaded field
 equals the fully checked one, the keys are checked and old spellings refused in one
 located line, and one family file means the same drills in the env and in a tournament."""
@@ -17,10 +17,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from soccer_sim.drill.families import DrillFamily, check_family, draw_drill, load_family
 from soccer_sim.errors import ConfigError
-from soccer_sim.families import DrillFamily, check_family, draw_drill, load_family
-from soccer_sim.field import load_field
 from soccer_sim.resources import data_dir
+from soccer_sim.sim.field import load_field
 
 LOCATED = re.compile(r"[^\n]+:\d+:\d+: \S+: [^\n]+")
 
@@ -83,7 +83,7 @@ def test_robot_start_anywhere_spreads_over_the_field_and_center_does_not() -> No
 SCRIPT = """
 import json, sys
 import numpy as np
-from soccer_sim.families import DrillFamily, draw_drill
+from soccer_sim.drill.families import DrillFamily, draw_drill
 family = DrillFamily.model_validate(json.loads(sys.argv[1]))
 drill = draw_drill(family, np.random.default_rng(int(sys.argv[2])))
 print(drill.spec.model_dump_json())

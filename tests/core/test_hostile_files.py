@@ -15,10 +15,12 @@ import pytest
 from pydantic import BaseModel
 
 from soccer_sim import ConfigError, load_field
-from soccer_sim.config import MAX_CHARACTERS, MAX_VALUES, parse_yaml
-from soccer_sim.drill import DrillRobot, DrillSpec, ScriptedTarget
-from soccer_sim.families import DrillFamily, SensingRanges
-from soccer_sim.field import (
+from soccer_sim.drill.families import DrillFamily, SensingRanges
+from soccer_sim.drill.run import DrillRobot, DrillSpec, ScriptedTarget
+from soccer_sim.match.game import MatchSpec
+from soccer_sim.resources import data_dir
+from soccer_sim.sim.config import MAX_CHARACTERS, MAX_VALUES, parse_yaml
+from soccer_sim.sim.field import (
     BallSpec,
     FieldSpec,
     GoalSpec,
@@ -28,9 +30,7 @@ from soccer_sim.field import (
     RobotSpec,
     WallSpec,
 )
-from soccer_sim.match import MatchSpec
-from soccer_sim.resources import data_dir
-from soccer_sim.rules import (
+from soccer_sim.sim.rules import (
     DefendersInAreaSpec,
     FoulsSpec,
     HalvesSpec,
@@ -41,7 +41,7 @@ from soccer_sim.rules import (
     RestartsSpec,
     RulesSpec,
 )
-from soccer_sim.sensing import SensingSpec
+from soccer_sim.sim.sensing import SensingSpec
 from soccer_sim.tournament.spec import DrillEvent, MatchEvent, TournamentSpec
 
 RULE_SPECS: list[type[BaseModel]] = [RulesSpec, HalvesSpec, RestartsSpec, FoulsSpec,

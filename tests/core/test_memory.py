@@ -1,4 +1,4 @@
-"""fault_in (soccer_sim/memory.py): pages mapped at once, numbers unchanged."""
+"""fault_in (soccer_sim/replay/memory.py): pages mapped at once, numbers unchanged."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from soccer_sim.memory import fault_in
+from soccer_sim.replay.memory import fault_in
 
 
 def _faults() -> int:

@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from soccer_sim.files import _umask, open_partial, remove_stale_partials, write_file
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.replay import Recorder, load
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.replay.recording import Recorder, load
 
 
 def _dead_pid() -> int:

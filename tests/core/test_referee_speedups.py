@@ -10,10 +10,10 @@ import math
 import pytest
 
 from soccer_sim.errors import SimulationError
-from soccer_sim.match import Match, MatchSpec, TickRecord
-from soccer_sim.observation import Command
-from soccer_sim.replay import Recorder
-from soccer_sim.rules import RulesSpec
+from soccer_sim.match.game import Match, MatchSpec, TickRecord
+from soccer_sim.replay.recording import Recorder
+from soccer_sim.sim.observation import Command
+from soccer_sim.sim.rules import RulesSpec
 
 
 def _world_after(batch: bool) -> tuple[list[str], tuple[float, ...]]:

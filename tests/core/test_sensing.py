@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from soccer_sim import World, load_field
-from soccer_sim.observation import MatchInfo, Observation, PointTarget
-from soccer_sim.sensing import SensingSpec, Sensor
+from soccer_sim.sim.observation import MatchInfo, Observation, PointTarget
+from soccer_sim.sim.sensing import SensingSpec, Sensor
 
 
 @pytest.fixture(scope="module")

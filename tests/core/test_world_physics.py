@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from soccer_sim import Command, World, load_field
-from soccer_sim.field import GRAVITY, FieldSpec
+from soccer_sim.sim.field import GRAVITY, FieldSpec
 
 
 def _with(field: FieldSpec, **ball: float) -> FieldSpec:

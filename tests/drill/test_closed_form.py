@@ -9,8 +9,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from soccer_sim.drill import build_drill, load_drill, run_drill, straight_line_chase
-from soccer_sim.paper import closed_form_drill, closed_form_time
+from soccer_sim.drill.paper import closed_form_drill, closed_form_time
+from soccer_sim.drill.run import build_drill, load_drill, run_drill, straight_line_chase
 
 
 def geometry(seed: int) -> dict[str, Any]:

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from soccer_sim.cli import main
-from soccer_sim.drill import load_drill, run_drill
+from soccer_sim.drill.run import load_drill, run_drill
 
 BOTS = '''
 from soccer_sim import Command

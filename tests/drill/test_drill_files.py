@@ -14,7 +14,7 @@ import pytest
 from PIL import Image
 
 from soccer_sim.cli import main
-from soccer_sim.drill import ScriptedMotion, ScriptedTarget, load_drill, run_drill
+from soccer_sim.drill.run import ScriptedMotion, ScriptedTarget, load_drill, run_drill
 from soccer_sim.errors import ConfigError
 from soccer_sim.resources import bundled_names, data_dir
 

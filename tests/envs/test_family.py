@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 import soccer_sim.envs as envs
+from soccer_sim.drill.families import DrillFamily, load_family
 from soccer_sim.envs.observations import InterceptEncoder, clip_rows
 from soccer_sim.errors import ConfigError
-from soccer_sim.families import DrillFamily, load_family
 
 
 def test_family_from_yaml_and_its_errors(tmp_path) -> None:

@@ -44,7 +44,7 @@ def test_drill_from_python() -> None:
 def test_rl_rollout() -> None:
     out = run("rl_rollout.py", "--steps", "200")
     assert "Match-v0, random blue robot 0: 200 steps" in out and "PettingZoo 2 v 2" in out
-    # these 20 seeded drills of the default family (drawn by soccer_sim.families since
+    # these 20 seeded drills of the default family (drawn by soccer_sim.drill.families since
     # the two family specs became one: the same distribution, other draws)
     assert "Intercept-v0 (steering policy): captured 90% of 20 drills" in out
     assert "drill ball_bounce [steer_policy]: success=True" in out

@@ -6,7 +6,7 @@ import math
 
 from soccer_sim.control import make_controller
 from soccer_sim.controllers.team_ai import DefaultAI, RoleAI, role_for_index
-from soccer_sim.match import Match, MatchSpec, play
+from soccer_sim.match.game import Match, MatchSpec, play
 
 
 def test_role_ai_plays_its_index_role_or_the_one_given() -> None:
@@ -158,7 +158,7 @@ class _Crashing:
         pass
 
     def act(self, observation: object) -> object:
-        from soccer_sim.observation import Command
+        from soccer_sim.sim.observation import Command
         if observation.time < 1.0:  # type: ignore[attr-defined]
             return Command(0.3, 0.0)
         if self.nan:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
 
 
 def _closest_to_ball(opponent: str, seed: int, seconds: float = 0.6,

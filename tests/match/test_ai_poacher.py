@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
 
 _SPOT = (0.75 - 0.1, 0.0)  # m: 0.1 m in front of the middle of yellow's goal mouth (vss)
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from soccer_sim.controllers.team_ai import DefaultAI
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
 
 
 def _scene(yellow: str, ball: tuple[float, float], striker: tuple[float, float, float],

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from soccer_sim.control import make_controller
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.rules import goal_area_box, in_box
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.sim.rules import goal_area_box, in_box
 
 
 def _scene(ball: tuple[float, float]) -> tuple[Match, tuple[float, float, float, float]]:

@@ -18,7 +18,7 @@ import pytest
 
 import soccer_sim.controllers.team_ai as team_ai
 from soccer_sim.control import make_controller
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
 
 
 def _squeeze(chasers: int, side: float) -> tuple[float | None, float, int]:

@@ -16,8 +16,8 @@ import pytest
 
 from soccer_sim.controllers import team_ai
 from soccer_sim.controllers.team_ai import _CELL, RoleAI, TeamView
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.observation import Observation, RobotState
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.sim.observation import Observation, RobotState
 
 ROLES = ("striker", "goalkeeper", "defender", "support")
 

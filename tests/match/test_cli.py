@@ -88,7 +88,7 @@ def test_same_seed_same_match_in_other_processes() -> None:
         done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
                               text=True, check=True)
         outs.append(json.loads(done.stdout))
-    from soccer_sim.match import MatchSpec, play
+    from soccer_sim.match.game import MatchSpec, play
     here = play(MatchSpec(duration=6.0, seed=11))
     assert outs[0] == outs[1] == [here.final_hash, here.score]
 

@@ -12,7 +12,7 @@ import pytest
 from soccer_sim import Command, Observation
 from soccer_sim.control import ControllerNameError
 from soccer_sim.controllers.simple import Constant, Idle
-from soccer_sim.match import Match, MatchSpec, TickRecord
+from soccer_sim.match.game import Match, MatchSpec, TickRecord
 
 
 class CountingTeam:

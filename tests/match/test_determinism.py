@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from soccer_sim.match import MatchSpec, play
+from soccer_sim.match.game import MatchSpec, play
 
 
 def test_same_seed_same_match() -> None:

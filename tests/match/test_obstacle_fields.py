@@ -10,7 +10,7 @@ import pytest
 
 from soccer_sim.cli import main
 from soccer_sim.errors import ConfigError
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
 
 FIELDS = Path(__file__).resolve().parents[2] / "fields"
 REASON = "has obstacles, which the referee does not place the ball and robots around"

@@ -12,11 +12,11 @@ import numpy as np
 import pymunk
 import pytest
 
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.observation import Command
-from soccer_sim.record_stage import RecordStage
-from soccer_sim.replay import Recorder, arrays_digest, load, verify
-from soccer_sim.world import WorldState, turn_back_velocities
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.replay.record_stage import RecordStage
+from soccer_sim.replay.recording import Recorder, arrays_digest, load, verify
+from soccer_sim.sim.observation import Command
+from soccer_sim.sim.world import WorldState, turn_back_velocities
 
 DATA = Path(__file__).parent / "data"
 

@@ -6,15 +6,15 @@ import math
 
 import pytest
 
-from soccer_sim.field import load_field
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.observation import Command
-from soccer_sim.referee import (
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.match.referee import (
     DEFENDS_DEFAULT,
     free_ball_spot,
     kickoff_positions,
     placement_problems,
 )
+from soccer_sim.sim.field import load_field
+from soccer_sim.sim.observation import Command
 
 
 def idle(match: Match) -> dict[int, Command]:

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from soccer_sim.cli import main
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.replay import Recorder, load, verify
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.replay.recording import Recorder, load, verify
 
 
 @pytest.fixture(scope="module")
@@ -104,7 +104,7 @@ def test_other_version_or_config_is_reported(recording: Path, tmp_path: Path) ->
     # Same version number, edited simulation code (world.py, ...): said too.
     assert any("other simulation code" in n for n in notes)
     # not "world.py, field.py, ... differ" as if all had: the digest cannot tell which
-    assert any("(one or more of soccer_sim's world.py, " in n for n in notes)
+    assert any("(one or more modules of soccer_sim's sim/ and match/ differ" in n for n in notes)
     assert not any("other simulation code" in n for n in rec.compatibility())
 
 
@@ -158,7 +158,7 @@ def _broken_files(good: Path, tmp: Path) -> dict[str, Path]:
 
 def test_broken_files_are_refused_in_one_line(recording: Path, tmp_path: Path,
                                               capsys: pytest.CaptureFixture[str]) -> None:
-    from soccer_sim.replay import ReplayFormatError
+    from soccer_sim.replay.recording import ReplayFormatError
 
     for name, path in _broken_files(recording, tmp_path).items():
         with pytest.raises(ReplayFormatError, match="not a soccer_sim recording"):
@@ -173,7 +173,7 @@ def test_broken_files_are_refused_in_one_line(recording: Path, tmp_path: Path,
 
 def test_a_failed_save_leaves_the_old_recording(recording: Path, tmp_path: Path,
                                                 monkeypatch: pytest.MonkeyPatch) -> None:
-    import soccer_sim.replay as replay
+    import soccer_sim.replay.recording as replay
 
     target = tmp_path / "keep.npz"
     target.write_bytes(recording.read_bytes())
@@ -198,7 +198,7 @@ def test_a_failed_save_leaves_the_old_recording(recording: Path, tmp_path: Path,
 def test_a_recording_carries_its_field(tmp_path: Path) -> None:
     # Record on a field file, then change it and then delete it: the recording
     # still verifies (with its stored definition) and says what changed.
-    from soccer_sim.field import load_field
+    from soccer_sim.sim.field import load_field
 
     field_file = tmp_path / "myfield.yaml"
     text = (Path(__file__).parents[2] / "fields" / "vss.yaml").read_text()
@@ -219,7 +219,7 @@ def test_a_recording_carries_its_field(tmp_path: Path) -> None:
 
 
 def test_a_benched_robot_verifies_and_its_commands_are_checked(tmp_path: Path) -> None:
-    from soccer_sim.observation import Command
+    from soccer_sim.sim.observation import Command
 
     class Fails:
         name = "fails"

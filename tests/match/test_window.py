@@ -12,7 +12,7 @@ import pytest
 from PIL import Image
 
 from soccer_sim.controllers.keyboard import KeyboardController
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
 from soccer_sim.render.match_window import (
     MatchWindow,
     ReplayWindow,
@@ -20,7 +20,7 @@ from soccer_sim.render.match_window import (
     match_hud,
     record_gif_of_match,
 )
-from soccer_sim.replay import Recorder, load
+from soccer_sim.replay.recording import Recorder, load
 
 
 def key(kind: int, k: int, mod: int = 0) -> None:
@@ -151,7 +151,7 @@ def test_gif_export(tmp_path: Path, short_recording: Path) -> None:
 
 def test_a_human_match_records_verifies_and_exports(tmp_path: Path) -> None:
     from soccer_sim.render.match_window import GifWriter
-    from soccer_sim.replay import verify
+    from soccer_sim.replay.recording import verify
 
     recorders: list[Recorder] = []
     gifs: list[GifWriter] = []
@@ -191,7 +191,7 @@ def test_a_human_match_records_verifies_and_exports(tmp_path: Path) -> None:
 
 
 def test_hud_shows_a_benched_robot_live_and_in_replay(tmp_path: Path) -> None:
-    from soccer_sim.observation import Command
+    from soccer_sim.sim.observation import Command
 
     class Fails:
         name = "fails"

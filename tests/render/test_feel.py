@@ -13,8 +13,7 @@ import pygame
 import pytest
 from PIL import Image
 
-from soccer_sim.field import load_field
-from soccer_sim.match import Match, MatchSpec
+from soccer_sim.match.game import Match, MatchSpec
 from soccer_sim.render import Renderer, ScoreBand
 from soccer_sim.render.match_window import (
     CALL_HOLD,
@@ -26,8 +25,9 @@ from soccer_sim.render.match_window import (
     record_gif_of_match,
 )
 from soccer_sim.render.renderer import score_band_height
-from soccer_sim.rules import HalvesSpec, RulesSpec
-from soccer_sim.world import WorldState
+from soccer_sim.sim.field import load_field
+from soccer_sim.sim.rules import HalvesSpec, RulesSpec
+from soccer_sim.sim.world import WorldState
 
 # default_ai v pure_pursuit chasers: a yellow foul (a robot in its own goal) at 2.97 s,
 # the penalty and blue's goal at 3.40 s (the default AI itself no longer fouls there).

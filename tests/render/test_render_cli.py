@@ -30,7 +30,7 @@ def colours_in(path) -> set[tuple[int, int, int]]:
 
 
 def test_core_imports_do_not_import_pygame():
-    code = ("import sys, soccer_sim, soccer_sim.world, soccer_sim.render, soccer_sim.cli\n"
+    code = ("import sys, soccer_sim, soccer_sim.sim.world, soccer_sim.render, soccer_sim.cli\n"
             "soccer_sim.cli.build_parser()\n"
             "from soccer_sim.render import Trails, Cross, Transform\n"
             "assert 'pygame' not in sys.modules, 'pygame was imported'\n"

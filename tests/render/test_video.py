@@ -15,9 +15,9 @@ import pytest
 from PIL import Image, ImageSequence
 
 from soccer_sim.cli import main
-from soccer_sim.field import load_field
 from soccer_sim.render import Renderer
 from soccer_sim.render.video import GifStream, Mp4Stream
+from soccer_sim.sim.field import load_field
 
 
 def frames_of(path: Path) -> list[tuple[np.ndarray, int]]:
@@ -169,7 +169,7 @@ def test_a_match_that_fails_keeps_the_videos_that_were_there(tmp_path: Path) -> 
     # --strict (or Ctrl-C) mid-match: ffmpeg had written over an earlier MP4 at the path,
     # and the GIF's partial file was left beside it
     pytest.importorskip("imageio_ffmpeg")
-    from soccer_sim.match import Match, MatchSpec
+    from soccer_sim.match.game import Match, MatchSpec
     from soccer_sim.render.match_window import record_gif_of_match
 
     gif, mp4 = tmp_path / "m.gif", tmp_path / "m.mp4"
@@ -206,7 +206,7 @@ def test_a_window_match_that_fails_keeps_the_gif_that_was_there(
     import argparse
 
     from soccer_sim.commands.match import _run_window
-    from soccer_sim.match import MatchSpec
+    from soccer_sim.match.game import MatchSpec
 
     (tmp_path / "late.py").write_text(
         "from soccer_sim import Command\n\n\nclass Late:\n"

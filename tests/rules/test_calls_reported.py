@@ -14,11 +14,11 @@ from typing import Any
 import numpy as np
 import pytest
 
-from soccer_sim.field import load_field
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.observation import Observation
-from soccer_sim.replay import Recorder, load, verify
-from soccer_sim.rules import RulesSpec
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.replay.recording import Recorder, load, verify
+from soccer_sim.sim.field import load_field
+from soccer_sim.sim.observation import Observation
+from soccer_sim.sim.rules import RulesSpec
 
 # 60 s of default_ai v pure_pursuit chasers on vss, seed 76: yellow is called for two
 # robots in its goal area (blue's penalty), pushing the goalkeeper, a robot in blue's goal
@@ -98,8 +98,8 @@ def test_a_call_on_both_teams_names_the_robot_and_no_team() -> None:
     # summary says so without a "None" (examples/chaser_match.py printed "robot 2 (None)").
     from dataclasses import replace
 
-    from soccer_sim.match import play
-    from soccer_sim.referee import MatchEvent
+    from soccer_sim.match.game import play
+    from soccer_sim.match.referee import MatchEvent
 
     result = play(MatchSpec(duration=0.5, team_size=1))
     both = MatchEvent(0.25, "foul", robot=1, reason="holding",
@@ -183,7 +183,7 @@ def test_a_field_with_bad_rules_is_refused_at_the_key(tmp_path: Path) -> None:
 
 
 def test_every_restart_of_real_matches_is_placed_legally() -> None:
-    from soccer_sim.referee import placement_problems
+    from soccer_sim.match.referee import placement_problems
 
     seen: set[str] = set()
 

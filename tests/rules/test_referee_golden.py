@@ -14,7 +14,7 @@ from collections import Counter
 
 import pytest
 
-from soccer_sim.match import MatchSpec, play
+from soccer_sim.match.game import MatchSpec, play
 
 # (field, team size, blue, yellow, seed, duration s) -> (event-log digest, final state hash
 # prefix, the calls and restarts the log holds)

@@ -8,10 +8,10 @@ from typing import Any
 
 import pytest
 
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.observation import Command
-from soccer_sim.referee import MatchEvent, placement_problems
-from soccer_sim.rules import RulesSpec
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.match.referee import MatchEvent, placement_problems
+from soccer_sim.sim.observation import Command
+from soccer_sim.sim.rules import RulesSpec
 
 
 def rules(**fouls: dict[str, Any]) -> RulesSpec:

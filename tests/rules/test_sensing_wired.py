@@ -10,11 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from soccer_sim.drill import load_drill, run_drill
-from soccer_sim.match import Match, MatchSpec
-from soccer_sim.observation import Command, Observation
-from soccer_sim.replay import Recorder, load, verify
-from soccer_sim.sensing import SensingSpec, parse_sensing
+from soccer_sim.drill.run import load_drill, run_drill
+from soccer_sim.match.game import Match, MatchSpec
+from soccer_sim.replay.recording import Recorder, load, verify
+from soccer_sim.sim.observation import Command, Observation
+from soccer_sim.sim.sensing import SensingSpec, parse_sensing
 
 
 class Spy:

@@ -163,7 +163,7 @@ def test_a_changed_entrant_code_is_refused_unless_restart(
     # The seeds come from the spec alone; resuming with an entrant's edited code would mix
     # two versions of it in one table.
     bot = tmp_path / "bot.py"
-    bot.write_text("from soccer_sim.observation import Command\n\n\nclass Bot:\n"
+    bot.write_text("from soccer_sim.sim.observation import Command\n\n\nclass Bot:\n"
                    "    def reset(self, observation, *, seed=0):\n        pass\n\n"
                    "    def act(self, observation):\n        return Command(0.5, 0.0)\n")
     spec = tmp_path / "t.yaml"

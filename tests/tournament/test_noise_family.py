@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from soccer_sim.drill import run_drill
+from soccer_sim.drill.run import run_drill
 from soccer_sim.tournament import load_tournament
 from soccer_sim.tournament.families import family_drill
 

@@ -1,8 +1,8 @@
 """Drills: one robot, one target (a scripted point or the real ball), metrics.
 
 A drill is a YAML file (keys and units in ``drills/README.md``). The robot runs
-in the real pymunk :class:`~soccer_sim.world.World`; a scripted target is a
-non-physical :class:`~soccer_sim.observation.PointTarget` handed to the
+in the real pymunk :class:`~soccer_sim.sim.world.World`; a scripted target is a
+non-physical :class:`~soccer_sim.sim.observation.PointTarget` handed to the
 controller through ``world.observe(id, target=...)``; a ball target is the
 world's ball, kicked at ``velocity`` at t = 0.
 
@@ -27,8 +27,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, ValidationError
 
-from .config import MAX_SEED, Spec, load_yaml, validate
-from .control import (
+from ..control import (
     ControllerCrash,
     ControllerNameError,
     ControllerSpec,
@@ -40,13 +39,14 @@ from .control import (
     parse_spec,
     telemetry,
 )
-from .control import resolve as resolve_controller
-from .errors import ConfigError
-from .field import MAX_OBSTACLES, FieldSpec, ObstacleSpec, RobotSpec, load_field
-from .observation import PointTarget
-from .resources import resolve
-from .sensing import SensingSpec, Sensor
-from .world import World
+from ..control import resolve as resolve_controller
+from ..errors import ConfigError
+from ..resources import resolve
+from ..sim.config import MAX_SEED, Spec, load_yaml, validate
+from ..sim.field import MAX_OBSTACLES, FieldSpec, ObstacleSpec, RobotSpec, load_field
+from ..sim.observation import PointTarget
+from ..sim.sensing import SensingSpec, Sensor
+from ..sim.world import World
 
 Vec2 = tuple[float, float]
 Coordinate = Annotated[float, Field(ge=-10_000.0, le=10_000.0)]  # m
@@ -156,7 +156,7 @@ def build_drill(data: Any, located: Any = None, file: str = "<input>") -> Drill:
 
     A relative ``field`` path is looked up beside ``file`` first.
     """
-    from .config import parse_yaml
+    from ..sim.config import parse_yaml
 
     path = Path(file)
     if located is None:

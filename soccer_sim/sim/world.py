@@ -46,7 +46,7 @@ except (ImportError, AttributeError):  # pragma: no cover - other pymunk builds
     _ffi = None
     _set_pivot_anchor_a = None
 
-from .errors import SimulationError
+from ..errors import SimulationError
 from .field import GRAVITY, TURN_GRIP_SHARE, FieldSpec, RobotSpec
 from .observation import BallState, Command, MatchInfo, Observation, PointTarget, RobotState
 

@@ -129,7 +129,7 @@ def parse_sensing(text: str, key_path: str = "sensing") -> SensingSpec:
     """
     from pydantic import ValidationError
 
-    from .errors import ConfigError
+    from ..errors import ConfigError
 
     values: dict[str, str] = {}
     for item in (p.strip() for p in text.split(",")):

@@ -28,11 +28,11 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, ValidationError, model_validator
 
-from .config import Spec, SpecValueError, load_spec, load_yaml, validate
-from .drill import Drill, DrillSpec, build_drill
-from .errors import ConfigError
-from .field import MAX_OBSTACLES, FieldSpec, RobotSpec, load_field
-from .referee import in_play_area
+from ..errors import ConfigError
+from ..match.referee import in_play_area
+from ..sim.config import Spec, SpecValueError, load_spec, load_yaml, validate
+from ..sim.field import MAX_OBSTACLES, FieldSpec, RobotSpec, load_field
+from .run import Drill, DrillSpec, build_drill
 
 # A [low, high] range; each end bounded so that every draw stays finite (what a
 # value means, and its own limits, is checked where the drill is built).
@@ -64,7 +64,7 @@ def _check_range(value: Range, key: str, lo: float | None = None) -> None:
 
 
 class SensingRanges(Spec):
-    """Imperfect sensing drawn per drill (see :mod:`soccer_sim.sensing`): a family that
+    """Imperfect sensing drawn per drill (see :mod:`soccer_sim.sim.sensing`): a family that
     sweeps noise ranks laws by robustness. Each value is drawn uniformly in its range;
     all zero (the default) is exact sensing."""
 

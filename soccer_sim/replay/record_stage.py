@@ -14,10 +14,10 @@ import struct
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, cast
 
-from .world import World
+from ..sim.world import World
 
 if TYPE_CHECKING:
-    from .match import Match
+    from ..match.game import Match
 
 # Ticks whose numbers are gathered before one pack converts them. A pack call costs
 # about as much as converting 20 numbers, so one a tick doubled its price; holding

@@ -20,7 +20,7 @@ Rules (after the IEEE VSS rules, simplified):
   any other robot too close to it is moved clear.
 - End: the match ends when the clock reaches its duration.
 
-The configurable rules (:class:`~soccer_sim.rules.RulesSpec`: halves, ball out of
+The configurable rules (:class:`~soccer_sim.sim.rules.RulesSpec`: halves, ball out of
 play, goal/free/penalty kicks, fouls) are listed with where they depart from the
 official VSS and SSL rules in ``docs/rules.md``. Each call is a ``foul`` or
 ``ball_out`` event naming the reason and the robot involved, followed by the
@@ -37,10 +37,10 @@ from typing import Any, Literal
 
 from mypy_extensions import mypyc_attr
 
-from .field import FieldSpec
-from .observation import Call, Restart
-from .rules import RulesSpec, footprint_x, goal_area_box
-from .world import Event, Pose, World
+from ..sim.field import FieldSpec
+from ..sim.observation import Call, Restart
+from ..sim.rules import RulesSpec, footprint_x, goal_area_box
+from ..sim.world import Event, Pose, World
 
 Side = Literal["left", "right"]
 

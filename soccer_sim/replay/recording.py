@@ -41,15 +41,15 @@ import pymunk
 from pydantic import BaseModel, ConfigDict, ValidationError
 from pydantic import Field as PField
 
-from . import __version__
-from .errors import one_line
-from .field import FieldSpec
-from .files import open_partial
-from .match import Match, MatchSpec
+from .. import __version__
+from ..errors import one_line
+from ..files import open_partial
+from ..match.game import Match, MatchSpec
+from ..sim.field import FieldSpec
+from ..sim.observation import Command
+from ..sim.world import World, WorldState, record_columns, turn_back_velocities
 from .memory import fault_in
-from .observation import Command
 from .record_stage import RecordStage, rows_for
-from .world import World, WorldState, record_columns, turn_back_velocities
 
 FORMAT = "soccer_sim.replay/2"
 FORMAT_1 = "soccer_sim.replay/1"  # per-state hashes (read and verified, no longer written)
@@ -90,17 +90,18 @@ def _umask() -> int:
     return mask
 
 
-# The modules a re-simulation runs: a change in any of them can change the states
-# (and their hashes) even while the package version stays the same.
-_SIM_MODULES = ("world", "field", "observation", "referee", "match")
+# The packages a re-simulation runs: a change in any of their modules can change the
+# states (and their hashes) even while the package version stays the same.
+_SIM_PACKAGES = ("sim", "match")
 
 
 def sim_code_digest() -> str:
-    """SHA-256 (first 16 hex digits) of the source of the simulation modules."""
+    """SHA-256 (first 16 hex digits) of the sources of the simulation packages."""
     h = hashlib.sha256()
-    package = Path(__file__).parent
-    for name in _SIM_MODULES:
-        h.update((package / f"{name}.py").read_bytes())
+    package = Path(__file__).parent.parent
+    for name in _SIM_PACKAGES:
+        for source in sorted((package / name).glob("*.py")):
+            h.update(source.name.encode() + b"\0" + source.read_bytes())
     return h.hexdigest()[:16]
 
 
@@ -324,9 +325,9 @@ class Recording:
                 notes.append(f"recorded with {key} {recorded.get(key)}, this is {here[key]}")
         if recorded.get("sim_code") != here["sim_code"]:
             # one digest covers them all: which of them changed is not recorded
-            notes.append("recorded with other simulation code (one or more of soccer_sim's "
-                         f"{', '.join(m + '.py' for m in _SIM_MODULES)} differ from this "
-                         "install's), so the re-simulation may not match")
+            notes.append("recorded with other simulation code (one or more modules of "
+                         f"soccer_sim's {' and '.join(p + '/' for p in _SIM_PACKAGES)} differ "
+                         "from this install's), so the re-simulation may not match")
         spec = self.spec
         try:
             field_here = spec.load_field()

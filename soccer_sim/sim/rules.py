@@ -10,7 +10,7 @@ FILE``). ``docs/rules.md`` says where each rule departs from the official VSS an
 SSL rules.
 
 This module holds only the specs and the geometry the rules are judged on; the
-referee (:mod:`soccer_sim.referee`) makes the calls.
+referee (:mod:`soccer_sim.match.referee`) makes the calls.
 """
 
 from __future__ import annotations

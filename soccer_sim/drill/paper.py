@@ -30,8 +30,8 @@ from typing import Any
 
 import numpy as np
 
-from .drill import Drill, DrillResult, ScriptedTarget, load_drill, make_drill_controller, run_drill
-from .world import World
+from ..sim.world import World
+from .run import Drill, DrillResult, ScriptedTarget, load_drill, make_drill_controller, run_drill
 
 # The paper's reported numbers (section V).
 PAPER_A = (1.311, (3.622, 10.0))  # s, m
@@ -294,7 +294,7 @@ def figure5(rep: Reproduction, out: Path) -> Path:
     # the target's whole circle, for orientation
     target = rep.drills["b"].spec.target
     if target.kind == "scripted" and target.turn_rate:
-        from .drill import ScriptedMotion
+        from .run import ScriptedMotion
         motion = ScriptedMotion(target, 0, 20.0)
         period = 2 * math.pi / abs(target.turn_rate)
         circle = np.array([motion.state(s)[:2] for s in np.linspace(0, period, 200)])
@@ -388,7 +388,7 @@ def figure_scan(rep: Reproduction, out: Path) -> Path:
 
 
 def _save(fig: Any, path: Path) -> Path:
-    from .files import write_file
+    from ..files import write_file
 
     fig.tight_layout()
     # (legends beside the axes included)

@@ -13,7 +13,7 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError, ValidationInfo, field_validator
 
-from .errors import ConfigError, short_repr
+from ..errors import ConfigError, short_repr
 
 Model = TypeVar("Model", bound=BaseModel)
 MAX_SEED = 2**63 - 1  # seeds are written to JSON and recordings as 64-bit integers

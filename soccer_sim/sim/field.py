@@ -14,8 +14,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
+from ..resources import resolve
 from .config import Spec, SpecValueError, load_spec
-from .resources import resolve
 from .rules import RulesSpec
 
 Vec2 = tuple[float, float]

@@ -5,7 +5,7 @@ controllers with their parameters, duration, seed, rates, referee settings);
 :class:`Match` builds the world from it and steps it one control tick at a
 time, asking the controllers for commands (or taking given commands, for a
 replay or a learning agent), then letting the
-:class:`~soccer_sim.referee.Referee` apply the rules. Same spec, same match,
+:class:`~soccer_sim.match.referee.Referee` apply the rules. Same spec, same match,
 bit for bit.
 
 Teams: ``blue`` defends the left goal (x = x_min) and attacks right;
@@ -32,8 +32,7 @@ from typing import Any, cast
 
 from pydantic import Field
 
-from .config import MAX_SEED, Spec
-from .control import (
+from ..control import (
     AnyController,
     Controller,
     ControllerCrash,
@@ -44,13 +43,14 @@ from .control import (
     build,
     kind_of,
 )
-from .errors import ConfigError
-from .field import FieldSpec, RobotSpec, load_field, rules_problem
-from .observation import Command, MatchInfo, Observation
+from ..errors import ConfigError
+from ..sim.config import MAX_SEED, Spec
+from ..sim.field import FieldSpec, RobotSpec, load_field, rules_problem
+from ..sim.observation import Command, MatchInfo, Observation
+from ..sim.rules import RulesSpec
+from ..sim.sensing import SensingSpec, Sensors
+from ..sim.world import World, WorldState
 from .referee import DEFENDS_DEFAULT, TEAMS, MatchEvent, Referee, Side
-from .rules import RulesSpec
-from .sensing import SensingSpec, Sensors
-from .world import World, WorldState
 
 DEFAULT_DURATION = 60.0  # s of match time; a VSS half is 300 s
 MAX_DURATION = 24 * 3600.0  # s: a day of match time, about 10 minutes of CPU per minute here

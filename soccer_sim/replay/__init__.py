@@ -1,0 +1,18 @@
+"""Recordings: a match's seed, config and commands, saved and re-simulated bit for bit.
+
+:class:`Recorder` records a match as it plays (its per-tick stage is compiled in the
+native build), :func:`load` reads a file back and :func:`verify` re-simulates it.
+"""
+
+from .recording import (
+    Recorder,
+    Recording,
+    ReplayFormatError,
+    VerifyResult,
+    arrays_digest,
+    load,
+    verify,
+)
+
+__all__ = ["Recorder", "Recording", "ReplayFormatError", "VerifyResult", "arrays_digest",
+           "load", "verify"]
