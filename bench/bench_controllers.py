@@ -29,7 +29,9 @@ from pathlib import Path
 from typing import Any
 
 from soccer_sim.control import make_controller
-from soccer_sim.drill.run import Drill, Trace, load_drill, run_drill
+from soccer_sim.drill.metrics import Trace
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import Drill, load_drill
 from soccer_sim.sim.observation import Observation, PointTarget
 from soccer_sim.sim.world import World
 

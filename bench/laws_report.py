@@ -18,16 +18,11 @@ from pathlib import Path
 from typing import Any
 
 from soccer_sim.controllers import LAWS
-from soccer_sim.drill.paper import closed_form_drill
-from soccer_sim.drill.run import (
-    Comparison,
-    build_drill,
-    compare,
-    fast_kick,
-    load_drill,
-    run_drill,
-    straight_line_chase,
-)
+from soccer_sim.drill.closed_form import closed_form_drill
+from soccer_sim.drill.families import fast_kick, straight_line_chase
+from soccer_sim.drill.metrics import Comparison
+from soccer_sim.drill.run import compare, run_drill
+from soccer_sim.drill.spec import build_drill, load_drill
 
 DRILLS = ("paper_line", "paper_circle", "ball_bounce", "ball_fast", "ball_slow_roll")
 

@@ -6,7 +6,7 @@ your own given as a dict (the same keys as a drill YAML file).
 
 from __future__ import annotations
 
-from soccer_sim.drill.run import build_drill, load_drill, run_drill
+from soccer_sim.drill import build_drill, load_drill, run_drill
 
 line = load_drill("paper_line")  # the paper's example A
 for controller in ("pure_pursuit", "pure_pursuit[gain=3]"):

@@ -18,7 +18,7 @@ import numpy as np
 
 import soccer_sim.envs as envs
 from soccer_sim.control import REGISTRY
-from soccer_sim.drill.run import load_drill, run_drill
+from soccer_sim.drill import load_drill, run_drill
 
 
 def steer(obs: np.ndarray) -> np.ndarray:

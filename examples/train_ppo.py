@@ -24,7 +24,7 @@ except ImportError:  # not one of soccer_sim's extras: it brings torch
 
 import soccer_sim.envs as envs
 from soccer_sim.control import REGISTRY
-from soccer_sim.drill.run import load_drill, run_drill
+from soccer_sim.drill import load_drill, run_drill
 from soccer_sim.match.game import Match, MatchSpec
 
 

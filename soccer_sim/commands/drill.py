@@ -11,16 +11,9 @@ from typing import Any
 
 from ..control import ControllerSpec
 from ..control.names import split_top_level
-from ..drill.run import (
-    Comparison,
-    Drill,
-    DrillResult,
-    Trace,
-    check_drill_controller,
-    compare,
-    load_drill,
-    run_drill,
-)
+from ..drill.metrics import Comparison, DrillResult, Trace
+from ..drill.run import compare, run_drill
+from ..drill.spec import Drill, check_drill_controller, load_drill
 from ..errors import ConfigError
 from ..files import write_file
 from ..sim.observation import PointTarget

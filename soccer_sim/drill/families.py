@@ -29,10 +29,11 @@ import numpy as np
 from pydantic import Field, ValidationError, model_validator
 
 from ..errors import ConfigError
-from ..match.referee import in_play_area
+from ..match.placement import in_play_area
 from ..sim.config import Spec, SpecValueError, load_spec, load_yaml, validate
 from ..sim.field import MAX_OBSTACLES, FieldSpec, RobotSpec, load_field
-from .run import Drill, DrillSpec, build_drill
+from .closed_form import closed_form_time
+from .spec import Drill, DrillSpec, build_drill
 
 # A [low, high] range; each end bounded so that every draw stays finite (what a
 # value means, and its own limits, is checked where the drill is built).
@@ -312,6 +313,19 @@ def draw_drill(family: DrillFamily, rng: np.random.Generator, field: FieldSpec |
                       key_path="distance")
 
 
+def seeded_drill(family: DrillFamily, seed: int, field: FieldSpec | None = None, *,
+                 field_ref: str | None = None, name: str | None = None,
+                 file: str | None = None) -> Drill:
+    """The drill ``family`` draws for ``seed`` (:func:`draw_drill` from ``numpy`` PCG64
+    seeded by it): a function of the family and the seed alone, so every worker on every
+    machine builds the same drill (a tournament's drill event draws one per seed, the
+    same for every entrant). ``name`` names the drill (default: the family's)."""
+    drill = draw_drill(family, np.random.default_rng(seed), field, field_ref=field_ref,
+                       file=file)
+    return drill if name is None else Drill(drill.spec, name, drill.file, drill.field,
+                                            drill.robot)
+
+
 def check_family(family: DrillFamily, file: str | Path | None = None) -> Drill:
     """The first draw (seed 0) through every check of a drill file: a family that cannot
     give a drill is a ConfigError before anything runs; ``file``, the family's YAML,
@@ -334,3 +348,51 @@ def check_family(family: DrillFamily, file: str | Path | None = None) -> Drill:
 
 
 __all__ = ["DrillFamily", "SensingRanges", "check_family", "draw_drill", "load_family"]
+
+
+# -------------------------------------------------------- seeded drill families
+# Ideal-unicycle robot limits: pure pursuit's terminal λ' is unbounded (v_r/v_b > 2),
+# so a real turn limit would make it miss a millimetre capture radius and loop back.
+IDEAL_ROBOT = {"max_turn_rate": 400.0, "max_angular_accel": 1.0e6, "wheel_grip": 400.0}
+
+
+def straight_line_chase(seed: int) -> dict[str, Any]:
+    """A seeded straight-line chase on the arena as drill data (for :func:`build_drill`):
+    r0 2–9 m, v_r 3–9 m/s, v_b 10–70 % of v_r in any direction, the robot on the line of
+    sight with :data:`IDEAL_ROBOT` limits, pure pursuit's capture point well inside the
+    walls; 5 mm capture radius. The same family as tests/drill/test_closed_form.py."""
+    rng = np.random.default_rng(seed)
+    while True:
+        r0 = float(rng.uniform(2.0, 9.0))
+        los = float(rng.uniform(-math.pi, math.pi))
+        v_r = float(rng.uniform(3.0, 9.0))
+        v_b = float(rng.uniform(0.1, 0.7)) * v_r
+        heading = float(rng.uniform(-math.pi, math.pi))
+        target = (10.0 + r0 * math.cos(los), 10.0 + r0 * math.sin(los))
+        t = closed_form_time(r0, v_r, v_b, heading - los)
+        end = (target[0] + v_b * t * math.cos(heading), target[1] + v_b * t * math.sin(heading))
+        if max(abs(end[0] - 10.0), abs(end[1] - 10.0)) < 15.0:
+            break
+    return {
+        "field": "arena", "duration": 6.0, "capture_radius": 0.005,
+        "robot": {"pose": [10.0, 10.0, los], "speed": v_r, **IDEAL_ROBOT},
+        "target": {"kind": "scripted", "motion": "line", "position": list(target),
+                   "speed": v_b, "heading": heading},
+    }
+
+
+def fast_kick(seed: int) -> dict[str, Any]:
+    """A seeded ball kicked faster than the robot on the arena, as drill data: the ball
+    anywhere in [0, 20]² m at 2.5–4 m/s in any direction, a 2 m/s robot 3–8 m away facing
+    anywhere; 20 s, 1 cm capture radius, 60 Hz control."""
+    rng = np.random.default_rng(seed)
+    bx, by = (float(v) for v in rng.uniform(0.0, 20.0, 2))
+    d, a = float(rng.uniform(3.0, 8.0)), float(rng.uniform(-math.pi, math.pi))
+    speed, h = float(rng.uniform(2.5, 4.0)), float(rng.uniform(-math.pi, math.pi))
+    return {"field": "arena", "duration": 20.0, "capture_radius": 0.01,
+            "control_rate": 60, "physics_rate": 240,
+            "robot": {"pose": [bx + d * math.cos(a), by + d * math.sin(a),
+                               float(rng.uniform(-math.pi, math.pi))],
+                      "speed": 2.0, "max_speed": 2.0},
+            "target": {"kind": "ball", "position": [bx, by],
+                       "velocity": [speed * math.cos(h), speed * math.sin(h)]}}

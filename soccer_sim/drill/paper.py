@@ -31,47 +31,16 @@ from typing import Any
 import numpy as np
 
 from ..sim.world import World
-from .run import Drill, DrillResult, ScriptedTarget, load_drill, make_drill_controller, run_drill
+from .closed_form import closed_form_drill, speed_for_time
+from .metrics import DrillResult
+from .motion import ScriptedMotion
+from .run import make_drill_controller, run_drill
+from .spec import Drill, ScriptedTarget, load_drill
 
 # The paper's reported numbers (section V).
 PAPER_A = (1.311, (3.622, 10.0))  # s, m
 PAPER_B = (1.18, (1.63, 11.9))
 
-
-def closed_form_time(r0: float, v_r: float, v_b: float, beta0: float) -> float:
-    """Capture time of exact pure pursuit of a target on a straight line (s).
-
-    ``beta0`` is the angle between the target's velocity and the line of sight
-    from robot to target. Needs v_r > v_b.
-    """
-    if v_r <= v_b:
-        raise ValueError("pure pursuit of a straight-line target needs v_r > v_b")
-    return r0 * (v_r + v_b * math.cos(beta0)) / (v_r * v_r - v_b * v_b)
-
-
-def closed_form_drill(drill: Drill) -> tuple[float, tuple[float, float]] | None:
-    """(T, capture point) of a straight-line scripted drill whose robot starts on the LOS."""
-    spec = drill.spec
-    target = spec.target
-    if target.kind != "scripted" or target.motion != "line":
-        return None
-    x, y, heading = spec.robot.pose
-    bx, by = target.position
-    los = math.atan2(by - y, bx - x)
-    if abs(math.remainder(heading - los, 2 * math.pi)) > 1e-9:
-        return None
-    r0 = math.hypot(bx - x, by - y)
-    t = closed_form_time(r0, spec.robot.speed, target.speed, target.heading - los)
-    return t, (bx + target.speed * t * math.cos(target.heading),
-               by + target.speed * t * math.sin(target.heading))
-
-
-def speed_for_time(t: float, r0: float, v_b: float, beta0: float) -> float:
-    """The robot speed v_r at which the closed form gives capture time ``t`` (m/s)."""
-    # T (v² − v_b²) = r0 (v + v_b cos β0), a quadratic in v; take the root above v_b.
-    c = v_b * math.cos(beta0)
-    a, b, k = t, -r0, -(t * v_b * v_b + r0 * c)
-    return (-b + math.sqrt(b * b - 4 * a * k)) / (2 * a)
 
 
 def euler_pursuit(h: float, eps: float, *, robot: tuple[float, float] = (1.0, 1.0),
@@ -294,7 +263,6 @@ def figure5(rep: Reproduction, out: Path) -> Path:
     # the target's whole circle, for orientation
     target = rep.drills["b"].spec.target
     if target.kind == "scripted" and target.turn_rate:
-        from .run import ScriptedMotion
         motion = ScriptedMotion(target, 0, 20.0)
         period = 2 * math.pi / abs(target.turn_rate)
         circle = np.array([motion.state(s)[:2] for s in np.linspace(0, period, 200)])

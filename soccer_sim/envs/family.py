@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ..drill.families import DrillFamily, check_family, draw_drill, load_family
-from ..drill.run import Drill
+from ..drill.spec import Drill
 from ..errors import ConfigError
 from ..sim.config import load_yaml, validate
 

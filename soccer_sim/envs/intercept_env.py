@@ -32,7 +32,8 @@ import numpy as np
 from gymnasium import spaces
 
 from ..drill.families import DrillFamily, draw_drill
-from ..drill.run import BallTarget, Drill, ScriptedMotion, _first_contact, load_drill
+from ..drill.motion import ScriptedMotion, first_contact
+from ..drill.spec import BallTarget, Drill, load_drill
 from ..errors import ConfigError
 from ..sim.field import FieldSpec, load_field
 from ..sim.world import World
@@ -190,8 +191,8 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
         nx, ny, nvx, nvy = self._target(world.time)
         dt = world.control_dt
         if dist - (abs(v) + math.hypot(tvx, tvy) + math.hypot(nvx, nvy)) * dt <= self._reach:
-            hit = _first_contact(r.x, r.y, r.theta, v, w, self._motion, t, (tx, ty), (nx, ny),
-                                 dt, self._reach)
+            hit = first_contact(r.x, r.y, r.theta, v, w, self._motion, t, (tx, ty), (nx, ny),
+                                dt, self._reach)
             if hit is not None:
                 _, (cx, cy), (px, py) = hit
                 return math.hypot(cx - px, cy - py)

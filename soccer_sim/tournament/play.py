@@ -14,12 +14,12 @@ from typing import Any
 
 from ..control import ControllerCrash, ControllerSpec
 from ..control.failure import ReportedFailure
-from ..drill.run import Drill, run_drill
+from ..drill.run import run_drill
+from ..drill.spec import Drill
 from ..match.game import Match, MatchSpec
-from .families import family_drill
 from .isolation import ProcessController
 from .schedule import Game
-from .spec import Tournament
+from .spec import Tournament, family_drill
 
 
 def game_drill(tournament: Tournament, game: Game) -> Drill:

@@ -30,8 +30,14 @@ from typing import Any, Literal
 from pydantic import Field, model_validator
 
 from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
-from ..drill.families import DrillFamily, SensingRanges, check_family, load_family
-from ..drill.run import Drill
+from ..drill.families import (
+    DrillFamily,
+    SensingRanges,
+    check_family,
+    load_family,
+    seeded_drill,
+)
+from ..drill.spec import Drill
 from ..errors import ConfigError
 from ..resources import data_dir
 from ..resources import resolve as resolve_file
@@ -258,7 +264,7 @@ def load_tournament(path: str | Path) -> Tournament:
     drills: dict[str, Drill] = {}
     fields: dict[str, FieldSpec] = {}
     family_fields: dict[str, str] = {}
-    from ..drill.run import load_drill
+    from ..drill.spec import load_drill
     from ..sim.field import load_field
 
     for k, event in enumerate(spec.events.drills):
@@ -298,10 +304,34 @@ def load_tournament(path: str | Path) -> Tournament:
                             _digest(spec, drills, fields), drill_files, field_files,
                             drills, fields, family_fields,
                             {name: code_fingerprint(ref) for name, ref in spec.entrants.items()})
-    from .families import check_families
-
     check_families(tournament, error)
     return tournament
+
+
+def family_drill(tournament: Tournament, event: int, seed: int, *,
+                 checked: bool = False) -> Drill:
+    """The drill event ``event`` (a family) draws for ``seed``
+    (:func:`soccer_sim.drill.families.seeded_drill`, on the family's field already loaded
+    with the tournament); ``checked``: through every check of a drill file (the field
+    loaded from its file), as a first draw."""
+    family = tournament.spec.events.drills[event].family
+    assert family is not None
+    field = None if checked else tournament.fields[family.field]
+    return seeded_drill(family, seed, field, field_ref=tournament.family_fields[family.field],
+                        name=f"family{event}", file=f"<family {event}>")
+
+
+def check_families(tournament: Tournament, error: Callable[..., ConfigError]) -> None:
+    """Draw each family once (seed 0, every check of a drill file): a family that cannot
+    give a drill is a located error before anything runs."""
+    for k, event in enumerate(tournament.spec.events.drills):
+        if event.family is None:
+            continue
+        try:
+            family_drill(tournament, k, 0, checked=True)
+        except ConfigError as exc:
+            inner = () if exc.key_path in ("", "family") else (exc.key_path,)
+            raise error(exc.message, "events", "drills", k, "family", *inner) from None
 
 
 def entrant_kind(spec: ControllerSpec) -> str:
@@ -310,5 +340,6 @@ def entrant_kind(spec: ControllerSpec) -> str:
 
 
 __all__ = ["DEFAULT_ACT_TIMEOUT", "DrillEvent", "DrillFamily", "Events", "MatchEvent",
-           "SensingRanges", "Tournament", "TournamentSpec", "entrant_kind", "load_tournament"]
+           "SensingRanges", "Tournament", "TournamentSpec", "check_families", "entrant_kind",
+           "family_drill", "load_tournament"]
 

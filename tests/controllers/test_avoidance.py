@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from soccer_sim.controllers.avoidance import PursuitAvoid
-from soccer_sim.drill.run import build_drill, run_drill
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import build_drill
 from soccer_sim.sim.field import load_field
 from soccer_sim.sim.observation import PointTarget
 from soccer_sim.sim.world import World
@@ -157,7 +158,7 @@ class SteerOnly:
 def test_a_law_with_steer_only_tracks_as_pure_pursuit(tmp_path: Any) -> None:
     # accepted as a law (is_law: it has steer), it failed at the first tick with
     # AttributeError: no attribute 'note_target' (avoidance.py in act)
-    from soccer_sim.drill.run import load_drill
+    from soccer_sim.drill.spec import load_drill
 
     path = tmp_path / "duck_law.py"
     path.write_text(DUCK_LAW)

@@ -12,16 +12,10 @@ import pytest
 from soccer_sim import native
 from soccer_sim.control import make_controller
 from soccer_sim.controllers import LAWS
-from soccer_sim.drill.paper import closed_form_drill
-from soccer_sim.drill.run import (
-    IDEAL_ROBOT,
-    Drill,
-    build_drill,
-    fast_kick,
-    load_drill,
-    run_drill,
-    straight_line_chase,
-)
+from soccer_sim.drill.closed_form import closed_form_drill
+from soccer_sim.drill.families import IDEAL_ROBOT, fast_kick, straight_line_chase
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import Drill, build_drill, load_drill
 
 IDEAL = IDEAL_ROBOT  # ideal-unicycle limits (pure pursuit's terminal λ' is unbounded)
 

@@ -11,7 +11,8 @@ import pytest
 from soccer_sim.control import make_controller
 from soccer_sim.controllers.pure_pursuit import PurePursuit
 from soccer_sim.controllers.pursuit_law import line_of_sight, wrap_angle
-from soccer_sim.drill.run import build_drill, run_drill
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import build_drill
 from soccer_sim.sim.field import load_field
 from soccer_sim.sim.observation import PointTarget
 from soccer_sim.sim.world import World

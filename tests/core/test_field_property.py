@@ -20,7 +20,8 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from soccer_sim import ConfigError
-from soccer_sim.drill.run import build_drill, run_drill
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import build_drill
 from soccer_sim.match.game import Match, MatchSpec
 from soccer_sim.render import render_world_png
 from soccer_sim.sim.field import FieldSpec

@@ -21,7 +21,8 @@ import yaml
 
 from soccer_sim import ConfigError, World, load_field
 from soccer_sim.drill.families import check_family, load_family
-from soccer_sim.drill.run import load_drill, run_drill
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import load_drill
 from soccer_sim.resources import bundled_names, data_dir
 
 LOCATED = re.compile(r"[^\n]+:\d+:\d+: \S+: [^\n]+")

@@ -16,7 +16,7 @@ from pydantic import BaseModel
 
 from soccer_sim import ConfigError, load_field
 from soccer_sim.drill.families import DrillFamily, SensingRanges
-from soccer_sim.drill.run import DrillRobot, DrillSpec, ScriptedTarget
+from soccer_sim.drill.spec import DrillRobot, DrillSpec, ScriptedTarget
 from soccer_sim.match.game import MatchSpec
 from soccer_sim.resources import data_dir
 from soccer_sim.sim.config import MAX_CHARACTERS, MAX_VALUES, parse_yaml

@@ -9,8 +9,10 @@ from typing import Any
 import numpy as np
 import pytest
 
-from soccer_sim.drill.paper import closed_form_drill, closed_form_time
-from soccer_sim.drill.run import build_drill, load_drill, run_drill, straight_line_chase
+from soccer_sim.drill.closed_form import closed_form_drill, closed_form_time
+from soccer_sim.drill.families import straight_line_chase
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import build_drill, load_drill
 
 
 def geometry(seed: int) -> dict[str, Any]:

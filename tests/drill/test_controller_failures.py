@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 
 from soccer_sim.cli import main
-from soccer_sim.drill.run import load_drill, run_drill
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import load_drill
 
 BOTS = '''
 from soccer_sim import Command

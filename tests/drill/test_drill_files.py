@@ -14,7 +14,9 @@ import pytest
 from PIL import Image
 
 from soccer_sim.cli import main
-from soccer_sim.drill.run import ScriptedMotion, ScriptedTarget, load_drill, run_drill
+from soccer_sim.drill.motion import ScriptedMotion
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import ScriptedTarget, load_drill
 from soccer_sim.errors import ConfigError
 from soccer_sim.resources import bundled_names, data_dir
 

@@ -10,7 +10,8 @@ import pytest
 from PIL import Image
 
 from soccer_sim.cli import main
-from soccer_sim.drill.paper import PAPER_A, PAPER_B, euler_pursuit, reproduce, speed_for_time
+from soccer_sim.drill.closed_form import speed_for_time
+from soccer_sim.drill.paper import PAPER_A, PAPER_B, euler_pursuit, reproduce
 
 
 def test_paper_command_writes_figures_and_table(tmp_path: Path,

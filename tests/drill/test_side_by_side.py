@@ -11,7 +11,9 @@ from PIL import Image
 
 from soccer_sim.cli import main
 from soccer_sim.commands.drill import _PALETTE
-from soccer_sim.drill.run import compare, load_drill, run_drill, summarize
+from soccer_sim.drill.metrics import summarize
+from soccer_sim.drill.run import compare, run_drill
+from soccer_sim.drill.spec import load_drill
 
 LAWS = "pure_pursuit,proportional_navigation,constant_bearing"
 

@@ -14,7 +14,8 @@ import pytest
 
 from soccer_sim.cli import main
 from soccer_sim.commands.drill import _LIVE_PX, _View, live_hud, watch
-from soccer_sim.drill.run import load_drill, run_drill
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import load_drill
 from soccer_sim.render.style import NAMED_TEAM_COLOURS
 
 PATH_BLUE = (30, 90, 220)  # the robot's path in pursuit mode

@@ -6,7 +6,8 @@ import numpy as np
 
 import soccer_sim.envs as envs
 from soccer_sim.control import REGISTRY
-from soccer_sim.drill.run import load_drill, run_drill
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import load_drill
 from soccer_sim.match.game import Match, MatchSpec
 from soccer_sim.testing import check_controller
 

@@ -112,7 +112,8 @@ def test_a_law_match_and_a_side_by_side_run_are_the_same_in_another_process() ->
         "print(json.dumps([r.final_hash, [x.row() for x in rows]]))\n")
     here = json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True,
                                      text=True, check=True, timeout=120).stdout)
-    from soccer_sim.drill.run import compare, load_drill
+    from soccer_sim.drill.run import compare
+    from soccer_sim.drill.spec import load_drill
     from soccer_sim.match.game import play
     r = play(MatchSpec(blue="default_ai[law=predictive_intercept]",
                        yellow="proportional_navigation", duration=10.0, seed=3))

@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from soccer_sim.drill.run import load_drill, run_drill
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import load_drill
 from soccer_sim.match.game import Match, MatchSpec
 from soccer_sim.replay.recording import Recorder, load, verify
 from soccer_sim.sim.observation import Command, Observation

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from soccer_sim.drill.run import run_drill
 from soccer_sim.tournament import load_tournament
-from soccer_sim.tournament.families import family_drill
+from soccer_sim.tournament.spec import family_drill
 
 SPEC = Path(__file__).parent / "specs" / "noise.yaml"
 
