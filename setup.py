@@ -31,6 +31,11 @@ STAGE = HERE / "build" / "mypyc-src"
 NATIVE_MODULES = [
     "soccer_sim.sim.geometry",
     "soccer_sim.sim.world",
+    "soccer_sim.match.events",
+    "soccer_sim.match.placement",
+    "soccer_sim.match.restarts",
+    "soccer_sim.match.fouls",
+    "soccer_sim.match.clock",
     "soccer_sim.match.referee",
     "soccer_sim.replay.record_stage",
     "soccer_sim.controllers.pursuit_law",

@@ -19,8 +19,9 @@ from typing import Any
 import numpy as np
 
 from ..control import ControllerSpec
+from ..match.events import DEFENDS_DEFAULT, MatchEvent
 from ..match.game import Match
-from ..match.referee import DEFENDS_DEFAULT, MatchEvent, clearance, in_play_area
+from ..match.placement import clearance, in_play_area
 from ..sim.field import FieldSpec
 from ..sim.observation import BallState, Command, RobotState
 from .observations import MatchEncoder, Row, share_left

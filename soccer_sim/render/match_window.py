@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import pygame
 
-from ..match.referee import MatchEvent
+from ..match.events import MatchEvent
 from ..sim.field import FieldSpec, RobotSpec
 from ..sim.world import WorldState
 from .overlays import Banner, Circle, Hud, Overlay, ScoreBand

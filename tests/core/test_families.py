@@ -185,8 +185,8 @@ def test_one_family_file_draws_the_same_drills_in_the_env_and_in_a_tournament(
     draws the same drill for the same seed."""
     import soccer_sim.envs as envs
     from soccer_sim.tournament import games, load_tournament
-    from soccer_sim.tournament.spec import family_drill
     from soccer_sim.tournament.play import play_game
+    from soccer_sim.tournament.spec import family_drill
 
     shutil.copy(data_dir("fields") / "arena.yaml", tmp_path / "pitch.yaml")
     (tmp_path / "chase.yaml").write_text(FAMILY_FILE)

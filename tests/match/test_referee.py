@@ -6,13 +6,9 @@ import math
 
 import pytest
 
+from soccer_sim.match.events import DEFENDS_DEFAULT
 from soccer_sim.match.game import Match, MatchSpec
-from soccer_sim.match.referee import (
-    DEFENDS_DEFAULT,
-    free_ball_spot,
-    kickoff_positions,
-    placement_problems,
-)
+from soccer_sim.match.placement import free_ball_spot, kickoff_positions, placement_problems
 from soccer_sim.sim.field import load_field
 from soccer_sim.sim.observation import Command
 

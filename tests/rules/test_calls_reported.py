@@ -98,8 +98,8 @@ def test_a_call_on_both_teams_names_the_robot_and_no_team() -> None:
     # summary says so without a "None" (examples/chaser_match.py printed "robot 2 (None)").
     from dataclasses import replace
 
+    from soccer_sim.match.events import MatchEvent
     from soccer_sim.match.game import play
-    from soccer_sim.match.referee import MatchEvent
 
     result = play(MatchSpec(duration=0.5, team_size=1))
     both = MatchEvent(0.25, "foul", robot=1, reason="holding",
@@ -183,7 +183,7 @@ def test_a_field_with_bad_rules_is_refused_at_the_key(tmp_path: Path) -> None:
 
 
 def test_every_restart_of_real_matches_is_placed_legally() -> None:
-    from soccer_sim.match.referee import placement_problems
+    from soccer_sim.match.placement import placement_problems
 
     seen: set[str] = set()
 

@@ -8,8 +8,9 @@ from typing import Any
 
 import pytest
 
+from soccer_sim.match.events import MatchEvent
 from soccer_sim.match.game import Match, MatchSpec
-from soccer_sim.match.referee import MatchEvent, placement_problems
+from soccer_sim.match.placement import placement_problems
 from soccer_sim.sim.observation import Command
 from soccer_sim.sim.rules import RulesSpec
 
