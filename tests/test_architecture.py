@@ -38,8 +38,10 @@ SIBLINGS = LAYERS[7]
 # the registry's lazy load of the bundled laws (on first use, so that importing the
 # core never imports the controllers).
 ALLOWED_UPWARD = {("soccer_sim.control.registry", "soccer_sim.controllers")}
-# Same-layer imports between sibling subpackages found justified (none today).
-ALLOWED_ACROSS: set[tuple[str, str]] = set()
+# Same-layer imports between sibling subpackages found justified: the environments'
+# ``render()`` (Gymnasium's API: rgb_array frames and a human window) draws with the
+# renderer, imported only when the first frame is drawn.
+ALLOWED_ACROSS = {("soccer_sim.envs", "soccer_sim.render")}
 
 
 def module_files() -> dict[str, Path]:

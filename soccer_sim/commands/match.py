@@ -160,7 +160,7 @@ def check_video(args: argparse.Namespace) -> tuple[int, int]:
 def print_videos(args: argparse.Namespace, control_dt: float) -> None:
     """``wrote FILE (N fps)`` for each video written: the real rate, frames being
     taken on whole control ticks (a GIF's at least 20 ms apart)."""
-    from ..render.match_window import frame_ticks
+    from ..render.video import frame_ticks
 
     for out, gif in ((args.gif, True), (args.mp4, False)):
         if out:
@@ -206,7 +206,7 @@ def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
     if spec.duration > LONG_RUN and not args.json and not (args.gif or args.mp4):
         _say_how_long(match)
     if args.gif or args.mp4:
-        from ..render.match_window import record_gif_of_match
+        from ..render.video import record_gif_of_match
         result, _ = record_gif_of_match(match, args.gif, fps=args.gif_fps,
                                         size=args.video_size, mp4=args.mp4)
         if not args.json:
@@ -248,7 +248,8 @@ def _say_how_long(match: Match) -> None:
 
 def _run_window(spec: MatchSpec, args: argparse.Namespace,
                 human: tuple[str, int] | None) -> Any:
-    from ..render.match_window import GifWriter, MatchWindow
+    from ..render.match_window import MatchWindow
+    from ..render.video import GifWriter
     from ..replay.recording import Recorder
 
     recorders: list[Recorder] = []

@@ -81,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
                       "(see the notes above); that may be why", file=sys.stderr)
         status = 0 if result.ok else 1
     if args.gif or args.mp4:
-        from ..render.match_window import gif_of_recording
+        from ..render.video import gif_of_recording
         gif_of_recording(rec, args.gif, fps=args.gif_fps, size=size, mp4=args.mp4)
         dt = float(rec.times[1] - rec.times[0]) if rec.ticks else spec.control_dt
         print_videos(args, dt)

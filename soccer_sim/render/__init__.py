@@ -1,7 +1,7 @@
 """Drawing with pygame-ce: :class:`Renderer`, overlays, trails and PNG helpers.
 
 pygame is imported only when something that draws is first used (the
-transform, style and overlay classes do not need it), so importing this
+transform, style and overlay classes and the display probe do not need it), so importing this
 package, like importing :mod:`soccer_sim`, costs nothing until you draw.
 """
 
@@ -10,6 +10,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
+from .display import display_available, display_warning
 from .overlays import (
     Banner,
     Circle,
@@ -27,16 +28,9 @@ from .style import Style
 from .transform import Transform, field_extent, wall_thickness
 
 if TYPE_CHECKING:
-    from .renderer import (
-        Renderer,
-        display_available,
-        display_warning,
-        render_field_png,
-        render_world_png,
-    )
+    from .renderer import Renderer, render_field_png, render_world_png
 
-_LAZY = {"Renderer", "display_available", "display_warning", "render_field_png",
-         "render_world_png"}
+_LAZY = {"Renderer", "render_field_png", "render_world_png"}
 
 __all__ = [
     "Banner", "Circle", "Cross", "Hud", "Overlay", "Points", "Polyline", "Rect", "Renderer",

@@ -1,6 +1,7 @@
-"""The match window (watch or play with the keyboard), replay playback and GIFs.
+"""The match window (watch or play with the keyboard) and replay playback.
 
-Built on :class:`soccer_sim.render.Renderer`. The window loops never read the
+Built on :class:`soccer_sim.render.Renderer`; the HUD's words are :mod:`.hud`'s and
+the videos (GIF, MP4) :mod:`.video`'s. The window loops never read the
 keyboard state from pygame directly: they keep the set of held keys from
 KEYDOWN/KEYUP events, so synthetic events posted in a test drive them exactly
 like real keys, and the keyboard controller only ever sees key names.
@@ -15,325 +16,34 @@ from __future__ import annotations
 
 import math
 import os
-import shutil
-import tempfile
-from collections.abc import Callable, Mapping, Sequence
-from pathlib import Path
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import pygame
 
-from ..match.events import MatchEvent
-from ..sim.field import FieldSpec, RobotSpec
+from ..sim.field import FieldSpec
 from ..sim.world import WorldState
+from .hud import band_view, benched_labels, call_text, match_clock, match_hud, recording_clock
 from .overlays import Banner, Circle, Hud, Overlay, ScoreBand
 from .playback import frame_loop
 from .playback import speed_step as _speed_step
 from .renderer import Renderer, score_band_height
-from .transform import field_extent
-from .video import MIN_FRAME_INTERVAL, GifStream, Mp4Stream
+from .video import GifWriter
 
 if TYPE_CHECKING:
-    from ..match.game import Match, MatchResult
+    from ..match.game import Match
     from ..replay.recording import Recorder, Recording
 
 DEFAULT_SIZE = (900, 820)  # px, window (room for the HUD above the field)
 _MAX_TICKS_PER_FRAME = 64  # a slow frame never makes the sim run away
 
 GOAL_PAUSE = 1.5  # s of real time the window holds "GOAL!" before the kickoff
-CALL_HOLD = 3.0  # s of match time a referee call stays on the HUD
 WINDOW_BAND_ROWS = 3  # under the score: controllers, you / state, the referee's call
-GIF_BAND_ROWS = 1  # under the score: the referee's call
 _HELP_SIZE = 16  # px, font of the key help line at the bottom of a window
-_CALL_KINDS = frozenset({"goal", "foul", "ball_out", "free_kick", "goal_kick",
-                         "penalty_kick", "free_ball", "half_time"})
 
 HELP_MATCH = "arrows drive  Tab robot  Space pause  N step  R restart  +/- speed  Esc quit"
 HELP_REPLAY = "Space pause  Left/Right seek  , . step  Home/End  +/- speed  Esc quit"
-
-
-def window_view(field: FieldSpec, top: float = 0.24,
-                bottom: float = 0.07) -> tuple[float, float, float, float]:
-    """The view box of a match or replay window: the field with a band above it for
-    the HUD and one below for the key help (``top``, ``bottom``: shares of the
-    field's height), so neither hides a robot or the ball."""
-    x0, y0, x1, y1 = field_extent(field)
-    h = y1 - y0
-    return (x0, y0 - bottom * h, x1, y1 + top * h)
-
-
-def band_view(field: FieldSpec, size: tuple[int, int], top_px: int, bottom_px: int = 0,
-              margin: int = 16, gap: int = 4) -> tuple[float, float, float, float]:
-    """The view box that puts the field, as large as fits, right under a band of
-    ``top_px`` px at the top of a ``size`` picture (``gap`` px between them), with
-    ``bottom_px`` px kept free at the bottom (a help line). Room to spare is split
-    above and below the field: the band stays only as tall as its content."""
-    x0, y0, x1, y1 = field_extent(field)
-    width, height = size
-    top = max(0, top_px + gap - margin)  # the band replaces the top margin
-    scale = min((width - 2 * margin) / (x1 - x0),
-                (height - 2 * margin - top - bottom_px) / (y1 - y0))
-    if scale <= 0:
-        raise ValueError(f"size {size} leaves no room for the field under the HUD")
-    spare = height - 2 * margin - top - bottom_px - scale * (y1 - y0)
-    return (x0, y0 - (bottom_px + spare / 2) / scale, x1, y1 + (top + spare / 2) / scale)
-
-
-def clock_text(time: float, duration: float, *, half: int = 1, halves: int = 1,
-               speed: float | None = None) -> str:
-    """The clock on the score row: match time / the match's duration (the referee's:
-    halves × their length when the rules set one), the half when there are several,
-    the speed in a window."""
-    text = f"{time:5.1f} / {duration:.0f} s"
-    if halves > 1:
-        text = f"half {half}/{halves}   " + text
-    if speed is not None:
-        text += f"   x{speed:g}"
-    return text
-
-
-def _field(event: MatchEvent | Mapping[str, Any], name: str) -> Any:
-    return event.get(name) if isinstance(event, Mapping) else getattr(event, name)
-
-
-def _team_ids(teams: Mapping[str, Sequence[int]] | Sequence[str]) -> dict[str, list[int]]:
-    if isinstance(teams, Mapping):
-        return {team: list(ids) for team, ids in teams.items()}
-    ids: dict[str, list[int]] = {}
-    for robot_id, team in enumerate(teams):
-        ids.setdefault(team, []).append(robot_id)
-    return ids
-
-
-def call_label(event: MatchEvent | Mapping[str, Any],
-               teams: Mapping[str, Sequence[int]] | Sequence[str]) -> str:
-    """One referee call in words: ``"FOUL yellow 1: robot in goal"``, ``"FREE KICK
-    blue"``. Robots are named by team index, as on the HUD."""
-    kind = str(_field(event, "kind"))
-    team = _field(event, "team")
-    reason = _field(event, "reason")
-    words = kind.replace("_", " ").upper()
-    if kind == "foul":
-        robot = _field(event, "robot")
-        who = team or ""
-        if robot is not None and team is not None:
-            members = _team_ids(teams).get(team, [])
-            who = f"{team} {members.index(robot)}" if robot in members else team
-        return f"FOUL {who}: {str(reason or '?').replace('_', ' ')}".replace("  ", " ")
-    if kind == "ball_out":
-        return f"OUT over the {str(reason or '?').replace('_', ' ')}"
-    if kind == "penalty_kick":
-        words = "PENALTY"
-    return f"{words} {team}" if team else words
-
-
-def call_text(events: Sequence[MatchEvent | Mapping[str, Any]], now: float,
-              teams: Mapping[str, Sequence[int]] | Sequence[str],
-              hold: float = CALL_HOLD) -> str | None:
-    """The referee's latest calls (fouls, ball out, restarts, goals, half time) of the
-    last ``hold`` s before ``now``, at most three, oldest first; None when there is none."""
-    found: list[str] = []
-    for event in reversed(events):
-        t = float(_field(event, "time"))
-        if t > now + 1e-9:
-            continue  # a replay's later events
-        if t < now - hold - 1e-9:
-            break
-        if _field(event, "kind") in _CALL_KINDS:
-            found.append(call_label(event, teams))
-            if len(found) == 3:
-                break
-    return "  >  ".join(reversed(found)) if found else None
-
-
-def match_hud(score: dict[str, int], time: float, duration: float,
-              controllers: dict[str, str], *, selected: str | None = None,
-              speed: float = 1.0, paused: bool = False, finished: bool = False,
-              benched: Sequence[str] = ()) -> list[str]:
-    """The HUD's lines: score, clock, controllers, selected robot, benched robots
-    (whose controller failed), state."""
-    lines = [f"BLUE {score['blue']} - {score['yellow']} YELLOW",
-             f"{time:6.1f} / {duration:.0f} s   x{speed:g}",
-             f"blue: {controllers['blue']}   yellow: {controllers['yellow']}"]
-    if selected:
-        lines.append(f"you: {selected}")
-    if benched:
-        lines.append("benched (controller error): " + ", ".join(benched))
-    if finished:
-        lines.append("FULL TIME  (R restart, Esc quit)")
-    elif paused:
-        lines.append("PAUSED  (N step, Space resume)")
-    return lines
-
-
-def frame_ticks(fps: float, control_dt: float, gif: bool = True) -> int:
-    """Whole control ticks between two video frames for a wanted ``fps``: frames are
-    taken on ticks, so the video's real rate is ``1 / (ticks * control_dt)``. A GIF's
-    frames are at least 20 ms apart (players show none faster)."""
-    if not (fps > 0 and math.isfinite(fps)):
-        raise ValueError(f"fps must be a positive number, got {fps}")
-    every = max(1, round(1.0 / (fps * control_dt)))
-    if gif:
-        every = max(every, math.ceil(MIN_FRAME_INTERVAL / control_dt - 1e-9))
-    return every
-
-
-class GifWriter:
-    """Draws a frame every whole number of ticks and streams it to an animated GIF
-    (``path``) and/or an H.264 MP4 (``mp4``, needs the ``video`` extra) as it goes:
-    memory stays flat however long the match. The two share the frame times; the
-    real frame rate is :attr:`fps`.
-
-    Without ``path`` (the older use: ``save(path)`` at the end) the GIF streams to
-    a temporary file that :meth:`save` moves into place.
-    """
-
-    def __init__(self, field: FieldSpec, teams: Sequence[str], specs: Sequence[RobotSpec],
-                 *, fps: float, control_dt: float, size: tuple[int, int] = (480, 400),
-                 path: str | Path | None = None, mp4: str | Path | None = None,
-                 gif: bool = True) -> None:
-        if fps <= 0:
-            raise ValueError("GIF fps must be positive")
-        gif = gif or path is not None
-        self.hud_size = max(10, round(16 * size[1] / 400))  # px, as 16 px at 400 px high
-        # A band above the field for the score, the clock and the referee's call.
-        band = score_band_height(GIF_BAND_ROWS, self.hud_size)
-        self.renderer = Renderer(field, size=size, mode="rgb_array",
-                                 view=band_view(field, size, band))
-        self.teams = list(teams)
-        self.specs = list(specs)
-        self.every = frame_ticks(fps, control_dt, gif=gif)  # ticks between frames
-        self.fps = 1.0 / (self.every * control_dt)  # the real frame rate, per match second
-        self._temporary = gif and path is None
-        if gif:
-            target = Path(path) if path is not None else \
-                Path(tempfile.gettempdir()) / f"soccer_sim-{os.getpid()}-{id(self)}.gif"
-            self.gif: GifStream | None = GifStream(target, self.every * control_dt)
-        else:
-            self.gif = None
-        self.mp4 = Mp4Stream(mp4, self.fps) if mp4 is not None else None
-        self.frames = 0  # frames drawn
-
-    def band(self, score: Mapping[str, int], clock: str, call: str | None) -> ScoreBand:
-        """The HUD band of a frame: the score in the team colours, the clock, a call."""
-        return ScoreBand(list(score.items()), clock, call=call, rows=GIF_BAND_ROWS,
-                         size=self.hud_size)
-
-    def add(self, state: WorldState, hud: Sequence[str] | ScoreBand = ()) -> None:
-        """Draw one frame now and write it out (``hud``: a band, or lines in a corner)."""
-        overlays: list[Overlay] = []
-        if isinstance(hud, ScoreBand):
-            overlays.append(hud)
-        elif hud:
-            overlays.append(Hud(list(hud), size=self.hud_size))
-        self.renderer.draw(state, self.teams, specs=self.specs, overlays=overlays)
-        rgb = self.renderer.rgb_array()
-        if self.gif is not None:
-            self.gif.add(rgb)
-        if self.mp4 is not None:
-            self.mp4.add(rgb)
-        self.frames += 1
-
-    def offer(self, tick: int, state: WorldState,
-              hud: Sequence[str] | ScoreBand | Callable[[], ScoreBand] = ()) -> None:
-        """Draw a frame if ``tick`` falls on the video's frame rate (``hud`` may be a
-        function, called only then)."""
-        if tick % self.every == 0:
-            self.add(state, hud() if callable(hud) else hud)
-
-    def save(self, path: str | Path | None = None) -> Path:
-        """Finish the files; returns the GIF's path (the MP4's when there is no GIF)."""
-        if not self.frames:
-            raise ValueError("no frames to write")
-        out: Path | None = None
-        if self.mp4 is not None:
-            out = self.mp4.close()
-        if self.gif is not None:
-            out = self.gif.close()
-            if self._temporary:
-                if path is None:
-                    raise ValueError("give the GIF's path")
-                final = Path(path)
-                final.parent.mkdir(parents=True, exist_ok=True)
-                shutil.move(out, final)
-                out = final
-        assert out is not None
-        return out
-
-    def abort(self) -> None:
-        """Drop the unfinished files (a window restarted the match)."""
-        if self.gif is not None:
-            self.gif.abort()
-        if self.mp4 is not None:
-            self.mp4.abort()
-
-
-def benched_labels(benched: dict[int, float], teams: dict[str, list[int]] | Sequence[str],
-                   now: float) -> list[str]:
-    """HUD labels of the robots benched by ``now``: ``"blue 0 at 1.0 s"`` (team index).
-
-    ``teams`` is either team name -> robot ids or the team of each robot id.
-    """
-    if isinstance(teams, dict):
-        ids = teams
-    else:
-        ids = {}
-        for robot_id, team in enumerate(teams):
-            ids.setdefault(team, []).append(robot_id)
-    out = []
-    for robot_id, t in sorted(benched.items()):
-        if t <= now + 1e-9:
-            team = next(name for name, members in ids.items() if robot_id in members)
-            out.append(f"{team} {ids[team].index(robot_id)} at {t:.1f} s")
-    return out
-
-
-def record_gif_of_match(match: Match, path: str | Path | None, fps: float = 15.0,
-                        size: tuple[int, int] = (480, 400), *,
-                        mp4: str | Path | None = None) -> tuple[MatchResult, Path]:
-    """Play ``match`` headless to the end, streaming a GIF to ``path`` and/or an MP4 to
-    ``mp4``; returns (result, the GIF's path or else the MP4's)."""
-    import time as _time
-
-    world = match.world
-    writer = GifWriter(match.field, [world.robot_team(i) for i in world.robot_ids],
-                       [world.robot_spec(i) for i in world.robot_ids], fps=fps,
-                       control_dt=world.control_dt, size=size, path=path, mp4=mp4,
-                       gif=path is not None)
-    def hud() -> ScoreBand:
-        return writer.band(match.score, _match_clock(match), call_text(
-            match.events, match.time, match.teams))
-
-    start = _time.perf_counter()
-    try:
-        writer.add(match.state(), hud())
-        while not match.finished:
-            match.step()
-            writer.offer(world.tick, match.state(), hud)
-    except BaseException:  # --strict, Ctrl-C: no half video, beside the path or on it
-        writer.abort()
-        raise
-    match.wall_time += _time.perf_counter() - start
-    return match.result(), writer.save()
-
-
-def _match_clock(match: Match, speed: float | None = None) -> str:
-    ref = match.referee
-    return clock_text(match.time, ref.duration, half=ref.half,
-                      halves=ref.rules.halves.count, speed=speed)
-
-
-def _recording_clock(rec: Recording, k: int, speed: float | None = None) -> str:
-    """The clock of a recording at tick ``k``: its rules' duration and half."""
-    halves = rec.spec.rules_for(rec.field_spec).halves
-    duration = halves.count * halves.length if halves.length is not None \
-        else rec.spec.duration
-    now = float(rec.times[k])
-    half = 1 + sum(1 for e in rec.meta.get("events", [])
-                   if e.get("kind") == "half_time" and float(e["time"]) <= now + 1e-9)
-    return clock_text(now, duration, half=min(half, halves.count), halves=halves.count,
-                      speed=speed)
 
 
 _WINDOW_HUD_SIZE = 20  # px, font of the window's HUD lines
@@ -467,7 +177,7 @@ class MatchWindow:
 
     def _gif_band(self, match: Match) -> ScoreBand:
         assert self.gif is not None
-        return self.gif.band(match.score, _match_clock(match),
+        return self.gif.band(match.score, match_clock(match),
                              call_text(match.events, match.time, match.teams))
 
     def band(self, match: Match | None = None) -> ScoreBand:
@@ -477,7 +187,7 @@ class MatchWindow:
         lines = self._hud(match)
         status = "   ".join(lines[3:])
         call = call_text(match.events, match.time, match.teams)
-        return ScoreBand(list(match.score.items()), _match_clock(match, self.speed),
+        return ScoreBand(list(match.score.items()), match_clock(match, self.speed),
                          [lines[2], status], call=call, rows=WINDOW_BAND_ROWS,
                          size=_WINDOW_HUD_SIZE)
 
@@ -653,7 +363,7 @@ class ReplayWindow:
         lines = self.hud()
         now = float(self.rec.times[k])
         return ScoreBand(list(self.rec.score_at(k).items()),
-                         _recording_clock(self.rec, k, self.speed),
+                         recording_clock(self.rec, k, self.speed),
                          [lines[3], "   ".join([lines[2], *lines[4:]])],
                          call=call_text(self.rec.meta.get("events", []), now, self.teams),
                          rows=WINDOW_BAND_ROWS, size=_WINDOW_HUD_SIZE)
@@ -683,22 +393,3 @@ class ReplayWindow:
         self.renderer.close()
 
 
-def gif_of_recording(rec: Recording, path: str | Path | None, fps: float = 15.0,
-                     size: tuple[int, int] = (480, 400), *,
-                     mp4: str | Path | None = None) -> Path:
-    """Write a GIF (and/or an MP4) of a recording from its stored states."""
-    spec = rec.spec
-    field = rec.field_spec
-    dt = float(rec.times[1] - rec.times[0]) if rec.ticks else spec.control_dt
-    writer = GifWriter(field, rec.teams, [field.robot] * len(rec.teams), fps=fps,
-                       control_dt=dt, size=size, path=path, mp4=mp4, gif=path is not None)
-    events = rec.meta.get("events", [])
-    try:
-        for k in range(0, rec.ticks + 1, writer.every):
-            now = float(rec.times[k])
-            writer.add(rec.state(k), writer.band(rec.score_at(k), _recording_clock(rec, k),
-                                                 call_text(events, now, rec.teams)))
-    except BaseException:  # Ctrl-C: no half video left
-        writer.abort()
-        raise
-    return writer.save()

@@ -25,8 +25,9 @@ import numpy as np
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import pygame
 
+from .display import display_available
 from .overlays import Hud
-from .renderer import blit_hud, display_available
+from .renderer import blit_hud
 from .style import Style
 
 SPEEDS = (0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)  # playback speed steps

@@ -87,11 +87,6 @@ class Transform:
         return Transform(self.scale * factor, self.u0 * factor, self.v0 * factor)
 
 
-def surface_size(field: FieldSpec, pixels_per_metre: float, margin: float) -> tuple[int, int]:
-    """Surface size (px) that holds the whole field at ``pixels_per_metre``."""
-    return extent_size(field_extent(field), pixels_per_metre, margin)
-
-
 def extent_size(extent: tuple[float, float, float, float], pixels_per_metre: float,
                 margin: float) -> tuple[int, int]:
     """Surface size (px) that holds ``extent`` (m) at ``pixels_per_metre``."""

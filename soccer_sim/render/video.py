@@ -15,7 +15,11 @@ Both write beside the target (``.NAME.PID.XXXX.partial``) and rename the file in
 place on ``close``; ``abort`` drops it, so a run that fails or is interrupted leaves
 the file that was at the path before untouched.
 
-Neither imports pygame: they work on (H, W, 3) uint8 arrays.
+Neither imports pygame: they work on (H, W, 3) uint8 arrays. :class:`GifWriter`
+draws a match's or a recording's frames with the :class:`~soccer_sim.render.Renderer`
+(pygame, imported when the first writer is made) and streams them to both;
+:func:`record_gif_of_match` and :func:`gif_of_recording` are the whole video of a
+match played headless and of a recording.
 """
 
 from __future__ import annotations
@@ -23,15 +27,27 @@ from __future__ import annotations
 import io
 import math
 import os
+import shutil
+import tempfile
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..files import open_partial
+from .hud import band_view, call_text, match_clock, recording_clock
+from .overlays import Hud, Overlay, ScoreBand
+
+if TYPE_CHECKING:
+    from ..match.game import Match, MatchResult
+    from ..replay.recording import Recording
+    from ..sim.field import FieldSpec, RobotSpec
+    from ..sim.world import WorldState
 
 PALETTE_COLOURS = 128  # enough for the field, two teams, the ball, the HUD and their edges
 MIN_FRAME_INTERVAL = 0.02  # s; GIF players show frames no faster than 50 per second
+GIF_BAND_ROWS = 1  # under the score of a video's band: the referee's call
 
 
 class VideoExtraMissing(RuntimeError):
@@ -289,3 +305,157 @@ class Mp4Stream:
                 writer.close()
         finally:
             self._tmp.unlink(missing_ok=True)
+
+
+def frame_ticks(fps: float, control_dt: float, gif: bool = True) -> int:
+    """Whole control ticks between two video frames for a wanted ``fps``: frames are
+    taken on ticks, so the video's real rate is ``1 / (ticks * control_dt)``. A GIF's
+    frames are at least 20 ms apart (players show none faster)."""
+    if not (fps > 0 and math.isfinite(fps)):
+        raise ValueError(f"fps must be a positive number, got {fps}")
+    every = max(1, round(1.0 / (fps * control_dt)))
+    if gif:
+        every = max(every, math.ceil(MIN_FRAME_INTERVAL / control_dt - 1e-9))
+    return every
+
+
+class GifWriter:
+    """Draws a frame every whole number of ticks and streams it to an animated GIF
+    (``path``) and/or an H.264 MP4 (``mp4``, needs the ``video`` extra) as it goes:
+    memory stays flat however long the match. The two share the frame times; the
+    real frame rate is :attr:`fps`.
+
+    Without ``path`` (the older use: ``save(path)`` at the end) the GIF streams to
+    a temporary file that :meth:`save` moves into place.
+    """
+
+    def __init__(self, field: FieldSpec, teams: Sequence[str], specs: Sequence[RobotSpec],
+                 *, fps: float, control_dt: float, size: tuple[int, int] = (480, 400),
+                 path: str | Path | None = None, mp4: str | Path | None = None,
+                 gif: bool = True) -> None:
+        if fps <= 0:
+            raise ValueError("GIF fps must be positive")
+        gif = gif or path is not None
+        self.hud_size = max(10, round(16 * size[1] / 400))  # px, as 16 px at 400 px high
+        from .renderer import Renderer, score_band_height  # pygame: only when drawing
+
+        # A band above the field for the score, the clock and the referee's call.
+        band = score_band_height(GIF_BAND_ROWS, self.hud_size)
+        self.renderer = Renderer(field, size=size, mode="rgb_array",
+                                 view=band_view(field, size, band))
+        self.teams = list(teams)
+        self.specs = list(specs)
+        self.every = frame_ticks(fps, control_dt, gif=gif)  # ticks between frames
+        self.fps = 1.0 / (self.every * control_dt)  # the real frame rate, per match second
+        self._temporary = gif and path is None
+        if gif:
+            target = Path(path) if path is not None else \
+                Path(tempfile.gettempdir()) / f"soccer_sim-{os.getpid()}-{id(self)}.gif"
+            self.gif: GifStream | None = GifStream(target, self.every * control_dt)
+        else:
+            self.gif = None
+        self.mp4 = Mp4Stream(mp4, self.fps) if mp4 is not None else None
+        self.frames = 0  # frames drawn
+
+    def band(self, score: Mapping[str, int], clock: str, call: str | None) -> ScoreBand:
+        """The HUD band of a frame: the score in the team colours, the clock, a call."""
+        return ScoreBand(list(score.items()), clock, call=call, rows=GIF_BAND_ROWS,
+                         size=self.hud_size)
+
+    def add(self, state: WorldState, hud: Sequence[str] | ScoreBand = ()) -> None:
+        """Draw one frame now and write it out (``hud``: a band, or lines in a corner)."""
+        overlays: list[Overlay] = []
+        if isinstance(hud, ScoreBand):
+            overlays.append(hud)
+        elif hud:
+            overlays.append(Hud(list(hud), size=self.hud_size))
+        self.renderer.draw(state, self.teams, specs=self.specs, overlays=overlays)
+        rgb = self.renderer.rgb_array()
+        if self.gif is not None:
+            self.gif.add(rgb)
+        if self.mp4 is not None:
+            self.mp4.add(rgb)
+        self.frames += 1
+
+    def offer(self, tick: int, state: WorldState,
+              hud: Sequence[str] | ScoreBand | Callable[[], ScoreBand] = ()) -> None:
+        """Draw a frame if ``tick`` falls on the video's frame rate (``hud`` may be a
+        function, called only then)."""
+        if tick % self.every == 0:
+            self.add(state, hud() if callable(hud) else hud)
+
+    def save(self, path: str | Path | None = None) -> Path:
+        """Finish the files; returns the GIF's path (the MP4's when there is no GIF)."""
+        if not self.frames:
+            raise ValueError("no frames to write")
+        out: Path | None = None
+        if self.mp4 is not None:
+            out = self.mp4.close()
+        if self.gif is not None:
+            out = self.gif.close()
+            if self._temporary:
+                if path is None:
+                    raise ValueError("give the GIF's path")
+                final = Path(path)
+                final.parent.mkdir(parents=True, exist_ok=True)
+                shutil.move(out, final)
+                out = final
+        assert out is not None
+        return out
+
+    def abort(self) -> None:
+        """Drop the unfinished files (a window restarted the match)."""
+        if self.gif is not None:
+            self.gif.abort()
+        if self.mp4 is not None:
+            self.mp4.abort()
+
+
+def record_gif_of_match(match: Match, path: str | Path | None, fps: float = 15.0,
+                        size: tuple[int, int] = (480, 400), *,
+                        mp4: str | Path | None = None) -> tuple[MatchResult, Path]:
+    """Play ``match`` headless to the end, streaming a GIF to ``path`` and/or an MP4 to
+    ``mp4``; returns (result, the GIF's path or else the MP4's)."""
+    import time as _time
+
+    world = match.world
+    writer = GifWriter(match.field, [world.robot_team(i) for i in world.robot_ids],
+                       [world.robot_spec(i) for i in world.robot_ids], fps=fps,
+                       control_dt=world.control_dt, size=size, path=path, mp4=mp4,
+                       gif=path is not None)
+    def hud() -> ScoreBand:
+        return writer.band(match.score, match_clock(match), call_text(
+            match.events, match.time, match.teams))
+
+    start = _time.perf_counter()
+    try:
+        writer.add(match.state(), hud())
+        while not match.finished:
+            match.step()
+            writer.offer(world.tick, match.state(), hud)
+    except BaseException:  # --strict, Ctrl-C: no half video, beside the path or on it
+        writer.abort()
+        raise
+    match.wall_time += _time.perf_counter() - start
+    return match.result(), writer.save()
+
+
+def gif_of_recording(rec: Recording, path: str | Path | None, fps: float = 15.0,
+                     size: tuple[int, int] = (480, 400), *,
+                     mp4: str | Path | None = None) -> Path:
+    """Write a GIF (and/or an MP4) of a recording from its stored states."""
+    spec = rec.spec
+    field = rec.field_spec
+    dt = float(rec.times[1] - rec.times[0]) if rec.ticks else spec.control_dt
+    writer = GifWriter(field, rec.teams, [field.robot] * len(rec.teams), fps=fps,
+                       control_dt=dt, size=size, path=path, mp4=mp4, gif=path is not None)
+    events = rec.meta.get("events", [])
+    try:
+        for k in range(0, rec.ticks + 1, writer.every):
+            now = float(rec.times[k])
+            writer.add(rec.state(k), writer.band(rec.score_at(k), recording_clock(rec, k),
+                                                 call_text(events, now, rec.teams)))
+    except BaseException:  # Ctrl-C: no half video left
+        writer.abort()
+        raise
+    return writer.save()

@@ -13,13 +13,9 @@ from PIL import Image
 
 from soccer_sim.controllers.keyboard import KeyboardController
 from soccer_sim.match.game import Match, MatchSpec
-from soccer_sim.render.match_window import (
-    MatchWindow,
-    ReplayWindow,
-    gif_of_recording,
-    match_hud,
-    record_gif_of_match,
-)
+from soccer_sim.render.hud import match_hud
+from soccer_sim.render.match_window import MatchWindow, ReplayWindow
+from soccer_sim.render.video import gif_of_recording, record_gif_of_match
 from soccer_sim.replay.recording import Recorder, load
 
 
@@ -150,7 +146,7 @@ def test_gif_export(tmp_path: Path, short_recording: Path) -> None:
 
 
 def test_a_human_match_records_verifies_and_exports(tmp_path: Path) -> None:
-    from soccer_sim.render.match_window import GifWriter
+    from soccer_sim.render.video import GifWriter
     from soccer_sim.replay.recording import verify
 
     recorders: list[Recorder] = []

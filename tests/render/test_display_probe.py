@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from soccer_sim.render.renderer import _x11_answers, display_available, display_warning
+from soccer_sim.render.display import _x11_answers, display_available, display_warning
 
 X11_DIR = Path("/tmp/.X11-unix")
 

@@ -15,16 +15,10 @@ from PIL import Image
 
 from soccer_sim.match.game import Match, MatchSpec
 from soccer_sim.render import Renderer, ScoreBand
-from soccer_sim.render.match_window import (
-    CALL_HOLD,
-    GOAL_PAUSE,
-    GifWriter,
-    MatchWindow,
-    band_view,
-    call_text,
-    record_gif_of_match,
-)
+from soccer_sim.render.hud import CALL_HOLD, band_view, call_text
+from soccer_sim.render.match_window import GOAL_PAUSE, MatchWindow
 from soccer_sim.render.renderer import score_band_height
+from soccer_sim.render.video import GifWriter, record_gif_of_match
 from soccer_sim.sim.field import load_field
 from soccer_sim.sim.rules import HalvesSpec, RulesSpec
 from soccer_sim.sim.world import WorldState

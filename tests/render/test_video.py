@@ -170,7 +170,7 @@ def test_a_match_that_fails_keeps_the_videos_that_were_there(tmp_path: Path) -> 
     # and the GIF's partial file was left beside it
     pytest.importorskip("imageio_ffmpeg")
     from soccer_sim.match.game import Match, MatchSpec
-    from soccer_sim.render.match_window import record_gif_of_match
+    from soccer_sim.render.video import record_gif_of_match
 
     gif, mp4 = tmp_path / "m.gif", tmp_path / "m.mp4"
     gif.write_bytes(b"earlier gif")
