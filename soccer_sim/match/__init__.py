@@ -1,8 +1,10 @@
 """A match: two teams of controllers on a field, refereed by the field's rules.
 
-:class:`Match` plays a :class:`MatchSpec` tick by tick; :func:`play` runs one to the
-end. The referee (placement, fouls, restarts and the clock) lives in
-:mod:`soccer_sim.match.referee`.
+:class:`Match` plays a :class:`MatchSpec` tick by tick (:mod:`.game`); :func:`play`
+runs one to the end. The referee (:mod:`.referee`) applies the rules, in rooms: what it
+logs (:mod:`.events`), where it puts robots and the ball (:mod:`.placement`), the
+restarts (:mod:`.restarts`), one function per foul (:mod:`.fouls`) and the clock
+(:mod:`.clock`).
 """
 
 from .game import (
