@@ -17,6 +17,11 @@ or a scripted target moving at a speed from ``target_speed`` by one of ``motions
 with a turn rate from ``turn_rate``; sensing drawn from ``sensing``. A draw that
 would not be a valid drill (the target outside the field, an obstacle on the robot,
 a value outside a drill's own ranges) is redrawn from the same generator.
+
+:func:`seeded_drill` is the draw for one seed (a tournament's drill event, the same
+for every entrant). Two fixed families the laws are measured on are here as drill
+data too: :func:`straight_line_chase` (the paper's closed form holds) and
+:func:`fast_kick` (a ball faster than the robot).
 """
 
 from __future__ import annotations

@@ -1,16 +1,13 @@
-"""Drills: one robot, one target (a scripted point or the real ball), metrics.
+"""A drill's run loop: one robot, one target (a scripted point or the real ball).
 
-A drill is a YAML file (keys and units in ``drills/README.md``). The robot runs
+A drill (:mod:`.spec`, keys and units in ``drills/README.md``) runs here. The robot runs
 in the real pymunk :class:`~soccer_sim.sim.world.World`; a scripted target is a
 non-physical :class:`~soccer_sim.sim.observation.PointTarget` handed to the
 controller through ``world.observe(id, target=...)``; a ball target is the
 world's ball, kicked at ``velocity`` at t = 0.
 
-Capture is tested continuously, not only at control ticks: within each tick
-the robot's command is constant, so its path is a known circle arc (or line)
-from the pose at the tick's start, and a scripted target's path is exact. The
-first instant within the tick where the distance is at most the capture
-distance is found by sampling the tick and refining by bisection. For a ball
+Capture is tested continuously, not only at control ticks (the search within a
+tick is :mod:`.motion`'s); the run's metrics are :mod:`.metrics`'. For a ball
 (whose motion between ticks is interpolated linearly) capture means touching:
 centre distance <= robot radius + ball radius + ``capture_radius``; for a
 scripted point target it is centre distance <= ``capture_radius``.
