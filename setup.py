@@ -23,13 +23,16 @@ from setuptools.command.build_ext import build_ext
 
 HERE = Path(__file__).resolve().parent
 STAGE = HERE / "build" / "mypyc-src"
-# What a match spends its time in (bench/bench_match.py): the physics wrapper, the
+# What a match spends its time in (bench/bench_match.py): the physics wrapper (the world,
+# its state contract and its seam to pymunk's internals, all run every tick), the
 # referee, the controllers, and the recorder's per-tick stage. Modules that define
 # pydantic models are not compiled (mypyc checks class attributes' types, and Field()
 # is not one), nor is the guard that checks what hostile controllers answer
 # (compiled code trusts its annotations).
 NATIVE_MODULES = [
     "soccer_sim.sim.geometry",
+    "soccer_sim.sim.state",
+    "soccer_sim.sim.pymunk_seam",
     "soccer_sim.sim.world",
     "soccer_sim.match.referee",
     "soccer_sim.replay.record_stage",

@@ -13,7 +13,8 @@ native.choose_build()  # before any compiled module is imported
 from .errors import ConfigError, SimulationError, SoccerSimError
 from .sim.field import FieldSpec, RobotSpec, load_field
 from .sim.observation import BallState, Command, Observation, PointTarget, RobotState
-from .sim.world import Event, World, WorldState
+from .sim.state import Event, WorldState
+from .sim.world import World
 
 __version__ = "0.1.0"
 

@@ -24,7 +24,8 @@ from ..drill.run import (
 from ..errors import ConfigError
 from ..files import write_file
 from ..sim.observation import PointTarget
-from ..sim.world import World, WorldState
+from ..sim.state import WorldState
+from ..sim.world import World
 from .common import (
     act_limits,
     add_act_timeout,

@@ -49,7 +49,8 @@ from ..sim.field import FieldSpec, RobotSpec, load_field, rules_problem
 from ..sim.observation import Command, MatchInfo, Observation
 from ..sim.rules import RulesSpec
 from ..sim.sensing import SensingSpec, Sensors
-from ..sim.world import World, WorldState
+from ..sim.state import WorldState
+from ..sim.world import World
 from .referee import DEFENDS_DEFAULT, TEAMS, MatchEvent, Referee, Side
 
 DEFAULT_DURATION = 60.0  # s of match time; a VSS half is 300 s

@@ -40,7 +40,8 @@ from mypy_extensions import mypyc_attr
 from ..sim.field import FieldSpec
 from ..sim.observation import Call, Restart
 from ..sim.rules import RulesSpec, footprint_x, goal_area_box
-from ..sim.world import Event, Pose, World
+from ..sim.state import Event, Pose
+from ..sim.world import World
 
 Side = Literal["left", "right"]
 

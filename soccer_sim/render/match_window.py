@@ -26,7 +26,7 @@ import pygame
 
 from ..match.referee import MatchEvent
 from ..sim.field import FieldSpec, RobotSpec
-from ..sim.world import WorldState
+from ..sim.state import WorldState
 from .overlays import Banner, Circle, Hud, Overlay, ScoreBand
 from .playback import frame_loop
 from .playback import speed_step as _speed_step

@@ -14,7 +14,7 @@ from typing import Literal
 
 import numpy as np
 
-from ..sim.world import WorldState
+from ..sim.state import WorldState
 
 Point = tuple[float, float]
 ColourLike = str | tuple[int, int, int] | tuple[int, int, int, int] | None

@@ -26,7 +26,7 @@ import pygame
 import pygame.gfxdraw
 
 from ..sim.field import FieldSpec, RobotSpec, load_field
-from ..sim.world import WorldState
+from ..sim.state import WorldState
 from .overlays import (
     Banner,
     Circle,

@@ -47,7 +47,8 @@ from ..files import open_partial
 from ..match.game import Match, MatchSpec
 from ..sim.field import FieldSpec
 from ..sim.observation import Command
-from ..sim.world import World, WorldState, record_columns, turn_back_velocities
+from ..sim.state import WorldState, record_columns, turn_back_velocities
+from ..sim.world import World
 from .memory import fault_in
 from .record_stage import RecordStage, rows_for
 

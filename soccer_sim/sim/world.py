@@ -17,248 +17,50 @@ it within one step), so commands act at once.
 
 from __future__ import annotations
 
-import array
-import functools
-import hashlib
 import math
-import struct
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 from itertools import chain, pairwise
-from typing import Any, Literal, NamedTuple, cast
+from typing import Any
 
 import numpy as np
 import pymunk
 import pymunk.batch as batch
 from mypy_extensions import mypyc_attr
 
-try:  # pymunk's setters and steps are one C call behind Python checks; call them directly
-    from pymunk._chipmunk_cffi import ffi as _ffi
-    from pymunk._chipmunk_cffi import lib as _chipmunk
-
-    _set_pivot_anchor_a = _chipmunk.cpPivotJointSetAnchorA
-    _get_pivot_anchor_a = _chipmunk.cpPivotJointGetAnchorA
-    _space_step = _chipmunk.cpSpaceStep
-    _each_body = _chipmunk.cpSpaceEachBody
-    _get_bodies = _ffi.addressof(_chipmunk, "pmSpaceBodyGetIteratorFuncBatched")
-    _set_bodies = _ffi.addressof(_chipmunk, "pmSpaceBodySetIteratorFuncBatched")
-except (ImportError, AttributeError):  # pragma: no cover - other pymunk builds
-    _ffi = None
-    _set_pivot_anchor_a = None
-
 from ..errors import SimulationError
-from .field import GRAVITY, TURN_GRIP_SHARE, FieldSpec, RobotSpec
+from . import pymunk_seam as seam
+from .bodies import (
+    BALL,
+    GOAL_SENSOR,
+    build_ball,
+    build_goals,
+    build_obstacles,
+    build_robot,
+    build_walls,
+    new_space,
+)
+from .field import TURN_GRIP_SHARE, FieldSpec, RobotSpec
 from .observation import BallState, Command, MatchInfo, Observation, PointTarget, RobotState
+from .state import (
+    ANGLE,
+    ANGVEL,
+    PLAIN_LAYOUT,
+    POS,
+    STRIDE,
+    VEL,
+    Event,
+    Pose,
+    RecordLayout,
+    WorldState,
+    state_digest,
+)
 
-Pose = tuple[float, float, float]
-Side = Literal["left", "right"]
-
-# Collision types.
-WALL, OBSTACLE, ROBOT, BALL, GOAL_SENSOR = 1, 2, 3, 4, 5
-
-_WALL_THICKNESS = 1.0  # m; thick walls keep a fast ball from tunnelling through them
-_COLLISION_SLOP = 0.001  # m; pymunk's default 0.1 assumes pixels
 _STRAIGHT_OMEGA = 1e-6  # rad/s; below this an arc is driven as a straight line
 _FREE_TOLERANCE = 1e-6  # m/s and rad/s; a robot this close to its command moves freely
 _FREE_TOLERANCE_SQ = _FREE_TOLERANCE**2
-_FIELDS = (batch.BodyFields.POSITION | batch.BodyFields.ANGLE
-           | batch.BodyFields.VELOCITY | batch.BodyFields.ANGULAR_VELOCITY)
-_LAYOUT = batch.get_body_layout(_FIELDS)
-_STRIDE = _LAYOUT.float_stride
-_ANGLE = _LAYOUT[batch.BodyFields.ANGLE][0]
-_POS = _LAYOUT[batch.BodyFields.POSITION][0]
-_VEL = _LAYOUT[batch.BodyFields.VELOCITY][0]
-_ANGVEL = _LAYOUT[batch.BodyFields.ANGULAR_VELOCITY][0]
-# a body's record is θ, x, y, vx, vy, ω (pymunk 7.4): read in one slice
-_PLAIN_LAYOUT = (_STRIDE, _ANGLE, _POS, _VEL, _ANGVEL) == (6, 0, 1, 3, 5)
-
-
-@mypyc_attr(native_class=False)  # a plain class: copied, pickled, compared
-@dataclass(frozen=True, slots=True)
-class Event:
-    """Something the world noticed during a physics step."""
-
-    time: float  # s
-    kind: str  # "goal" (the ball fully crossed a goal line) or "kick"
-    side: Side | None = None  # for "goal": which goal the ball went into
-    robot: int | None = None  # for "kick": who kicked
-
-
-@mypyc_attr(native_class=False)  # a plain class: copied, pickled, compared
-@dataclass(frozen=True)
-class WorldState:
-    """A snapshot of every body, as numpy arrays (copies, safe to keep)."""
-
-    time: float  # s
-    robots: np.ndarray  # (N, 6) rows of x, y, θ, vx, vy, ω (m, rad, m/s, rad/s)
-    ball: np.ndarray  # (4,) x, y, vx, vy (m, m/s)
-
-    def digest(self) -> str:
-        """SHA-256 of the exact bits of the state: equal digests, equal runs."""
-        h = hashlib.sha256()
-        h.update(np.float64(self.time).tobytes())
-        h.update(np.ascontiguousarray(self.robots, dtype=np.float64).tobytes())
-        h.update(np.ascontiguousarray(self.ball, dtype=np.float64).tobytes())
-        return h.hexdigest()
-
-
-def state_digest(time: float, values: Sequence[float]) -> bytes:
-    """SHA-256 of a state's exact bits: its time then :meth:`World.state_values`, as
-    float64 in native byte order (the same bytes :meth:`WorldState.digest` hashes)."""
-    return hashlib.sha256(_float64s(1 + len(values)).pack(time, *values)).digest()
-
-
-@functools.lru_cache(maxsize=64)
-def _float64s(n: int) -> struct.Struct:
-    """A packer of ``n`` float64 in native byte order."""
-    return struct.Struct(f"={n}d")
-
-
-class _BodyIO:
-    """Every body's record, read from and written to pymunk through one persistent
-    native buffer: no allocation per tick (``pymunk.batch`` makes new cffi objects
-    on every call).
-
-    :attr:`view` is that buffer; :meth:`read` fills it from the bodies and returns
-    it as a list (fast to index), :meth:`write` sends the buffer back. Writers
-    change the list and the view together (``f[i] = view[i] = x``). The buffer is
-    Chipmunk's own array, so bodies the world did not expect (added in a callback
-    during a step) make it grow safely; :meth:`read` then says so and the world
-    re-indexes.
-    """
-
-    __slots__ = ("_cspace", "_data", "_floats", "_ints", "raw", "size", "view")
-
-    def __init__(self, space: pymunk.Space, rows: int) -> None:
-        self.size = rows * _STRIDE
-        self._cspace = space._space if _ffi is not None else None
-        if _ffi is not None:
-            # pymunk's push grows the array when within 3 floats of its end: 4 spare
-            floats = _chipmunk.pmFloatArrayNew(self.size + 4)
-            self._floats = _ffi.gc(floats, _chipmunk.pmFloatArrayFree)
-            self._ints = _ffi.new("pmIntArray *")  # unused: no integer fields are asked for
-            self._data = _ffi.new("pmBatchedData *")
-            self._data.fields = _FIELDS.value
-            self._data.floatArray = self._floats
-            self._data.intArray = self._ints
-            self.raw: Any = memoryview(_ffi.buffer(floats.arr, 8 * (self.size + 4)))
-        else:  # pragma: no cover - other pymunk builds
-            self.raw = memoryview(bytearray(8 * (self.size + 4)))
-        self.view: Any = self.raw.cast("d")
-
-    def read(self, space: pymunk.Space) -> list[float] | None:
-        """Fill the buffer from every body (pymunk's native order); returns it as a
-        list, or None when the bodies no longer match the records (re-index)."""
-        if _ffi is None:  # pragma: no cover - other pymunk builds
-            out = batch.Buffer()
-            batch.get_space_bodies(space, _FIELDS, out)
-            got = memoryview(out.float_buf()).cast("d")
-            if len(got) != self.size:
-                return None
-            self.view[:self.size] = got
-            return cast(list[float], self.view.tolist())
-        floats = self._floats
-        floats.num = 0
-        _each_body(self._cspace, _get_bodies, self._data)
-        if floats.num != self.size:  # other bodies: the view may even point to freed memory
-            self.view = self.raw = None
-            return None
-        return cast(list[float], self.view.tolist())
-
-    def write(self, space: pymunk.Space) -> None:
-        """Set every body from the buffer."""
-        if _ffi is None:  # pragma: no cover - other pymunk builds
-            out = batch.Buffer()
-            out.set_float_buf(array.array("d", self.view[:self.size].tolist()))
-            batch.set_space_bodies(space, _FIELDS, out)
-            return
-        self._floats.num = 0
-        _each_body(self._cspace, _set_bodies, self._data)
-
-
-class RecordLayout(NamedTuple):
-    """Where a state's numbers sit in a copy of the world's body records (see
-    :meth:`World.raw_records`)."""
-
-    generation: int  # the World.layout_generation it holds for
-    start: int  # byte offset in the buffer of the part that holds the state
-    size: int  # bytes in that part
-    robots: tuple[int, ...]  # float offset of each robot's record in that part, by id
-    ball: int  # float offset of the ball's record in that part
-
-
-def record_columns(layout: RecordLayout) -> list[int]:
-    """The float offsets, in a copy of the body records ``layout`` describes, of the
-    numbers :meth:`World.state_values` gives, in its order: x, y, θ, vx, vy, ω of every
-    robot by id, then the ball's x, y, vx, vy. A robot's vx, vy there are pymunk's,
-    along the chord of its arc: :func:`turn_back_velocities` makes them the unicycle's.
-    """
-    columns = [a + offset for a in layout.robots
-               for offset in (_POS, _POS + 1, _ANGLE, _VEL, _VEL + 1, _ANGVEL)]
-    b = layout.ball
-    return [*columns, b + _POS, b + _POS + 1, b + _VEL, b + _VEL + 1]
-
-
-def turn_back_velocities(robots: np.ndarray, physics_dt: float) -> np.ndarray:
-    """Robot rows (..., 6) of x, y, θ, vx, vy, ω holding pymunk's body velocity, turned
-    back in place to the unicycle's, as :meth:`World.robot_states` turns it, bit for
-    bit: the same float operations in the same order (numpy's elementwise ones round
-    as Python's do) and the C library's cos and sin called one value at a time, since
-    numpy's own may round differently. Returns ``robots``."""
-    w = robots[..., 5]
-    turning = w != 0.0  # as robot_states' ``if w:``
-    count = int(np.count_nonzero(turning))
-    if count:
-        angle = (-0.5 * w[turning] * physics_dt).tolist()
-        c = np.fromiter(map(math.cos, angle), dtype=np.float64, count=count)
-        s = np.fromiter(map(math.sin, angle), dtype=np.float64, count=count)
-        vx, vy = robots[..., 3], robots[..., 4]  # views
-        px, py = vx[turning], vy[turning]
-        vx[turning] = px * c - py * s
-        vy[turning] = px * s + py * c
-    return robots
-
 
 # RobotState is id, team, then the six numbers of a row of state_values()
 _STATE_ROW = RobotState._fields == ("id", "team", "x", "y", "theta", "vx", "vy", "omega")
-_ANCHOR_SCAN = 20  # doubles of a pivot joint's native record searched for its anchor_a
-
-
-def _anchor_memory(pivot: pymunk.PivotJoint) -> tuple[Any, int] | None:
-    """Where a pivot joint keeps ``anchor_a``, as (its native memory seen as doubles,
-    index of x; y follows), or None when it cannot be found for sure.
-
-    Chipmunk's setter (``cpPivotJointSetAnchorA``) stores the two doubles and wakes the
-    joint's bodies, which only resets their idle time: with sleeping off (the World's
-    space) that is read by nothing, so writing the doubles in place is the same step.
-    The place is found by setting two unusual values through the setter and finding
-    them, once; then a write there must read back through Chipmunk's own getter.
-    """
-    joint = getattr(pivot, "_constraint", None)
-    if _ffi is None or joint is None:  # pragma: no cover - other pymunk builds
-        return None
-    saved = _get_pivot_anchor_a(joint)
-    probe = (0.1234567890123 * math.pi, -0.9876543210987 * math.e)
-    _set_pivot_anchor_a(joint, probe)
-    # (the record is larger than this: the constraint header, both anchors, r1, r2,
-    # the mass matrix, the accumulated impulse and the bias follow one another)
-    memory = memoryview(_ffi.buffer(_ffi.cast("char *", joint), 8 * _ANCHOR_SCAN)).cast("d")
-    hits = [k for k in range(_ANCHOR_SCAN - 1)
-            if memory[k] == probe[0] and memory[k + 1] == probe[1]]
-    found: tuple[Any, int] | None = None
-    if len(hits) == 1:
-        k = hits[0]
-        memory[k], memory[k + 1] = 0.25, -0.5
-        back = _get_pivot_anchor_a(joint)
-        if (back.x, back.y) == (0.25, -0.5):
-            found = (memory, k)
-        else:  # not the anchor after all: put back what the probe's write replaced
-            memory[k], memory[k + 1] = probe
-    _set_pivot_anchor_a(joint, (saved.x, saved.y))
-    return found
-
-
-_SPACE_STEP = pymunk.Space.step  # a Space whose step is this has not been wrapped
 _new = tuple.__new__  # what a NamedTuple's generated __new__ calls, without its Python frame
 
 
@@ -271,7 +73,8 @@ class _Robot:
                  "anchor")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
-                 control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint):
+                 control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint,
+                 private: bool):
         self.id = robot_id
         self.team = team
         self.head = (robot_id, team)  # a RobotState's first fields
@@ -298,13 +101,11 @@ class _Robot:
         # indices, radius, lead rotation, anchor setter); None: take the full path.
         # Cleared whenever anything it was made from may change.
         self.arc: tuple[Any, ...] | None = None
-        self.set_anchor: Callable[[tuple[float, float]], None]
-        if _set_pivot_anchor_a is not None:
-            self.set_anchor = functools.partial(_set_pivot_anchor_a, pivot._constraint)
-        else:  # pragma: no cover
-            self.set_anchor = lambda anchor: setattr(pivot, "anchor_a", anchor)
-        # the pivot's anchor_a in its native memory (see _anchor_memory), or None
-        self.anchor = _anchor_memory(pivot)
+        self.set_anchor: Callable[[tuple[float, float]], None] = \
+            seam.anchor_setter(pivot, private)
+        # the pivot's anchor_a in its native memory (see pymunk_seam.anchor_memory), or
+        # None: the anchor is then always set through set_anchor
+        self.anchor = seam.anchor_memory(pivot) if private else None
 
 
 @mypyc_attr(allow_interpreted_subclasses=True)  # users subclass it
@@ -345,24 +146,20 @@ class World:
         self._substep = 0  # physics step within that tick
         self._ball_speed_max = field.ball.max_speed
 
-        space = pymunk.Space(threaded=False)
-        space.gravity = (0.0, 0.0)
-        space.collision_slop = _COLLISION_SLOP
-        space.sleep_time_threshold = math.inf
+        space = new_space()
         self.space = space
-        # Chipmunk's step called directly (see _native_steps) when pymunk's Space has
+        # pymunk's internals used directly (fast), or only its public API (see pymunk_seam)
+        self._private = seam.private_path()
+        # Chipmunk's step called directly (see seam.native_steps) when pymunk's Space has
         # the internals that Space.step looks after.
-        self._native = _ffi is not None and all(
-            hasattr(space, name) for name in ("_space", "_locked", "_add_later", "_remove_later",
-                                              "_post_step_callbacks", "_removed_shapes",
-                                              "_bodies_to_check", "_remove"))
-        if self._native:
-            self._cp_step = _space_step
-            self._cspace = space._space
-        self._build_walls()
-        self._build_obstacles()
-        self._build_goals()
-        self.ball_body, self.ball_shape = self._build_ball()
+        native = seam.native_stepper(space, self._private)
+        self._native = native is not None
+        if native is not None:
+            self._cp_step, self._cspace = native
+        build_walls(space, field)
+        build_obstacles(space, field)
+        build_goals(space, field)
+        self.ball_body, self.ball_shape = build_ball(space, field)
         space.on_collision(BALL, GOAL_SENSOR, begin=self._on_goal_sensor)
 
         self._bodies = space.bodies  # a live view: its length tells of direct additions
@@ -380,95 +177,6 @@ class World:
         self._snapshot = self._read_bodies()
 
     # ------------------------------------------------------------------ build
-    def _static_poly(self, vertices: list[tuple[float, float]], kind: int) -> pymunk.Poly:
-        shape = pymunk.Poly(self.space.static_body, vertices)
-        shape.elasticity = self.field.wall.restitution
-        shape.friction = self.field.wall.friction
-        shape.collision_type = kind
-        self.space.add(shape)
-        return shape
-
-    def _box(self, x0: float, y0: float, x1: float, y1: float) -> None:
-        self._static_poly([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], WALL)
-
-    def _build_walls(self) -> None:
-        f = self.field
-        t = _WALL_THICKNESS
-        x0, y0, x1, y1 = f.bounds
-        self._box(x0 - t, y1, x1 + t, y1 + t)  # top
-        self._box(x0 - t, y0 - t, x1 + t, y0)  # bottom
-        for x_in, x_out in ((x0, x0 - t), (x1, x1 + t)):
-            lo, hi = min(x_in, x_out), max(x_in, x_out)
-            if f.goal is None:
-                self._box(lo, y0 - t, hi, y1 + t)
-                continue
-            gy0 = f.center[1] - f.goal.width / 2
-            gy1 = f.center[1] + f.goal.width / 2
-            self._box(lo, y0 - t, hi, gy0)
-            self._box(lo, gy1, hi, y1 + t)
-            # the goal itself: back wall and two side walls behind the line
-            back = x_in - f.goal.depth if x_in == x0 else x_in + f.goal.depth
-            bx0, bx1 = (back - t, back) if x_in == x0 else (back, back + t)
-            self._box(bx0, gy0 - t, bx1, gy1 + t)
-            sx0, sx1 = (back, x_in) if x_in == x0 else (x_in, back)
-            self._box(sx0, gy0 - t, sx1, gy0)
-            self._box(sx0, gy1, sx1, gy1 + t)
-        c = f.corner_cut
-        if c > 0:
-            # Convex pentagons that fill each corner out into the wall, so they are
-            # as thick as the walls behind them.
-            for sx, sy, cx, cy in ((1, 1, x0, y0), (-1, 1, x1, y0),
-                                   (1, -1, x0, y1), (-1, -1, x1, y1)):
-                pts = [(cx + sx * c, cy), (cx, cy + sy * c), (cx - sx * t, cy + sy * c),
-                       (cx - sx * t, cy - sy * t), (cx + sx * c, cy - sy * t)]
-                self._static_poly(pts, WALL)
-
-    def _build_obstacles(self) -> None:
-        for obstacle in self.field.obstacles:
-            shape = pymunk.Circle(self.space.static_body, obstacle.radius, obstacle.center)
-            shape.elasticity = self.field.wall.restitution
-            shape.friction = self.field.wall.friction
-            shape.collision_type = OBSTACLE
-            self.space.add(shape)
-
-    def _build_goals(self) -> None:
-        f = self.field
-        if f.goal is None:
-            return
-        x0, _, x1, _ = f.bounds
-        gy0 = f.center[1] - f.goal.width / 2
-        gy1 = f.center[1] + f.goal.width / 2
-        # The sensor starts one ball diameter behind the line: touching it means the
-        # ball's centre is a radius past the line, i.e. the whole ball has crossed.
-        d = 2 * f.ball.radius
-        for side, (sx0, sx1) in (("left", (x0 - f.goal.depth, x0 - d)),
-                                 ("right", (x1 + d, x1 + f.goal.depth))):
-            shape = pymunk.Poly(self.space.static_body,
-                                [(sx0, gy0), (sx1, gy0), (sx1, gy1), (sx0, gy1)])
-            shape.sensor = True
-            shape.collision_type = GOAL_SENSOR
-            shape.goal_side = side  # type: ignore[attr-defined]
-            self.space.add(shape)
-
-    def _build_ball(self) -> tuple[pymunk.Body, pymunk.Circle]:
-        spec = self.field.ball
-        body = pymunk.Body(spec.mass, 0.5 * spec.mass * spec.radius**2)
-        body.position = self.field.center
-        shape = pymunk.Circle(body, spec.radius)
-        shape.elasticity = spec.restitution
-        shape.friction = spec.friction
-        shape.collision_type = BALL
-        # Coulomb rolling resistance: a velocity-only pin to the floor whose force
-        # is capped at μ·m·g decelerates the ball at exactly μ·g until it stops.
-        roll = pymunk.PivotJoint(self.space.static_body, body, (0, 0), (0, 0))
-        roll.max_bias = 0.0
-        roll.max_force = spec.rolling_friction * spec.mass * GRAVITY
-        spin = pymunk.GearJoint(self.space.static_body, body, 0.0, 1.0)
-        spin.max_bias = 0.0
-        spin.max_force = spec.rolling_friction * spec.mass * GRAVITY * spec.radius
-        self.space.add(body, shape, roll, spin)
-        return body, shape
-
     def add_robot(self, team: str, pose: Pose, *, speed: float = 0.0, turn_rate: float = 0.0,
                   spec: RobotSpec | None = None) -> int:
         """Add a robot at ``pose`` (x m, y m, heading rad); returns its id.
@@ -480,30 +188,10 @@ class World:
         x, y, theta = (float(p) for p in pose)
         if not all(math.isfinite(p) for p in (x, y, theta, speed, turn_rate)):
             raise SimulationError(f"robot pose/speed must be finite, got {pose}, {speed}")
-        body = pymunk.Body(spec.mass, spec.moment)
-        body.position = (x, y)
-        body.angle = theta
-        # along the chord of the first physics step, as _drive leads every later one
-        lead = 0.5 * turn_rate * self.physics_dt
-        body.velocity = (speed * math.cos(theta + lead), speed * math.sin(theta + lead))
-        body.angular_velocity = turn_rate
-        if spec.shape == "box":
-            shape: pymunk.Shape = pymunk.Poly.create_box(body, (spec.size, spec.size))
-        else:
-            shape = pymunk.Circle(body, spec.size / 2)
-        shape.elasticity = spec.restitution
-        shape.friction = spec.friction
-        shape.collision_type = ROBOT
-        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        control.position = (x, y)
-        pivot = pymunk.PivotJoint(control, body, (0, 0), (0, 0))
-        pivot.max_bias = 0.0  # velocity-only: no spring pulling the robot to a point
-        pivot.max_force = spec.drive_force
-        gear = pymunk.GearJoint(control, body, 0.0, 1.0)
-        gear.max_bias = 0.0
-        gear.max_force = spec.drive_torque
-        self.space.add(body, shape, control, pivot, gear)
-        robot = _Robot(len(self._robots), team, spec, body, control, pivot, gear)
+        body, control, pivot, gear = build_robot(self.space, spec, x, y, theta, speed,
+                                                 turn_rate, self.physics_dt)
+        robot = _Robot(len(self._robots), team, spec, body, control, pivot, gear,
+                       self._private)
         robot.grip_accel = spec.drive_force / spec.mass
         # The ramps are the motors' dynamics; never faster than force and torque allow.
         accel = min(spec.max_accel, spec.drive_force / spec.mass)
@@ -525,25 +213,25 @@ class World:
         self.layout_generation += 1
         order = list(memoryview(ids.int_buf()).cast("P"))
         row_of = {body_id: row for row, body_id in enumerate(order)}
-        self._io = _BodyIO(self.space, len(order))
+        self._io = seam.BodyIO(self.space, len(order), self._private)
         # Offsets of each body's record in the flat snapshot list.
-        self._at_ball = row_of[self.ball_body.id] * _STRIDE
-        self._at_robot = [row_of[r.body.id] * _STRIDE for r in self._robots]
-        self._at_control = [row_of[r.control.id] * _STRIDE for r in self._robots]
+        self._at_ball = row_of[self.ball_body.id] * STRIDE
+        self._at_robot = [row_of[r.body.id] * STRIDE for r in self._robots]
+        self._at_control = [row_of[r.control.id] * STRIDE for r in self._robots]
         # Robots' records at one stride of the snapshot (pymunk's native order puts each
         # robot's control body right after it): positions() reads them as slices.
         at = self._at_robot
         self._robot_slice: tuple[int, int, int] | None = None
-        if at and _PLAIN_LAYOUT:
-            stride = at[1] - at[0] if len(at) > 1 else _STRIDE
-            if stride >= _STRIDE and all(b - a == stride for a, b in pairwise(at)):
-                self._robot_slice = (at[0], at[-1] + _STRIDE, stride)
+        if at and PLAIN_LAYOUT:
+            stride = at[1] - at[0] if len(at) > 1 else STRIDE
+            if stride >= STRIDE and all(b - a == stride for a, b in pairwise(at)):
+                self._robot_slice = (at[0], at[-1] + STRIDE, stride)
         for robot, at_robot, at_control in zip(self._robots, self._at_robot,
                                                self._at_control, strict=True):
             robot.arc = None  # it holds snapshot indices
             robot.rows = (at_robot, at_control)
             robot.at = tuple(base + offset for base in (at_robot, at_control)
-                             for offset in (_POS, _POS + 1, _ANGLE, _VEL, _VEL + 1, _ANGVEL))
+                             for offset in (POS, POS + 1, ANGLE, VEL, VEL + 1, ANGVEL))
 
     # ------------------------------------------------------------------ state
     def _read_bodies(self) -> list[float]:
@@ -565,13 +253,13 @@ class World:
         if math.isfinite(sum(flat)):
             return
         bad = next(i for i, value in enumerate(flat) if not math.isfinite(value))
-        at = bad - bad % _STRIDE
+        at = bad - bad % STRIDE
         if at == self._at_ball:
             name = "the ball"
         else:
             hits = [r.id for r in self._robots
                     if at in (self._at_robot[r.id], self._at_control[r.id])]
-            name = f"robot {hits[0]}" if hits else f"body record {at // _STRIDE}"
+            name = f"robot {hits[0]}" if hits else f"body record {at // STRIDE}"
         raise SimulationError(f"non-finite state of {name} at t={self.time:.6f} s")
 
     @property
@@ -616,7 +304,7 @@ class World:
             else:  # pragma: no cover - RobotState changed: its numbers by name
                 flat = [v for r in self.robot_states()
                         for v in (r.x, r.y, r.theta, r.vx, r.vy, r.omega)]
-            flat += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+            flat += (f[a + POS], f[a + POS + 1], f[a + VEL], f[a + VEL + 1])
             values = self._values = tuple(flat)
         return values
 
@@ -633,7 +321,7 @@ class World:
         if raw is None:  # pragma: no cover - only inside a re-index
             raise SimulationError("the world's bodies are being re-indexed")
         starts = [*self._at_robot, self._at_ball]
-        first, last = min(starts), max(starts) + _STRIDE
+        first, last = min(starts), max(starts) + STRIDE
         layout = RecordLayout(self.layout_generation, 8 * first, 8 * (last - first),
                               tuple(a - first for a in self._at_robot),
                               self._at_ball - first)
@@ -645,15 +333,15 @@ class World:
         :meth:`state_values` a referee reads, taken straight from the snapshot (no
         robot states built: a robot's record is one stride of it here)."""
         f, a = self._snapshot, self._at_ball
-        ball = (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+        ball = (f[a + POS], f[a + POS + 1], f[a + VEL], f[a + VEL + 1])
         at = self._robot_slice
         if at is not None:
             start, end, stride = at
-            return (f[start + _POS:end:stride], f[start + _POS + 1:end:stride],
-                    f[start + _ANGLE:end:stride], ball)
+            return (f[start + POS:end:stride], f[start + POS + 1:end:stride],
+                    f[start + ANGLE:end:stride], ball)
         rows = [r.rows[0] for r in self._robots]  # pragma: no cover - another order
-        return ([f[r + _POS] for r in rows], [f[r + _POS + 1] for r in rows],
-                [f[r + _ANGLE] for r in rows], ball)
+        return ([f[r + POS] for r in rows], [f[r + POS + 1] for r in rows],
+                [f[r + ANGLE] for r in rows], ball)
 
     def state_hash(self) -> str:
         """Digest of the current state (see :meth:`WorldState.digest`)."""
@@ -667,12 +355,12 @@ class World:
         unicycle's velocity now, v·(cos θ, sin θ), whatever the physics rate.
         """
         f = self._snapshot
-        vx, vy, w = f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL]
+        vx, vy, w = f[a + VEL], f[a + VEL + 1], f[a + ANGVEL]
         if w:
             back = -0.5 * w * self.physics_dt
             c, s = math.cos(back), math.sin(back)
             vx, vy = vx * c - vy * s, vx * s + vy * c
-        return f[a + _POS], f[a + _POS + 1], f[a + _ANGLE], vx, vy, w
+        return f[a + POS], f[a + POS + 1], f[a + ANGLE], vx, vy, w
 
     def robot_state(self, robot_id: int) -> RobotState:
         """One robot's state now (velocity as the unicycle's, see :meth:`_robot_row`)."""
@@ -695,11 +383,11 @@ class World:
             extend = values.extend
             for r in self._robots:
                 a = r.rows[0]
-                if _PLAIN_LAYOUT:  # one slice: θ, x, y, vx, vy, ω are a record's order
+                if PLAIN_LAYOUT:  # one slice: θ, x, y, vx, vy, ω are a record's order
                     theta, x, y, vx, vy, w = f[a:a + 6]
                 else:  # pragma: no cover - another pymunk's layout
-                    theta, x, y = f[a + _ANGLE], f[a + _POS], f[a + _POS + 1]
-                    vx, vy, w = f[a + _VEL], f[a + _VEL + 1], f[a + _ANGVEL]
+                    theta, x, y = f[a + ANGLE], f[a + POS], f[a + POS + 1]
+                    vx, vy, w = f[a + VEL], f[a + VEL + 1], f[a + ANGVEL]
                 if w:
                     back = r.back
                     if back[0] != w:
@@ -713,7 +401,7 @@ class World:
                     extend((x, y, theta, vx, vy, w))
             if want:
                 a = self._at_ball
-                values += (f[a + _POS], f[a + _POS + 1], f[a + _VEL], f[a + _VEL + 1])
+                values += (f[a + POS], f[a + POS + 1], f[a + VEL], f[a + VEL + 1])
                 self._values = tuple(values)
             states = self._states = tuple(out)
         return states
@@ -723,8 +411,8 @@ class World:
         ball = self._ball
         if ball is None:  # made once per snapshot and shared: it is immutable
             f, a = self._snapshot, self._at_ball
-            ball = self._ball = _new(BallState, (f[a + _POS], f[a + _POS + 1], f[a + _VEL],
-                                                 f[a + _VEL + 1]))
+            ball = self._ball = _new(BallState, (f[a + POS], f[a + POS + 1], f[a + VEL],
+                                                 f[a + VEL + 1]))
         return ball
 
     def observe(self, robot_id: int, target: PointTarget | None = None,
@@ -816,7 +504,7 @@ class World:
         share = TURN_GRIP_SHARE  # as RobotSpec.turn_limit, inline: hot loop
         cos, sin, sqrt = math.cos, math.sin, math.sqrt
         straight, free, free_sq = _STRAIGHT_OMEGA, _FREE_TOLERANCE, _FREE_TOLERANCE_SQ
-        # anchors written in place (see _anchor_memory) only while nothing can sleep
+        # anchors written in place (see pymunk_seam.anchor_memory) only while nothing can sleep
         in_place = self.space.sleep_time_threshold == math.inf
         for robot in self._robots:
             target = robot.target
@@ -953,7 +641,7 @@ class World:
                 robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
 
     def _clamp_ball(self, f: list[float]) -> None:
-        a = self._at_ball + _VEL
+        a = self._at_ball + VEL
         vx, vy = f[a], f[a + 1]
         speed_sq = vx * vx + vy * vy
         limit = self._ball_speed_max
@@ -976,9 +664,9 @@ class World:
         if kicker is None:
             return False
         r, b = self._at_robot[robot.id], self._at_ball
-        theta = f[r + _ANGLE]
+        theta = f[r + ANGLE]
         fx, fy = math.cos(theta), math.sin(theta)
-        dx, dy = f[b + _POS] - f[r + _POS], f[b + _POS + 1] - f[r + _POS + 1]
+        dx, dy = f[b + POS] - f[r + POS], f[b + POS + 1] - f[r + POS + 1]
         ahead = dx * fx + dy * fy
         side = -dx * fy + dy * fx
         half = robot.spec.size / 2
@@ -988,8 +676,8 @@ class World:
         speed = min(speed, kicker.max_speed)
         view = self._io.view
         self._ball = self._values = None
-        f[b + _VEL] = view[b + _VEL] = f[r + _VEL] + speed * fx
-        f[b + _VEL + 1] = view[b + _VEL + 1] = f[r + _VEL + 1] + speed * fy
+        f[b + VEL] = view[b + VEL] = f[r + VEL] + speed * fx
+        f[b + VEL + 1] = view[b + VEL + 1] = f[r + VEL + 1] + speed * fy
         self.events.append(Event(self.time, "kick", robot=robot.id))
         return True
 
@@ -1018,10 +706,6 @@ class World:
         flat = self._snapshot = self._read_bodies()
         self._clamp_ball(flat)
         self._io.write(self.space)
-
-    def kick_ball(self, velocity: tuple[float, float]) -> None:
-        """Set the ball's velocity (m/s), as a kick would; clamped to the ball's max speed."""
-        self.place_ball(tuple(self.ball_body.position), velocity)  # type: ignore[arg-type]
 
     def place_robot(self, robot_id: int, pose: Pose, speed: float = 0.0) -> None:
         """Teleport a robot (referee restarts); its drive restarts at ``speed``."""
@@ -1080,7 +764,7 @@ class World:
         if self._kicks:
             self._kick(flat)
         self._drive(flat)
-        a = self._at_ball + _VEL
+        a = self._at_ball + VEL
         vx, vy = flat[a], flat[a + 1]
         limit = self._ball_speed_max
         if vx * vx + vy * vy > limit * limit:  # the common case inline: every tick
@@ -1091,9 +775,8 @@ class World:
         dt = self.physics_dt
         # (not ``space.__dict__``: reading it makes CPython give the Space a real dict,
         # and every attribute of it, in pymunk too, gets slower to read)
-        if self._native and getattr(space.step, "__func__", None) is _SPACE_STEP \
-                and not space._bodies_to_check:
-            self._native_steps(space, dt)
+        if self._native and seam.can_step_natively(space):
+            seam.native_steps(self, space, dt)
         else:  # space.step wrapped (a probe), or new bodies pymunk checks first
             step = space.step
             for substep in range(self.substeps):
@@ -1106,42 +789,6 @@ class World:
         if not math.isfinite(sum(flat)):
             self._check_finite(flat)
         return self.events[first_event:]
-
-    def _native_steps(self, space: pymunk.Space, dt: float) -> None:
-        """This tick's physics steps as pymunk's ``Space.step`` takes them, but calling
-        Chipmunk's step directly: pymunk's own work around it (deferred adds and
-        removes, post-step callbacks) is done only when a callback asked for it."""
-        cp_step, cspace = self._cp_step, self._cspace
-        # the containers Space.step empties after each step (emptied in place: bound once)
-        add, remove = space._add_later, space._remove_later
-        post, removed = space._post_step_callbacks, space._removed_shapes
-        space._locked = True  # as Space.step: callbacks defer changes to the space
-        try:
-            for substep in range(self.substeps):
-                self._substep = substep  # read by the goal-sensor callback to time events
-                cp_step(cspace, dt)
-                if add or remove or post or removed:
-                    space._locked = False
-                    self._after_step(space)
-                    space._locked = True
-        finally:
-            space._locked = False
-
-    @staticmethod
-    def _after_step(space: pymunk.Space) -> None:
-        """The end of pymunk's ``Space.step``, for steps taken natively."""
-        space._removed_shapes.clear()
-        space.add(*space._add_later)
-        space._add_later.clear()
-        removed: set[object] = set()
-        while space._remove_later:
-            to_remove, _ = space._remove_later.popitem()
-            if to_remove not in removed:
-                removed.add(to_remove)
-                space._remove(to_remove)
-        for key in space._post_step_callbacks:
-            space._post_step_callbacks[key](space)
-        space._post_step_callbacks.clear()
 
     def run(self, duration: float, commands: Mapping[int, Command] | None = None) -> None:
         """Step for ``duration`` seconds holding ``commands``."""

@@ -18,7 +18,7 @@ import pytest
 from soccer_sim import Command, World, load_field
 from soccer_sim.match.game import Match, MatchSpec
 from soccer_sim.sim.rules import RulesSpec
-from soccer_sim.sim.world import WorldState, state_digest
+from soccer_sim.sim.state import WorldState, state_digest
 from soccer_sim.testing import facing_lines
 
 PINNED = pymunk.version == "7.4.0" and platform.machine() == "x86_64" \

@@ -16,7 +16,7 @@ from soccer_sim.match.game import Match, MatchSpec
 from soccer_sim.replay.record_stage import RecordStage
 from soccer_sim.replay.recording import Recorder, arrays_digest, load, verify
 from soccer_sim.sim.observation import Command
-from soccer_sim.sim.world import WorldState, turn_back_velocities
+from soccer_sim.sim.state import WorldState, turn_back_velocities
 
 DATA = Path(__file__).parent / "data"
 

@@ -27,7 +27,7 @@ from soccer_sim.render.match_window import (
 from soccer_sim.render.renderer import score_band_height
 from soccer_sim.sim.field import load_field
 from soccer_sim.sim.rules import HalvesSpec, RulesSpec
-from soccer_sim.sim.world import WorldState
+from soccer_sim.sim.state import WorldState
 
 # default_ai v pure_pursuit chasers: a yellow foul (a robot in its own goal) at 2.97 s,
 # the penalty and blue's goal at 3.40 s (the default AI itself no longer fouls there).
