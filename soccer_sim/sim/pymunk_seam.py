@@ -25,8 +25,10 @@ relies on pymunk's internals, which no release promises to keep. What it relies 
   Chipmunk's setter only stores (it also wakes the bodies: nothing reads that while
   sleeping is off, as in the World's space).
 
-At import the seam checks all of it: the version (pymunk 7.1 up to, not including, 8;
-7.1.0, 7.2.0, 7.3.1 and 7.4.0 tested), every function, struct field and attribute, and
+At import the seam checks all of it: the version (pymunk 7.4 up to, not including, 8;
+7.4.0 tested: 7.1 to 7.3 lack ``pymunk.batch.get_body_layout``, which the record layout
+in :mod:`soccer_sim.sim.state` needs, so soccer_sim does not import with them), every
+function, struct field and attribute, and
 it runs the native body read and write and the anchor probe once on a scratch space
 against pymunk's public API. When anything fails it warns once, naming the pymunk
 version and what failed, and every World takes the public path: ``pymunk.batch``'s
@@ -52,7 +54,7 @@ import pymunk.batch as batch
 from .state import FIELDS, STRIDE
 
 PUBLIC_VARIABLE = "SOCCER_SIM_PYMUNK_PUBLIC"  # "1": every World built takes the public path
-TESTED_RANGE = ((7, 1), (8, 0))  # pymunk versions from the first, up to not including the second
+TESTED_RANGE = ((7, 4), (8, 0))  # pymunk versions from the first, up to not including the second
 ANCHOR_SCAN = 20  # doubles of a pivot joint's native record searched for its anchor_a
 SPACE_STEP = pymunk.Space.step  # a Space whose step is this has not been wrapped
 
@@ -308,7 +310,7 @@ def find_problem() -> str | None:
     write and anchor probe agree with pymunk's public API on a scratch space."""
     low, high = TESTED_RANGE
     if not low <= _version() < high:
-        return "not a version the private path is tested with (7.1 up to 8)"
+        return "not a version the private path is tested with (7.4 up to 8)"
     if _ffi is None:
         return "no pymunk._chipmunk_cffi"
     ffi, lib = cast(Any, _ffi), cast(Any, _chipmunk)

@@ -24,8 +24,13 @@ from dataclasses import dataclass
 from typing import Literal, NamedTuple
 
 import numpy as np
+import pymunk
 import pymunk.batch as batch
 from mypy_extensions import mypyc_attr
+
+if not hasattr(batch, "get_body_layout"):  # new in pymunk 7.4
+    raise ImportError(f"soccer_sim needs pymunk >= 7.4 (for pymunk.batch.get_body_layout); "
+                      f"pymunk {pymunk.version} is installed")
 
 Pose = tuple[float, float, float]
 Side = Literal["left", "right"]

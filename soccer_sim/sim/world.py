@@ -13,6 +13,11 @@ Because pymunk moves bodies before it solves joints, a changed command would
 act one physics step late; a robot that was following its previous command
 freely is handed the new velocity at the tick (when its motors could deliver
 it within one step), so commands act at once.
+
+The world is stepping and driving; beside it, :mod:`~soccer_sim.sim.bodies` builds
+the space, :mod:`~soccer_sim.sim.state` holds what the world gives out (its state,
+events and the record layout recordings read) and :mod:`~soccer_sim.sim.pymunk_seam`
+every use of pymunk's internals, with the public-API path it falls back to.
 """
 
 from __future__ import annotations
