@@ -17,7 +17,8 @@ from ..drill.spec import Drill, check_drill_controller, load_drill
 from ..errors import ConfigError
 from ..files import write_file
 from ..sim.observation import PointTarget
-from ..sim.world import World, WorldState
+from ..sim.state import WorldState
+from ..sim.world import World
 from .common import (
     act_limits,
     add_act_timeout,

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from ..sim.rules import footprint_x
-from ..sim.world import Event
+from ..sim.state import Event
 from .events import RESTART_KINDS, TEAMS, Side, other_team
 from .placement import free_ball_spot, goal_kick_spot, in_play_area
 

@@ -12,7 +12,7 @@ import math
 from typing import TYPE_CHECKING
 
 from ..sim.observation import Restart
-from ..sim.world import Pose
+from ..sim.state import Pose
 from .events import MatchEvent, other_team
 from .placement import (
     ball_spot,

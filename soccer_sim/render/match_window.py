@@ -23,7 +23,7 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import pygame
 
 from ..sim.field import FieldSpec
-from ..sim.world import WorldState
+from ..sim.state import WorldState
 from .hud import band_view, benched_labels, call_text, match_clock, match_hud, recording_clock
 from .overlays import Banner, Circle, Hud, Overlay, ScoreBand
 from .playback import frame_loop

@@ -25,7 +25,7 @@ import pygame
 import pygame.gfxdraw
 
 from ..sim.field import FieldSpec, RobotSpec, load_field
-from ..sim.world import WorldState
+from ..sim.state import WorldState
 from .display import display_available
 from .overlays import (
     Banner,

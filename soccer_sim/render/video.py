@@ -43,7 +43,7 @@ if TYPE_CHECKING:
     from ..match.game import Match, MatchResult
     from ..replay.recording import Recording
     from ..sim.field import FieldSpec, RobotSpec
-    from ..sim.world import WorldState
+    from ..sim.state import WorldState
 
 PALETTE_COLOURS = 128  # enough for the field, two teams, the ball, the HUD and their edges
 MIN_FRAME_INTERVAL = 0.02  # s; GIF players show frames no faster than 50 per second
