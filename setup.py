@@ -42,7 +42,19 @@ NATIVE_MODULES = [
     "soccer_sim.controllers.predictive_intercept",
     "soccer_sim.controllers.heading",
     "soccer_sim.controllers.simple",
-    "soccer_sim.controllers.team_ai",
+    # the default AI, one room per module (its __init__ only re-exports: not compiled)
+    "soccer_sim.controllers.team_ai.tuning",
+    "soccer_sim.controllers.team_ai.view",
+    "soccer_sim.controllers.team_ai.assign",
+    "soccer_sim.controllers.team_ai.player",
+    "soccer_sim.controllers.team_ai.motion",
+    "soccer_sim.controllers.team_ai.situations",
+    "soccer_sim.controllers.team_ai.striker",
+    "soccer_sim.controllers.team_ai.goalkeeper",
+    "soccer_sim.controllers.team_ai.defender",
+    "soccer_sim.controllers.team_ai.support",
+    "soccer_sim.controllers.team_ai.role_ai",
+    "soccer_sim.controllers.team_ai.default_ai",
 ]
 
 

@@ -51,7 +51,8 @@ def test_assign_roles_costs_are_attack_cost_exactly() -> None:
     # assign_roles works the attack cost out inline for speed; it must be attack_cost
     # to the bit, and the striker the cheapest field player (ties: the lower id) unless
     # the current one is within the hysteresis.
-    from soccer_sim.controllers.team_ai import _STRIKER_HYST, attack_cost
+    from soccer_sim.controllers.team_ai import attack_cost
+    from soccer_sim.controllers.team_ai.tuning import _STRIKER_HYST
     m = Match(MatchSpec(duration=12.0, seed=5, yellow="pure_pursuit"))
     blue = m.team_controllers["blue"]
     assert isinstance(blue, DefaultAI)

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from soccer_sim.control import ControllerNameError, make_controller
-from soccer_sim.controllers.team_ai import _CELL, DefaultAI, TeamView
+from soccer_sim.controllers.team_ai import DefaultAI, TeamView
+from soccer_sim.controllers.team_ai.tuning import _CELL
 from soccer_sim.match import Match, MatchSpec
 
 

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 from soccer_sim.controllers.team_ai import DefaultAI
+from soccer_sim.controllers.team_ai.situations import pressed
+from soccer_sim.controllers.team_ai.striker import choose_aim
 from soccer_sim.match import Match, MatchSpec
 
 
@@ -35,7 +37,7 @@ def test_a_still_team_at_the_ball_does_not_press_it() -> None:
     assert isinstance(blue, DefaultAI)
     m.step()
     player = blue.players[0]
-    assert not player._pressed(m.observations()[0])
+    assert not pressed(player, m.observations()[0])
     assert player._aim_xy[0] > ball[0] + 0.3, player._aim_xy  # forward, not across
     # The same robot driving at the ball on its own (a chaser) presses it: the striker
     # aims straight across, at the ball's own x.
@@ -50,5 +52,5 @@ def test_a_still_team_at_the_ball_does_not_press_it() -> None:
             break
     obs = m.observations()[0]
     assert r.x > b.x and 3 in player._active
-    assert player._pressed(obs)
-    assert abs(player._choose_aim(obs)[0] - b.x) < 1e-9
+    assert pressed(player, obs)
+    assert abs(choose_aim(player, obs)[0] - b.x) < 1e-9

@@ -4,7 +4,7 @@ A train of chasers pushing the ball along our end wall toward the mouth wins any
 head-on shove with the keeper at the post, and with a field player spinning the ball
 back toward the corner (into the pusher's face). The keeper touching such a ball
 stands and spins, and a field player at it spins, both sweeping it off the wall into
-the field (``_squeezed``, ``_pushed_along`` in team_ai). A lone opponent is met by the
+the field (``squeezed``, ``pushed_along`` in team_ai's situations). A lone opponent is met by the
 keeper as before, and a ball pushed straight into the wall (not rolling along it) is
 cleared as before: the round-5 keeper watched such a ball sit in its corner until the
 referee's free ball.
@@ -12,13 +12,26 @@ referee's free ball.
 
 from __future__ import annotations
 
+import importlib
 import math
+import pkgutil
 
 import pytest
 
 import soccer_sim.controllers.team_ai as team_ai
 from soccer_sim.control import make_controller
 from soccer_sim.match import Match, MatchSpec
+
+
+def _tune(monkeypatch: pytest.MonkeyPatch, name: str, value: float) -> None:
+    """The AI's tuning constant ``name`` set to ``value`` for this test, in every room of
+    the AI that reads it (each imports it by name from ``tuning``)."""
+    rooms = [importlib.import_module(f"{team_ai.__name__}.{info.name}")
+             for info in pkgutil.iter_modules(team_ai.__path__)]
+    readers = [room for room in rooms if hasattr(room, name)]
+    assert team_ai.tuning in readers and len(readers) > 1, readers
+    for room in readers:
+        monkeypatch.setattr(room, name, value)
 
 
 def _squeeze(chasers: int, side: float) -> tuple[float | None, float, int]:
@@ -67,7 +80,7 @@ def test_keeper_spins_a_squeezed_ball_off_its_end_wall(chasers: int, side: float
 def test_without_the_spin_the_squeezed_ball_goes_in(monkeypatch: pytest.MonkeyPatch) -> None:
     # The same scenes with the squeeze never recognised (no opponent is near enough to
     # press): the keeper pushes back along the wall, as before, and loses every time.
-    monkeypatch.setattr(team_ai, "_SPIN_PRESS", 0.0)
+    _tune(monkeypatch, "_SPIN_PRESS", 0.0)
     for chasers in (2, 3):
         goal, _, spun = _squeeze(chasers, 1.0)
         assert spun == 0
@@ -127,7 +140,7 @@ def test_without_the_rolling_test_the_keeper_watches_a_pinned_ball(
         monkeypatch: pytest.MonkeyPatch) -> None:
     # Round 5's gate (any ball with an opponent at its corner side is squeezed): the
     # keeper never goes for it, and it stays in the corner (a free ball, in self-play).
-    monkeypatch.setattr(team_ai, "_SQUEEZE_ALONG", -math.inf)
+    _tune(monkeypatch, "_SQUEEZE_ALONG", -math.inf)
     modes, out = _pinned(1.0)
     assert "clear" not in modes, modes
     assert out < 0.05, out

@@ -14,8 +14,8 @@ import math
 import numpy as np
 import pytest
 
-from soccer_sim.controllers import team_ai
-from soccer_sim.controllers.team_ai import _CELL, RoleAI, TeamView
+from soccer_sim.controllers.team_ai import RoleAI, TeamView, situations, tuning
+from soccer_sim.controllers.team_ai.tuning import _CELL
 from soccer_sim.match import Match, MatchSpec
 from soccer_sim.observation import Observation, RobotState
 
@@ -49,7 +49,7 @@ def test_the_views_answers_are_those_of_a_scan_of_every_robot(
         team_size: int, field: str, spread: float) -> None:
     rng = np.random.default_rng(team_size)
     base = _observation(team_size, field)
-    clear2 = team_ai._SELF_CLEAR * team_ai._SELF_CLEAR
+    clear2 = tuning._SELF_CLEAR * tuning._SELF_CLEAR
     checked_moving = 0
     kept_seen: set[bool] = set()
     for _ in range(150):
@@ -71,18 +71,18 @@ def test_the_views_answers_are_those_of_a_scan_of_every_robot(
         nearest = min(opponents, key=lambda r: ((r.x - bx) ** 2 + (r.y - by) ** 2, r.id))
         assert view.nearest_rival is nearest
         fast = [math.hypot(r.x - bx, r.y - by) for r in opponents
-                if r.vx * r.vx + r.vy * r.vy > team_ai._RIVAL_SPEED ** 2]
+                if r.vx * r.vx + r.vy * r.vy > tuning._RIVAL_SPEED ** 2]
         assert view.rival_distance == (min(fast) if fast else math.inf)
         # moving on their own: fast, and none of us within _SELF_CLEAR
         moving = tuple(r.id for r in opponents
-                       if r.vx * r.vx + r.vy * r.vy >= team_ai._SELF_SPEED ** 2
+                       if r.vx * r.vx + r.vy * r.vy >= tuning._SELF_SPEED ** 2
                        and all((o.x - r.x) ** 2 + (o.y - r.y) ** 2 > clear2 for o in ours))
         assert view.moving_on_their_own == moving
         checked_moving += len(moving)
         for d in (1.0, -1.0):
             train = sum(1 for r in opponents if (r.x - bx) * d > 0.0
-                        and (r.x - bx) ** 2 + (r.y - by) ** 2 < team_ai._TRAIN_REACH ** 2
-                        and r.vx * r.vx + r.vy * r.vy > team_ai._PRESS_SPEED ** 2) >= 2
+                        and (r.x - bx) ** 2 + (r.y - by) ** 2 < tuning._TRAIN_REACH ** 2
+                        and r.vx * r.vx + r.vy * r.vy > tuning._PRESS_SPEED ** 2) >= 2
             assert view.train(d) == train
         # a goal kept: an opponent's centre within `line` of the goal line x = gx, with
         # lo < y < hi (lines inside the scatter, so that both answers come up)
@@ -104,7 +104,7 @@ def test_moving_on_their_own_at_the_edge_of_the_clear_distance() -> None:
         opponent = next(r for r in base.robots if r.team != me.team)
         for eps in (-1e-12, -1e-15, 0.0, 1e-15, 1e-12):
             for ux, uy in ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.6, 0.8)):
-                d = team_ai._SELF_CLEAR + eps
+                d = tuning._SELF_CLEAR + eps
                 ox, oy = 0.3 * (opponent.id % 5), 0.1
                 robots = tuple(
                     r._replace(x=ox, y=oy, vx=1.0, vy=0.0) if r.id == opponent.id
@@ -113,7 +113,7 @@ def test_moving_on_their_own_at_the_edge_of_the_clear_distance() -> None:
                     for r in base.robots)
                 obs = base._replace(robots=robots, me=robots[me.id])
                 near = (robots[me.id].x - ox) ** 2 + (robots[me.id].y - oy) ** 2 \
-                    <= team_ai._SELF_CLEAR * team_ai._SELF_CLEAR
+                    <= tuning._SELF_CLEAR * tuning._SELF_CLEAR
                 found = opponent.id in TeamView(obs, {me.id: "striker"}).moving_on_their_own
                 assert found == (not near), (team_size, eps, ux, uy)
 
@@ -148,7 +148,7 @@ def test_the_kickoff_train_is_the_same_asked_of_the_view_or_read_directly() -> N
     for _ in range(200):
         obs = _scatter(base, rng, 0.4, fast_share=0.8)
         player.view = TeamView(obs, player.team_roles)
-        shared = player._train(obs)  # this tick's view: asked of it
+        shared = situations.train(player, obs)  # this tick's view: asked of it
         copy = obs._replace(ball=obs.ball._replace())  # another ball object: read directly
         assert player.view.ball is not copy.ball
-        assert player._train(copy) == shared
+        assert situations.train(player, copy) == shared
