@@ -11,17 +11,20 @@ and on a VSS ball drill.
     python bench/bench_controllers.py [--before REF]
 
 ``--before REF`` also times the default AI of git revision REF
-(``controllers/team_ai.py`` as it was there) on the same recorded observations,
-interleaved with this tree's, and prints the ratio: on a loaded machine the µs
-move, the ratio much less.
+(``controllers/team_ai/`` or, before it was a package, ``controllers/team_ai.py``
+as it was there) on the same recorded observations, interleaved with this
+tree's, and prints the ratio: on a loaded machine the µs move, the ratio much
+less.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import re
 import subprocess
 import sys
+import tempfile
 import time
 import types
 from collections.abc import Callable, Sequence
@@ -131,13 +134,30 @@ def main(argv: Sequence[str] | None = None) -> None:
 
 
 def load_before(ref: str) -> types.ModuleType:
-    """``controllers/team_ai.py`` of git revision ``ref``, loaded as a module of its own
-    (its relative imports read from this tree's ``soccer_sim.controllers``)."""
+    """The default AI of git revision ``ref``, loaded as a module of its own: its
+    package ``controllers/team_ai/`` (as ``team_ai_before``, written to a temporary
+    folder), or ``controllers/team_ai.py`` in revisions from before it was a package.
+    Imports of the other controllers read this tree's ``soccer_sim.controllers``."""
     root = Path(__file__).resolve().parent.parent
-    source = subprocess.run(["git", "show", f"{ref}:controllers/team_ai.py"], cwd=root,
-                            capture_output=True, text=True, check=True).stdout
+
+    def show(path: str) -> str:
+        return subprocess.run(["git", "show", f"{ref}:{path}"], cwd=root,
+                              capture_output=True, text=True, check=True).stdout
+
+    listing = subprocess.run(["git", "ls-tree", "--name-only", f"{ref}:controllers/team_ai"],
+                             cwd=root, capture_output=True, text=True)
+    if listing.returncode == 0:  # the package: its own modules stay relative imports
+        folder = Path(tempfile.mkdtemp(prefix="team_ai_before_")) / "team_ai_before"
+        folder.mkdir()
+        for name in listing.stdout.split():
+            if name.endswith(".py"):
+                source = re.sub(r"^from \.\.(\w+) import", r"from soccer_sim.controllers.\1 import",
+                                show(f"controllers/team_ai/{name}"), flags=re.MULTILINE)
+                (folder / name).write_text(source)
+        sys.path.insert(0, str(folder.parent))
+        return importlib.import_module(folder.name)
     source = re.sub(r"^from \.(\w+) import", r"from soccer_sim.controllers.\1 import",
-                    source, flags=re.MULTILINE)
+                    show("controllers/team_ai.py"), flags=re.MULTILINE)
     module = types.ModuleType("team_ai_before")
     sys.modules[module.__name__] = module
     exec(compile(source, f"{ref}:controllers/team_ai.py", "exec"), module.__dict__)
