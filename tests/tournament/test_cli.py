@@ -186,6 +186,31 @@ def test_a_changed_entrant_code_is_refused_unless_restart(
     assert len(results(out)) == 2 * 2
 
 
+def test_an_entrant_in_rooms_is_fingerprinted_by_every_room(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # The default AI is a package: an edit of any of its modules (here the goalkeeper's,
+    # not the module DefaultAI is defined in) is a change of the entrant's code. Its
+    # sources are read from a copy, which the edit is made to.
+    import inspect
+    import shutil
+
+    from soccer_sim.control import ControllerSpec
+    from soccer_sim.controllers.team_ai import default_ai
+    from soccer_sim.tournament.spec import code_fingerprint
+
+    rooms = tmp_path / "team_ai"
+    shutil.copytree(Path(default_ai.__file__).parent, rooms,
+                    ignore=shutil.ignore_patterns("__pycache__", "*.so"))
+    monkeypatch.setattr(inspect, "getsourcefile", lambda obj: str(rooms / "default_ai.py"))
+    ref = ControllerSpec(name="default_ai")
+    first = code_fingerprint(ref)
+    assert first and code_fingerprint(ref) == first
+    keeper = rooms / "goalkeeper.py"
+    keeper.write_text(keeper.read_text().replace("_KEEPER_FOLLOW * (by - cy)",
+                                                 "0.5 * (by - cy)"))
+    assert code_fingerprint(ref) != first
+
+
 @pytest.mark.parametrize(("body", "where"), [
     ("entrants: {a: pure_pursuit}\nevents: {drills: [{drill: paper_line}]}\n",
      "1:11: entrants: a tournament needs at least two entrants, got 1"),
