@@ -8,7 +8,7 @@ then support and defender in turn). Everything is read from the robots'
 observations (no world access). docs/match.md describes how it plays.
 
 The package is one room per concept, bottom to top (each imports only rooms
-above it in this list):
+listed before it):
 
 - ``tuning``: every constant the AI plays by, with its unit and why;
 - ``view``: :class:`TeamView`, the team's shared view of one tick;

@@ -28,7 +28,7 @@ _HALF_PI = 0.5 * math.pi
 
 
 def clamp_box(x: float, y: float,
-               box: tuple[float, float, float, float]) -> tuple[float, float]:
+              box: tuple[float, float, float, float]) -> tuple[float, float]:
     """(x, y) moved into ``box`` = (lo_x, hi_x, lo_y, hi_y), a box worked out at reset
     (comparisons only: the point is unchanged when inside)."""
     lo_x, hi_x, lo_y, hi_y = box
