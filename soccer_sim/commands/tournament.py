@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -35,7 +36,14 @@ def register(sub: Any) -> None:
                    help="stop at the first controller failure, with its traceback (exit 1)")
     p.add_argument("--sprt", nargs=2, type=float, metavar=("ELO0", "ELO1"),
                    help="two entrants, matches only: stop when the SPRT of H0 Elo=ELO0 "
-                        "against H1 Elo=ELO1 decides (alpha = beta = 0.05)")
+                        "against H1 Elo=ELO1 (logistic Elo of the first entrant over the "
+                        "second, on game pairs) decides")
+    p.add_argument("--alpha", type=float, metavar="A",
+                   help="with --sprt: the chance of accepting H1 when H0 holds "
+                        "(default 0.05)")
+    p.add_argument("--beta", type=float, metavar="B",
+                   help="with --sprt: the chance of accepting H0 when H1 holds "
+                        "(default 0.05)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(handler=run)
 
@@ -52,6 +60,20 @@ def run(args: argparse.Namespace) -> int:
                           key_path="--workers")
     if args.sprt is not None and not args.sprt[0] < args.sprt[1]:
         raise ConfigError("ELO0 must be below ELO1", key_path="--sprt")
+    if args.sprt is not None and not all(math.isfinite(e) for e in args.sprt):
+        raise ConfigError("ELO0 and ELO1 must be finite", key_path="--sprt")
+    for name in ("alpha", "beta"):
+        value = getattr(args, name)
+        if value is None:
+            continue
+        if args.sprt is None:
+            raise ConfigError("needs --sprt", key_path=f"--{name}")
+        if not 0 < value < 1:
+            raise ConfigError(f"must be between 0 and 1, got {value:g}", key_path=f"--{name}")
+    alpha = 0.05 if args.alpha is None else args.alpha
+    beta = 0.05 if args.beta is None else args.beta
+    if alpha + beta >= 1:
+        raise ConfigError("alpha + beta must be below 1", key_path="--beta")
     tournament = load_tournament(args.spec)
     out = Path(args.out) if args.out else Path(f"tournament-{tournament.name}")
     if args.sprt is not None:
@@ -60,6 +82,7 @@ def run(args: argparse.Namespace) -> int:
     options = RunOptions(out=out, workers=args.workers, dask=args.dask, strict=args.strict,
                          restart=args.restart,
                          sprt=tuple(args.sprt) if args.sprt else None,  # type: ignore[arg-type]
+                         sprt_alpha=alpha, sprt_beta=beta,
                          progress=False if args.no_progress else None)
     try:
         report = run_tournament(tournament, options)

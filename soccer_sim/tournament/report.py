@@ -35,13 +35,21 @@ def _p(value: float | None) -> str:
     return "-" if value is None else f"{value:.3g}"
 
 
-def tables(s: Standings) -> list[tuple[str, list[str], list[list[str]]]]:
-    """(title, header, rows) of each table of the standings."""
+DRILL_NOTE = ("Δ time and Wilcoxon against the best entrant (the highest success rate, then "
+              "the lowest mean time: chosen from these results) use every seed both ran, a "
+              "failure counted as the drill's time limit; the Wilcoxon p-values are "
+              "Holm-adjusted across this table's comparisons.")
+H2H_NOTE = ("Elo and LOS of the first entrant from the pair scores' mean and variance (pairs "
+            "are the independent units); '-' where every pair scored alike (no variance).")
+
+
+def tables(s: Standings) -> list[tuple[str, list[str], list[list[str]], str]]:
+    """(title, header, rows, note) of each table of the standings."""
     out = []
     if s.drills:
         header = ["entrant", "runs", "caught", "success (95% CI)", "mean time s (95% CI)",
-                  "median time s (95% CI)", f"vs {s.best_drill}: Δ mean s (95% CI)",
-                  "paired n", "Wilcoxon p", "forfeits"]
+                  "median time s (95% CI)", f"vs {s.best_drill}: Δ time s (95% CI)",
+                  "paired n", "Wilcoxon p (Holm)", "forfeits"]
         rows = []
         for r in s.drills:
             best = r.entrant == s.best_drill
@@ -51,20 +59,28 @@ def tables(s: Standings) -> list[tuple[str, list[str], list[list[str]]]]:
                          f"{_f(r.median)} {_ci(r.median_ci)}",
                          "best" if best else f"{_f(r.diff)} {_ci(r.diff_ci)}",
                          "-" if best else str(r.paired_n),
-                         "-" if best else _p(r.wilcoxon), str(r.forfeits)])
-        out.append(("Drills", header, rows))
+                         "-" if best else _p(r.wilcoxon_holm), str(r.forfeits)])
+        out.append(("Drills", header, rows, DRILL_NOTE))
     if s.matches:
         header = ["entrant", "Elo (95% CI)", "games", "W", "D", "L", "GF", "GA", "points",
                   "forfeits"]
         rows = [[r.entrant, f"{_r(r.elo, 1):+.1f} {_ci(r.elo_ci, 1)}", str(r.games), str(r.wins),
                  str(r.draws), str(r.losses), str(r.goals_for), str(r.goals_against),
                  f"{r.points:g}", str(r.forfeits)] for r in s.matches]
-        out.append(("Matches (Bradley–Terry, Elo scale, mean 0)", header, rows))
-        header = ["pairing", "pairs", *PENTANOMIAL, "W-D-L", "LOS"]
+        out.append(("Matches (Bradley–Terry, Elo scale, mean 0)", header, rows, ""))
+        header = ["pairing", "pairs", *PENTANOMIAL, "W-D-L", "Elo (95% CI)", "LOS"]
         rows = [[f"{h.a} v {h.b}", str(h.pairs), *map(str, h.pentanomial),
-                 f"{h.wins}-{h.draws}-{h.losses}", _f(h.los)] for h in s.head_to_head]
-        out.append(("Head to head (game pairs, same seed, sides swapped)", header, rows))
+                 f"{h.wins}-{h.draws}-{h.losses}",
+                 "-" if h.elo is None else f"{_r(h.elo, 1):+.1f} {_ci(h.elo_ci, 1)}",
+                 _f(h.los)] for h in s.head_to_head]
+        out.append(("Head to head (game pairs, same seed, sides swapped)", header, rows,
+                    H2H_NOTE))
     return out
+
+
+def _void_line(s: Standings) -> str:
+    return (f"{s.void} match games void (both sides forfeited): their {s.void_pairs} game "
+            "pairs are left out of every match table and statistic")
 
 
 def terminal(s: Standings) -> str:
@@ -72,15 +88,17 @@ def terminal(s: Standings) -> str:
     parts = [f"{s.tournament.name}: {s.games} games (spec {s.tournament.digest[:12]})"]
     if s.sprt:
         parts.append(s.sprt)
-    for title, header, rows in tables(s):
+    for title, header, rows, note in tables(s):
         widths = [max(len(x) for x in col) for col in zip(header, *rows, strict=True)]
         lines = [title, "  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)),
                  "  ".join("-" * w for w in widths)]
         lines += ["  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True))
                   for row in rows]
+        if note:
+            lines.append(note)
         parts.append("\n".join(lines))
     if s.void:
-        parts.append(f"{s.void} match games void (both sides forfeited)")
+        parts.append(_void_line(s))
     if s.forfeits:
         parts.append(f"{len(s.forfeits)} forfeits; the first: {s.forfeits[0][0]} "
                      f"({s.forfeits[0][1]}): {s.forfeits[0][2]}")
@@ -96,12 +114,14 @@ def markdown(s: Standings) -> str:
              "success rates)."]
     if s.sprt:
         parts += ["", s.sprt]
-    for title, header, rows in tables(s):
+    for title, header, rows, note in tables(s):
         parts += ["", f"## {title}", "", "| " + " | ".join(header) + " |",
                   "|" + "|".join("---" for _ in header) + "|"]
         parts += ["| " + " | ".join(c.replace("|", "\\|") for c in row) + " |" for row in rows]
+        if note:
+            parts += ["", note]
     if s.void:
-        parts += ["", f"{s.void} match games void (both sides forfeited)."]
+        parts += ["", _void_line(s) + "."]
     if s.forfeits:
         parts += ["", "## Forfeits", "", "| game | entrant | reason |", "|---|---|---|"]
         parts += [f"| {g} | {e} | {reason.replace('|', '/')} |" for g, e, reason in s.forfeits]
@@ -113,7 +133,7 @@ CSV_COLUMNS = ["section", "entrant", "opponent", "games", "successes", "success_
                "median_time", "median_low", "median_high", "diff_vs_best", "diff_low",
                "diff_high", "paired_n", "wilcoxon_p", "wins", "draws", "losses", "forfeits",
                "goals_for", "goals_against", "elo", "elo_low", "elo_high", "LL", "LD",
-               "DD_WL", "WD", "WW", "los"]
+               "DD_WL", "WD", "WW", "los", "wilcoxon_p_holm", "pair_score"]
 
 
 def _num(value: float | None, digits: int = 6) -> str:
@@ -136,7 +156,8 @@ def csv_text(s: Standings) -> str:
             "median_high": _num(r.median_ci and r.median_ci[1]),
             "diff_vs_best": _num(r.diff), "diff_low": _num(r.diff_ci and r.diff_ci[0]),
             "diff_high": _num(r.diff_ci and r.diff_ci[1]), "paired_n": r.paired_n,
-            "wilcoxon_p": _num(r.wilcoxon), "forfeits": r.forfeits})
+            "wilcoxon_p": _num(r.wilcoxon), "wilcoxon_p_holm": _num(r.wilcoxon_holm),
+            "forfeits": r.forfeits})
     for m in s.matches:
         w.writerow({
             "section": "matches", "entrant": m.entrant, "games": m.games, "wins": m.wins,
@@ -149,7 +170,9 @@ def csv_text(s: Standings) -> str:
                     "games": h.wins + h.draws + h.losses, "wins": h.wins, "draws": h.draws,
                     "losses": h.losses, **dict(zip(["LL", "LD", "DD_WL", "WD", "WW"],
                                                    h.pentanomial, strict=True)),
-                    "los": _num(h.los)})
+                    "elo": _num(h.elo, 3), "elo_low": _num(h.elo_ci and h.elo_ci[0], 3),
+                    "elo_high": _num(h.elo_ci and h.elo_ci[1], 3), "los": _num(h.los),
+                    "pair_score": _num(h.score)})
     return buf.getvalue()
 
 

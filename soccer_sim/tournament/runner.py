@@ -7,7 +7,9 @@ resumed run and an uninterrupted one read the same thing).
 
 With ``sprt`` (two entrants, matches only) the test is applied to game pairs
 in schedule order, on the longest run of consecutive finished pairs, so its
-verdict and the pairs it used do not depend on the order games finished in.
+verdict and the pairs it used do not depend on the order games finished in. A
+pair with a void leg (both sides forfeited) is left out of it, as out of every
+statistic of the standings.
 """
 
 from __future__ import annotations
@@ -41,7 +43,9 @@ class RunOptions:
     dask: str | None = None  # "local" or a scheduler address
     strict: bool = False
     restart: bool = False
-    sprt: tuple[float, float] | None = None  # (elo0, elo1)
+    sprt: tuple[float, float] | None = None  # (elo0, elo1), logistic Elo
+    sprt_alpha: float = 0.05  # the chance of accepting H1 (elo1) when H0 (elo0) holds
+    sprt_beta: float = 0.05  # the chance of accepting H0 when H1 holds
     progress: bool | None = None  # None: when stderr is a terminal
 
 
@@ -67,14 +71,17 @@ def check_sprt(tournament: Tournament) -> None:
 class _Sprt:
     """The SPRT over pairs in schedule order (see the module docstring)."""
 
-    def __init__(self, tournament: Tournament, elo0: float, elo1: float) -> None:
+    def __init__(self, tournament: Tournament, elo0: float, elo1: float, alpha: float,
+                 beta: float) -> None:
         check_sprt(tournament)
-        self.elo0, self.elo1 = elo0, elo1
+        self.elo0, self.elo1, self.alpha, self.beta = elo0, elo1, alpha, beta
         self.first = tournament.entrant_names[0]
         self.order = [g.id.rsplit(".", 1)[0] for g in games(tournament) if g.leg == 0]
-        self.points: dict[str, dict[int, float]] = {}
-        self.prefix: list[float] = []
-        self.state = stats.sprt([], elo0, elo1)
+        self.points: dict[str, dict[int, float | None]] = {}
+        self.done = 0  # pairs of self.order taken in (in order)
+        self.counts = [0] * 5  # pentanomial counts of the complete ones among them
+        self.void = 0  # pairs taken in with a void leg: left out
+        self.state = stats.sprt(self.counts, elo0, elo1, alpha=alpha, beta=beta)
 
     def add(self, record: dict[str, Any]) -> str | None:
         """Take one record; the verdict once the test decides."""
@@ -82,35 +89,43 @@ class _Sprt:
             return self.state.decision
         key = record["game"].rsplit(".", 1)[0]
         pts = game_points(record)
-        first_points = 0.5 if pts is None else (pts if record["blue"] == self.first
-                                                else 1 - pts)
+        first_points = None if pts is None else (pts if record["blue"] == self.first
+                                                 else 1 - pts)
         self.points.setdefault(key, {})[record["leg"]] = first_points
-        while len(self.prefix) < len(self.order):
-            legs = self.points.get(self.order[len(self.prefix)], {})
+        while self.done < len(self.order):
+            legs = self.points.get(self.order[self.done], {})
             if len(legs) < 2:
                 break
-            self.prefix.append(legs[0] + legs[1])
-            self.state = stats.sprt(self.prefix, self.elo0, self.elo1)
+            self.done += 1
+            a, b = legs[0], legs[1]
+            if a is None or b is None:
+                self.void += 1
+                continue
+            self.counts[round((a + b) * 2)] += 1
+            self.state = stats.sprt(self.counts, self.elo0, self.elo1, alpha=self.alpha,
+                                    beta=self.beta)
             if self.state.decision is not None:
                 break
         return self.state.decision
 
     def used(self) -> set[str]:
         """Pair keys the verdict is based on."""
-        return set(self.order[:len(self.prefix)])
+        return set(self.order[:self.done])
 
     def verdict(self) -> str:
         s = self.state
         other = [k for k in ("H0", "H1") if k != s.decision]
         hyp = {"H0": f"Elo = {self.elo0:g}", "H1": f"Elo = {self.elo1:g}"}
+        tail = (f"LLR {s.llr:.3f}, bounds [{s.lower:.3f}, {s.upper:.3f}], "
+                f"α = {self.alpha:g}, β = {self.beta:g}, logistic Elo")
+        if self.void:
+            tail += f"; {self.void} pairs with a void game left out"
         if s.decision is None:
             return (f"SPRT ({self.first} vs the other, H0 {hyp['H0']}, H1 {hyp['H1']}): "
-                    f"undecided after {s.pairs} pairs (LLR {s.llr:.3f}, bounds "
-                    f"[{s.lower:.3f}, {s.upper:.3f}])")
+                    f"undecided after {s.pairs} pairs ({tail})")
         return (f"SPRT ({self.first} vs the other): {s.decision} accepted "
                 f"({hyp[s.decision]}, rejecting {other[0]} {hyp[other[0]]}) after "
-                f"{s.pairs} pairs (LLR {s.llr:.3f}, bounds [{s.lower:.3f}, {s.upper:.3f}], "
-                "α = β = 0.05)")
+                f"{s.pairs} pairs ({tail})")
 
 
 def _bar(total: int, initial: int, enabled: bool) -> Any:
@@ -124,7 +139,8 @@ def _bar(total: int, initial: int, enabled: bool) -> Any:
 def run_tournament(tournament: Tournament, options: RunOptions,
                    on_record: Callable[[dict[str, Any]], None] | None = None) -> RunReport:
     """Play what is left of ``tournament`` into ``options.out``; the standings."""
-    sprt = None if options.sprt is None else _Sprt(tournament, *options.sprt)
+    sprt = None if options.sprt is None else _Sprt(tournament, *options.sprt,
+                                                   options.sprt_alpha, options.sprt_beta)
     store = ResultStore(options.out, tournament.digest, restart=options.restart,
                         name=tournament.name, code=tournament.code)
     scheduled = {g.id for g in games(tournament)}

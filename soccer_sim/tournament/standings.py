@@ -33,10 +33,12 @@ class DrillRow:
     mean_ci: tuple[float, float] | None = None
     median: float | None = None  # s
     median_ci: tuple[float, float] | None = None
-    paired_n: int = 0  # seeds both this entrant and the best caught
-    diff: float | None = None  # s, mean of (this − best) intercept time on those seeds
+    paired_n: int = 0  # seeds both this entrant and the best ran
+    # s, mean of (this − best) time on those seeds, a failure counted as the time limit
+    diff: float | None = None
     diff_ci: tuple[float, float] | None = None
-    wilcoxon: float | None = None
+    wilcoxon: float | None = None  # p of the Wilcoxon signed-rank test of those differences
+    wilcoxon_holm: float | None = None  # Holm-adjusted across the table's comparisons
     forfeit_reasons: list[str] = field(default_factory=list)
 
     @property
@@ -66,7 +68,8 @@ class MatchRow:
 
 @dataclass
 class HeadToHead:
-    """Entrant ``a`` against ``b``: pentanomial counts over game pairs, LOS."""
+    """Entrant ``a`` against ``b``: pentanomial counts over game pairs, the Elo
+    difference and LOS they give (``stats.pair_summary``)."""
 
     a: str
     b: str
@@ -75,6 +78,9 @@ class HeadToHead:
     wins: int = 0
     draws: int = 0
     losses: int = 0
+    score: float | None = None  # a's mean pair score (points / 2)
+    elo: float | None = None  # a's logistic Elo over b from the pairs
+    elo_ci: tuple[float, float] | None = None
     los: float | None = None
 
 
@@ -88,9 +94,11 @@ class Standings:
     best_drill: str | None
     matches: list[MatchRow]
     head_to_head: list[HeadToHead]
-    void: int  # match games both sides forfeited (worker died): left out of ratings
+    void: int  # match games both sides forfeited (worker died)
     forfeits: list[tuple[str, str, str]]  # (game, entrant or "both", reason)
     sprt: str | None = None  # the SPRT's verdict, if one was run
+    # pairs with a void game: both legs left out of every match table and statistic
+    void_pairs: int = 0
 
 
 def _seed(tournament: Tournament, purpose: int) -> np.random.Generator:
@@ -107,6 +115,21 @@ def game_points(record: dict[str, Any]) -> float | None:
     return 1.0 if b > y else (0.0 if b < y else 0.5)
 
 
+def pair_key(record: dict[str, Any]) -> str:
+    """The game pair of a match record (both legs share it): ``m{e}.{a}~{b}.{p}``."""
+    key: str = record["game"].rsplit(".", 1)[0]
+    return key
+
+
+def time_limit(tournament: Tournament, event: int) -> float:
+    """s, the time limit of drill event ``event`` (what a failure counts as)."""
+    spec = tournament.spec.events.drills[event]
+    if spec.drill is not None:
+        return float(tournament.drills[spec.drill].spec.duration)
+    assert spec.family is not None
+    return float(spec.family.duration)
+
+
 def compute(tournament: Tournament, records: Iterable[dict[str, Any]],
             sprt: str | None = None) -> Standings:
     """The standings of ``records`` (any order)."""
@@ -116,6 +139,7 @@ def compute(tournament: Tournament, records: Iterable[dict[str, Any]],
     forfeits: list[tuple[str, str, str]] = []
     # ---- drills
     rows = {n: DrillRow(n) for n in names}
+    # per seed (event, round): entrant -> its time, a failure counted as the time limit
     by_seed: dict[tuple[int, int], dict[str, float]] = defaultdict(dict)
     for r in (r for r in ordered if r["kind"] == "drill"):
         row = rows[r["entrant"]]
@@ -126,7 +150,8 @@ def compute(tournament: Tournament, records: Iterable[dict[str, Any]],
         if r["success"]:
             row.successes += 1
             row.times.append(r["intercept_time"])
-            by_seed[(r["event"], r["round"])][r["entrant"]] = r["intercept_time"]
+        by_seed[(r["event"], r["round"])][r["entrant"]] = (
+            r["intercept_time"] if r["success"] else time_limit(tournament, r["event"]))
     drill_rows = [rows[n] for n in names if rows[n].games]
     best = None
     if drill_rows:
@@ -135,10 +160,9 @@ def compute(tournament: Tournament, records: Iterable[dict[str, Any]],
             if row.times:
                 row.mean = float(np.mean(row.times))
                 row.median = float(statistics.median(row.times))
-                row.mean_ci = stats.bootstrap_ci(row.times, "mean", _seed(tournament, 10 + k),
-                                                 resamples)
-                row.median_ci = stats.bootstrap_ci(row.times, "median",
-                                                   _seed(tournament, 1000 + k), resamples)
+                row.mean_ci = stats.bootstrap_mean_ci(row.times, _seed(tournament, 10 + k),
+                                                      resamples)
+                row.median_ci = stats.median_ci(row.times)
         best_row = min(drill_rows, key=lambda r: (-r.rate, r.mean if r.mean is not None
                                                   else float("inf"), names.index(r.entrant)))
         best = best_row.entrant
@@ -150,25 +174,34 @@ def compute(tournament: Tournament, records: Iterable[dict[str, Any]],
             row.paired_n = len(diffs)
             if diffs:
                 row.diff = float(np.mean(diffs))
-                row.diff_ci = stats.bootstrap_ci(diffs, "mean", _seed(tournament, 2000 + k),
-                                                 resamples)
+                row.diff_ci = stats.bootstrap_mean_ci(diffs, _seed(tournament, 2000 + k),
+                                                      resamples)
                 row.wilcoxon = stats.wilcoxon_p(diffs)
+        for row, adjusted in zip(drill_rows, stats.holm([r.wilcoxon for r in drill_rows]),
+                                 strict=True):
+            row.wilcoxon_holm = adjusted
     # ---- matches
     match_records = [r for r in ordered if r["kind"] == "match"]
     mrows = {n: MatchRow(n) for n in names}
     index = {n: k for k, n in enumerate(names)}
-    pairs: dict[str, list[tuple[int, int, float]]] = defaultdict(list)
-    pair_points: dict[tuple[str, str], dict[str, float]] = defaultdict(dict)
     void = 0
+    voided: set[str] = set()  # pairs with a void leg
     for r in match_records:
-        points = game_points(r)
-        blue, yellow = r["blue"], r["yellow"]
         if r["forfeit"]:
             f = r["forfeit"]
             forfeits.append((r["game"], f["entrant"] or "both", f["reason"]))
-        if points is None:
+        if game_points(r) is None:
             void += 1
+            voided.add(pair_key(r))
+    pairs: dict[str, list[tuple[int, int, float]]] = defaultdict(list)
+    pair_points: dict[tuple[str, str], dict[str, float]] = defaultdict(dict)
+    for r in match_records:
+        key = pair_key(r)
+        if key in voided:  # the whole pair is left out: one leg alone keeps its side bias
             continue
+        points = game_points(r)
+        assert points is not None
+        blue, yellow = r["blue"], r["yellow"]
         b_goals, y_goals = r["score"]
         for me, pts, gf, ga in ((blue, points, b_goals, y_goals),
                                 (yellow, 1 - points, y_goals, b_goals)):
@@ -181,7 +214,6 @@ def compute(tournament: Tournament, records: Iterable[dict[str, Any]],
             mrow.goals_against += ga
         if r["forfeit"]:
             mrows[r["forfeit"]["entrant"]].forfeits += 1
-        key = r["game"].rsplit(".", 1)[0]  # the pair: both legs
         pairs[key].append((index[blue], index[yellow], points))
         a, b = key.split(".", 1)[1].rsplit(".", 1)[0].split("~")
         a_points = points if blue == a else 1 - points
@@ -207,13 +239,15 @@ def compute(tournament: Tournament, records: Iterable[dict[str, Any]],
             complete = [sum(v) for v in per_pair.values() if len(v) == 2]
             h.pairs = len(complete)
             h.pentanomial = stats.pentanomial(complete)
-            h.los = stats.likelihood_of_superiority(h.wins, h.losses)
+            summary = stats.pair_summary(h.pentanomial)
+            h.score, h.elo, h.elo_ci, h.los = (summary.score, summary.elo, summary.elo_ci,
+                                               summary.los)
             h2h.append(h)
         match_rows.sort(key=lambda r: (-r.elo, index[r.entrant]))
     drill_rows.sort(key=lambda r: (-r.rate, r.mean if r.mean is not None else float("inf"),
                                    index[r.entrant]))
     return Standings(tournament, len(ordered), drill_rows, best, match_rows, h2h, void,
-                     forfeits, sprt)
+                     forfeits, sprt, len(voided))
 
 
 def leader(drill_tally: dict[str, list[int]], match_tally: dict[str, list[float]]) -> str:

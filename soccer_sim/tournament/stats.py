@@ -32,33 +32,84 @@ def wilson(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
-def bootstrap_ci(values: Sequence[float], statistic: str, rng: np.random.Generator,
-                 resamples: int = 1000) -> tuple[float, float] | None:
-    """Percentile bootstrap 95 % interval of the mean or median of ``values``."""
+def bootstrap_mean_ci(values: Sequence[float], rng: np.random.Generator,
+                      resamples: int = 1000) -> tuple[float, float] | None:
+    """Studentized (bootstrap-t) 95 % interval of the mean of ``values``.
+
+    Each resample's t = (mean* − mean) / se* (se = sd / √n) estimates the
+    distribution of the t statistic, and the interval is mean − t*₀.₉₇₅ se … mean
+    − t*₀.₀₂₅ se. Unlike the percentile interval it does not shrink by √((n−1)/n)
+    nor follow the sample's skew the wrong way, and it is second-order accurate:
+    at n = 10 it covers the mean about as often as it says (tested), where the
+    percentile interval's bounds moved with the seed and covered less. A resample
+    whose values are all equal (se* = 0) counts as t* = ±∞ (0 if mean* = mean).
+    """
     x = np.asarray(values, dtype=float)
-    if len(x) < 2:
+    n = len(x)
+    if n < 2:
         return None
-    # in chunks of resamples: memory stays bounded however many games there are
-    chunk = max(1, min(resamples, 100_000 // len(x)))
+    mean = float(x.mean())
+    se = float(x.std(ddof=1)) / math.sqrt(n)
+    if se == 0.0:
+        return (mean, mean)
+    chunk = max(1, min(resamples, 100_000 // n))  # memory bounded whatever n is
     parts = []
     for start in range(0, resamples, chunk):
-        idx = rng.integers(0, len(x), size=(min(chunk, resamples - start), len(x)))
-        samples = x[idx]
-        parts.append(samples.mean(axis=1) if statistic == "mean"
-                     else np.median(samples, axis=1))
-    lo, hi = np.percentile(np.concatenate(parts), [2.5, 97.5])
-    return float(lo), float(hi)
+        samples = x[rng.integers(0, n, size=(min(chunk, resamples - start), n))]
+        num = samples.mean(axis=1) - mean
+        den = samples.std(axis=1, ddof=1) / math.sqrt(n)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where(den > 0, num / den, np.sign(num) * np.inf)
+        parts.append(np.nan_to_num(t, nan=0.0, posinf=np.inf, neginf=-np.inf))
+    t = np.sort(np.concatenate(parts))
+    # order statistics at (B + 1) q, the usual bootstrap-t convention
+    k_lo = max(0, math.floor(0.025 * (resamples + 1)) - 1)
+    k_hi = min(resamples - 1, math.ceil(0.975 * (resamples + 1)) - 1)
+    return (mean - float(t[k_hi]) * se, mean - float(t[k_lo]) * se)
+
+
+def median_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float] | None:
+    """Distribution-free interval of the median: order statistics (x₍ₖ₎, x₍ₙ₋ₖ₊₁₎)
+    with the largest k whose binomial(n, ½) coverage 1 − 2 P(B < k) is at least
+    ``level``.
+
+    It needs no resampling (the same values give the same interval, whatever the
+    seed) and covers the median at least ``level`` of the time for continuous
+    data (more with ties: it is conservative). Below n = 6 no such k exists at
+    95 %: the interval is then the sample's range, which covers 1 − 2⁽¹⁻ⁿ⁾.
+    """
+    x = np.sort(np.asarray(values, dtype=float))
+    n = len(x)
+    if n < 2:
+        return None
+    # P(B ≤ j) for B ~ binomial(n, 1/2), exactly in integers
+    cdf = np.cumsum([math.comb(n, j) for j in range(n + 1)]) / 2.0 ** n
+    k = 1
+    while k + 1 <= n // 2 and 1 - 2 * cdf[k] >= level:  # coverage with k + 1
+        k += 1
+    return float(x[k - 1]), float(x[n - k])
 
 
 def wilcoxon_p(differences: Sequence[float]) -> float | None:
-    """Two-sided p-value of the Wilcoxon signed-rank test (normal approximation with
-    tie and zero corrections; zeros are dropped, Pratt's ranks are not used)."""
+    """Two-sided p-value of the Wilcoxon signed-rank test of paired differences.
+
+    Zeros are dropped (Wilcoxon's convention, scipy's ``zero_method="wilcox"``);
+    tied absolute values get their average rank. Up to ``WILCOXON_EXACT_N``
+    non-zero differences the p-value is exact: twice the smaller tail of the
+    signed-rank sum's distribution over the 2ⁿ sign assignments of those ranks
+    (scipy's ``method="exact"`` when there are no ties; with ties the exact
+    conditional distribution, as scipy's permutation test). Above, the normal
+    approximation with continuity and tie corrections. None without a non-zero
+    difference.
+    """
     d = np.asarray([x for x in differences if x != 0.0], dtype=float)
     n = len(d)
     if n < 1:
         return None
     ranks = _average_ranks(np.abs(d))
     w_plus = float(ranks[d > 0].sum())
+    if n <= WILCOXON_EXACT_N:
+        return _signed_rank_exact(ranks, w_plus)
     mean = n * (n + 1) / 4
     _, counts = np.unique(np.abs(d), return_counts=True)
     var = n * (n + 1) * (2 * n + 1) / 24 - float((counts ** 3 - counts).sum()) / 48
@@ -68,6 +119,43 @@ def wilcoxon_p(differences: Sequence[float]) -> float | None:
     if w_plus == mean:
         z = 0.0
     return float(min(1.0, 2 * (1 - normal_cdf(abs(z)))))
+
+
+WILCOXON_EXACT_N = 50  # non-zero differences up to which the p-value is exact
+
+
+def _signed_rank_exact(ranks: np.ndarray, w_plus: float) -> float:
+    """2 min(P(W ≤ w), P(W ≥ w)) (at most 1) for W the sum of the ranks given a +
+    sign, each sign ½ independently: counted over doubled ranks, which are whole
+    numbers even for average ranks (a tie's average is a multiple of ½)."""
+    doubled = np.rint(2 * ranks).astype(int)
+    total = int(doubled.sum())
+    # ways[s]: how many of the sign assignments so far give a doubled sum s (floats
+    # hold them exactly up to 2^53; 2^50 at most here)
+    ways = np.zeros(total + 1)
+    ways[0] = 1.0
+    for r in doubled:
+        ways[r:] = ways[r:] + ways[:total + 1 - r].copy()
+    probs = ways / 2.0 ** len(doubled)
+    w = round(2 * w_plus)
+    lower = float(probs[:w + 1].sum())
+    upper = float(probs[w:].sum())
+    return min(1.0, 2 * min(lower, upper))
+
+
+def holm(p_values: Sequence[float | None]) -> list[float | None]:
+    """Holm's step-down adjustment of the p-values of one family of tests (None:
+    no test, not counted): p₍ᵢ₎ × (m − i + 1), made non-decreasing, at most 1.
+    Rejecting where the adjusted p < α keeps the chance of any false rejection in
+    the family at most α, whatever the tests' dependence."""
+    tested = sorted((p, k) for k, p in enumerate(p_values) if p is not None)
+    m = len(tested)
+    out: list[float | None] = [None] * len(p_values)
+    running = 0.0
+    for i, (p, k) in enumerate(tested):
+        running = max(running, min(1.0, (m - i) * p))
+        out[k] = running
+    return out
 
 
 def _average_ranks(x: np.ndarray) -> np.ndarray:
@@ -159,24 +247,167 @@ def pentanomial(pair_points: Sequence[float]) -> list[int]:
     return counts
 
 
-def likelihood_of_superiority(wins: int, losses: int) -> float | None:
-    """LOS = Φ((W − L) / √(W + L)): the chance the first is the stronger (draws ignored)."""
-    if wins + losses == 0:
-        return None
-    return normal_cdf((wins - losses) / math.sqrt(wins + losses))
+@dataclass(frozen=True)
+class PairSummary:
+    """What pentanomial counts say about the first entrant against the second."""
+
+    pairs: int
+    score: float | None  # mean pair score (points / 2), the expected game score
+    elo: float | None  # logistic Elo difference of that score
+    elo_ci: tuple[float, float] | None  # 95 %; ±inf where the score's bound is 0 or 1
+    los: float | None  # likelihood of superiority
+
+
+def pair_summary(counts: Sequence[int]) -> PairSummary:
+    """Score, Elo difference with a 95 % interval and LOS from pentanomial counts.
+
+    Pairs are the independent units (the two legs share a seed): the pair score
+    x (0, ¼, ½, ¾, 1) has mean μ and variance σ² = Σ pᵢ (xᵢ − μ)² over the
+    observed frequencies (as Fishtest and fastchess compute them, without their
+    regularisation of zero counts), so μ's standard error is σ / √N. LOS =
+    Φ((μ − ½) / (σ / √N)); the interval is μ ± 1.96 σ / √N turned into Elo. With
+    σ = 0 (every pair alike, or a single pair) none of them is defined: the
+    counts say nothing of the spread, and a z-score of ±∞ would claim certainty.
+    The Elo difference is undefined too at μ = 0 or 1.
+    """
+    n = int(sum(counts))
+    if n == 0:
+        return PairSummary(0, None, None, None, None)
+    c = np.asarray(counts, dtype=float)
+    mu = float(c @ PAIR_SCORES) / n
+    var = float(c @ (PAIR_SCORES - mu) ** 2) / n
+    if var <= 1e-15:  # (rounding of an exact 0)
+        return PairSummary(n, mu, None, None, None)
+    se = math.sqrt(var / n)
+    los = normal_cdf((mu - 0.5) / se)
+    elo = score_to_elo(mu) if 0.0 < mu < 1.0 else None
+    ci = (score_to_elo(mu - Z95 * se), score_to_elo(mu + Z95 * se)) if elo is not None else None
+    return PairSummary(n, mu, elo, ci, los)
+
+
+def score_to_elo(score: float) -> float:
+    """Logistic Elo difference of an expected score (±inf at or beyond 0 and 1)."""
+    if score <= 0.0:
+        return -math.inf
+    if score >= 1.0:
+        return math.inf
+    return -400.0 * math.log10(1.0 / score - 1.0)
 
 
 # ----------------------------------------------------------------------- SPRT
 def elo_to_score(elo: float) -> float:
-    """Expected score of a player ``elo`` points above its opponent."""
+    """Expected score of a player ``elo`` logistic Elo points above its opponent."""
     return 1.0 / (1.0 + 10 ** (-elo / 400.0))
 
 
-# Pairs before the SPRT may decide: the per-pair variance is estimated from the
-# data, and from a handful of pairs it can be tiny, which made the test decide
-# early and wrongly (measured on synthetic results: 20 % wrong verdicts deciding
-# from 2 pairs on, 6 % from 10, with α = β = 0.05 and 40 Elo between hypotheses).
-SPRT_MIN_PAIRS = 10
+PAIR_SCORES = np.array([0.0, 0.25, 0.5, 0.75, 1.0])  # a pair's points / 2, per category
+# What a pentanomial category never seen counts as in the LLR, as Fishtest's
+# ``regularize`` and fastchess do: the maximum-likelihood fit may then put a little
+# probability there instead of none, so a run of identical pairs has a finite LLR.
+REGULARISE = 1e-3
+
+
+def _el_theta(cols: list[np.ndarray], s: float) -> np.ndarray:
+    """The θ that maximises Σ p_i log(1 + θ (a_i − s)), for pentanomial frequencies
+    p_i given as one flat array per category (``cols``).
+
+    That maximum is the log-likelihood per pair lost by the best distribution on
+    the pair scores a_i whose mean is ``s`` (the empirical-likelihood dual): its
+    probabilities are p_i / (1 + θ (a_i − s)) at the root of f(θ) = Σ p_i (a_i − s)
+    / (1 + θ (a_i − s)). f falls strictly with θ between its poles −1/(1 − s) and
+    1/s (every p_i > 0), so Halley's method kept inside a shrinking bracket by
+    bisection finds the root; the maximum is stationary there, so an error ε in θ
+    moves it by O(ε²) only.
+    """
+    u = PAIR_SCORES - s
+    pole_lo, pole_hi = -1.0 / (1.0 - s), 1.0 / s
+    size = cols[0].size
+    lo = np.full(size, pole_lo)
+    hi = np.full(size, pole_hi)
+    # start at the root of f's Taylor polynomial m1 − θ m2 + θ² m3 (m_k = Σ p uᵏ) nearer
+    # 0: within about θ³ of the root when the mean is near s, as in a long test
+    m1 = sum(c * ui for c, ui in zip(cols, u, strict=True))
+    m2 = sum(c * ui ** 2 for c, ui in zip(cols, u, strict=True))
+    m3 = sum(c * ui ** 3 for c, ui in zip(cols, u, strict=True))
+    theta = 2.0 * m1 / (m2 + np.sqrt(np.maximum(m2 * m2 - 4.0 * m1 * m3, 0.0)))
+    theta = np.where((theta > lo) & (theta < hi), theta, 0.0)
+    out = theta.copy()
+    active = np.arange(size)
+    for _ in range(300):
+        f = np.zeros(len(active))
+        f1 = np.zeros(len(active))
+        f2 = np.zeros(len(active))
+        for c, ui in zip(cols, u, strict=True):
+            r = ui / (1.0 + theta * ui)
+            cr = c * r
+            f += cr
+            cr *= r
+            f1 -= cr
+            cr *= r
+            f2 += cr
+        # f falls with θ: a positive f puts the root above θ
+        up = f > 0
+        lo = np.where(up, theta, lo)
+        hi = np.where(up, hi, theta)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            new = theta - f * f1 / (f1 * f1 - f * f2)  # Halley's step (f2 is f''/2)
+        inside = (new > lo) & (new < hi)  # (false for a step that is not a number)
+        # done when the step moves no 1 + θ u_i by more than 1e-9 of itself (the poles
+        # are where they vanish): the next step would be about the cube of that
+        going = ~inside | (np.abs(new - theta) > 1e-9 * np.minimum(theta - pole_lo,
+                                                                   pole_hi - theta))
+        going &= hi - lo > 4e-16 * np.maximum(1.0, np.abs(theta))
+        new = np.where(inside, new, 0.5 * (lo + hi))
+        out[active] = new
+        if not going.any():
+            break
+        if not going.all():  # only the roots not found yet are iterated on
+            active, new, lo, hi = active[going], new[going], lo[going], hi[going]
+            cols = [c[going] for c in cols]
+        theta = new
+    return out
+
+
+def llr_logistic(counts: Sequence[float] | np.ndarray, elo0: float,
+                 elo1: float) -> np.ndarray:
+    """The generalised log-likelihood ratio of H1 (``elo1``) against H0 (``elo0``)
+    from pentanomial counts (LL, LD, DD/WL, WD, WW on the last axis; any leading
+    shape, evaluated element-wise).
+
+    The pentanomial model: pairs are independent draws of a distribution on
+    the five pair scores 0, ¼, ½, ¾, 1 (points / 2) about which nothing is
+    assumed but its mean, which is the expected game score of logistic Elo
+    ``elo`` (1 / (1 + 10^(−elo/400))). The LLR is the log of the likelihood of
+    the best such distribution with the mean of H1 over that of the best one
+    with the mean of H0, Fishtest's ``LLR_logistic`` and fastchess's
+    pentanomial LLR; zero counts count as ``REGULARISE`` as there.
+    """
+    n = np.asarray(counts, dtype=float)
+    shape = n.shape[:-1]
+    n = np.where(n == 0, REGULARISE, n).reshape(-1, len(PAIR_SCORES))
+    total = n.sum(axis=1)
+    cols = [n[:, i] / total for i in range(len(PAIR_SCORES))]
+    s0, s1 = elo_to_score(elo0), elo_to_score(elo1)
+    theta0, theta1 = _el_theta(cols, s0), _el_theta(cols, s1)
+    # the log-likelihood of the fit under H1 less that under H0: Σ n_i log(q1_i / q0_i)
+    # with q_h,i = p_i / (1 + θ_h (a_i − s_h))
+    llr = sum(c * np.log((1.0 + theta0 * (a - s0)) / (1.0 + theta1 * (a - s1)))
+              for c, a in zip(cols, PAIR_SCORES, strict=True))
+    out: np.ndarray = (total * llr).reshape(shape)
+    return out
+
+
+def sprt_bounds(alpha: float, beta: float) -> tuple[float, float]:
+    """Wald's bounds (accept H0 at or below the first, H1 at or above the second):
+    α is the chance of accepting H1 when H0 holds, β of accepting H0 when H1 does."""
+    return math.log(beta / (1 - alpha)), math.log((1 - beta) / alpha)
+
+
+# Pairs before the SPRT may decide. The exact LLR of a few pairs is small (ten
+# identical pairs: 1.5 at most for 50 Elo between the hypotheses, against bounds
+# of ±2.94), so the test needs no floor against deciding from noise; the
+# simulation in tests/tournament/sprt_sim.py measures the error rates with it.
+SPRT_MIN_PAIRS = 1
 
 
 @dataclass(frozen=True)
@@ -200,20 +431,12 @@ class SprtState:
         return None
 
 
-def sprt(pair_points: Sequence[float], elo0: float, elo1: float, *, alpha: float = 0.05,
+def sprt(counts: Sequence[int], elo0: float, elo1: float, *, alpha: float = 0.05,
          beta: float = 0.05) -> SprtState:
-    """Generalised SPRT on game pairs (pentanomial model, normal approximation of the
-    per-pair score as in Fishtest): H0 Elo = ``elo0`` against H1 Elo = ``elo1``."""
-    lower = math.log(beta / (1 - alpha))
-    upper = math.log((1 - beta) / alpha)
-    n = len(pair_points)
-    if n < 2:
-        return SprtState(0.0, lower, upper, n)
-    x = np.asarray(pair_points, dtype=float) / 2.0  # per-pair score in [0, 1]
-    mean = float(x.mean())
-    var = float(x.var())
-    if var <= 0:
-        var = 1e-3  # all pairs alike: a floor that still lets the test decide
-    s0, s1 = elo_to_score(elo0), elo_to_score(elo1)
-    llr = n * (s1 - s0) * (2 * mean - s0 - s1) / (2 * var)
-    return SprtState(llr, lower, upper, n)
+    """The generalised SPRT on pentanomial counts of game pairs (see
+    :func:`llr_logistic`): H0 logistic Elo = ``elo0`` against H1 = ``elo1``, with
+    the chance α of accepting H1 under H0 and β of accepting H0 under H1."""
+    lower, upper = sprt_bounds(alpha, beta)
+    pairs = int(sum(counts))
+    llr = float(llr_logistic(counts, elo0, elo1)) if pairs else 0.0
+    return SprtState(llr, lower, upper, pairs)
