@@ -51,7 +51,7 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status."""
     from ..tournament import RunOptions, load_tournament, run_tournament
-    from ..tournament.executors import StrictStop
+    from ..tournament.executors import ClusterLost, StrictStop
     from ..tournament.report import terminal, write_all
     from ..tournament.runner import MAX_WORKERS, check_sprt
 
@@ -90,6 +90,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"soccer-sim tournament: interrupted; the games played so far are in "
               f"{out / 'results.jsonl'}, and the same command again resumes", file=sys.stderr)
         return 130
+    except ClusterLost as lost:
+        print(f"soccer-sim tournament: error: {lost}; the games played so far are in "
+              f"{out / 'results.jsonl'}, and the same command again (with a running "
+              "scheduler) resumes", file=sys.stderr)
+        return 1
     except StrictStop as stop:
         print(stop.text, file=sys.stderr, end="")
         print("soccer-sim tournament: stopped at the first controller failure (--strict)",

@@ -16,6 +16,7 @@ it).
 
 from __future__ import annotations
 
+import logging
 import multiprocessing as mp
 import os
 import time
@@ -39,6 +40,15 @@ class StrictStop(Exception):
     def __init__(self, text: str) -> None:
         super().__init__(text.strip().splitlines()[-1] if text.strip() else "failure")
         self.text = text
+
+
+class ClusterLost(Exception):
+    """The dask scheduler went away mid-run (killed, its machine or network gone): the
+    games finished so far are written; a run against a scheduler resumes them."""
+
+    def __init__(self, address: str, why: str) -> None:
+        super().__init__(f"lost the dask scheduler at {address} ({why})")
+        self.address = address
 
 
 def died_record(tournament: Tournament, game: Game, how: str) -> dict[str, Any]:
@@ -191,6 +201,21 @@ class ProcessPool:
 
 
 # ------------------------------------------------------------------------- dask
+def _connection_lost(exc: BaseException) -> bool:
+    """Whether ``exc`` says the client lost its scheduler (futures cancelled for that
+    reason, a closed comm, a refused or timed-out connection)."""
+    from distributed.comm import CommClosedError
+
+    text = str(exc)
+    return (isinstance(exc, CommClosedError | ConnectionError | TimeoutError)
+            or "scheduler-connection-lost" in text or "lost the connection" in text)
+
+
+def _why(exc: BaseException) -> str:
+    lines = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {lines[0]}" if lines else type(exc).__name__
+
+
 def _dask_play(tournament: Tournament, game: Game, strict: bool) -> dict[str, Any]:
     return play_game(tournament, game, strict=strict)
 
@@ -237,10 +262,25 @@ class DaskExecutor:
 
                     raise ConfigError(f"cannot reach a dask scheduler at {self.address!r}: "
                                       f"{exc}", key_path="--dask") from None
+            # the client logs its failed reconnections with tracebacks: a lost scheduler
+            # is reported once, by ClusterLost
+            quiet = logging.getLogger("distributed.client")
+            level = quiet.level
+            quiet.setLevel(logging.CRITICAL)
             try:
                 self._run(client, as_completed, games, on_result)
+            except ClusterLost:
+                raise
+            except Exception as exc:
+                if client.status in ("running", "connecting") and not _connection_lost(exc):
+                    raise
+                raise ClusterLost(self.address, _why(exc)) from None
             finally:
-                client.close()
+                try:
+                    client.close(timeout=10)
+                except Exception:  # (a scheduler already gone)
+                    pass
+                quiet.setLevel(level)
                 if cluster is not None:
                     cluster.close()
 

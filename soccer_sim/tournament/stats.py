@@ -403,10 +403,11 @@ def sprt_bounds(alpha: float, beta: float) -> tuple[float, float]:
     return math.log(beta / (1 - alpha)), math.log((1 - beta) / alpha)
 
 
-# Pairs before the SPRT may decide. The exact LLR of a few pairs is small (ten
-# identical pairs: 1.5 at most for 50 Elo between the hypotheses, against bounds
-# of ±2.94), so the test needs no floor against deciding from noise; the
-# simulation in tests/tournament/sprt_sim.py measures the error rates with it.
+# Pairs before the SPRT may decide: no floor. The exact LLR of a few pairs is small
+# (ten identical pairs: 1.5 at most at 50 Elo between the hypotheses), so it cannot
+# reach Wald's bounds at α = β = 0.05 before 20 pairs at (0, 50), 9 at (0, 100), 5 at
+# (0, 200) whatever the pairs (tests/tournament/sprt_sim.py's earliest_decision), and
+# the error rates simulated without a floor are within the nominal ones (its table).
 SPRT_MIN_PAIRS = 1
 
 

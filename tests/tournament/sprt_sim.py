@@ -7,11 +7,11 @@ as the runner does, until it crosses a bound. Many tests run at once: their
 counts after each pair of a block of pairs are one array, so the LLR is
 evaluated on the whole block in one call.
 
-    python tests/tournament/sprt_sim.py [TESTS]     # the table in docs/tournaments.md
+    python -m tests.tournament.sprt_sim [TESTS]     # the table in docs/tournaments.md
 
-prints, for (ELO0, ELO1) = (0, 10) and (0, 50), each model and each minimum
-pair count, the rate of wrong verdicts at the true Elo of each hypothesis and the
-mean number of pairs.
+prints the fewest pairs after which the LLR can reach a bound at all, and for
+(ELO0, ELO1) = (0, 10) and (0, 50) (and wider, for two models) the rate of wrong
+verdicts at the true Elo of each hypothesis and the mean number of pairs.
 """
 
 from __future__ import annotations
@@ -118,23 +118,47 @@ def error_rates(model: str, elo0: float, elo1: float, tests: int, seed: int,
             simulate(pair_probs(model, elo1), elo0, elo1, tests, rng, **kwargs))  # type: ignore[arg-type]
 
 
+def earliest_decision(elo0: float, elo1: float, alpha: float = 0.05, beta: float = 0.05,
+                      limit: int = 40) -> int | None:
+    """The fewest pairs after which some pentanomial counts reach a bound (None: not
+    within ``limit``): before that no floor on the pair count can change a verdict."""
+    lower, upper = stats.sprt_bounds(alpha, beta)
+    for n in range(1, limit + 1):
+        counts = np.array([c for c in _compositions(n, 5)], dtype=float)
+        llr = stats.llr_logistic(counts, elo0, elo1)
+        if np.any(llr >= upper) or np.any(llr <= lower):
+            return n
+    return None
+
+
+def _compositions(n: int, parts: int) -> list[tuple[int, ...]]:
+    if parts == 1:
+        return [(n,)]
+    return [(k, *rest) for k in range(n + 1) for rest in _compositions(n - k, parts - 1)]
+
+
 def main() -> None:
     tests = int(sys.argv[1]) if len(sys.argv) > 1 else 3000
-    print(f"{tests} SPRTs a row, alpha = beta = 0.05; alpha: H1 accepted at Elo = ELO0, "
-          "beta: H0 accepted at Elo = ELO1; 3 standard errors of 0.05: "
-          f"{3 * (0.05 * 0.95 / tests) ** 0.5:.4f}")
-    print("| (ELO0, ELO1) | model | min pairs | alpha | beta | mean pairs at ELO0 / ELO1 |")
-    print("|---|---|---|---|---|---|")
+    for elo0, elo1 in ((0.0, 10.0), (0.0, 50.0), (0.0, 100.0), (0.0, 200.0)):
+        print(f"({elo0:g}, {elo1:g}): the LLR can first reach a bound after "
+              f"{earliest_decision(elo0, elo1)} pairs")
+    print(f"{tests} SPRTs a row, alpha = beta = 0.05, no floor on the pair count; alpha: "
+          "H1 accepted at Elo = ELO0, beta: H0 accepted at Elo = ELO1; 3 standard errors "
+          f"of 0.05: {3 * (0.05 * 0.95 / tests) ** 0.5:.4f}")
+    print("| (ELO0, ELO1) | model | alpha | beta | mean pairs at ELO0 / ELO1 |")
+    print("|---|---|---|---|---|")
     for elo0, elo1 in ((0.0, 10.0), (0.0, 50.0)):
         for model in MODELS:
-            for min_pairs in (1, 10):
-                start = time.perf_counter()
-                a, b = error_rates(model, elo0, elo1, tests, seed=min_pairs,
-                                   min_pairs=min_pairs)
-                print(f"| ({elo0:g}, {elo1:g}) | {model} | {min_pairs} | "
-                      f"{a.h1 / a.n:.4f} | {b.h0 / b.n:.4f} | "
-                      f"{a.mean_pairs:.0f} / {b.mean_pairs:.0f} |"
-                      f"  ({time.perf_counter() - start:.1f} s)", flush=True)
+            start = time.perf_counter()
+            a, b = error_rates(model, elo0, elo1, tests, seed=12345)
+            print(f"| ({elo0:g}, {elo1:g}) | {model} | {a.h1 / a.n:.4f} | {b.h0 / b.n:.4f} | "
+                  f"{a.mean_pairs:.0f} / {b.mean_pairs:.0f} |"
+                  f"  ({time.perf_counter() - start:.1f} s)", flush=True)
+    for elo0, elo1 in ((0.0, 100.0), (0.0, 200.0)):
+        for model in ("independent", "correlated"):
+            a, b = error_rates(model, elo0, elo1, tests, seed=12345)
+            print(f"| ({elo0:g}, {elo1:g}) | {model} | {a.h1 / a.n:.4f} | {b.h0 / b.n:.4f} | "
+                  f"{a.mean_pairs:.0f} / {b.mean_pairs:.0f} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ import pytest
 
 from soccer_sim.tournament import stats
 
-from .sprt_sim import MODELS, error_rates
+from .sprt_sim import MODELS, earliest_decision, error_rates
 
 # --------------------------------------------------------------- the reference
 # Written again from Fishtest's LLRcalc.LLR_logistic (server/fishtest/stats/LLRcalc.py)
@@ -119,3 +119,11 @@ def test_alpha_and_beta_are_not_swapped() -> None:
     assert at1.h0 / at1.n <= _limit(0.2, TESTS), at1
     # and β is used, not a smaller one: the test stops sooner than at β = 0.01
     assert at1.h0 / at1.n > 0.05, at1
+
+
+def test_no_pair_floor_is_needed_the_llr_of_few_pairs_is_small() -> None:
+    # the normal approximation could decide from the 10-pair floor; the exact LLR
+    # cannot reach a bound sooner than this whatever the pairs (docs/tournaments.md)
+    assert earliest_decision(0.0, 50.0) == 20
+    assert earliest_decision(0.0, 200.0) == 5
+    assert stats.SPRT_MIN_PAIRS <= 5
