@@ -72,7 +72,7 @@ class Cluster:
 
     def _start(self, name: str, *args: str) -> subprocess.Popen[bytes]:
         kind = "scheduler" if name == "scheduler" else "worker"
-        log = open(self.log_dir / f"{name}.log", "wb")  # noqa: SIM115 (the process keeps it)
+        log = open(self.log_dir / f"{name}.log", "wb")
         return subprocess.Popen([sys.executable, "-m", "dask", kind, *args], env=ENV,
                                 stdout=log, stderr=subprocess.STDOUT,
                                 start_new_session=True, cwd=self.log_dir)
