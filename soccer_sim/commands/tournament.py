@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -60,8 +59,9 @@ def run(args: argparse.Namespace) -> int:
                           key_path="--workers")
     if args.sprt is not None and not args.sprt[0] < args.sprt[1]:
         raise ConfigError("ELO0 must be below ELO1", key_path="--sprt")
-    if args.sprt is not None and not all(math.isfinite(e) for e in args.sprt):
-        raise ConfigError("ELO0 and ELO1 must be finite", key_path="--sprt")
+    # (beyond, an expected score rounds to 0 or 1 and the hypotheses say nothing)
+    if args.sprt is not None and not all(abs(e) <= 1000 for e in args.sprt):
+        raise ConfigError("ELO0 and ELO1 must be between -1000 and 1000", key_path="--sprt")
     for name in ("alpha", "beta"):
         value = getattr(args, name)
         if value is None:

@@ -86,6 +86,8 @@ def test_failures_count_as_the_time_limit_in_drill_comparisons() -> None:
     (["--sprt", "0", "10", "--alpha", "0.6", "--beta", "0.5"],
      "--beta: alpha + beta must be below 1"),
     (["--sprt", "10", "0"], "--sprt: ELO0 must be below ELO1"),
+    (["--sprt", "0", "inf"], "--sprt: ELO0 and ELO1 must be between -1000 and 1000"),
+    (["--sprt", "nan", "10"], "--sprt: ELO0 must be below ELO1"),
 ])
 def test_bad_sprt_options_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
                                        args: list[str], message: str) -> None:
