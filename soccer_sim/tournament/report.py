@@ -110,8 +110,9 @@ def markdown(s: Standings) -> str:
     t = s.tournament
     parts = [f"# {t.name}: standings", "",
              f"{s.games} games; spec digest `{t.digest[:12]}`; 95 % intervals "
-             f"({t.spec.bootstrap} bootstrap resamples seeded from the digest; Wilson for "
-             "success rates)."]
+             f"({t.spec.bootstrap} bootstrap resamples seeded from the digest: expanded BCa "
+             "for mean times, game pairs resampled for Bradley–Terry; Wilson for success "
+             "rates; order statistics for medians; the pairs' variance head to head)."]
     if s.sprt:
         parts += ["", s.sprt]
     for title, header, rows, note in tables(s):
@@ -232,7 +233,7 @@ def plot(s: Standings, path: Path) -> None:
             ax.set_ylim(-1.2, len(drows) - 0.5)
             ax.legend(loc="lower center", fontsize=8, ncol=2)
         ax.set_yticks(list(y), [r.entrant for r in drows])
-        ax.set_xlabel("intercept time s (successes), bootstrap 95 % CI")
+        ax.set_xlabel("intercept time s (successes), mean with BCa 95 % CI")
         ax.set_title("Drills: intercept time")
     fig.suptitle(f"{s.tournament.name}: {s.games} games")
     fig.tight_layout()

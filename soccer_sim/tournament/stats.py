@@ -32,40 +32,92 @@ def wilson(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
+def normal_quantile(p: float) -> float:
+    """Φ⁻¹(p), by bisection on Φ (to the last bit; p in (0, 1))."""
+    lo, hi = -40.0, 40.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        if normal_cdf(mid) < p:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def student_t_quantile(p: float, dof: int) -> float:
+    """The p quantile (p > ½) of Student's t with a whole number ``dof`` of degrees of
+    freedom, by bisection on its exact distribution function (Abramowitz and Stegun
+    26.7.3–4: a finite series in θ = atan(t / √dof))."""
+
+    def central(t: float) -> float:  # P(|T| < t)
+        theta = math.atan(t / math.sqrt(dof))
+        c2 = math.cos(theta) ** 2
+        if dof % 2:
+            term = total = 1.0
+            for k in range(1, (dof - 1) // 2):
+                term *= c2 * (2 * k) / (2 * k + 1)
+                total += term
+            series = math.sin(theta) * math.cos(theta) * total if dof > 1 else 0.0
+            return 2 / math.pi * (theta + series)
+        term = total = 1.0
+        for k in range(1, dof // 2):
+            term *= c2 * (2 * k - 1) / (2 * k)
+            total += term
+        return math.sin(theta) * total
+
+    target = 2 * p - 1
+    lo, hi = 0.0, 1e7
+    for _ in range(300):
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        if central(mid) < target:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
 def bootstrap_mean_ci(values: Sequence[float], rng: np.random.Generator,
                       resamples: int = 1000) -> tuple[float, float] | None:
-    """Studentized (bootstrap-t) 95 % interval of the mean of ``values``.
+    """Expanded BCa bootstrap 95 % interval of the mean of ``values``.
 
-    Each resample's t = (mean* − mean) / se* (se = sd / √n) estimates the
-    distribution of the t statistic, and the interval is mean − t*₀.₉₇₅ se … mean
-    − t*₀.₀₂₅ se. Unlike the percentile interval it does not shrink by √((n−1)/n)
-    nor follow the sample's skew the wrong way, and it is second-order accurate:
-    at n = 10 it covers the mean about as often as it says (tested), where the
-    percentile interval's bounds moved with the seed and covered less. A resample
-    whose values are all equal (se* = 0) counts as t* = ±∞ (0 if mean* = mean).
+    BCa (Efron): percentiles of the resampled means, moved by the bias
+    correction z₀ (the share of resampled means below the mean) and the
+    acceleration a (the jackknife's skewness), so that a skewed sample gets a
+    skewed interval. At small n the bootstrap distribution is too narrow (by
+    √((n−1)/n), and with z where t belongs), so, as Hesterberg's expanded
+    percentile interval does, the normal quantile 1.96 is replaced by
+    √(n/(n−1)) t₀.₉₇₅,ₙ₋₁ (2.39 at n = 10, 2.00 at n = 100). Coverage measured on
+    synthetic samples: in docs/tournaments.md.
     """
     x = np.asarray(values, dtype=float)
     n = len(x)
     if n < 2:
         return None
     mean = float(x.mean())
-    se = float(x.std(ddof=1)) / math.sqrt(n)
-    if se == 0.0:
+    if float(x.max()) == float(x.min()):
         return (mean, mean)
     chunk = max(1, min(resamples, 100_000 // n))  # memory bounded whatever n is
     parts = []
     for start in range(0, resamples, chunk):
-        samples = x[rng.integers(0, n, size=(min(chunk, resamples - start), n))]
-        num = samples.mean(axis=1) - mean
-        den = samples.std(axis=1, ddof=1) / math.sqrt(n)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = np.where(den > 0, num / den, np.sign(num) * np.inf)
-        parts.append(np.nan_to_num(t, nan=0.0, posinf=np.inf, neginf=-np.inf))
-    t = np.sort(np.concatenate(parts))
-    # order statistics at (B + 1) q, the usual bootstrap-t convention
-    k_lo = max(0, math.floor(0.025 * (resamples + 1)) - 1)
-    k_hi = min(resamples - 1, math.ceil(0.975 * (resamples + 1)) - 1)
-    return (mean - float(t[k_hi]) * se, mean - float(t[k_lo]) * se)
+        idx = rng.integers(0, n, size=(min(chunk, resamples - start), n))
+        parts.append(x[idx].mean(axis=1))
+    boot = np.sort(np.concatenate(parts))
+    below = (np.sum(boot < mean) + 0.5 * np.sum(boot == mean)) / resamples
+    z0 = normal_quantile(min(max(below, 1 / (resamples + 1)), resamples / (resamples + 1)))
+    jack = (x.sum() - x) / (n - 1)
+    d = jack.mean() - jack
+    spread = float((d * d).sum())
+    accel = float((d ** 3).sum()) / (6 * spread ** 1.5) if spread > 0 else 0.0
+    z = math.sqrt(n / (n - 1)) * student_t_quantile(0.975, n - 1)
+    bounds = []
+    for zz in (-z, z):
+        q = normal_cdf(z0 + (z0 + zz) / (1 - accel * (z0 + zz)))
+        bounds.append(float(np.quantile(boot, q)))
+    return bounds[0], bounds[1]
 
 
 def median_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float] | None:
