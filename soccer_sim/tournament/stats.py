@@ -376,13 +376,16 @@ def _el_theta(cols: list[np.ndarray], s: float) -> np.ndarray:
     size = cols[0].size
     lo = np.full(size, pole_lo)
     hi = np.full(size, pole_hi)
-    # start at the root of f's Taylor polynomial m1 − θ m2 + θ² m3 (m_k = Σ p uᵏ) nearer
-    # 0: within about θ³ of the root when the mean is near s, as in a long test
-    m1 = sum(c * ui for c, ui in zip(cols, u, strict=True))
-    m2 = sum(c * ui ** 2 for c, ui in zip(cols, u, strict=True))
-    m3 = sum(c * ui ** 3 for c, ui in zip(cols, u, strict=True))
-    theta = 2.0 * m1 / (m2 + np.sqrt(np.maximum(m2 * m2 - 4.0 * m1 * m3, 0.0)))
-    theta = np.where((theta > lo) & (theta < hi), theta, 0.0)
+    # start near the root of f's Taylor polynomial m1 − θ m2 + θ² m3 − θ³ m4 (m_k =
+    # Σ p uᵏ): the quadratic's root nearer 0, then a Newton step on the cubic; within
+    # about θ⁴ of the root when the mean is near s, as in a long test
+    m = [sum(c * ui ** k for c, ui in zip(cols, u, strict=True)) for k in (1, 2, 3, 4)]
+    theta = 2.0 * m[0] / (m[1] + np.sqrt(np.maximum(m[1] * m[1] - 4.0 * m[0] * m[2], 0.0)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cubic = m[0] - theta * (m[1] - theta * (m[2] - theta * m[3]))
+        slope = -m[1] + theta * (2.0 * m[2] - 3.0 * theta * m[3])
+        theta = theta - cubic / slope
+    theta = np.where((theta > lo) & (theta < hi), theta, 0.0)  # (not a number: 0)
     out = theta.copy()
     active = np.arange(size)
     for _ in range(300):
@@ -404,13 +407,18 @@ def _el_theta(cols: list[np.ndarray], s: float) -> np.ndarray:
         with np.errstate(divide="ignore", invalid="ignore"):
             new = theta - f * f1 / (f1 * f1 - f * f2)  # Halley's step (f2 is f''/2)
         inside = (new > lo) & (new < hi)  # (false for a step that is not a number)
-        # done when the step moves no 1 + θ u_i by more than 1e-9 of itself (the poles
-        # are where they vanish): the next step would be about the cube of that
-        going = ~inside | (np.abs(new - theta) > 1e-9 * np.minimum(theta - pole_lo,
+        # done when the step moves no 1 + θ u_i by more than 1e-3 of itself (the poles
+        # are where they vanish): Halley's method converges cubically, so the root is
+        # then within about 1e-9 of the distance to a pole, which moves the maximum by
+        # about 1e-18 of it (it is stationary at the root)
+        going = ~inside | (np.abs(new - theta) > 1e-3 * np.minimum(theta - pole_lo,
                                                                    pole_hi - theta))
         going &= hi - lo > 4e-16 * np.maximum(1.0, np.abs(theta))
         new = np.where(inside, new, 0.5 * (lo + hi))
-        out[active] = new
+        if len(active) == size:
+            out = new
+        else:
+            out[active] = new
         if not going.any():
             break
         if not going.all():  # only the roots not found yet are iterated on

@@ -79,7 +79,7 @@ class Outcome:
 def simulate(probs: np.ndarray, elo0: float, elo1: float, tests: int,
              rng: np.random.Generator, *, alpha: float = 0.05, beta: float = 0.05,
              min_pairs: int | None = None, max_pairs: int = 1_000_000,
-             block_elements: int = 400_000) -> Outcome:
+             block_elements: int = 100_000) -> Outcome:
     """Run ``tests`` SPRTs on pairs drawn from ``probs``; their verdicts."""
     min_pairs = stats.SPRT_MIN_PAIRS if min_pairs is None else min_pairs
     lower, upper = stats.sprt_bounds(alpha, beta)
