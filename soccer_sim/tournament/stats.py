@@ -464,7 +464,7 @@ def sprt_bounds(alpha: float, beta: float) -> tuple[float, float]:
 
 
 # Pairs before the SPRT may decide: no floor. The exact LLR of a few pairs is small
-# (ten identical pairs: 1.5 at most at 50 Elo between the hypotheses), so it cannot
+# (ten identical pairs: about ±1.5 at 50 Elo between the hypotheses), so it cannot
 # reach Wald's bounds at α = β = 0.05 before 20 pairs at (0, 50), 9 at (0, 100), 5 at
 # (0, 200) whatever the pairs (tests/tournament/sprt_sim.py's earliest_decision), and
 # the error rates simulated without a floor are within the nominal ones (its table).
