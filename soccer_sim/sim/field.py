@@ -10,9 +10,9 @@ from __future__ import annotations
 import math
 from functools import cached_property
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, SerializerFunctionWrapHandler, model_serializer, model_validator
 
 from ..resources import resolve
 from .config import Spec, SpecValueError, load_spec
@@ -30,6 +30,8 @@ TURN_GRIP_SHARE = 0.9
 # Obstacles are static circles the world, the renderer and the avoidance grid visit
 # one by one: a field holds at most this many.
 MAX_OBSTACLES = 256
+# m, a robot's wheel radius when its spec gives none: FIRASim's VSS robot's
+DEFAULT_WHEEL_RADIUS = 0.02
 
 
 class WallSpec(Spec):
@@ -84,6 +86,27 @@ class RobotSpec(Spec):
     restitution: float = Field(0.3, ge=0.0, le=1.0)  # [-]
     friction: float = Field(0.5, ge=0.0, le=10.0)  # [-], body surface friction
     kicker: KickerSpec | None = None
+    # The wheels, for wire protocols that command wheel speeds (soccer_sim.net): unset,
+    # FIRASim's VSS wheel (0.02 m) and wheels on the robot's sides (axle = size).
+    wheel_radius: float | None = Field(None, gt=0.0, le=10.0)  # m
+    axle_length: float | None = Field(None, gt=0.0, le=10.0)  # m, between the wheels
+
+    @model_serializer(mode="wrap")
+    def _without_unset_wheels(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        # The wheel geometry moves nothing in the simulation: left unset it is not
+        # written, so every spec hash (recordings, tournaments) stays what it was.
+        data: dict[str, Any] = handler(self)
+        for key in ("wheel_radius", "axle_length"):
+            if data.get(key, 0.0) is None:
+                del data[key]
+        return data
+
+    @property
+    def wheel(self) -> tuple[float, float]:
+        """(wheel radius, axle length) in metres: the spec's, or the defaults
+        (:data:`DEFAULT_WHEEL_RADIUS`, the robot's size)."""
+        return (self.wheel_radius if self.wheel_radius is not None else DEFAULT_WHEEL_RADIUS,
+                self.axle_length if self.axle_length is not None else self.size)
 
     @property
     def radius(self) -> float:
