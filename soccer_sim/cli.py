@@ -21,6 +21,7 @@ COMMAND_MODULES = (
     "soccer_sim.commands.match",
     "soccer_sim.commands.replay",
     "soccer_sim.commands.tournament",
+    "soccer_sim.commands.serve",
 )
 
 
