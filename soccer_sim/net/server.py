@@ -57,6 +57,7 @@ DEFAULT_REPLACER: Address = ("224.5.23.2", 10004)
 DEFAULT_WATCHDOG = 0.5  # s of match time without a command before a robot stops
 DEFAULT_RESEND = 0.1  # s: fast pace sends the last frame again after this long idle
 REFEREE_REPEAT = 1.0  # s of wall time between repeats of an unchanged referee command
+MAX_PER_READ = 256  # datagrams read from a socket between two looks at the clock
 _FELL_BEHIND = 0.25  # s: realtime pace that falls this far behind skips, not bursts
 
 
@@ -378,7 +379,8 @@ class FirasimServer:
             return []
         out: list[tuple[bool, bytes]] = []
         for sock in ready:
-            out.extend((sock is self.command_socket, d) for d in drain(sock))
+            # at most a tick's worth at a time: a flood must not hold the clock back
+            out.extend((sock is self.command_socket, d) for d in drain(sock, MAX_PER_READ))
         return out
 
     def _dispatch(self, datagrams: list[tuple[bool, bytes]],

@@ -17,6 +17,8 @@ import pytest
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 
 REPO = Path(__file__).resolve().parents[2]
+# the tests import helpers.py from here (pytest's importlib mode adds no path)
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 _F = descriptor_pb2.FieldDescriptorProto
 _TYPES = {"double": _F.TYPE_DOUBLE, "uint32": _F.TYPE_UINT32, "bool": _F.TYPE_BOOL}
