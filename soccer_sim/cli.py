@@ -22,6 +22,7 @@ COMMAND_MODULES = (
     "soccer_sim.commands.replay",
     "soccer_sim.commands.tournament",
     "soccer_sim.commands.serve",
+    "soccer_sim.commands.drive",
 )
 
 

@@ -340,7 +340,20 @@ class FirasimServer:
         self.publish()
 
     def publish(self, force_referee: bool = False) -> None:
-        """Send the frame now, and the referee's command if it changed (or is due)."""
+        """Send the referee's command if it changed (or is due), then the frame: a client
+        that reads both has the call that holds for the frame when the frame comes."""
+        if self.referee_socket is not None:
+            key = referee_key(self.match)
+            clock = time.monotonic()
+            if force_referee or key != self._referee_sent \
+                    or clock - self._referee_at > REFEREE_REPEAT:
+                referee = self.addresses["referee"]
+                assert referee is not None
+                if self._send(self.referee_socket,
+                              referee_command(self.match).SerializeToString(), referee):
+                    self.stats.referee_messages += 1
+                self._referee_sent = key
+                self._referee_at = clock
         hidden = [not on for on in self.on] if not all(self.on) else ()
         data = self.frame.environment(hidden).SerializeToString()
         self._last_frame = data
@@ -348,22 +361,15 @@ class FirasimServer:
         assert vision is not None
         if self._send(self.vision_socket, data, vision):
             self.stats.frames += 1
-        if self.referee_socket is None:
-            return
-        key = referee_key(self.match)
-        clock = time.monotonic()
-        if force_referee or key != self._referee_sent or clock - self._referee_at > REFEREE_REPEAT:
-            referee = self.addresses["referee"]
-            assert referee is not None
-            if self._send(self.referee_socket,
-                          referee_command(self.match).SerializeToString(), referee):
-                self.stats.referee_messages += 1
-            self._referee_sent = key
-            self._referee_at = clock
 
     def _resend(self) -> None:
-        vision = self.addresses["vision"]
+        """The referee's command and the last frame again (a client that joined late or
+        lost a datagram answers it)."""
+        vision, referee = self.addresses["vision"], self.addresses["referee"]
         assert vision is not None
+        if self.referee_socket is not None and referee is not None and self._send(
+                self.referee_socket, referee_command(self.match).SerializeToString(), referee):
+            self.stats.referee_messages += 1
         if self._last_frame and self._send(self.vision_socket, self._last_frame, vision):
             self.stats.frames += 1
 
