@@ -185,7 +185,12 @@ class FirasimDriver:
             # FIRASim's step is whole ms of a fractional period: round the gaps
             self.stats.dropped += max(round(gap / period) - 1, 0)
         self._last_step = step
-        self.time = step / 1000.0
+        # The step is whole ms; a server ticking at our control rate (soccer_sim's does)
+        # was at a whole tick, whose time is tick * dt as in-process (controllers may
+        # compare times: 0.416 is not 0.41666...). Any other cadence: the ms as given.
+        tick = round(step / (self.control_dt * 1000.0))
+        exact = tick * self.control_dt
+        self.time = exact if abs(exact * 1000.0 - step) < 1.0 else step / 1000.0
         self.score = (env.goals_blue, env.goals_yellow)
         frame = env.frame
         ball = frame.ball

@@ -103,3 +103,42 @@ def test_drive_needs_a_team() -> None:
     run = subprocess.run([sys.executable, "-m", "soccer_sim", "drive"], capture_output=True,
                          text=True, timeout=60, cwd=REPO)
     assert run.returncode == 2 and "--blue" in run.stderr and "Traceback" not in run.stderr
+
+
+def test_a_match_driven_remotely_starts_as_in_process(tmp_path: Path) -> None:
+    """default_ai v default_ai over the wire (lockstep) against the same match in-process:
+    the first ticks agree to the last bits (a command crosses as wheel speeds), which
+    needs the referee's call to reach the driver before the frame it holds for."""
+    import numpy as np
+
+    from soccer_sim.match import Match, MatchSpec
+    from soccer_sim.replay import load
+
+    record = tmp_path / "remote.npz"
+    vision, commands, referee, replacer = free_udp_ports(4)
+    env = dict(os.environ, SOCCER_SIM_PURE_PYTHON="1")
+    common = ["--protocol", "firasim", "--vision", f"127.0.0.1:{vision}",
+              "--commands", f"127.0.0.1:{commands}", "--referee", f"127.0.0.1:{referee}"]
+    ticks = 100
+    server = subprocess.Popen(
+        [sys.executable, "-m", "soccer_sim", "serve", *common, "--replacer",
+         f"127.0.0.1:{replacer}", "--pace", "fast", "--max-ticks", str(ticks),
+         "--record", str(record)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO, env=env)
+    drive = subprocess.run(
+        [sys.executable, "-m", "soccer_sim", "drive", *common, "--blue", "default_ai",
+         "--yellow", "default_ai", "--frames", str(ticks), "--json", "--timeout", "60"],
+        capture_output=True, text=True, cwd=REPO, env=env, timeout=300)
+    _, err = server.communicate(timeout=120)
+    assert drive.returncode == 0, drive.stderr
+    assert server.returncode == 0, err
+    remote = load(record)
+    assert remote.ticks == ticks
+    match = Match(MatchSpec(duration=300.0))
+    for _ in range(ticks):
+        match.step()
+    local = np.array([[s.x, s.y, s.theta] for s in match.world.robot_states()])
+    served = remote.robots[ticks][:, :3]
+    # (the last bits differ, and a match is chaotic: here 1e-15 m at first, 1e-9 m after
+    # 150 ticks, while a wrong phase or time on the wire was centimetres within 25 ticks)
+    assert np.abs(served - local).max() < 1e-7, (served, local)
