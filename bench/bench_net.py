@@ -2,8 +2,11 @@
 
     python bench/bench_net.py [--seconds 30] [--rtt-steps 2000]
 
-Wall-clock figures on loopback (two processes are involved, so CPU time would not
-say it), each ratio against the in-process match measured in the same run:
+The in-process and served-fast rows are CPU time of this process (interleaved
+``--repeats`` times, the best of each: a loaded machine moves wall time far more);
+the two rows with a server process are wall-clock time on loopback (two processes
+take turns, so CPU time would not say it). Each ratio is against the in-process
+match measured in the same run:
 
 - ``in-process``: a default_ai v default_ai match on vss, ``Match.run()``;
 - ``served, fast``: the same match served by ``FirasimServer`` at fast pace with
@@ -53,9 +56,9 @@ def _ports(n: int) -> list[int]:
 
 def in_process(seconds: float) -> tuple[float, int, dict[str, int]]:
     match = Match(MatchSpec(duration=seconds))
-    start = time.perf_counter()
+    start = time.process_time()
     result = match.run()
-    return time.perf_counter() - start, result.ticks, result.score
+    return time.process_time() - start, result.ticks, result.score
 
 
 def served_fast(seconds: float) -> tuple[float, int, int]:
@@ -70,9 +73,9 @@ def served_fast(seconds: float) -> tuple[float, int, int]:
                            commands=("127.0.0.1", commands), referee=("127.0.0.1", referee),
                            replacer=None, pace="fast")
     server.open()
-    start = time.perf_counter()
+    start = time.process_time()
     result = server.serve()
-    wall = time.perf_counter() - start
+    wall = time.process_time() - start
     server.close()
     for sink in sinks:
         sink.close()
@@ -146,25 +149,28 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=30.0, help="match length (s)")
     parser.add_argument("--rtt-steps", type=int, default=2000, help="lockstep round trips")
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="in-process and served runs, interleaved; the best of each")
     args = parser.parse_args()
     s = args.seconds
-    base, ticks, score = in_process(s)
-    print(f"in-process       {s:g} s match: {ticks} ticks in {base:.2f} s wall "
+    runs = [(in_process(s), served_fast(s)) for _ in range(args.repeats)]
+    base, ticks, score = min((r[0] for r in runs), key=lambda r: r[0])
+    wall, ticks2, frames = min((r[1] for r in runs), key=lambda r: r[0])
+    print(f"in-process       {s:g} s match: {ticks} ticks in {base:.2f} s CPU "
           f"= {ticks / base:.0f} ticks/s ({s / base:.1f}x real time), score "
           f"{score['blue']}-{score['yellow']}")
-    wall, ticks2, frames = served_fast(s)
-    print(f"served, fast     {ticks2} ticks, {frames} frames in {wall:.2f} s wall = "
+    print(f"served, fast     {ticks2} ticks, {frames} frames in {wall:.2f} s CPU = "
           f"{frames / wall:.0f} frames/s; {wall / base:.2f}x the in-process time, serving "
           f"costs {(wall - base) / ticks2 * 1e6:.0f} µs a tick")
     wall, rtts = lockstep(args.rtt_steps)
     q = sorted(rtts)
-    print(f"lockstep RTT     {len(rtts)} steps in {wall:.2f} s = {len(rtts) / wall:.0f} "
+    print(f"lockstep RTT     {len(rtts)} steps in {wall:.2f} s wall = {len(rtts) / wall:.0f} "
           f"frames/s; round trip median {statistics.median(rtts) * 1e3:.3f} ms, p99 "
           f"{q[int(0.99 * (len(q) - 1))] * 1e3:.3f} ms")
     wall, acted, remote_score, report = driven(s)
     lat = report["latency_ms"]
-    print(f"driven remotely  {acted} frames in {wall:.2f} s = {acted / wall:.0f} frames/s "
-          f"({wall / base:.2f}x the in-process time); score {remote_score[0]}-"
+    print(f"driven remotely  {acted} frames in {wall:.2f} s wall = {acted / wall:.0f} "
+          f"frames/s; score {remote_score[0]}-"
           f"{remote_score[1]} (in-process {score['blue']}-{score['yellow']}); dropped "
           f"{report['frames_dropped']}, skipped {report['frames_skipped']}; the driver's "
           f"command latency median {lat['median']} ms")  # type: ignore[index]

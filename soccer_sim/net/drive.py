@@ -50,7 +50,7 @@ from .wire import (
     command_to_wheels,
 )
 
-REANSWER = 0.25  # s: a frame received again this long after its answer is answered again
+REANSWER = 1.0  # s: a frame received again this long after its answer is answered again
 _QUADRANT_SIGN = {Quadrant.QUADRANT_1: (1, 1), Quadrant.QUADRANT_2: (-1, 1),
                   Quadrant.QUADRANT_3: (-1, -1), Quadrant.QUADRANT_4: (1, -1)}
 
