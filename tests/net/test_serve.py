@@ -4,9 +4,15 @@ from the public FIRASim definitions (conftest.PUBLIC), not soccer_sim's own modu
 from __future__ import annotations
 
 import math
+import os
+import socket
+import subprocess
+import sys
 import time
 from typing import Any
 
+import pytest
+from conftest import REPO, free_udp_ports  # type: ignore[import-not-found]
 from helpers import packet, place_all, robot  # type: ignore[import-not-found]
 
 R, L = 0.02, 0.075  # the vss robot's default wheel radius and axle length (m)
@@ -110,3 +116,32 @@ def test_referee_commands_and_lockstep_steps(serve: Any, public: dict[str, Any])
         steps.append(served.frame().step)
     assert all(b - a in (16, 17) for a, b in zip([env.step, *steps], steps, strict=False))
     served.stop()
+
+
+def test_multicast_on_loopback(public: dict[str, Any]) -> None:
+    """FIRASim's default group, on the loopback interface (--interface 127.0.0.1)."""
+    vision_port, command_port = free_udp_ports(2)
+    rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM, socket.IPPROTO_UDP)
+    rx.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    rx.bind(("", vision_port))
+    try:
+        rx.setsockopt(socket.IPPROTO_IP, socket.IP_ADD_MEMBERSHIP,
+                      socket.inet_aton("224.0.0.1") + socket.inet_aton("127.0.0.1"))
+    except OSError as exc:
+        rx.close()
+        pytest.skip(f"no multicast on the loopback interface here: {exc}")
+    rx.settimeout(10.0)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "soccer_sim", "serve", "--vision", f"224.0.0.1:{vision_port}",
+         "--commands", f"127.0.0.1:{command_port}", "--no-referee", "--interface",
+         "127.0.0.1", "--blue", "default_ai", "--yellow", "default_ai", "--max-ticks", "30"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=REPO,
+        env=dict(os.environ, SOCCER_SIM_PURE_PYTHON="1"))
+    try:
+        env_class = public["fira_message.sim_to_ref.Environment"]
+        steps = [env_class.FromString(rx.recv(65536)).step for _ in range(10)]
+    finally:
+        proc.communicate(timeout=60)
+        rx.close()
+    assert proc.returncode == 0
+    assert steps == sorted(steps) and len(set(steps)) == 10
