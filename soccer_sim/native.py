@@ -7,9 +7,12 @@ the environment, before soccer_sim is imported, makes this process import the
 ``.py`` sources even where a compiled module sits beside them (the tests use it
 to compare the two); at install time it skips compiling altogether.
 
-A compiled function carries no Python signature, so the controller parameters
-declared in a compiled ``__init__`` are read from the pure-Python twin of its
-class (:func:`source_class`), loaded once from the source file beside it.
+Compiling drops what ``soccer-sim controllers`` reads: docstrings and the
+signatures (annotations, defaults) of ``__init__``. ``setup.py`` reads them
+from each compiled module's source (:func:`declarations`, with :mod:`ast`)
+and writes them into the build's manifest; :func:`doc_of` and
+:func:`init_signature` give them back for a compiled module or class, so that
+nothing is re-executed and every class has one identity.
 """
 
 from __future__ import annotations
@@ -26,7 +29,11 @@ import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
-from typing import Any
+from typing import TYPE_CHECKING, Any, NamedTuple
+
+if TYPE_CHECKING:  # imported where used: `import soccer_sim` stays quick
+    import ast
+    import inspect
 
 PURE_PYTHON_VARIABLE = "SOCCER_SIM_PURE_PYTHON"
 _PACKAGE = "soccer_sim"
@@ -72,17 +79,19 @@ def pure_python_requested() -> bool:
     return os.environ.get(PURE_PYTHON_VARIABLE) == "1"
 
 
-def read_manifest(manifest: Path) -> dict[str, dict[str, str]]:
+def read_manifest(manifest: Path) -> dict[str, dict[str, Any]]:
     """What a native build compiled (setup.py writes it): for each module, its file
-    relative to the manifest's folder and its source's SHA-256; empty without one."""
+    relative to the manifest's folder (``extension``), its source's SHA-256
+    (``source_sha256``) and what compiling dropped (``declarations``, see
+    :func:`declarations`); empty without one."""
     if not manifest.is_file():
         return {}
-    modules: dict[str, dict[str, str]] = json.loads(manifest.read_text())["modules"]
+    modules: dict[str, dict[str, Any]] = json.loads(manifest.read_text())["modules"]
     return modules
 
 
 @functools.cache
-def _manifest() -> dict[str, dict[str, str]]:
+def _manifest() -> dict[str, dict[str, Any]]:
     return read_manifest(_MANIFEST)
 
 
@@ -95,6 +104,8 @@ def stale_reason(manifest: Path) -> str | None:
         source = extension.with_name(name.rpartition(".")[2] + ".py")
         if not extension.is_file():
             return f"{name} is not compiled"
+        if "declarations" not in entry:
+            return f"{name} was compiled by an older setup.py"
         if not source.is_file() or hashlib.sha256(source.read_bytes()).hexdigest() \
                 != entry["source_sha256"]:
             return f"{source.name} changed since it was compiled"
@@ -135,32 +146,130 @@ def build_status() -> str:
         f"compiled with mypyc ({len(_manifest())} modules)"
 
 
-@functools.cache
-def _source_module(name: str) -> ModuleType:
-    """A private pure-Python copy of the compiled module ``name``, from its source."""
-    package, _, leaf = name.rpartition(".")
-    # found through the build's manifest: a compiled module's __file__ and spec may name
-    # where it was staged for compiling, not where it is
-    entry = _manifest().get(name)
-    source = (_MANIFEST.parent / entry["extension"]).with_name(f"{leaf}.py") if entry \
-        else Path()
-    twin_name = f"{package}._source_of_{leaf}"
-    spec = importlib.util.spec_from_file_location(twin_name, source)
-    if spec is None or spec.loader is None or not source.is_file():
-        raise ImportError(f"no source beside the compiled module {name}")
-    twin = importlib.util.module_from_spec(spec)
-    sys.modules[twin_name] = twin  # dataclasses and get_type_hints look modules up by name
-    spec.loader.exec_module(twin)
-    return twin
+def _parameters(args: ast.arguments) -> list[dict[str, str | None]]:
+    """A signature's parameters in order: name, kind (an ``inspect.Parameter`` kind's
+    name), and annotation and default as source text (None when absent)."""
+    import ast
+
+    def entry(arg: ast.arg, kind: str, default: ast.expr | None) -> dict[str, str | None]:
+        return {"name": arg.arg, "kind": kind,
+                "annotation": None if arg.annotation is None else ast.unparse(arg.annotation),
+                "default": None if default is None else ast.unparse(default)}
+
+    positional = [*args.posonlyargs, *args.args]
+    defaults: list[ast.expr | None] = [None] * (len(positional) - len(args.defaults))
+    defaults += args.defaults
+    out = [entry(arg, "POSITIONAL_ONLY" if index < len(args.posonlyargs)
+                 else "POSITIONAL_OR_KEYWORD", default)
+           for index, (arg, default) in enumerate(zip(positional, defaults, strict=True))]
+    if args.vararg is not None:
+        out.append(entry(args.vararg, "VAR_POSITIONAL", None))
+    out += [entry(arg, "KEYWORD_ONLY", default)
+            for arg, default in zip(args.kwonlyargs, args.kw_defaults, strict=True)]
+    if args.kwarg is not None:
+        out.append(entry(args.kwarg, "VAR_KEYWORD", None))
+    return out
 
 
-def source_class(cls: type) -> type:
-    """The pure-Python twin of a compiled class (``cls`` itself when it is not compiled),
-    for what compiled code does not keep: signatures and their annotations."""
-    module = sys.modules.get(cls.__module__)
+def declarations(source: str) -> dict[str, Any]:
+    """What compiling a module drops, read from its source without running it (setup.py
+    stores it in the manifest): the module's docstring, and for each class (by
+    qualified name, nested ones too) its docstring and its own ``__init__``'s
+    parameters (None when it defines none). Docstrings are as written (uncleaned)."""
+    import ast
+
+    tree = ast.parse(source)
+    classes: dict[str, dict[str, Any]] = {}
+
+    def visit(body: list[ast.stmt], prefix: str) -> None:
+        for node in body:
+            if not isinstance(node, ast.ClassDef):
+                continue
+            inits = [n for n in node.body if isinstance(n, ast.FunctionDef | ast.AsyncFunctionDef)
+                     and n.name == "__init__"]
+            classes[prefix + node.name] = {
+                "doc": ast.get_docstring(node, clean=False),
+                # the last definition is the one the class keeps
+                "init": _parameters(inits[-1].args) if inits else None}
+            visit(node.body, f"{prefix}{node.name}.")
+
+    visit(tree.body, "")
+    return {"doc": ast.get_docstring(tree, clean=False), "classes": classes}
+
+
+def _declared(module_name: str) -> dict[str, Any] | None:
+    """The build's declarations of a module that runs compiled, else None."""
+    module = sys.modules.get(module_name)
     if module is None or not is_compiled(module):
-        return cls
-    twin: Any = _source_module(cls.__module__)
-    for part in cls.__qualname__.split("."):
-        twin = getattr(twin, part)
-    return twin if isinstance(twin, type) else cls
+        return None
+    entry = _manifest().get(module_name)
+    if entry is None or "declarations" not in entry:
+        raise ImportError(f"the native build's manifest does not describe {module_name} "
+                          "(reinstall soccer_sim)")
+    found: dict[str, Any] = entry["declarations"]
+    return found
+
+
+def doc_of(obj: type | ModuleType) -> str | None:
+    """``inspect.getdoc(obj)`` for a class or a module, from the build's declarations
+    when it is compiled (compiled code keeps no docstring): a class without one
+    inherits its nearest base's, as :func:`inspect.getdoc` does."""
+    import inspect
+
+    if isinstance(obj, ModuleType):
+        declared = _declared(obj.__name__)
+        if declared is None:
+            return inspect.getdoc(obj)
+        return None if declared["doc"] is None else inspect.cleandoc(declared["doc"])
+    for cls in obj.__mro__:
+        if cls is object:
+            break
+        declared = _declared(cls.__module__)
+        entry = None if declared is None else declared["classes"].get(cls.__qualname__)
+        doc = cls.__doc__ if entry is None else entry["doc"]
+        if isinstance(doc, str):
+            return inspect.cleandoc(doc)
+    return None
+
+
+class Signature(NamedTuple):
+    """A compiled ``__init__``'s signature as its source declares it: ``signature`` as
+    ``inspect.signature`` gives it for the source, ``annotations`` its parameters'
+    annotations as source text, to evaluate (``typing.get_type_hints``) in
+    ``namespace``, the compiled module's."""
+
+    signature: inspect.Signature
+    annotations: dict[str, str]
+    namespace: dict[str, Any]
+
+
+def init_signature(cls: type) -> Signature | None:
+    """The signature of the ``__init__`` that ``cls`` defines itself, from the build's
+    declarations; None when ``cls`` is not compiled (inspect it directly) or defines
+    no ``__init__``. Defaults are evaluated in the compiled module's namespace, as
+    Python evaluates them from source (a default naming a name of the class body is
+    not supported)."""
+    declared = _declared(cls.__module__)
+    entry = None if declared is None else declared["classes"].get(cls.__qualname__)
+    if entry is None or entry["init"] is None:
+        return None
+    namespace = vars(sys.modules[cls.__module__])
+    return Signature(*signature_of(entry["init"], namespace), namespace)
+
+
+def signature_of(parameters: list[dict[str, str | None]], namespace: dict[str, Any]
+                 ) -> tuple[inspect.Signature, dict[str, str]]:
+    """The signature that declared ``parameters`` (see :func:`declarations`) make, their
+    defaults evaluated in ``namespace``, and their annotations (as source text)."""
+    import inspect
+
+    made = []
+    annotations = {}
+    for p in parameters:
+        name, kind = str(p["name"]), getattr(inspect.Parameter, str(p["kind"]))
+        default = inspect.Parameter.empty if p["default"] is None \
+            else eval(p["default"], namespace)  # the default as written
+        made.append(inspect.Parameter(name, kind, default=default))
+        if p["annotation"] is not None:
+            annotations[name] = p["annotation"]
+    return inspect.Signature(made), annotations

@@ -138,12 +138,27 @@ def parse_scalar(text: str) -> Any:
     return _scalar(text)
 
 
-def _signature_target(factory: Callable[..., Any]) -> Callable[..., Any]:
-    if not inspect.isclass(factory):
-        return factory
-    # a compiled __init__ keeps no signature: its class's source twin has it
-    owner = next(c for c in factory.__mro__ if "__init__" in vars(c))
-    return native.source_class(owner).__init__  # type: ignore[misc]
+def _signature_and_hints(factory: Callable[..., Any]) -> tuple[inspect.Signature, dict[str, Any]]:
+    """What the factory's (or its class's ``__init__``'s) signature declares. A compiled
+    ``__init__`` keeps no signature: the native build's declarations of it stand in."""
+    target: Any = factory
+    namespace: dict[str, Any] | None = None  # where the hints evaluate: the target's own
+    if inspect.isclass(factory):
+        owner = next(c for c in factory.__mro__ if "__init__" in vars(c))
+        declared = native.init_signature(owner)
+        if declared is None:
+            target = owner.__init__  # type: ignore[misc]
+            signature = inspect.signature(target)  # TypeError, ValueError: nothing to read
+        else:  # stands in for the function to typing.get_type_hints
+            target = types.SimpleNamespace(__annotations__=declared.annotations)
+            signature, namespace = declared.signature, declared.namespace
+    else:
+        signature = inspect.signature(target)
+    try:
+        hints = typing.get_type_hints(target, globalns=namespace, include_extras=True)
+    except Exception:  # hints that do not evaluate here: check names only
+        hints = {}
+    return signature, hints
 
 
 def _strip_annotated(hint: Any) -> tuple[Any, Param]:
@@ -158,15 +173,10 @@ def parameters_of(factory: Callable[..., Any]) -> tuple[list[ParamInfo], bool]:
     """The factory's keyword parameters, and whether it also takes ``**kwargs``."""
     if inspect.isclass(factory) and factory.__init__ is object.__init__:
         return [], False  # no __init__ of its own: it takes no parameters
-    target = _signature_target(factory)
     try:
-        signature = inspect.signature(target)
+        signature, hints = _signature_and_hints(factory)
     except (TypeError, ValueError):
         return [], True  # a builtin or C callable: nothing to check against
-    try:
-        hints = typing.get_type_hints(target, include_extras=True)
-    except Exception:  # hints that do not evaluate here: check names only
-        hints = {}
     params: list[ParamInfo] = []
     var_kw = False
     for index, p in enumerate(signature.parameters.values()):

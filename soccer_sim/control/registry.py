@@ -365,9 +365,9 @@ class ControllerInfo:
 
 
 def _summary(factory: Factory) -> str:
-    # a compiled class keeps no docstring: its source twin does
-    doc = inspect.getdoc(native.source_class(factory) if inspect.isclass(factory)
-                         else factory) or ""
+    # a compiled class keeps no docstring: the native build's declarations do
+    doc = (native.doc_of(factory) if inspect.isclass(factory) else inspect.getdoc(factory)) \
+        or ""
     return doc.strip().splitlines()[0] if doc.strip() else ""
 
 

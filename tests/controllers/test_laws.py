@@ -60,8 +60,8 @@ def test_registered_and_documented() -> None:
         assert law.name == name and REGISTRY.is_builtin(name)
         # what `soccer-sim controllers` shows, and the module's source (a compiled
         # class or module keeps no docstring itself)
-        module = sys.modules[native.source_class(type(law)).__module__]
-        assert summaries[name] and "ω" in (module.__doc__ or "")  # the equation
+        module = sys.modules[type(law).__module__]
+        assert summaries[name] and "ω" in (native.doc_of(module) or "")  # the equation
 
 
 @pytest.mark.parametrize("seed", [None, *range(8)])
