@@ -19,7 +19,7 @@ from typing import Annotated, Any, ClassVar, NamedTuple, Protocol
 from mypy_extensions import mypyc_attr
 
 from soccer_sim.control import Param
-from soccer_sim.sim.field import GRAVITY
+from soccer_sim.sim.constants import GRAVITY
 from soccer_sim.sim.geometry import LineOfSight, line_of_sight, wrap_angle
 from soccer_sim.sim.observation import Command, Observation
 

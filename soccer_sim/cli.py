@@ -1,4 +1,9 @@
-"""The ``soccer-sim`` command. Each subcommand lives in ``soccer_sim/commands/``."""
+"""The ``soccer-sim`` command. Each subcommand lives in ``soccer_sim/commands/``.
+
+Only the module of the command being run is imported (its ``register`` adds its
+full parser); the others are listed by name and one line, which is all
+``soccer-sim --help`` shows, so that starting a command stays quick.
+"""
 
 from __future__ import annotations
 
@@ -8,20 +13,13 @@ import os
 import sys
 from collections.abc import Sequence
 
+from .commands import COMMANDS
 from .errors import ConfigError, SimulationError
 
-# One module per subcommand; each defines ``register(subparsers)`` which adds its
-# parser and sets ``handler`` (a function ``args -> exit status``).
-COMMAND_MODULES = (
-    "soccer_sim.commands.field",
-    "soccer_sim.commands.controllers",
-    "soccer_sim.commands.demo",
-    "soccer_sim.commands.drill",
-    "soccer_sim.commands.paper",
-    "soccer_sim.commands.match",
-    "soccer_sim.commands.replay",
-    "soccer_sim.commands.tournament",
-)
+# One module per subcommand, soccer_sim.commands.<name>; each defines
+# ``register(subparsers)`` which adds its parser and sets ``handler`` (a function
+# ``args -> exit status``).
+COMMAND_MODULES = tuple(f"soccer_sim.commands.{name}" for name in COMMANDS)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -31,22 +29,35 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The full argument parser (all subcommands)."""
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser: with every subcommand's full parser, or (``command`` given)
+    only that one's, the others by name and help line only (enough to list them and to
+    tell a mistyped name)."""
     parser = _Parser(prog="soccer-sim",
                      description="A 2D robot-soccer simulator (pymunk + pygame).")
     from . import __version__, native
     parser.add_argument("--version", action="version",
                         version=f"soccer-sim {__version__}, {native.build_status()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in COMMAND_MODULES:
-        importlib.import_module(name).register(sub)
+    for name, summary in COMMANDS.items():
+        if command is None or name == command:
+            importlib.import_module(f"soccer_sim.commands.{name}").register(sub)
+        else:
+            sub.add_parser(name, help=summary)
     return parser
+
+
+def _command_in(argv: Sequence[str]) -> str:
+    """The subcommand that ``argv`` names, or "" when none: the first word that is not an
+    option (the top-level options take no value)."""
+    word = next((a for a in argv if not a.startswith("-")), "")
+    return word if word in COMMANDS else ""
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status."""
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(_command_in(argv))
     args = parser.parse_args(argv)
     if not getattr(args, "handler", None):  # no subcommand: a usage error, on stderr
         parser.print_usage(sys.stderr)

@@ -18,11 +18,9 @@ nothing is re-executed and every class has one identity.
 from __future__ import annotations
 
 import functools
-import hashlib
 import importlib.abc
 import importlib.machinery
 import importlib.util
-import json
 import os
 import sys
 import warnings
@@ -86,6 +84,8 @@ def read_manifest(manifest: Path) -> dict[str, dict[str, Any]]:
     :func:`declarations`); empty without one."""
     if not manifest.is_file():
         return {}
+    import json  # here: an install without a native build never needs it
+
     modules: dict[str, dict[str, Any]] = json.loads(manifest.read_text())["modules"]
     return modules
 
@@ -99,6 +99,8 @@ def stale_reason(manifest: Path) -> str | None:
     """Why the compiled modules a manifest lists must not run (None when they may): one
     is missing, or a source was edited after the build (an editable install compiles in
     place, so editing a source there leaves an older compiled module beside it)."""
+    import hashlib
+
     for name, entry in read_manifest(manifest).items():
         extension = manifest.parent / entry["extension"]
         source = extension.with_name(name.rpartition(".")[2] + ".py")

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import json
 from typing import Any
+
+from . import COMMANDS
 
 
 def register(sub: Any) -> None:
     """Add the ``controllers`` subcommand."""
-    p = sub.add_parser("controllers", help="list the controllers and their parameters",
+    p = sub.add_parser("controllers", help=COMMANDS["controllers"],
                        description="List every controller a name can reach: the bundled "
                        "laws, controllers registered from Python and plug-ins (entry points "
                        "in the group soccer_sim.controllers), with their kind (robot or "
@@ -27,6 +28,8 @@ def run(args: argparse.Namespace) -> int:
 
     infos = catalog()
     if args.json:
+        import json
+
         for info in infos:
             print(json.dumps({
                 "name": info.name, "kind": info.kind, "origin": info.origin,

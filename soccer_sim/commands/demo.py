@@ -12,6 +12,7 @@ from ..sim.field import FieldSpec, load_field
 from ..sim.geometry import line_of_sight, wrap_angle
 from ..sim.observation import Command
 from ..sim.world import World
+from . import COMMANDS
 from .common import check_output, check_seed, write_failed
 
 # Formation as fractions of the half-length (x, from the centre towards the own goal)
@@ -35,7 +36,7 @@ def _seconds(text: str) -> float:
 
 def register(sub: Any) -> None:
     """Add the ``demo`` subcommand."""
-    p = sub.add_parser("demo", help="simulate a short 3 v 3 scene headless and draw it",
+    p = sub.add_parser("demo", help=COMMANDS["demo"],
                        description="Place 3 v 3 robots, kick the ball, simulate a few "
                                    "seconds headless and write a PNG of the last frame.")
     p.add_argument("--field", default="vss", metavar="NAME_OR_FILE",

@@ -25,6 +25,7 @@ from ..errors import ConfigError
 from ..files import write_file
 from ..sim.observation import PointTarget
 from ..sim.world import World, WorldState
+from . import COMMANDS
 from .common import (
     act_limits,
     add_act_timeout,
@@ -49,7 +50,7 @@ _RUNS_PACE = 1000.0  # x real time, about what a drill runs at here
 
 def register(sub: Any) -> None:
     """Add the ``drill`` subcommand."""
-    p = sub.add_parser("drill", help="run a drill (robot vs. scripted target or ball)",
+    p = sub.add_parser("drill", help=COMMANDS["drill"],
                        description="Run a drill and print its metrics. With a display "
                        "the first run then plays in a window (Space pause, Esc quit); "
                        "without one, or with --headless or --json, nothing is shown.")

@@ -8,12 +8,13 @@ from typing import Any
 
 from ..resources import resolve
 from ..sim.field import FieldSpec, load_field
+from . import COMMANDS
 from .common import check_output, write_failed
 
 
 def register(sub: Any) -> None:
     """Add the ``field`` subcommand."""
-    p = sub.add_parser("field", help="validate a field, print a summary, render it",
+    p = sub.add_parser("field", help=COMMANDS["field"],
                        description="Validate a field YAML (bundled name or path), print a "
                                    "summary and where the file is, and optionally draw it.")
     p.add_argument("field", metavar="NAME_OR_FILE", help="a bundled field name or a YAML path")

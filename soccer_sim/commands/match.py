@@ -9,6 +9,7 @@ from typing import Any
 
 from ..errors import ConfigError
 from ..match.game import DEFAULT_DURATION, MAX_DURATION, Match, MatchSpec, parse_robot_ref
+from . import COMMANDS
 from .common import (
     act_limits,
     add_act_timeout,
@@ -30,7 +31,7 @@ _FLAGS = {"seed": "--seed", "duration": "--duration", "team_size": "--team-size"
 
 def register(sub: Any) -> None:
     """Add the ``match`` subcommand."""
-    p = sub.add_parser("match", help="play a match (window, keyboard, or headless)",
+    p = sub.add_parser("match", help=COMMANDS["match"],
                        description="Play a match. With a display it opens a window; "
                        "without one (or with --headless) it runs as fast as it can and "
                        "prints the result.")

@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from . import COMMANDS
+
 
 def register(sub: Any) -> None:
     """Add the ``paper`` subcommand."""
-    p = sub.add_parser("paper", help="reproduce Belkhouche & Belkhouche (2004): figures, table",
+    p = sub.add_parser("paper", help=COMMANDS["paper"],
                        description="Run the paper's examples in the pymunk world, write "
                                    "Figs. 3, 4, 5 and 7 as PNGs and print a table comparing "
                                    "the paper, the closed form and this simulator.")

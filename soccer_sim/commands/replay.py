@@ -8,12 +8,13 @@ import sys
 from typing import Any
 
 from ..errors import ConfigError
+from . import COMMANDS
 from .match import add_video_options, print_videos
 
 
 def register(sub: Any) -> None:
     """Add the ``replay`` subcommand."""
-    p = sub.add_parser("replay", help="verify, watch or export a recorded match",
+    p = sub.add_parser("replay", help=COMMANDS["replay"],
                        description="Play back a recording made with `soccer-sim match "
                        "--record FILE`. --verify re-simulates it and compares every "
                        "state with the recorded one, bit for bit (exit 1 at the first "

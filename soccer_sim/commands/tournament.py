@@ -8,13 +8,14 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ConfigError
+from . import COMMANDS
 from .common import check_output_dir
 
 
 def register(sub: Any) -> None:
     """Add the ``tournament`` subcommand."""
     p = sub.add_parser(
-        "tournament", help="play a tournament between controllers, headless and resumable",
+        "tournament", help=COMMANDS["tournament"],
         description="Play every game of a tournament spec (entrants, format, drill and match "
         "events; see docs/tournaments.md) on all cores or a dask cluster. Results go to "
         "DIR/results.jsonl as games finish; the same command again resumes. Standings go "

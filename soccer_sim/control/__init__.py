@@ -15,35 +15,73 @@ The bundled laws live in ``soccer_sim.controllers`` and are loaded only when a
 name is resolved; the core never imports them otherwise.
 """
 
-from .failure import ControllerCrash, Failure, failure_of
-from .guard import BadCommand, Guard, checked_command, checked_team_commands
-from .names import ControllerSpec, controller_spec, parse_controller_text, split_controller_list
-from .params import Param, ParamError, ParamInfo, check_params, parameters_of
-from .protocol import (
-    AnyController,
-    Controller,
-    Kind,
-    TeamCommands,
-    TeamController,
-    kind_of,
-    telemetry,
-)
-from .registry import (
-    ENTRY_POINT_GROUP,
-    REGISTRY,
-    ControllerInfo,
-    ControllerNameError,
-    Registry,
-    Resolved,
-    build,
-    catalog,
-    check_buildable,
-    make_controller,
-    parse_spec,
-    plugin_entries,
-    resolve,
-    resolve_factory,
-)
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .failure import ControllerCrash, Failure, failure_of
+    from .guard import BadCommand, Guard, checked_command, checked_team_commands
+    from .names import ControllerSpec, controller_spec, parse_controller_text, split_controller_list
+    from .params import Param, ParamError, ParamInfo, check_params, parameters_of
+    from .protocol import (
+        AnyController,
+        Controller,
+        Kind,
+        TeamCommands,
+        TeamController,
+        kind_of,
+        telemetry,
+    )
+    from .registry import (
+        ENTRY_POINT_GROUP,
+        REGISTRY,
+        ControllerInfo,
+        ControllerNameError,
+        Registry,
+        Resolved,
+        build,
+        catalog,
+        check_buildable,
+        make_controller,
+        parse_spec,
+        plugin_entries,
+        resolve,
+        resolve_factory,
+    )
+
+# Each name is imported from its module on first use (PEP 562): a bundled law that
+# needs only Param does not import the pydantic models of .names, say.
+_LAZY = {
+    "ControllerCrash": ".failure", "Failure": ".failure", "failure_of": ".failure",
+    "BadCommand": ".guard", "Guard": ".guard", "checked_command": ".guard",
+    "checked_team_commands": ".guard",
+    "ControllerSpec": ".names", "controller_spec": ".names", "parse_controller_text": ".names",
+    "split_controller_list": ".names",
+    "Param": ".params", "ParamError": ".params", "ParamInfo": ".params",
+    "check_params": ".params", "parameters_of": ".params",
+    "AnyController": ".protocol", "Controller": ".protocol", "Kind": ".protocol",
+    "TeamCommands": ".protocol", "TeamController": ".protocol", "kind_of": ".protocol",
+    "telemetry": ".protocol",
+    "ENTRY_POINT_GROUP": ".registry", "REGISTRY": ".registry", "ControllerInfo": ".registry",
+    "ControllerNameError": ".registry", "Registry": ".registry", "Resolved": ".registry",
+    "build": ".registry", "catalog": ".registry", "check_buildable": ".registry",
+    "make_controller": ".registry", "parse_spec": ".registry", "plugin_entries": ".registry",
+    "resolve": ".registry", "resolve_factory": ".registry",
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value  # found directly from now on
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY})
+
 
 __all__ = [
     "ENTRY_POINT_GROUP",

@@ -28,14 +28,16 @@ import zlib
 from collections.abc import Callable, Iterator, MutableMapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .. import native
 from ..errors import ConfigError
 from .failure import ControllerCrash, failure_of, is_users_interrupt
-from .names import ControllerSpec, controller_spec
 from .params import ParamError, ParamInfo, accepts, check_params, parameters_of
 from .protocol import AnyController, Kind, has_protocol_methods, kind_of
+
+if TYPE_CHECKING:  # .names (pydantic) is imported where a spec is parsed: listing is quicker
+    from .names import ControllerSpec
 
 ENTRY_POINT_GROUP = "soccer_sim.controllers"
 BUILTIN_MODULE = "soccer_sim.controllers"
@@ -285,6 +287,8 @@ def checked_params(spec: ControllerSpec, resolved: Resolved | None = None) -> di
 def parse_spec(value: ControllerSpec | str | Any, *, key_path: str = "") -> ControllerSpec:
     """``value`` (text, a mapping or a spec) as a :class:`ControllerSpec`; a malformed
     one is a ControllerNameError at ``key_path``."""
+    from .names import controller_spec
+
     try:
         return controller_spec(value)
     except ValueError as exc:
@@ -329,6 +333,8 @@ def build(spec: ControllerSpec | str, *, defaults: dict[str, Any] | None = None)
 def make_controller(name: str | ControllerSpec, **params: Any) -> AnyController:
     """A new controller by name (or spec) with keyword parameters, checked as
     everywhere else: ``make_controller("pure_pursuit", gain=10)``."""
+    from .names import controller_spec
+
     spec = controller_spec(name)
     return build(spec.with_params(**params) if params else spec)
 

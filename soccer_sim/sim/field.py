@@ -16,6 +16,7 @@ from pydantic import Field, model_validator
 
 from ..resources import resolve
 from .config import Spec, SpecValueError, load_spec
+from .constants import GRAVITY as GRAVITY  # m/s², also found here
 from .rules import RulesSpec
 
 Vec2 = tuple[float, float]
@@ -23,7 +24,6 @@ Vec2 = tuple[float, float]
 Coordinate = Annotated[float, Field(ge=-10_000.0, le=10_000.0)]  # m
 Point = tuple[Coordinate, Coordinate]
 
-GRAVITY = 9.81  # m/s², for Coulomb rolling resistance and wheel grip
 # Share of the wheels' grip a turn may use (v·ω ≤ share·F/m); the rest is kept for
 # speeding up and slowing down, and for the sampled arc's slightly larger demand.
 TURN_GRIP_SHARE = 0.9
