@@ -15,7 +15,7 @@ from ..errors import ConfigError
 def register(sub: Any) -> None:
     """Add the ``drive`` subcommand."""
     p = sub.add_parser(
-        "drive", help="drive a remote FIRASim-compatible server with soccer_sim controllers",
+        "drive", help=COMMANDS["drive"],
         description="Receive FIRASim Environment frames (and VSSReferee commands), ask "
         "soccer_sim controllers for every frame as in-process, send their commands as "
         "wheel speeds. See docs/protocols.md.")

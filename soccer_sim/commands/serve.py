@@ -15,7 +15,7 @@ DEFAULT_SERVE_DURATION = 300.0  # s: a VSS half, FIRASim's game clock
 def register(sub: Any) -> None:
     """Add the ``serve`` subcommand."""
     p = sub.add_parser(
-        "serve", help="serve a match to network clients (FIRASim-compatible)",
+        "serve", help=COMMANDS["serve"],
         description="Run a match as a FIRASim-compatible simulator: publish Environment "
         "frames on --vision, take Packet commands and placements on --commands, publish "
         "the referee's calls as VSSReferee commands on --referee. A team not given a "
