@@ -10,6 +10,7 @@ import sys
 from typing import Any
 
 from ..errors import ConfigError
+from . import COMMANDS
 
 
 def register(sub: Any) -> None:

@@ -8,6 +8,7 @@ import sys
 from typing import Any
 
 from ..errors import ConfigError
+from . import COMMANDS
 
 DEFAULT_SERVE_DURATION = 300.0  # s: a VSS half, FIRASim's game clock
 
