@@ -72,7 +72,7 @@ def build_law(law: str | None, *, gain: float, speed: float | None = None) -> La
     if law is None:
         return PurePursuit(gain=gain, speed=speed)
     from soccer_sim.control import build
-    from soccer_sim.control.params import ParamError
+    from soccer_sim.errors import ParamError
 
     defaults: dict[str, float] = {"gain": gain}
     if speed is not None:

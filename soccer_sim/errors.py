@@ -1,12 +1,38 @@
-"""Errors that reach the user as one clear line."""
+"""Every exception soccer_sim raises on purpose, in one hierarchy.
+
+:class:`SoccerSimError` is the root: ``except SoccerSimError`` catches whatever the
+package raises deliberately, and nothing else. An error that means bad input (a
+file, a command-line value, a controller reference, a controller's answer) is also a
+:class:`ValueError`, as the standard library and python-chess do, so code written
+against the built-in type keeps working; the others keep the built-in type they
+have always had (a time budget is a :class:`TimeoutError`, a missing optional extra
+a :class:`RuntimeError`)::
+
+    SoccerSimError
+    ├── ConfigError                  bad user input, located (file:line:col: key: message)
+    │   ├── ControllerNameError      a controller reference that cannot be resolved or built
+    │   └── SpecChanged              a tournament directory written for another spec
+    ├── SimulationError              a state the simulation cannot continue from
+    ├── SpecValueError (ValueError)  a spec's cross-field check, naming the key at fault
+    ├── ParamError (ValueError)      a controller parameter value the factory refuses
+    ├── ControllerSpecError (ValueError)  text that is not NAME or NAME[key=value,...]
+    ├── BadCommand (ValueError)      a controller's answer that is not a valid command
+    ├── ReplayFormatError (ValueError)  a file that is not a soccer_sim recording
+    ├── ControllerCrash              a controller's own code failed
+    ├── ReportedFailure              a controller failed in another process
+    ├── BudgetExceeded (TimeoutError)  a controller call over its time budget
+    ├── VideoExtraMissing (RuntimeError)  the optional video extra is not installed
+    └── StrictStop                   ``--strict``: a tournament stops at a failure
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 
 class SoccerSimError(Exception):
-    """Base class for every error soccer_sim reports to users."""
+    """Base class for every exception soccer_sim raises on purpose."""
 
 
 class ConfigError(SoccerSimError):
@@ -71,3 +97,110 @@ def short_repr(value: Any, limit: int = 60) -> str:
 
 class SimulationError(SoccerSimError):
     """The simulation reached a state it cannot continue from (NaN, inf, bad command)."""
+
+
+class SpecValueError(SoccerSimError, ValueError):
+    """A cross-field check of a spec that failed, naming the key (relative to its
+    model) at fault. Raised inside pydantic validators, which report it located."""
+
+    def __init__(self, key_path: tuple[str | int, ...], message: str) -> None:
+        super().__init__(message)
+        self.key_path = key_path
+
+
+# ------------------------------------------------------------------ controllers
+class ControllerNameError(ConfigError):
+    """A controller reference that cannot be resolved or built (bad name, bad parameters).
+
+    Reported as one line, exit status 2; ``key_path`` says where it was given.
+    """
+
+    def __init__(self, message: str, *, key_path: str = "", param: str | None = None) -> None:
+        super().__init__(message, key_path=key_path)
+        self.param = param
+
+
+class ControllerSpecError(SoccerSimError, ValueError):
+    """Text that is not ``NAME`` or ``NAME[key=value,...]``."""
+
+
+class ParamError(SoccerSimError, ValueError):
+    """A parameter value the factory does not accept; ``param`` names it (or None)."""
+
+    def __init__(self, message: str, param: str | None = None) -> None:
+        super().__init__(message)
+        self.param = param
+
+
+class BadCommand(SoccerSimError, ValueError):
+    """A controller's answer that is not a valid command."""
+
+
+class BudgetExceeded(SoccerSimError, TimeoutError):
+    """A controller call went over its time budget."""
+
+
+MAX_FAILURE_DETAIL = 300  # characters of a failure's one line (an event's detail)
+
+
+@dataclass(frozen=True)
+class Failure:
+    """A controller's failure: the exception in one line and where it was raised."""
+
+    exception: str  # "RuntimeError: my bug", one line
+    where: str | None  # "my_bot.py:12 in act", the innermost frame of the controller's code
+    traceback: str = ""  # the full traceback, for --strict and logs
+
+    def during(self, stage: str) -> Failure:
+        """The same failure, said to have happened in ``stage`` ("reset", "__init__")."""
+        return Failure(f"{stage} failed: {self.exception}", self.where, self.traceback)
+
+    def __str__(self) -> str:
+        text = self.exception if self.where is None else f"{self.exception} ({self.where})"
+        return text if len(text) <= MAX_FAILURE_DETAIL else \
+            text[: MAX_FAILURE_DETAIL - 3] + "..."
+
+
+class ControllerCrash(SoccerSimError):
+    """A controller's own code failed (``__init__``, ``reset`` or ``act``).
+
+    ``failure`` says what and where; ``__cause__`` is the original exception.
+    """
+
+    def __init__(self, label: str, stage: str, failure: Failure) -> None:
+        super().__init__(f"{label}: {stage} failed: {failure}")
+        self.label = label
+        self.stage = stage
+        self.failure = failure
+
+
+class ReportedFailure(SoccerSimError):
+    """A failure that happened elsewhere (a controller in another process) and was
+    reported here: ``soccer_sim.control.failure_of`` gives back the original's
+    :class:`Failure`."""
+
+    def __init__(self, failure: Failure) -> None:
+        super().__init__(failure.exception)
+        self.failure = failure
+
+
+# ------------------------------------------------------------------ recordings, output
+class ReplayFormatError(SoccerSimError, ValueError):
+    """A file that is not a soccer_sim recording."""
+
+
+class VideoExtraMissing(SoccerSimError, RuntimeError):
+    """The optional video extra (imageio-ffmpeg) is not installed."""
+
+
+# ------------------------------------------------------------------ tournaments
+class SpecChanged(ConfigError):
+    """The results in a tournament's directory were written for another spec."""
+
+
+class StrictStop(SoccerSimError):
+    """``--strict``: a controller failed; ``text`` is its traceback from the worker."""
+
+    def __init__(self, text: str) -> None:
+        super().__init__(text.strip().splitlines()[-1] if text.strip() else "failure")
+        self.text = text

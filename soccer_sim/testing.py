@@ -34,7 +34,6 @@ from typing import Any
 import numpy as np
 
 from .control import (
-    BadCommand,
     ControllerSpec,
     build,
     checked_command,
@@ -42,8 +41,8 @@ from .control import (
     controller_spec,
     kind_of,
 )
-from .control.budget import BudgetExceeded
 from .control.guard import Guard
+from .errors import BadCommand, BudgetExceeded
 from .sim.field import FieldSpec, load_field
 from .sim.observation import Command, MatchInfo, Observation, PointTarget, Restart, Side
 from .sim.world import World

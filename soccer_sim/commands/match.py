@@ -148,7 +148,8 @@ def check_video(args: argparse.Namespace) -> tuple[int, int]:
     if args.gif or args.mp4:
         check_number("gif-fps", args.gif_fps, high=MAX_GIF_FPS)
     if args.mp4:
-        from ..render.video import VideoExtraMissing, _imageio_ffmpeg
+        from ..errors import VideoExtraMissing
+        from ..render.video import _imageio_ffmpeg
 
         try:
             _imageio_ffmpeg()

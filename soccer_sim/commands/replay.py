@@ -33,7 +33,8 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Verify, export and/or play back."""
-    from ..replay.recording import ReplayFormatError, load, verify
+    from ..errors import ReplayFormatError
+    from ..replay.recording import load, verify
     from .match import check_video
 
     if not args.file.strip():

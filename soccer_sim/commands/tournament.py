@@ -42,8 +42,8 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status."""
+    from ..errors import StrictStop
     from ..tournament import RunOptions, load_tournament, run_tournament
-    from ..tournament.executors import StrictStop
     from ..tournament.report import terminal, write_all
     from ..tournament.runner import MAX_WORKERS, check_sprt
 

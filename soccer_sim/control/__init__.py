@@ -15,10 +15,11 @@ The bundled laws live in ``soccer_sim.controllers`` and are loaded only when a
 name is resolved; the core never imports them otherwise.
 """
 
-from .failure import ControllerCrash, Failure, failure_of
-from .guard import BadCommand, Guard, checked_command, checked_team_commands
+from ..errors import BadCommand, ControllerCrash, ControllerNameError, Failure, ParamError
+from .failure import failure_of
+from .guard import Guard, checked_command, checked_team_commands
 from .names import ControllerSpec, controller_spec, parse_controller_text, split_controller_list
-from .params import Param, ParamError, ParamInfo, check_params, parameters_of
+from .params import Param, ParamInfo, check_params, parameters_of
 from .protocol import (
     AnyController,
     Controller,
@@ -32,7 +33,6 @@ from .registry import (
     ENTRY_POINT_GROUP,
     REGISTRY,
     ControllerInfo,
-    ControllerNameError,
     Registry,
     Resolved,
     build,

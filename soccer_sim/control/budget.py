@@ -29,7 +29,7 @@ interrupted. That case needs process isolation
 
 The exception is an ordinary ``Exception`` raised inside the controller's
 frames, so :class:`~soccer_sim.control.guard.Guard` turns it into a
-:class:`~soccer_sim.control.failure.Failure` with the file:line it was at.
+:class:`~soccer_sim.errors.Failure` with the file:line it was at.
 """
 
 from __future__ import annotations
@@ -41,14 +41,12 @@ import time
 from collections.abc import Callable
 from typing import Any, TypeVar
 
+from ..errors import BudgetExceeded
+
 T = TypeVar("T")
 
 MIN_WALL = 1.0  # s, the smallest default wall-time backstop
 WALL_FACTOR = 20.0  # default backstop: this many times the CPU budget (at least MIN_WALL)
-
-
-class BudgetExceeded(TimeoutError):
-    """A controller call went over its time budget."""
 
 
 def default_wall(seconds: float) -> float:

@@ -6,46 +6,16 @@ import os
 import sys
 import sysconfig
 import traceback
-from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
+
+from ..errors import MAX_FAILURE_DETAIL, ControllerCrash, Failure, ReportedFailure
 
 _CORE_DIR = Path(__file__).resolve().parent.parent  # the soccer_sim package
 _LAWS_DIR = _CORE_DIR / "controllers"  # installed laws are controller code, not core
 _LIBRARY_DIRS = tuple({str(Path(p).resolve()) for key in ("stdlib", "platstdlib", "purelib",
                                                             "platlib")
                        if (p := sysconfig.get_paths().get(key))})
-_MAX_DETAIL = 300  # characters of an event's detail
-
-
-class ControllerCrash(Exception):
-    """A controller's own code failed (``__init__``, ``reset`` or ``act``).
-
-    ``failure`` says what and where; ``__cause__`` is the original exception.
-    """
-
-    def __init__(self, label: str, stage: str, failure: Failure) -> None:
-        super().__init__(f"{label}: {stage} failed: {failure}")
-        self.label = label
-        self.stage = stage
-        self.failure = failure
-
-
-@dataclass(frozen=True)
-class Failure:
-    """A controller's failure: the exception in one line and where it was raised."""
-
-    exception: str  # "RuntimeError: my bug", one line
-    where: str | None  # "my_bot.py:12 in act", the innermost frame of the controller's code
-    traceback: str = ""  # the full traceback, for --strict and logs
-
-    def during(self, stage: str) -> Failure:
-        """The same failure, said to have happened in ``stage`` ("reset", "__init__")."""
-        return Failure(f"{stage} failed: {self.exception}", self.where, self.traceback)
-
-    def __str__(self) -> str:
-        text = self.exception if self.where is None else f"{self.exception} ({self.where})"
-        return text if len(text) <= _MAX_DETAIL else text[: _MAX_DETAIL - 3] + "..."
 
 
 def _one_line(text: str) -> str:
@@ -89,15 +59,6 @@ def innermost_user_frame(tb: TracebackType | None) -> str | None:
     return f"{_shown(frame.filename)}:{frame.lineno} in {frame.name}"
 
 
-class ReportedFailure(Exception):
-    """A failure that happened elsewhere (a controller in another process) and was
-    reported here: :func:`failure_of` gives back the original's :class:`Failure`."""
-
-    def __init__(self, failure: Failure) -> None:
-        super().__init__(failure.exception)
-        self.failure = failure
-
-
 def failure_of(exc: BaseException) -> Failure:
     """The :class:`Failure` an exception describes (its message cut to one line); a
     failure already described (reported from another process, or a controller built
@@ -115,8 +76,8 @@ def failure_of(exc: BaseException) -> Failure:
         message = exc.msg or message
         where = f"{_shown(exc.filename)}:{exc.lineno}"
     text = _one_line(f"{name}: {message}" if message else name)
-    if len(text) > _MAX_DETAIL:
-        text = text[: _MAX_DETAIL - 3] + "..."
+    if len(text) > MAX_FAILURE_DETAIL:
+        text = text[: MAX_FAILURE_DETAIL - 3] + "..."
     full = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
     return Failure(text, where, full)
 

@@ -1,7 +1,7 @@
 """Calling into controllers: their failures become values, their answers are checked.
 
 A controller is user code. Whatever it does (raise, return garbage, ``sys.exit``)
-is turned into a :class:`~soccer_sim.control.failure.Failure` the match or
+is turned into a :class:`~soccer_sim.errors.Failure` the match or
 drill can report, except the user's own Ctrl-C; with ``strict`` the original
 exception propagates instead, with its traceback, for debugging.
 """
@@ -13,17 +13,13 @@ import numbers
 from collections.abc import Callable, Container, Iterable, Mapping, MutableSequence, Sequence
 from typing import Any, TypeVar
 
+from ..errors import BadCommand, Failure, short_repr
 from ..sim.observation import Command
 from .budget import CallBudget
-from .failure import Failure, failure_of, is_users_interrupt
-from .params import short_repr
+from .failure import failure_of, is_users_interrupt
 
 T = TypeVar("T")
 R = TypeVar("R")
-
-
-class BadCommand(ValueError):
-    """A controller's answer that is not a valid command."""
 
 
 def _plain(value: Any, isfinite: Callable[[float], bool] = math.isfinite) -> bool:

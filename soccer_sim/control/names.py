@@ -20,14 +20,11 @@ from typing import Any
 
 from pydantic import ConfigDict, Field, model_validator
 
+from ..errors import ControllerSpecError, short_repr
 from ..sim.config import Spec
-from .params import format_value, parse_scalar, short_repr
+from .params import format_value, parse_scalar
 
 _MAX_TEXT = 10_000  # characters: a controller reference longer than this is refused
-
-
-class ControllerSpecError(ValueError):
-    """Text that is not ``NAME`` or ``NAME[key=value,...]``."""
 
 
 def split_top_level(text: str, sep: str = ",") -> list[str]:

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from typing import Annotated, Any, Literal, Union
 
 from .. import native
-from ..errors import short_repr
+from ..errors import ParamError, short_repr
 
 REQUIRED = inspect.Parameter.empty
 
@@ -52,14 +52,6 @@ class Param:
                  ((">=", self.ge), (">", self.gt), ("<=", self.le), ("<", self.lt))
                  if value is not None]
         return ", ".join(parts)
-
-
-class ParamError(ValueError):
-    """A parameter value the factory does not accept; ``param`` names it (or None)."""
-
-    def __init__(self, message: str, param: str | None = None) -> None:
-        super().__init__(message)
-        self.param = param
 
 
 @dataclass(frozen=True)

@@ -31,27 +31,16 @@ from pathlib import Path
 from typing import Any
 
 from .. import native
-from ..errors import ConfigError
-from .failure import ControllerCrash, failure_of, is_users_interrupt
+from ..errors import ControllerCrash, ControllerNameError, ParamError
+from .failure import failure_of, is_users_interrupt
 from .names import ControllerSpec, controller_spec
-from .params import ParamError, ParamInfo, accepts, check_params, parameters_of
+from .params import ParamInfo, accepts, check_params, parameters_of
 from .protocol import AnyController, Kind, has_protocol_methods, kind_of
 
 ENTRY_POINT_GROUP = "soccer_sim.controllers"
 BUILTIN_MODULE = "soccer_sim.controllers"
 
 Factory = Callable[..., Any]
-
-
-class ControllerNameError(ConfigError):
-    """A controller reference that cannot be resolved or built (bad name, bad parameters).
-
-    Reported as one line, exit status 2; ``key_path`` says where it was given.
-    """
-
-    def __init__(self, message: str, *, key_path: str = "", param: str | None = None) -> None:
-        super().__init__(message, key_path=key_path)
-        self.param = param
 
 
 class Registry(MutableMapping[str, Factory]):
@@ -300,7 +289,7 @@ def build(spec: ControllerSpec | str, *, defaults: dict[str, Any] | None = None)
     them and the reference does not set them (a drill's robot speed, say).
     A bad name or parameter raises :class:`ControllerNameError`; an exception
     in the controller's own ``__init__`` raises
-    :class:`~soccer_sim.control.failure.ControllerCrash`.
+    :class:`~soccer_sim.errors.ControllerCrash`.
     """
     spec = parse_spec(spec)
     resolved = resolve(spec.name)

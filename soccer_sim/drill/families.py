@@ -28,9 +28,9 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import Field, ValidationError, model_validator
 
-from ..errors import ConfigError
+from ..errors import ConfigError, SpecValueError
 from ..match.referee import in_play_area
-from ..sim.config import Spec, SpecValueError, load_spec, load_yaml, validate
+from ..sim.config import Spec, load_spec, load_yaml, validate
 from ..sim.field import MAX_OBSTACLES, FieldSpec, RobotSpec, load_field
 from .run import Drill, DrillSpec, build_drill
 

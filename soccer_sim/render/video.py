@@ -28,14 +28,11 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import VideoExtraMissing
 from ..files import open_partial
 
 PALETTE_COLOURS = 128  # enough for the field, two teams, the ball, the HUD and their edges
 MIN_FRAME_INTERVAL = 0.02  # s; GIF players show frames no faster than 50 per second
-
-
-class VideoExtraMissing(RuntimeError):
-    """The optional video extra (imageio-ffmpeg) is not installed."""
 
 
 def _gif_blocks(data: bytes) -> tuple[bytes, bytes, bytes]:

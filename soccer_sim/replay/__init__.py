@@ -4,10 +4,10 @@
 native build), :func:`load` reads a file back and :func:`verify` re-simulates it.
 """
 
+from ..errors import ReplayFormatError
 from .recording import (
     Recorder,
     Recording,
-    ReplayFormatError,
     VerifyResult,
     arrays_digest,
     load,

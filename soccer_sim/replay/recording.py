@@ -42,7 +42,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 from pydantic import Field as PField
 
 from .. import __version__
-from ..errors import one_line
+from ..errors import ReplayFormatError, one_line
 from ..files import open_partial
 from ..match.game import Match, MatchSpec
 from ..sim.field import FieldSpec
@@ -350,10 +350,6 @@ class Recording:
                              f"({str(recorded_hash)[:12]} recorded, "
                              f"{spec.config_hash(field_here)[:12]} here)")
         return notes
-
-
-class ReplayFormatError(ValueError):
-    """A file that is not a soccer_sim recording."""
 
 
 # --------------------------------------------------------------------------- reading

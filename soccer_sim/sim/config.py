@@ -13,19 +13,11 @@ from typing import Any, TypeVar
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError, ValidationInfo, field_validator
 
-from ..errors import ConfigError, short_repr
+from ..errors import ConfigError, SpecValueError, short_repr
 
 Model = TypeVar("Model", bound=BaseModel)
 MAX_SEED = 2**63 - 1  # seeds are written to JSON and recordings as 64-bit integers
 KeyPath = tuple[str | int, ...]
-
-
-class SpecValueError(ValueError):
-    """A cross-field check that failed, naming the key (relative to its model) at fault."""
-
-    def __init__(self, key_path: KeyPath, message: str) -> None:
-        super().__init__(message)
-        self.key_path = key_path
 
 
 class Spec(BaseModel):

@@ -14,8 +14,9 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
+from ..errors import SpecValueError
 from ..resources import resolve
-from .config import Spec, SpecValueError, load_spec
+from .config import Spec, load_spec
 from .rules import RulesSpec
 
 Vec2 = tuple[float, float]

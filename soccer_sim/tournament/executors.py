@@ -25,20 +25,13 @@ from collections.abc import Callable, Iterable, Iterator
 from multiprocessing.connection import Connection, wait
 from typing import Any
 
+from ..errors import StrictStop
 from .play import game_drill, play_game
 from .schedule import Game
 from .spec import Tournament
 
 OnResult = Callable[[dict[str, Any]], bool]  # returns False to stop the run
 MAX_ATTEMPTS = 2  # a game whose worker died is retried once, then forfeited
-
-
-class StrictStop(Exception):
-    """``--strict``: a controller failed; ``text`` is its traceback from the worker."""
-
-    def __init__(self, text: str) -> None:
-        super().__init__(text.strip().splitlines()[-1] if text.strip() else "failure")
-        self.text = text
 
 
 def died_record(tournament: Tournament, game: Game, how: str) -> dict[str, Any]:

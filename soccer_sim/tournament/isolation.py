@@ -13,7 +13,7 @@ stopped there, with its file:line); an answer that does not come within the
 wall-time backstop gets the child killed (``SIGKILL``: this also stops a
 controller stuck in native code) and the call fails with a budget failure; a
 child that dies fails the call too. Failures
-inside the child cross as :class:`~soccer_sim.control.failure.Failure`
+inside the child cross as :class:`~soccer_sim.errors.Failure`
 values, so they keep the controller's own file:line.
 
 Seen from the game, a team's proxy is a team controller (``kind = "team"``),
@@ -31,7 +31,7 @@ from typing import Any
 
 from ..control import ControllerCrash, ControllerSpec, Failure, build, failure_of
 from ..control.budget import CallBudget, default_wall
-from ..control.failure import ReportedFailure
+from ..errors import ReportedFailure
 from ..sim.observation import Observation
 
 _SETUP_TIMEOUT = 30.0  # s for __init__ and reset in the child (grids may be built there)

@@ -13,8 +13,8 @@ import time
 from typing import Any
 
 from ..control import ControllerCrash, ControllerSpec
-from ..control.failure import ReportedFailure
 from ..drill.run import Drill, run_drill
+from ..errors import ReportedFailure
 from ..match.game import Match, MatchSpec
 from .families import family_drill
 from .isolation import ProcessController

@@ -32,10 +32,10 @@ from pydantic import Field, model_validator
 from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
 from ..drill.families import DrillFamily, SensingRanges, check_family, load_family
 from ..drill.run import Drill
-from ..errors import ConfigError
+from ..errors import ConfigError, SpecValueError
 from ..resources import data_dir
 from ..resources import resolve as resolve_file
-from ..sim.config import Spec, SpecValueError, load_yaml, validate
+from ..sim.config import Spec, load_yaml, validate
 from ..sim.field import FieldSpec
 
 DEFAULT_ACT_TIMEOUT = 0.05  # s of CPU time per act call

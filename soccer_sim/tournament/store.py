@@ -18,7 +18,7 @@ from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
-from ..errors import ConfigError
+from ..errors import ConfigError, SpecChanged
 
 try:
     import fcntl
@@ -31,10 +31,6 @@ LOCK = ".lock"  # held (flock) by the run writing DIR; the kernel drops it when 
 # what the report writes beside the results (standings.md, .csv, .png): a restart drops
 # them with the results, so no old standings sit next to new, partial results
 STANDINGS = ("standings.md", "standings.csv", "standings.png")
-
-
-class SpecChanged(ConfigError):
-    """The results in DIR were written for another spec."""
 
 
 def _fsync_dir(path: Path) -> None:

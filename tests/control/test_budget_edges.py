@@ -8,8 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from soccer_sim.control.budget import BudgetExceeded, CallBudget
+from soccer_sim.control.budget import CallBudget
 from soccer_sim.drill.run import load_drill, run_drill
+from soccer_sim.errors import BudgetExceeded
 from soccer_sim.match.game import Match, MatchSpec
 from soccer_sim.testing import check_controller
 

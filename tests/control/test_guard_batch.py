@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from soccer_sim.control import Guard, checked_command, checked_team_commands
-from soccer_sim.control.guard import BadCommand
+from soccer_sim.errors import BadCommand
 from soccer_sim.sim.observation import Command
 
 

@@ -7,7 +7,8 @@ import random
 import pytest
 
 from soccer_sim.control import ControllerSpec, controller_spec, split_controller_list
-from soccer_sim.control.names import ControllerSpecError, parse_controller_text
+from soccer_sim.control.names import parse_controller_text
+from soccer_sim.errors import ControllerSpecError
 
 
 def test_values_are_read_as_what_they_look_like() -> None:

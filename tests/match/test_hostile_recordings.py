@@ -15,9 +15,10 @@ from typing import Any
 import numpy as np
 import pytest
 
+from soccer_sim.errors import ReplayFormatError
 from soccer_sim.match.game import Match, MatchSpec
 from soccer_sim.replay import recording as replay
-from soccer_sim.replay.recording import Recorder, ReplayFormatError, load, verify
+from soccer_sim.replay.recording import Recorder, load, verify
 
 
 @pytest.fixture(scope="module")

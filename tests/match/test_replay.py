@@ -158,7 +158,7 @@ def _broken_files(good: Path, tmp: Path) -> dict[str, Path]:
 
 def test_broken_files_are_refused_in_one_line(recording: Path, tmp_path: Path,
                                               capsys: pytest.CaptureFixture[str]) -> None:
-    from soccer_sim.replay.recording import ReplayFormatError
+    from soccer_sim.errors import ReplayFormatError
 
     for name, path in _broken_files(recording, tmp_path).items():
         with pytest.raises(ReplayFormatError, match="not a soccer_sim recording"):

@@ -11,7 +11,8 @@ import pytest
 
 from soccer_sim.cli import main
 from soccer_sim.control import failure_of
-from soccer_sim.control.budget import BudgetExceeded, CallBudget
+from soccer_sim.control.budget import CallBudget
+from soccer_sim.errors import BudgetExceeded
 from soccer_sim.tournament import RunOptions, games, load_tournament, run_tournament
 from soccer_sim.tournament.play import play_game
 from soccer_sim.tournament.spec import Tournament
