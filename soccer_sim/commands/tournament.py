@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     check_output_dir("out", out)
     options = RunOptions(out=out, workers=args.workers, dask=args.dask, strict=args.strict,
                          restart=args.restart,
-                         sprt=tuple(args.sprt) if args.sprt else None,  # type: ignore[arg-type]
+                         sprt=tuple(args.sprt) if args.sprt else None,
                          progress=False if args.no_progress else None)
     try:
         report = run_tournament(tournament, options)

@@ -54,14 +54,16 @@ def checked_command(value: Any) -> Command:
         except Exception:
             raise BadCommand(f"act returned {short_repr(value)}: v, omega and kick "
                              "must be numbers a float can hold") from None
-        value = Command(v, omega, kick)
+        command = Command(v, omega, kick)
     elif type(value) is not Command:
-        value = Command(v, omega, kick)
+        command = Command(v, omega, kick)
+    else:
+        command = value
     if not (math.isfinite(v) and math.isfinite(omega) and math.isfinite(kick)):
-        raise BadCommand(f"act returned a non-finite command {short_repr(value)}")
+        raise BadCommand(f"act returned a non-finite command {short_repr(command)}")
     if kick < 0:
-        raise BadCommand(f"act returned a negative kick {short_repr(value)}")
-    return value
+        raise BadCommand(f"act returned a negative kick {short_repr(command)}")
+    return command
 
 
 def checked_team_commands(value: Any, team_ids: Sequence[int]) -> dict[int, Command]:

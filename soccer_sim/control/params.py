@@ -135,7 +135,8 @@ def _signature_target(factory: Callable[..., Any]) -> Callable[..., Any]:
         return factory
     # a compiled __init__ keeps no signature: its class's source twin has it
     owner = next(c for c in factory.__mro__ if "__init__" in vars(c))
-    return native.source_class(owner).__init__  # type: ignore[misc]
+    init: Callable[..., Any] = native.source_class(owner).__init__  # type: ignore[misc]
+    return init
 
 
 def _strip_annotated(hint: Any) -> tuple[Any, Param]:

@@ -298,7 +298,8 @@ def build(spec: ControllerSpec | str, *, defaults: dict[str, Any] | None = None)
         if key not in params and accepts(resolved.factory, key):
             params[key] = value
     try:
-        controller = resolved.factory(**params)
+        # checked below: a factory may return anything
+        controller: AnyController = resolved.factory(**params)
     except (ControllerNameError, ParamError) as exc:
         # A parameter that is itself a controller (a law) names a bad one, or the
         # factory refused a value: a mistake in the input, not a crash of the code.

@@ -47,7 +47,8 @@ from .session import MatchSession, robot_name
 AgentID = str
 
 
-class MatchParallelEnv(ParallelEnv[AgentID, np.ndarray, np.ndarray]):
+# pettingzoo ships no type information: its ParallelEnv reads as Any
+class MatchParallelEnv(ParallelEnv[AgentID, np.ndarray, np.ndarray]):  # type: ignore[misc, unused-ignore]
     """A match as a PettingZoo ParallelEnv (see the module docstring); options as
     :class:`~soccer_sim.envs.options.MatchOptions`."""
 

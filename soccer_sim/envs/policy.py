@@ -74,7 +74,7 @@ class PolicyController:
         if self._encoder is None:
             self.reset(observation)
         assert self._encoder is not None
-        return clip_rows(self._encoder.from_observation(observation))  # type: ignore[arg-type]
+        return clip_rows(self._encoder.from_observation(observation))
 
     def act(self, observation: Observation) -> Command:
         """The policy's action for this tick, as a command."""

@@ -215,16 +215,19 @@ class DaskExecutor:
                     # workers may fork isolated controllers: not daemonic processes
                     "distributed.worker.daemon": False,
                     "distributed.admin.tick.limit": "60s"}
+        # distributed's constructors and close() have no annotations (no-untyped-call);
+        # without dask installed they read as Any (unused-ignore)
         with dask.config.set(settings):
             cluster = None
             if self.address == "local":
-                cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                                       processes=True, host="127.0.0.1",
-                                       dashboard_address=None, silence_logs=40)
-                client = Client(cluster)
+                cluster = LocalCluster(  # type: ignore[no-untyped-call, unused-ignore]
+                    n_workers=self.workers, threads_per_worker=1, processes=True,
+                    host="127.0.0.1", dashboard_address=None, silence_logs=40)
+                client = Client(cluster)  # type: ignore[no-untyped-call, unused-ignore]
             else:
                 try:
-                    client = Client(self.address, timeout="20s")
+                    client = Client(  # type: ignore[no-untyped-call, unused-ignore]
+                        self.address, timeout="20s")
                 except (OSError, ValueError, TypeError) as exc:
                     from ..errors import ConfigError
 
@@ -233,7 +236,7 @@ class DaskExecutor:
             try:
                 self._run(client, as_completed, games, on_result)
             finally:
-                client.close()
+                client.close()  # type: ignore[no-untyped-call, unused-ignore]
                 if cluster is not None:
                     cluster.close()
 

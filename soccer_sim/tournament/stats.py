@@ -114,7 +114,8 @@ def bradley_terry(n_players: int, i: np.ndarray, j: np.ndarray, score: np.ndarra
         r = r + step
         if float(np.max(np.abs(step))) < 1e-10:
             break
-    return r - r.mean()
+    strengths: np.ndarray = r - r.mean()
+    return strengths
 
 
 @dataclass(frozen=True)
