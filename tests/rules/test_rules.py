@@ -254,6 +254,18 @@ def test_an_opponent_at_the_distance_is_no_foul() -> None:
     assert not calls(_ssl_free_kick(0.52)[1])
 
 
+@pytest.mark.parametrize("gap", [0.499, 0.495, 0.491])
+def test_an_opponent_within_a_centimetre_short_of_the_distance_is_no_foul(gap: float) -> None:
+    # the referee allows 1 cm (what placing a robot by hand, or the placement's own
+    # rounding, may miss by): only nearer than distance - 0.01 m is too near
+    assert not calls(_ssl_free_kick(gap)[1])
+
+
+def test_an_opponent_more_than_a_centimetre_short_of_the_distance_is_a_foul() -> None:
+    foul, = calls(_ssl_free_kick(0.485)[1])
+    assert (foul.reason, foul.robot) == ("restart_distance", 2)
+
+
 @pytest.mark.parametrize("distance", [2.9, 2.99])
 def test_a_long_restart_distance_still_places_everyone(distance: float) -> None:
     # 22 robots on ssl and a penalty with everyone else kept 2.9 m behind the mark: a
