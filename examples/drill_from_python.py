@@ -16,7 +16,7 @@ for controller in ("pure_pursuit", "pure_pursuit[gain=3]"):
 
 # A rolling ball on the VSS field, chased by pure pursuit with a softer gain.
 mine = build_drill({
-    "field": "vss", "duration": 5.0, "control_rate": 60, "physics_rate": 240,
+    "field": "vss", "duration": 5.0, "control_dt": 1 / 60, "physics_dt": 1 / 240,
     "robot": {"pose": [-0.5, -0.4, 0.0]},
     "target": {"kind": "ball", "position": [0.2, 0.3], "velocity": [-0.6, -0.2]},
     "controller": {"name": "pure_pursuit", "params": {"gain": 8}},

@@ -225,10 +225,10 @@ def run_with_pictures(drill: Drill, *, seed: int | None, controller: ControllerS
         from ..render.video import GifStream
 
         view = _View(drill, result, _GIF_PX)
-        every = max(1, round(drill.spec.control_rate / _GIF_FPS))
+        every = max(1, round(1.0 / (drill.spec.control_dt * _GIF_FPS)))
         # Frames stream to the file as they are drawn (memory stays flat however long
         # the drill), each shown for exactly the simulated time between two of them.
-        stream = GifStream(gif, every / drill.spec.control_rate)
+        stream = GifStream(gif, every * drill.spec.control_dt)
 
         def on_tick(w: World, point: PointTarget | None, trace: Trace) -> None:
             last["world"] = w

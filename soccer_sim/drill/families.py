@@ -1,6 +1,6 @@
 """Drill families: random drills drawn from ranges, one spec for every user.
 
-A :class:`DrillFamily` names a field, the rates and a range for everything drawn;
+A :class:`DrillFamily` names a field, the time steps and a range for everything drawn;
 :func:`draw_drill` turns a family and a ``numpy`` generator into one ordinary
 :class:`~soccer_sim.drill.Drill` (the same generator state gives the same drill, in
 any process). ``soccer_sim/Intercept-v0`` draws one per episode from its
@@ -33,6 +33,7 @@ from ..match.referee import in_play_area
 from ..sim.config import Spec, load_spec, load_yaml, validate
 from ..sim.field import MAX_OBSTACLES, FieldSpec, RobotSpec, load_field
 from .run import Drill, DrillSpec, build_drill
+from .steps import MAX_CONTROL_STEP, MAX_PHYSICS_STEP, MIN_STEP, TimeSteps
 
 # A [low, high] range; each end bounded so that every draw stays finite (what a
 # value means, and its own limits, is checked where the drill is built).
@@ -90,7 +91,7 @@ class SensingRanges(Spec):
         return self == SensingRanges()
 
 
-class DrillFamily(Spec):
+class DrillFamily(TimeSteps):
     """Ranges of random drills; each draw (:func:`draw_drill`) is one drill.
 
     These class defaults are what a family file, an ``Intercept-v0`` ``family=``
@@ -118,8 +119,9 @@ class DrillFamily(Spec):
     sensing: SensingRanges = SensingRanges()  # what the robot's controller sees
     duration: float = Field(10.0, gt=0.0, le=3600.0)  # s, time limit of each drill
     capture_radius: float = Field(0.05, ge=0.0, le=100.0)  # m
-    control_rate: float = Field(60.0, ge=1.0, le=2000.0)  # Hz
-    physics_rate: float = Field(240.0, ge=60.0, le=2000.0)  # Hz, a whole multiple of control_rate
+    # s, one controller tick (60 Hz) and one pymunk step (a whole number per tick)
+    control_dt: float = Field(1 / 60, ge=MIN_STEP, le=MAX_CONTROL_STEP)
+    physics_dt: float = Field(1 / 240, ge=MIN_STEP, le=MAX_PHYSICS_STEP)
 
     @model_validator(mode="before")
     @classmethod
@@ -144,9 +146,6 @@ class DrillFamily(Spec):
         for key in SCRIPTED_ONLY if self.target == "ball" else BALL_ONLY:
             if key in self.model_fields_set:
                 raise SpecValueError((key,), _UNUSED[key])
-        substeps = self.physics_rate / self.control_rate
-        if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
-            raise SpecValueError(("physics_rate",), "must be a whole multiple of control_rate")
         return self
 
 
@@ -253,8 +252,8 @@ def _document(family: DrillFamily, field: FieldSpec, robot: RobotSpec, field_ref
         robot_doc["max_speed"] = family.robot_max_speed
     doc: dict[str, Any] = {
         "name": family.name, "field": field_ref, "duration": family.duration,
-        "capture_radius": family.capture_radius, "control_rate": family.control_rate,
-        "physics_rate": family.physics_rate, "seed": int(rng.integers(0, 2**31 - 1)),
+        "capture_radius": family.capture_radius, "control_dt": family.control_dt,
+        "physics_dt": family.physics_dt, "seed": int(rng.integers(0, 2**31 - 1)),
         "robot": robot_doc, "target": target, "obstacles": obstacles}
     ranges = family.sensing
     if not ranges.exact:

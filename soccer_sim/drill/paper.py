@@ -312,8 +312,8 @@ def figure5(rep: Reproduction, out: Path) -> Path:
 
 def _decomposition(drill: Drill) -> Any:
     """The cell grid the drill's own (pursuit_avoid) controller builds in ``reset``."""
-    world = World(drill.field, physics_dt=1.0 / drill.spec.physics_rate,
-                  control_dt=1.0 / drill.spec.control_rate)
+    world = World(drill.field, physics_dt=drill.spec.physics_dt,
+                  control_dt=drill.spec.control_dt)
     me = world.add_robot("blue", drill.spec.robot.pose, spec=drill.robot)
     controller = make_drill_controller(drill)
     controller.reset(world.observe(me))

@@ -47,6 +47,7 @@ from ..sim.field import MAX_OBSTACLES, FieldSpec, ObstacleSpec, RobotSpec, load_
 from ..sim.observation import PointTarget
 from ..sim.sensing import SensingSpec, Sensor
 from ..sim.world import World
+from .steps import MAX_CONTROL_STEP, MAX_PHYSICS_STEP, MIN_STEP, TimeSteps
 
 Vec2 = tuple[float, float]
 Coordinate = Annotated[float, Field(ge=-10_000.0, le=10_000.0)]  # m
@@ -106,16 +107,18 @@ class DrillRobot(Spec):
         return {k: getattr(self, k) for k in keys if getattr(self, k) is not None}
 
 
-class DrillSpec(Spec):
-    """A whole drill file."""
+class DrillSpec(TimeSteps):
+    """A whole drill file (``control_rate`` / ``physics_rate`` in Hz are read as the
+    steps, see :mod:`.steps`)."""
 
     name: str = ""  # defaults to the file's stem
     description: str = ""
     field: str = "arena"  # bundled field name or path (relative to the drill file)
     duration: float = Field(gt=0.0, le=MAX_DRILL_DURATION)  # s, time limit
     capture_radius: float = Field(0.01, ge=0.0, le=100.0)  # m
-    control_rate: float = Field(240.0, ge=1.0, le=2000.0)  # Hz
-    physics_rate: float = Field(240.0, ge=60.0, le=2000.0)  # Hz, a whole multiple of control
+    # s, one controller tick (240 Hz) and one pymunk step (a whole number per tick)
+    control_dt: float = Field(1 / 240, ge=MIN_STEP, le=MAX_CONTROL_STEP)
+    physics_dt: float = Field(1 / 240, ge=MIN_STEP, le=MAX_PHYSICS_STEP)
     seed: int = Field(0, ge=0, le=MAX_SEED)  # default seed (random maneuvers, world rng)
     robot: DrillRobot
     target: ScriptedTarget | BallTarget
@@ -242,9 +245,6 @@ def build_drill(data: Any, located: Any = None, file: str = "<input>") -> Drill:
                     < obstacle.radius + field_spec.ball.radius:
                 raise error(f"the ball starts overlapping the obstacle at {obstacle.center}",
                             "target", "position")
-    substeps = spec.control_rate and spec.physics_rate / spec.control_rate
-    if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
-        raise error("must be a whole multiple of control_rate", "physics_rate")
     _check_controller(spec, error)
     name = spec.name or path.stem
     return Drill(spec, name, file, field_spec, robot)
@@ -467,8 +467,8 @@ def run_drill(drill: Drill, *, seed: int | None = None,
         if strict:
             raise exc.__cause__ or exc from None
         ctrl, failure = None, exc.failure.during("__init__")
-    world = World(drill.field, physics_dt=1.0 / spec.physics_rate,
-                  control_dt=1.0 / spec.control_rate, seed=seed)
+    world = World(drill.field, physics_dt=spec.physics_dt, control_dt=spec.control_dt,
+                  seed=seed)
     x0, y0, th0 = spec.robot.pose
     me = world.add_robot("blue", (x0, y0, th0), speed=spec.robot.speed, spec=drill.robot)
     motion: ScriptedMotion | None = None
@@ -788,7 +788,7 @@ def fast_kick(seed: int) -> dict[str, Any]:
     d, a = float(rng.uniform(3.0, 8.0)), float(rng.uniform(-math.pi, math.pi))
     speed, h = float(rng.uniform(2.5, 4.0)), float(rng.uniform(-math.pi, math.pi))
     return {"field": "arena", "duration": 20.0, "capture_radius": 0.01,
-            "control_rate": 60, "physics_rate": 240,
+            "control_dt": 1 / 60, "physics_dt": 1 / 240,
             "robot": {"pose": [bx + d * math.cos(a), by + d * math.sin(a),
                                float(rng.uniform(-math.pi, math.pi))],
                       "speed": 2.0, "max_speed": 2.0},

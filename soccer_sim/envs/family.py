@@ -27,7 +27,7 @@ DEFAULT_FAMILY = DrillFamily(
     robot_speed=(0.0, 0.0),  # m/s
     duration=5.0,  # s
     capture_radius=0.01,  # m
-    control_rate=60.0, physics_rate=240.0,  # Hz
+    control_dt=1 / 60, physics_dt=1 / 240,  # s
 )
 
 # the former name of the draw, kept for callers of soccer_sim.envs.sample_drill

@@ -98,7 +98,7 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
         self.observation_space = spaces.Box(-1.0, 1.0, (InterceptEncoder.size,), np.float32)
         self.action_space = action_space(d.robot)
         self.metadata = {**self.metadata,
-                         "render_fps": d.spec.control_rate / action_repeat}
+                         "render_fps": 1.0 / (d.spec.control_dt * action_repeat)}
         self.render_mode = render_mode
         self._renderer = EnvRenderer(d.field, render_mode, self.metadata["render_fps"],
                                      render_size, title="soccer_sim Intercept-v0")
@@ -146,8 +146,8 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
         d = self.drill
         spec = d.spec
         world_seed = int(self.np_random.integers(0, 2**31 - 1))
-        world = World(d.field, physics_dt=1.0 / spec.physics_rate,
-                      control_dt=1.0 / spec.control_rate, seed=world_seed)
+        world = World(d.field, physics_dt=spec.physics_dt, control_dt=spec.control_dt,
+                      seed=world_seed)
         x0, y0, th0 = spec.robot.pose
         self._me = world.add_robot("blue", (x0, y0, th0), speed=spec.robot.speed, spec=d.robot)
         if isinstance(spec.target, BallTarget):
@@ -160,7 +160,7 @@ class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
         self.world = world
         self._reach = _reach(d)
         self._ticks = 0
-        self._limit = round(spec.duration * spec.control_rate)
+        self._limit = round(spec.duration / spec.control_dt)
         distance = self._distance()
         self._captured = distance <= self._reach
         self._reward.reset(distance)

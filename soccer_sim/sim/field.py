@@ -224,16 +224,6 @@ class FieldSpec(Spec):
                     "around; matches need a field without obstacles")
         return None
 
-    def goal_mouth(self, side: Literal["left", "right"]) -> tuple[Vec2, Vec2]:
-        """The two posts of one goal, (x, y_low) and (x, y_high), in metres."""
-        if self.goal is None:
-            raise ValueError(f"field {self.name!r} has no goals")
-        x0, _, x1, _ = self.bounds
-        cy = self.center[1]
-        x = x0 if side == "left" else x1
-        half = self.goal.width / 2
-        return (x, cy - half), (x, cy + half)
-
 
 def rules_problem(field: FieldSpec, rules: RulesSpec) -> tuple[tuple[str, ...], str] | None:
     """Why ``rules`` cannot be played on ``field`` (key path inside the rules, message),

@@ -61,7 +61,7 @@ def test_never_enters_a_grown_obstacle_and_intercepts(seed: int) -> None:
     assert circles, "the scene must have obstacles"
     # The tick samples, and the exact arc the robot drives between them (constant
     # v = 6 m/s and the driven ω of each tick).
-    trace, dt, v = result.trace, 1.0 / drill.spec.control_rate, 6.0
+    trace, dt, v = result.trace, drill.spec.control_dt, 6.0
     s = np.linspace(0.0, 1.0, 9)
     for k in range(len(trace.time) - 1):
         x, y, theta = trace.robot[k]

@@ -92,8 +92,8 @@ def test_los_angle_at_capture_shrinks_like_the_cube_root_of_the_radius() -> None
     """
     finals = []
     for radius in (0.16, 0.08, 0.04):
-        spec = {**_spec("paper_line"), "capture_radius": radius, "physics_rate": 1920,
-                "control_rate": 960,
+        spec = {**_spec("paper_line"), "capture_radius": radius, "physics_dt": 1 / 1920,
+                "control_dt": 1 / 960,
                 "robot": {"pose": [1.0, 1.0, math.pi / 2], "speed": 8.0,
                           "max_turn_rate": 400.0, "max_angular_accel": 1.0e6,
                           "wheel_grip": 400.0}}

@@ -61,8 +61,8 @@ def test_the_default_family_is_the_old_default_in_the_new_keys() -> None:
     assert (family.field, family.target, family.robot_start) == ("vss", "ball", "anywhere")
     assert (family.distance, family.kick_speed, family.robot_speed) == \
         ((0.3, 1.0), (0.0, 1.0), (0.0, 0.0))
-    assert (family.duration, family.capture_radius, family.control_rate,
-            family.physics_rate) == (5.0, 0.01, 60.0, 240.0)
+    assert (family.duration, family.capture_radius, family.control_dt,
+            family.physics_dt) == (5.0, 0.01, 1 / 60, 1 / 240)
     # a mapping takes the class defaults, not the env's: it means what a file means
     assert envs.InterceptEnv(family={}).family == DrillFamily()
     starts = set()
