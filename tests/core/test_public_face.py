@@ -58,3 +58,19 @@ def test_the_package_says_it_is_typed() -> None:
     package_data = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["setuptools"][
         "package-data"]
     assert "py.typed" in package_data["soccer_sim"]
+
+
+def test_import_has_no_side_effect_beyond_its_own_modules() -> None:
+    # what the libraries it imports do to the process is theirs: import them first
+    code = """
+import os, sys, warnings, signal
+import numpy, pydantic, pymunk, yaml
+state = lambda: (dict(os.environ), list(warnings.filters), sys.excepthook, sys.path[:],
+                 signal.getsignal(signal.SIGINT), numpy.geterr(), sys.getrecursionlimit())
+before = state()
+import soccer_sim
+print(state() == before)
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, cwd=REPO)
+    assert out.stdout.strip() == "True", out.stderr
