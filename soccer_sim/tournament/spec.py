@@ -32,6 +32,7 @@ from pydantic import Field, model_validator
 from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
 from ..drill.families import DrillFamily, SensingRanges, check_family, load_family
 from ..drill.run import Drill
+from ..drill.steps import RATES
 from ..errors import ConfigError, SpecValueError
 from ..resources import data_dir
 from ..resources import resolve as resolve_file
@@ -158,13 +159,28 @@ def _resolve_ref(kind: str, ref: str, base: Path) -> Path:
     return resolve_file(kind, ref)
 
 
+def _as_rates(data: dict[str, Any]) -> dict[str, Any]:
+    """A dumped drill or family as the digest has always held it: its time steps as
+    rates (Hz, ``control_rate`` = 1 / ``control_dt``), the spelling drills and families
+    had before they took the steps in seconds, so that tournaments kept their seeds
+    through that rename."""
+    for rate_key, (step_key, _, _) in RATES.items():
+        if step_key in data:
+            data[rate_key] = 1.0 / data.pop(step_key)
+    return data
+
+
 def _digest(spec: TournamentSpec, drills: Mapping[str, Drill],
             fields: Mapping[str, FieldSpec]) -> str:
     """SHA-256 of the spec and of the full definition of every drill (with its field) and
     field it names: editing one of those files changes every game's seed."""
+    dumped = spec.model_dump(mode="json")
+    for event in dumped["events"]["drills"]:
+        if event["family"] is not None:
+            _as_rates(event["family"])
     blob = json.dumps({
-        "spec": spec.model_dump(mode="json"),
-        "drills": {ref: {"drill": d.spec.model_dump(mode="json"),
+        "spec": dumped,
+        "drills": {ref: {"drill": _as_rates(d.spec.model_dump(mode="json")),
                          "field": d.field.model_dump(mode="json"),
                          "robot": d.robot.model_dump(mode="json")}
                    for ref, d in drills.items()},
