@@ -50,8 +50,8 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status."""
+    from ..errors import ClusterLost, StrictStop
     from ..tournament import RunOptions, load_tournament, run_tournament
-    from ..tournament.executors import ClusterLost, StrictStop
     from ..tournament.report import terminal, write_all
     from ..tournament.runner import MAX_WORKERS, check_sprt
 
@@ -82,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     check_output_dir("out", out)
     options = RunOptions(out=out, workers=args.workers, dask=args.dask, strict=args.strict,
                          restart=args.restart,
-                         sprt=tuple(args.sprt) if args.sprt else None,  # type: ignore[arg-type]
+                         sprt=tuple(args.sprt) if args.sprt else None,
                          sprt_alpha=alpha, sprt_beta=beta,
                          progress=False if args.no_progress else None)
     try:

@@ -19,10 +19,11 @@ import importlib
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from .failure import ControllerCrash, Failure, failure_of
-    from .guard import BadCommand, Guard, checked_command, checked_team_commands
+    from ..errors import BadCommand, ControllerCrash, ControllerNameError, Failure, ParamError
+    from .failure import failure_of
+    from .guard import Guard, checked_command, checked_team_commands
     from .names import ControllerSpec, controller_spec, parse_controller_text, split_controller_list
-    from .params import Param, ParamError, ParamInfo, check_params, parameters_of
+    from .params import Param, ParamInfo, check_params, parameters_of
     from .protocol import (
         AnyController,
         Controller,
@@ -36,7 +37,6 @@ if TYPE_CHECKING:
         ENTRY_POINT_GROUP,
         REGISTRY,
         ControllerInfo,
-        ControllerNameError,
         Registry,
         Resolved,
         build,
@@ -52,18 +52,18 @@ if TYPE_CHECKING:
 # Each name is imported from its module on first use (PEP 562): a bundled law that
 # needs only Param does not import the pydantic models of .names, say.
 _LAZY = {
-    "ControllerCrash": ".failure", "Failure": ".failure", "failure_of": ".failure",
-    "BadCommand": ".guard", "Guard": ".guard", "checked_command": ".guard",
+    "ControllerCrash": "..errors", "Failure": "..errors", "failure_of": ".failure",
+    "BadCommand": "..errors", "Guard": ".guard", "checked_command": ".guard",
     "checked_team_commands": ".guard",
     "ControllerSpec": ".names", "controller_spec": ".names", "parse_controller_text": ".names",
     "split_controller_list": ".names",
-    "Param": ".params", "ParamError": ".params", "ParamInfo": ".params",
+    "Param": ".params", "ParamError": "..errors", "ParamInfo": ".params",
     "check_params": ".params", "parameters_of": ".params",
     "AnyController": ".protocol", "Controller": ".protocol", "Kind": ".protocol",
     "TeamCommands": ".protocol", "TeamController": ".protocol", "kind_of": ".protocol",
     "telemetry": ".protocol",
     "ENTRY_POINT_GROUP": ".registry", "REGISTRY": ".registry", "ControllerInfo": ".registry",
-    "ControllerNameError": ".registry", "Registry": ".registry", "Resolved": ".registry",
+    "ControllerNameError": "..errors", "Registry": ".registry", "Resolved": ".registry",
     "build": ".registry", "catalog": ".registry", "check_buildable": ".registry",
     "make_controller": ".registry", "parse_spec": ".registry", "plugin_entries": ".registry",
     "resolve": ".registry", "resolve_factory": ".registry",

@@ -88,8 +88,8 @@ def run_drill(drill: Drill, *, seed: int | None = None,
         if strict:
             raise exc.__cause__ or exc from None
         ctrl, failure = None, exc.failure.during("__init__")
-    world = World(drill.field, physics_dt=1.0 / spec.physics_rate,
-                  control_dt=1.0 / spec.control_rate, seed=seed)
+    world = World(drill.field, physics_dt=spec.physics_dt, control_dt=spec.control_dt,
+                  seed=seed)
     x0, y0, th0 = spec.robot.pose
     me = world.add_robot("blue", (x0, y0, th0), speed=spec.robot.speed, spec=drill.robot)
     motion: ScriptedMotion | None = None

@@ -34,8 +34,9 @@ from typing import Any, Literal, TextIO
 
 from google.protobuf.message import DecodeError
 
+from ..match.events import TEAMS
 from ..match.game import Match, MatchResult, MatchSpec
-from ..match.referee import TEAMS, clearance
+from ..match.placement import clearance
 from ..sim.observation import Command
 from .udp import MAX_DATAGRAM, Address, Problems, drain, receiver, sender
 from .wire import (
@@ -180,7 +181,7 @@ class FirasimServer:
         except (DecodeError, ValueError, RuntimeError) as exc:
             self.problems("malformed_datagram", f"{len(data)} bytes: {exc}")
             return False
-        carried = packet.HasField("cmd")
+        carried = bool(packet.HasField("cmd"))
         if carried:
             self._take_commands(packet)
         if packet.HasField("replace"):

@@ -333,7 +333,7 @@ class Renderer:
                 return None  # a soccer pitch has its own markings
             span = max(self.field.length, self.field.width)
             raw = span / 8  # about eight squares across
-            power = 10 ** math.floor(math.log10(raw))
+            power = 10.0 ** math.floor(math.log10(raw))
             return min((m * power for m in (1, 2, 5, 10)), key=lambda s: abs(s - raw))
         if grid <= 0:
             raise ValueError("grid spacing must be positive")

@@ -35,6 +35,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..errors import VideoExtraMissing
 from ..files import open_partial
 from .hud import band_view, call_text, match_clock, recording_clock
 from .overlays import Hud, Overlay, ScoreBand
@@ -48,10 +49,6 @@ if TYPE_CHECKING:
 PALETTE_COLOURS = 128  # enough for the field, two teams, the ball, the HUD and their edges
 MIN_FRAME_INTERVAL = 0.02  # s; GIF players show frames no faster than 50 per second
 GIF_BAND_ROWS = 1  # under the score of a video's band: the referee's call
-
-
-class VideoExtraMissing(RuntimeError):
-    """The optional video extra (imageio-ffmpeg) is not installed."""
 
 
 def _gif_blocks(data: bytes) -> tuple[bytes, bytes, bytes]:

@@ -106,7 +106,7 @@ def build_goals(space: pymunk.Space, f: FieldSpec) -> None:
                             [(sx0, gy0), (sx1, gy0), (sx1, gy1), (sx0, gy1)])
         shape.sensor = True
         shape.collision_type = GOAL_SENSOR
-        shape.goal_side = side  # type: ignore[attr-defined]
+        shape.goal_side = side  # type: ignore[attr-defined, unused-ignore]
         space.add(shape)
 
 

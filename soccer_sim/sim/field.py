@@ -14,8 +14,9 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, SerializerFunctionWrapHandler, model_serializer, model_validator
 
+from ..errors import SpecValueError
 from ..resources import resolve
-from .config import Spec, SpecValueError, load_spec
+from .config import Spec, load_spec
 from .constants import GRAVITY as GRAVITY  # m/s², also found here
 from .rules import RulesSpec
 
@@ -245,16 +246,6 @@ class FieldSpec(Spec):
             return ("has obstacles, which the referee does not place the ball and robots "
                     "around; matches need a field without obstacles")
         return None
-
-    def goal_mouth(self, side: Literal["left", "right"]) -> tuple[Vec2, Vec2]:
-        """The two posts of one goal, (x, y_low) and (x, y_high), in metres."""
-        if self.goal is None:
-            raise ValueError(f"field {self.name!r} has no goals")
-        x0, _, x1, _ = self.bounds
-        cy = self.center[1]
-        x = x0 if side == "left" else x1
-        half = self.goal.width / 2
-        return (x, cy - half), (x, cy + half)
 
 
 def rules_problem(field: FieldSpec, rules: RulesSpec) -> tuple[tuple[str, ...], str] | None:

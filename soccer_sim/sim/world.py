@@ -750,7 +750,7 @@ class World:
         sensor = arbiter.shapes[1] if arbiter.shapes[0].collision_type == BALL \
             else arbiter.shapes[0]
         t = self._tick_start + (self._substep + 1) * self.physics_dt
-        self.events.append(Event(t, "goal", side=sensor.goal_side))  # type: ignore[attr-defined]
+        self.events.append(Event(t, "goal", side=sensor.goal_side))  # type: ignore[attr-defined, unused-ignore]
 
     def step(self, commands: Mapping[int, Command] | None = None) -> list[Event]:
         """Advance one control tick (``control_dt``); returns the events of this tick.

@@ -26,29 +26,13 @@ from collections.abc import Callable, Iterable, Iterator
 from multiprocessing.connection import Connection, wait
 from typing import Any
 
+from ..errors import ClusterLost, StrictStop
 from .play import game_drill, play_game
 from .schedule import Game
 from .spec import Tournament
 
 OnResult = Callable[[dict[str, Any]], bool]  # returns False to stop the run
 MAX_ATTEMPTS = 2  # a game whose worker died is retried once, then forfeited
-
-
-class StrictStop(Exception):
-    """``--strict``: a controller failed; ``text`` is its traceback from the worker."""
-
-    def __init__(self, text: str) -> None:
-        super().__init__(text.strip().splitlines()[-1] if text.strip() else "failure")
-        self.text = text
-
-
-class ClusterLost(Exception):
-    """The dask scheduler went away mid-run (killed, its machine or network gone): the
-    games finished so far are written; a run against a scheduler resumes them."""
-
-    def __init__(self, address: str, why: str) -> None:
-        super().__init__(f"lost the dask scheduler at {address} ({why})")
-        self.address = address
 
 
 def died_record(tournament: Tournament, game: Game, how: str) -> dict[str, Any]:
@@ -204,7 +188,7 @@ class ProcessPool:
 def _connection_lost(exc: BaseException) -> bool:
     """Whether ``exc`` says the client lost its scheduler (futures cancelled for that
     reason, a closed comm, a refused or timed-out connection)."""
-    from distributed.comm import CommClosedError
+    from distributed.comm.core import CommClosedError
 
     text = str(exc)
     return (isinstance(exc, CommClosedError | ConnectionError | TimeoutError)
@@ -247,16 +231,19 @@ class DaskExecutor:
                     # workers may fork isolated controllers: not daemonic processes
                     "distributed.worker.daemon": False,
                     "distributed.admin.tick.limit": "60s"}
+        # distributed's constructors and close() have no annotations (no-untyped-call);
+        # without dask installed they read as Any (unused-ignore)
         with dask.config.set(settings):
             cluster = None
             if self.address == "local":
-                cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                                       processes=True, host="127.0.0.1",
-                                       dashboard_address=None, silence_logs=40)
-                client = Client(cluster)
+                cluster = LocalCluster(  # type: ignore[no-untyped-call, unused-ignore]
+                    n_workers=self.workers, threads_per_worker=1, processes=True,
+                    host="127.0.0.1", dashboard_address=None, silence_logs=40)
+                client = Client(cluster)  # type: ignore[no-untyped-call, unused-ignore]
             else:
                 try:
-                    client = Client(self.address, timeout="20s")
+                    client = Client(  # type: ignore[no-untyped-call, unused-ignore]
+                        self.address, timeout="20s")
                 except (OSError, ValueError, TypeError) as exc:
                     from ..errors import ConfigError
 
@@ -277,7 +264,7 @@ class DaskExecutor:
                 raise ClusterLost(self.address, _why(exc)) from None
             finally:
                 try:
-                    client.close(timeout=10)
+                    client.close(timeout=10)  # type: ignore[no-untyped-call, unused-ignore]
                 except Exception:  # (a scheduler already gone)
                     pass
                 quiet.setLevel(level)

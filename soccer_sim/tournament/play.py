@@ -13,9 +13,9 @@ import time
 from typing import Any
 
 from ..control import ControllerCrash, ControllerSpec
-from ..control.failure import ReportedFailure
 from ..drill.run import run_drill
 from ..drill.spec import Drill
+from ..errors import ReportedFailure
 from ..match.game import Match, MatchSpec
 from .isolation import ProcessController
 from .schedule import Game
