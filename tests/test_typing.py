@@ -19,7 +19,8 @@ REPO = Path(__file__).resolve().parents[1]
 @pytest.mark.skipif(importlib.util.find_spec("mypy") is None,
                     reason="mypy is not installed (it is in the test extra)")
 def test_mypy_strict_is_clean(request: pytest.FixtureRequest) -> None:
-    cache = request.config.cache.mkdir("mypy") if request.config.cache else None
+    store = getattr(request.config, "cache", None)  # None under -p no:cacheprovider
+    cache = store.mkdir("mypy") if store is not None else None
     command = [sys.executable, "-m", "mypy", "--strict", "--no-error-summary"]
     if cache is not None:
         command += ["--cache-dir", str(cache)]

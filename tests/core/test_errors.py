@@ -33,6 +33,7 @@ EXPECTED: dict[str, type[BaseException]] = {
     "BudgetExceeded": TimeoutError,
     "VideoExtraMissing": RuntimeError,
     "StrictStop": Exception,
+    "ClusterLost": Exception,
 }
 
 
@@ -51,7 +52,7 @@ def test_every_error_class_is_a_soccer_sim_error_with_its_builtin_type() -> None
         assert issubclass(cls, builtin), (name, builtin)
     # what is not bad input is not a ValueError (an `except ValueError` must not catch it)
     for name in ("SimulationError", "ControllerCrash", "ReportedFailure", "BudgetExceeded",
-                 "VideoExtraMissing", "StrictStop"):
+                 "VideoExtraMissing", "StrictStop", "ClusterLost"):
         assert not issubclass(classes[name], ValueError), name
     # nothing is a BaseException only: Ctrl-C and SystemExit stay the only ones that
     # pass an `except Exception`

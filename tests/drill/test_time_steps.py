@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from soccer_sim.drill.families import DrillFamily
 from soccer_sim.drill import Drill, load_drill, run_drill
+from soccer_sim.drill.families import DrillFamily
 from soccer_sim.errors import ConfigError
 from soccer_sim.resources import data_dir
 
