@@ -405,7 +405,7 @@ def _shots(trace: Trace, touching: np.ndarray, nearest: np.ndarray, holder: np.n
     decel = f.ball.rolling_friction * GRAVITY  # m/s²
     goal_at = {_state_index(times, float(e["time"])): e for e in goal_events}
     n_states = len(times)
-    anyone: np.ndarray = touching.any(axis=1)
+    anyone = np.asarray(touching.any(axis=1), dtype=bool)
     # a spell's number at each state: a new one when the holder changes or play restarts
     spell = np.cumsum(np.concatenate([[1], (holder[1:] != holder[:-1]) | restart_at[1:]]))
     chosen: dict[int, Shot] = {}  # spell -> its shot
