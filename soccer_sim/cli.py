@@ -20,6 +20,7 @@ COMMAND_MODULES = (
     "soccer_sim.commands.paper",
     "soccer_sim.commands.match",
     "soccer_sim.commands.replay",
+    "soccer_sim.commands.analyze",
     "soccer_sim.commands.tournament",
 )
 

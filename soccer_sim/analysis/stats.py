@@ -15,11 +15,14 @@ Every number is defined in docs/analysis.md; in short:
   has no speed or distance to tune beyond the referee's, and it is the rule the
   referee itself applies.
 - **Shot**: a touch after which the ball, released (the robot no longer touching it,
-  nobody else touching it), moves at ``shot_speed`` or more along a line that crosses
-  the opponents' goal line within twice the goal mouth's width (centred on it). It is
-  **on target** when that line crosses within the mouth and the ball's rolling
-  resistance lets it reach the line. A shot **scores** when the shooter's team scores
-  in that goal before anybody touches the ball again and before play restarts.
+  nobody else touching it), moves at ``shot_speed`` or more, fast enough to roll to
+  the opponents' goal line (its rolling resistance decelerates it at μ·g), along a
+  line that crosses that goal line within twice the goal mouth's width (centred on
+  it). One per possession spell: its last such release (a dribble pushes the ball
+  ahead again and again). It is **on target** when the line crosses within the mouth,
+  and it **scores** when the spell ends with the shooter's team scoring in that goal.
+  A goal pushed in (the scorer touching the ball until it crossed) counts as a shot
+  from its last touch.
 """
 
 from __future__ import annotations
@@ -189,9 +192,10 @@ class MatchAnalysis(_Dictable):
     restarts: dict[str, dict[str, int]]  # restart kind -> reason -> count
     shot_speed: float  # m/s, the threshold used
 
-    def summary(self) -> str:
-        """One screen of text: the score, the teams side by side, the goals."""
-        return _summary(self)
+    def summary(self, *, robots: bool = True) -> str:
+        """One screen of text: the score, the teams side by side, the goals, restarts
+        and fouls, and (``robots``) a line per robot."""
+        return _summary(self, robots)
 
 
 def _defends_at(trace: Trace) -> list[tuple[float, dict[str, str]]]:
@@ -428,14 +432,15 @@ def _shots(trace: Trace, touching: np.ndarray, nearest: np.ndarray, holder: np.n
         if abs(crossing - cy) > 2 * half:
             continue
         path = speed * t_line  # m to the line along the ball's line
-        reaches = decel <= 0.0 or speed * speed / (2.0 * decel) >= path
+        if decel > 0.0 and speed * speed / (2.0 * decel) < path:
+            continue  # it would stop short of the line
         # the spell's end: the goal (if any) in the state after its last one
         end = k
         while end + 1 < n_states and holder[end + 1] == shooter and not restart_at[end + 1]:
             end += 1
         e = goal_at.get(end + 1)
         scored = e is not None and e["team"] == team and e.get("side") == side
-        on_target = scored or (abs(crossing - cy) <= half and reaches)
+        on_target = scored or abs(crossing - cy) <= half
         chosen[int(spell[k - 1])] = Shot(
             float(times[k]), team, shooter, trace.controllers[shooter], (bx, by),
             (float(robots[k, shooter, 0]), float(robots[k, shooter, 1])), speed, side,
@@ -462,7 +467,7 @@ def _shots(trace: Trace, touching: np.ndarray, nearest: np.ndarray, holder: np.n
     return [chosen[k] for k in sorted(chosen)]
 
 
-def _summary(a: MatchAnalysis) -> str:
+def _summary(a: MatchAnalysis, robots: bool) -> str:
     s = a.score
     blue, yellow = a.teams["blue"], a.teams["yellow"]
     lines = [f"blue ({a.controllers.get('blue', '')}) {s['blue']} - {s['yellow']} yellow "
@@ -494,6 +499,8 @@ def _summary(a: MatchAnalysis) -> str:
         if a.fouls[t]:
             lines.append(f"  fouls {t}: " + ", ".join(
                 f"{reason.replace('_', ' ')} {count}" for reason, count in a.fouls[t].items()))
+    if not robots:
+        return "\n".join(lines)
     lines.append("  robot  team    dist m  mean m/s  peak m/s  at v-limit s  touches  shots")
     for r in a.robots:
         lines.append(f"  {r.id:>5}  {r.team:<6}{r.distance:>8.1f}{r.mean_speed:>10.2f}"

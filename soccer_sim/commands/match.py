@@ -66,6 +66,11 @@ def register(sub: Any) -> None:
                         "'pos=0.005,heading=0.02,latency=2,drop=0.05' (m, rad, control "
                         "ticks, probability; see docs/rules.md)")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    p.add_argument("--events", action="store_true",
+                   help="list every event of the match (by default a short summary of the "
+                        "analysis: possession, shots, fouls; see soccer-sim analyze)")
+    from .analyze import add_html_option
+    add_html_option(p)
     p.add_argument("--strict", action="store_true",
                    help="a failing controller stops the match with its traceback (exit 1) "
                         "instead of being benched")
@@ -182,6 +187,10 @@ def run(args: argparse.Namespace) -> int:
     human = parse_robot_ref(args.human, spec.team_size) if args.human else None
     check_output("record", args.record)
     args.video_size = check_video(args)
+    from .analyze import check_html
+    check_html(args.html)
+    args.collectors = []  # the trace of the (last) match, for its summary and report
+    args.want_trace = bool(args.html) or not (args.json or args.events)
     if use_window(args.headless):
         result = _run_window(spec, args, human)
     else:
@@ -193,15 +202,38 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.json:
         print(json.dumps(result.to_dict()))
-    else:
+    elif args.events or not args.collectors:
         print(result.summary())
+    if not args.collectors or ((args.json or args.events) and not args.html):
+        return 0
+    from ..analysis import analyze
+    from .analyze import write_outputs
+
+    trace = args.collectors[-1].trace()
+    analysis = analyze(trace)
+    if not (args.json or args.events):
+        # the result's first line (score, speed, seed), then the analysis' short summary
+        print(result.summary().splitlines()[0])
+        print("\n".join(analysis.summary(robots=False).splitlines()[1:]))
+        print(f"  ({len(result.events)} events: --events lists them; --record FILE, then "
+              "soccer-sim analyze FILE says more)")
+    write_outputs(analysis, trace, None, args.html, quiet=args.json)
     return 0
+
+
+def _collect(match: Match, args: argparse.Namespace) -> Match:
+    """Attach the analysis' trace collector (a listener: the match plays the same)."""
+    if args.want_trace:
+        from ..analysis import TraceCollector
+
+        args.collectors[:] = [TraceCollector(match)]
+    return match
 
 
 def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
     from ..replay.recording import Recorder
 
-    match = Match(spec, strict=args.strict, **args.act_limits)
+    match = _collect(Match(spec, strict=args.strict, **args.act_limits), args)
     recorder = Recorder(match) if args.record else None
     if spec.duration > LONG_RUN and not args.json and not (args.gif or args.mp4):
         _say_how_long(match)
@@ -269,7 +301,8 @@ def _run_window(spec: MatchSpec, args: argparse.Namespace,
                               gif=args.gif is not None))
         return gifs[-1]
 
-    window = MatchWindow(lambda: Match(spec, strict=args.strict, **args.act_limits),
+    window = MatchWindow(lambda: _collect(Match(spec, strict=args.strict, **args.act_limits),
+                                          args),
                          human=human, speed=args.speed,
                          record=record if args.record else None,
                          gif_factory=gif_factory if args.gif or args.mp4 else None)

@@ -30,7 +30,7 @@ def test_match_text_record_and_verify(tmp_path: Path,
     assert main(["match", "--headless", "--duration", "3", "--team-size", "2",
                  "--record", str(rec)]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("blue (default_ai) ") and "end" in out
+    assert out.startswith("blue (default_ai) ") and "possession" in out
     assert main(["replay", str(rec), "--verify"]) == 0
     assert "verify: OK, 181 states" in capsys.readouterr().out
 
