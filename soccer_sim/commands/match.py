@@ -24,6 +24,9 @@ from .common import check_output as _check_output
 MAX_GIF_FPS = 60.0  # frames per match second: a frame falls on a whole 60 Hz tick
 # A headless run this long says how long it will take (measured on its first seconds).
 LONG_RUN = 600.0  # s of match time
+# px: the window's default size, the field's picture with its score band (the
+# renderer keeps the aspect ratio) under a 768 px high screen's title bar and panel
+WINDOW_SIZE = (768, 700)
 _FLAGS = {"seed": "--seed", "duration": "--duration", "team_size": "--team-size",
           "stuck_time": "--stuck-time"}
 
@@ -48,6 +51,9 @@ def register(sub: Any) -> None:
     p.add_argument("--human", nargs="?", const="blue:0", default=None, metavar="TEAM:N",
                    help="drive one robot with the keyboard (default blue:0)")
     p.add_argument("--headless", action="store_true", help="no window, even with a display")
+    p.add_argument("--window-size", default=f"{WINDOW_SIZE[0]}x{WINDOW_SIZE[1]}",
+                   metavar="WxH", help="the window's size in pixels (default "
+                   f"{WINDOW_SIZE[0]}x{WINDOW_SIZE[1]}: fits a 1366x768 screen)")
     p.add_argument("--speed", type=float, default=1.0, metavar="X",
                    help="playback speed in the window (default 1)")
     p.add_argument("--record", metavar="FILE", help="record the match to FILE (.npz)")
@@ -132,16 +138,16 @@ def add_video_options(p: argparse.ArgumentParser) -> None:
                         "pip install 'soccer_sim[video]')")
 
 
-def video_size(text: str) -> tuple[int, int]:
-    """``"640x480"`` -> (640, 480); anything else is a ConfigError naming --gif-size."""
+def video_size(text: str, flag: str = "gif-size", low: int = 16) -> tuple[int, int]:
+    """``"640x480"`` -> (640, 480); anything else is a ConfigError naming ``--flag``."""
     width, sep, height = text.lower().partition("x")
     try:
         size = (int(width), int(height)) if sep else None
     except ValueError:
         size = None
-    if size is None or not all(16 <= v <= 4096 for v in size):
-        raise ConfigError(f"--gif-size {text!r}: give WxH in pixels, each 16..4096 "
-                          "(e.g. 640x480)", key_path="gif_size")
+    if size is None or not all(low <= v <= 4096 for v in size):
+        raise ConfigError(f"--{flag} {text!r}: give WxH in pixels, each {low}..4096 "
+                          "(e.g. 640x480)", key_path=flag.replace("-", "_"))
     return size
 
 
@@ -189,14 +195,20 @@ def run(args: argparse.Namespace) -> int:
     args.video_size = check_video(args)
     from .analyze import check_html
     check_html(args.html)
+    args.window = video_size(args.window_size, "window-size", low=200)
     args.collectors = []  # the trace of the (last) match, for its summary and report
     args.want_trace = bool(args.html) or not (args.json or args.events)
-    if use_window(args.headless):
+    window = use_window(args.headless)
+    if human is not None and not window:
+        if not args.headless:
+            raise ConfigError("--human needs a window and no display answers (add "
+                              "--headless to play the match with the AI alone)",
+                              key_path="human")
+        print("soccer-sim: --headless: --human is ignored, the AI plays every robot",
+              file=sys.stderr)
+    if window:
         result = _run_window(spec, args, human)
     else:
-        if human is not None:
-            print("soccer-sim: no display: --human needs a window; playing AI only",
-                  file=sys.stderr)
         result = _run_headless(spec, args)
     if result is None:
         return 0
@@ -239,6 +251,11 @@ def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
         _say_how_long(match)
     if args.gif or args.mp4:
         from ..render.match_window import record_gif_of_match
+        from .progress import MatchProgress
+
+        if not args.json:
+            match.tick_hooks.append(MatchProgress("GIF" if args.gif else "MP4",
+                                                  spec.duration))
         result, _ = record_gif_of_match(match, args.gif, fps=args.gif_fps,
                                         size=args.video_size, mp4=args.mp4)
         if not args.json:
@@ -303,7 +320,7 @@ def _run_window(spec: MatchSpec, args: argparse.Namespace,
 
     window = MatchWindow(lambda: _collect(Match(spec, strict=args.strict, **args.act_limits),
                                           args),
-                         human=human, speed=args.speed,
+                         human=human, speed=args.speed, size=args.window,
                          record=record if args.record else None,
                          gif_factory=gif_factory if args.gif or args.mp4 else None)
     try:
