@@ -227,8 +227,9 @@ def run(args: argparse.Namespace) -> int:
         # the result's first line (score, speed, seed), then the analysis' short summary
         print(result.summary().splitlines()[0])
         print("\n".join(analysis.summary(robots=False).splitlines()[1:]))
-        print(f"  ({len(result.events)} events: --events lists them; --record FILE, then "
-              "soccer-sim analyze FILE says more)")
+        more = (f"soccer-sim analyze {args.record}" if args.record
+                else "--record FILE, then soccer-sim analyze FILE")
+        print(f"  ({len(result.events)} events: --events lists them; {more} says more)")
     write_outputs(analysis, trace, None, args.html, quiet=args.json)
     return 0
 
