@@ -12,12 +12,15 @@ drill and in a match (as blue robot 0, chasing the ball).
 from __future__ import annotations
 
 import argparse
+import sys
+import time
 
 import gymnasium as gym
 import numpy as np
 
 try:
     from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback
 except ImportError:  # not one of soccer_sim's extras: it brings torch
     raise SystemExit("examples/train_ppo.py needs Stable-Baselines3 (and torch): "
                      "pip install stable-baselines3") from None
@@ -26,6 +29,30 @@ import soccer_sim.envs as envs
 from soccer_sim.control import REGISTRY
 from soccer_sim.drill.run import load_drill, run_drill
 from soccer_sim.match.game import Match, MatchSpec
+
+
+class Progress(BaseCallback):
+    """A line on stderr every few seconds of training: steps done, rate, time left."""
+
+    def __init__(self, total: int, every: float = 5.0) -> None:
+        super().__init__()
+        self.total = total
+        self.every = every  # s of wall time between lines
+        self.start = self.due = 0.0
+
+    def _on_training_start(self) -> None:
+        self.start = time.perf_counter()
+        self.due = self.start + self.every
+
+    def _on_step(self) -> bool:
+        now = time.perf_counter()
+        if now >= self.due:
+            self.due = now + self.every
+            rate = self.num_timesteps / max(now - self.start, 1e-9)
+            left = (self.total - self.num_timesteps) / max(rate, 1e-9)
+            print(f"train_ppo: {self.num_timesteps} of {self.total} steps, {rate:.0f} "
+                  f"steps/s, about {left:.0f} s more", file=sys.stderr, flush=True)
+        return True
 
 
 def capture_rate(act, episodes: int, seed: int) -> float:
@@ -56,7 +83,7 @@ def main() -> None:
                 device="cpu")
     rng = np.random.default_rng(args.seed)
     before = capture_rate(lambda o: rng.uniform(-1, 1, 2), args.episodes, 1000 + args.seed)
-    model.learn(total_timesteps=args.timesteps)
+    model.learn(total_timesteps=args.timesteps, callback=Progress(args.timesteps))
     policy = lambda obs: model.predict(obs, deterministic=True)[0]  # noqa: E731
     after = capture_rate(policy, args.episodes, 1000 + args.seed)
     print(f"PPO on Intercept-v0, {args.timesteps} steps: capture rate {before:.0%} (random) "
