@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from ..sim.field import GRAVITY
+from ..sim.field import GRAVITY, TURN_GRIP_SHARE
 from .trace import Trace
 
 TEAMS = ("blue", "yellow")
@@ -138,7 +138,7 @@ class RobotStats(_Dictable):
     mean_speed: float  # m/s: distance / match time
     peak_speed: float  # m/s
     time_at_speed_limit: float  # s at SATURATION x max_speed or more
-    time_at_turn_limit: float  # s at SATURATION x max_turn_rate or more
+    time_at_turn_limit: float  # s at SATURATION x its turn limit at its speed or more
     touches: int  # times it came into touch with the ball
     fouls: int
     shots: int
@@ -330,6 +330,10 @@ def analyze(trace: Trace, *, shot_speed: float = SHOT_SPEED) -> MatchAnalysis:
     distance = step.sum(axis=0)
     speed = np.hypot(robots[:, :, 3], robots[:, :, 4])
     turn = np.abs(robots[:, :, 5])
+    # the turn rate a robot can reach at its speed: max_turn_rate, or less where the
+    # wheels' grip limits it (RobotSpec.turn_limit at a steady speed)
+    grip = f.robot.drive_force / f.robot.mass * TURN_GRIP_SHARE
+    turn_limit = np.minimum(f.robot.max_turn_rate, grip / np.maximum(speed, 1e-12))
     started = touching[1:] & ~touching[:-1]
     foul_count = {i: 0 for i in range(n)}
     for e in events:
@@ -343,7 +347,7 @@ def analyze(trace: Trace, *, shot_speed: float = SHOT_SPEED) -> MatchAnalysis:
             float(distance[i]) / duration if duration > 0 else 0.0,
             float(speed[:, i].max(initial=0.0)),
             float(dt[speed[1:, i] >= SATURATION * limits.max_speed].sum()),
-            float(dt[turn[1:, i] >= SATURATION * limits.max_turn_rate].sum()),
+            float(dt[turn[1:, i] >= SATURATION * turn_limit[1:, i]].sum()),
             int(started[:, i].sum()), foul_count[i],
             sum(1 for s in shots if s.robot == i), robot_time[i]))
 

@@ -16,7 +16,8 @@ RESTART_KINDS = {"goal", "kickoff", "free_ball", "free_kick", "goal_kick", "pena
 
 def recompute(path: str) -> dict[str, Any]:
     """Possession seconds by team (last touch, reset at restarts), metres driven by each
-    robot (placements skipped), goals by team from the event log."""
+    robot (placements skipped), seconds at the speed limit, goals by team from the event
+    log."""
     with np.load(path, allow_pickle=False) as z:
         meta = json.loads(str(z["meta"]))
         robots, ball, times = z["robots"], z["ball"], z["times"]
@@ -53,11 +54,19 @@ def recompute(path: str) -> dict[str, Any]:
             if k not in placed:
                 total += math.dist(robots[k - 1, i, :2], robots[k, i, :2])
         distance.append(total)
+    # seconds at 98 % of the top speed or more (a speed is the same in pymunk's frame,
+    # which the file stores, as in the unicycle's: the two differ by a rotation)
+    top = field["robot"]["max_speed"]
+    at_limit = []
+    for i in range(len(teams)):
+        at_limit.append(sum(times[k] - times[k - 1] for k in range(1, len(times))
+                            if math.hypot(robots[k, i, 3], robots[k, i, 4]) >= 0.98 * top))
     goals = {"blue": 0, "yellow": 0}
     for e in events:
         if e["kind"] == "goal":
             goals[e["team"]] += 1
-    return {"possession": possession, "distance": distance, "goals": goals,
+    return {"possession": possession, "distance": distance, "at_limit": at_limit,
+            "goals": goals,
             "score": meta["score"]}
 
 

@@ -43,6 +43,9 @@ def test_distance_is_the_path_length_of_the_recorded_poses(analysis_and_check) -
         assert robot.distance > 1.0  # every robot moved
         assert robot.mean_speed == pytest.approx(metres / a.duration)
         assert robot.peak_speed <= 1.5 * 1.05  # VSS robots: 1.5 m/s
+    for robot, seconds in zip(a.robots, check["at_limit"], strict=True):
+        assert robot.time_at_speed_limit == pytest.approx(seconds, abs=1e-9)
+    assert sum(r.time_at_speed_limit for r in a.robots) > 1.0  # they do reach it
 
 
 def test_goals_match_the_event_log(analysis_and_check) -> None:  # type: ignore[no-untyped-def]
