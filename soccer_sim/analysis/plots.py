@@ -171,7 +171,14 @@ def _timeline(plt: Any, a: MatchAnalysis, trace: Trace) -> Any:
                 goals.append(e.score[k])
         t.append(end)
         goals.append(goals[-1])
-        bottom.step(t, goals, where="post", color=_colour(team), lw=2.2, label=f"{team} goals")
+        # (apart by a little: a level score would hide one line behind the other)
+        shift = 0.04 if team == "blue" else -0.04
+        bottom.step(t, [g + shift for g in goals], where="post", color=_colour(team), lw=2.2,
+                    label=f"{team} goals")
+    for e in a.timeline:
+        if e.kind == "goal":
+            bottom.annotate(f"{e.score[0]}-{e.score[1]}", (e.time, max(e.score) + 0.1),
+                            ha="center", fontsize=8)
     shares = np.zeros(len(trace.times))
     for s in a.possession.spells:  # running share of possession, blue's
         lo, hi = np.searchsorted(trace.times, [s.start, s.end])
@@ -197,7 +204,7 @@ def _timeline(plt: Any, a: MatchAnalysis, trace: Trace) -> Any:
     bottom.set_xlim(0, end)
     lines = bottom.get_legend_handles_labels()
     more = twin.get_legend_handles_labels()
-    bottom.legend(lines[0] + more[0], lines[1] + more[1], loc="upper left", fontsize=8)
+    bottom.legend(lines[0] + more[0], lines[1] + more[1], loc="lower right", fontsize=8)
     fig.tight_layout()
     return fig
 
