@@ -79,32 +79,45 @@ class TraceCollector:
             raise ValueError("attach the collector before the first tick")
         self.match = match
         world = match.world
-        self._n = len(world.robot_ids)
-        self._times: list[float] = [world.time]
-        self._states: list[tuple[float, ...]] = [world.state_values()]
-        self._commands: list[tuple[float, ...]] = []
+        self._n = n = len(world.robot_ids)
+        # One row per state, preallocated for the whole match (doubled if it runs longer):
+        # time, then World.state_values(); and one row of commands per tick. Numbers in
+        # numpy rows: 8 bytes each, where Python floats in tuples would take four times
+        # that.
+        capacity = round(match.spec.duration / match.spec.control_dt) + 2
+        self._states = np.zeros((capacity, 1 + 6 * n + 4), dtype=np.float64)
+        self._commands = np.zeros((capacity, n, 3), dtype=np.float64)
+        self._count = 1
+        self._states[0, 0] = world.time
+        self._states[0, 1:] = world.state_values()
         # the events before the first tick (the first kickoff) are in no tick record
         self._events: list[dict[str, Any]] = [e.to_dict() for e in match.events]
         match.listeners.append(self)
 
     def __call__(self, match: Match, record: TickRecord) -> None:
         """Take one tick: its commands and events, and the state after it."""
+        k = self._count
+        if k == self._states.shape[0]:
+            self._states = np.concatenate([self._states, np.zeros_like(self._states)])
+            self._commands = np.concatenate([self._commands, np.zeros_like(self._commands)])
         world = match.world
-        self._times.append(world.time)
-        self._states.append(world.state_values())
-        self._commands.append(tuple(x for c in record.commands for x in (c.v, c.omega, c.kick)))
-        self._events.extend(e.to_dict() for e in record.events)
+        row = self._states[k]
+        row[0] = world.time
+        row[1:] = world.state_values()
+        self._commands[k - 1] = record.commands
+        self._count = k + 1
+        if record.events:
+            self._events.extend(e.to_dict() for e in record.events)
 
     def trace(self) -> Trace:
-        """The trace so far."""
+        """The trace so far (copies: later ticks do not change it)."""
         match = self.match
-        n = self._n
-        states = np.array(self._states, dtype=np.float64)
-        commands = np.array(self._commands, dtype=np.float64).reshape(-1, n, 3)
+        n, count = self._n, self._count
+        states = self._states[:count]
         world = match.world
         return Trace(match.spec, match.field,
                      tuple(world.robot_team(i) for i in world.robot_ids),
                      tuple(match.driver_label(i) for i in world.robot_ids),
-                     np.array(self._times, dtype=np.float64),
-                     states[:, :6 * n].reshape(-1, n, 6), states[:, 6 * n:].copy(),
-                     commands, tuple(self._events), match.result().controllers)
+                     states[:, 0].copy(), states[:, 1:1 + 6 * n].reshape(-1, n, 6).copy(),
+                     states[:, 1 + 6 * n:].copy(), self._commands[:count - 1].copy(),
+                     tuple(self._events), match.result().controllers)

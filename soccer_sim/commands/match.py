@@ -27,6 +27,8 @@ LONG_RUN = 600.0  # s of match time
 # px: the window's default size, the field's picture with its score band (the
 # renderer keeps the aspect ratio) under a 768 px high screen's title bar and panel
 WINDOW_SIZE = (768, 700)
+# s of match time: a longer match ends with its events, not the analysis' summary
+SUMMARY_LIMIT = 3600.0
 _FLAGS = {"seed": "--seed", "duration": "--duration", "team_size": "--team-size",
           "stuck_time": "--stuck-time"}
 
@@ -197,7 +199,9 @@ def run(args: argparse.Namespace) -> int:
     check_html(args.html)
     args.window = video_size(args.window_size, "window-size", low=200)
     args.collectors = []  # the trace of the (last) match, for its summary and report
-    args.want_trace = bool(args.html) or not (args.json or args.events)
+    # (the summary's trace holds every state: about 100 MB an hour of 3 v 3)
+    args.want_trace = bool(args.html) or not (args.json or args.events
+                                              or spec.duration > SUMMARY_LIMIT)
     window = use_window(args.headless)
     if human is not None and not window:
         if not args.headless:

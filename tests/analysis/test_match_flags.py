@@ -84,3 +84,11 @@ def test_a_long_gif_export_says_how_far_it_is(monkeypatch: pytest.MonkeyPatch,
     lines = [line for line in capsys.readouterr().err.splitlines() if "GIF:" in line]
     assert len(lines) == 4  # ticks 30, 60, 90 and 120
     assert "of 2 s of match time" in lines[0] and "more" in lines[0]
+
+
+def test_a_match_longer_than_the_summary_limit_lists_its_events(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setattr(match_command, "SUMMARY_LIMIT", 1.0)  # as if 2 s were hours
+    assert main(["match", "--headless", "--duration", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "kickoff" in out and "possession" not in out
