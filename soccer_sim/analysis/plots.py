@@ -144,7 +144,8 @@ def _shots(plt: Any, a: MatchAnalysis, trace: Trace) -> Any:
                        linewidths=1.8 if off else 0.8,
                        facecolors="white" if off else colour,
                        label=f"{team} {label} ({len(chosen)})")
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=8)
+    if a.shots:
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=8)
     ax.set_title(f"Shots (ball released at ≥ {a.shot_speed:g} m/s toward the goal): "
                  f"blue {a.teams['blue'].shots}, yellow {a.teams['yellow'].shots}")
     fig.tight_layout()

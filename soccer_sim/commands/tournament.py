@@ -74,6 +74,13 @@ def run(args: argparse.Namespace) -> int:
         return 1
     print(terminal(report.standings))
     written = write_all(report.standings, out)
+    from ..tournament.store import read_results
+    from .tournament_pages import GAMES, write_index
+
+    pages = write_index(tournament, report.standings, out, read_results(out))
+    written.append(pages[0])  # index.html; the recorded games' files are counted
+    if len(pages) > 1:
+        written.append(out / GAMES)
     note = f"{report.played} games played, {report.skipped} already done"
     if report.torn:
         note += ", a torn last line was replayed"

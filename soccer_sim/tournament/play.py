@@ -67,14 +67,22 @@ def play_drill(tournament: Tournament, game: Game, *, strict: bool = False) -> d
     }
 
 
+def match_spec(tournament: Tournament, game: Game) -> MatchSpec:
+    """The match a match game plays."""
+    spec = tournament.spec
+    event = spec.events.matches[game.event]
+    blue, yellow = game.entrants
+    return MatchSpec(field=event.field, team_size=event.team_size,
+                     blue=spec.entrants[blue], yellow=spec.entrants[yellow],
+                     duration=event.duration, seed=game.seed)
+
+
 def play_match(tournament: Tournament, game: Game, *, strict: bool = False) -> dict[str, Any]:
     """One match leg; it stops at the first controller failure (a forfeit)."""
     spec = tournament.spec
     event = spec.events.matches[game.event]
     blue, yellow = game.entrants
-    mspec = MatchSpec(field=event.field, team_size=event.team_size,
-                      blue=spec.entrants[blue], yellow=spec.entrants[yellow],
-                      duration=event.duration, seed=game.seed)
+    mspec = match_spec(tournament, game)
     isolated = spec.isolation == "process"
     proxies: dict[int | str, Any] = {}
     try:
@@ -147,4 +155,4 @@ def play_game(tournament: Tournament, game: Game, *, strict: bool = False) -> di
     return record
 
 
-__all__ = ["game_drill", "play_drill", "play_game", "play_match"]
+__all__ = ["game_drill", "match_spec", "play_drill", "play_game", "play_match"]

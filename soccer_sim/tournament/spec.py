@@ -65,6 +65,9 @@ class MatchEvent(Spec):
     team_size: int = Field(3, ge=1, le=11)  # robots per team
     duration: float = Field(10.0, gt=0.0, le=86_400.0)  # s of match time
     pairs: int = Field(1, ge=1, le=100_000)  # game pairs per pairing
+    # write each game's recording and report page into the --out folder's games/
+    # (recording changes no result: it is left out of the digest, so of the seeds)
+    record: bool = False
 
 
 class Events(Spec):
@@ -162,8 +165,11 @@ def _digest(spec: TournamentSpec, drills: Mapping[str, Drill],
             fields: Mapping[str, FieldSpec]) -> str:
     """SHA-256 of the spec and of the full definition of every drill (with its field) and
     field it names: editing one of those files changes every game's seed."""
+    dumped = spec.model_dump(mode="json")
+    for event in dumped["events"]["matches"]:
+        event.pop("record", None)  # recording a game changes nothing in it
     blob = json.dumps({
-        "spec": spec.model_dump(mode="json"),
+        "spec": dumped,
         "drills": {ref: {"drill": d.spec.model_dump(mode="json"),
                          "field": d.field.model_dump(mode="json"),
                          "robot": d.robot.model_dump(mode="json")}

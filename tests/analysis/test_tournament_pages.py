@@ -1,0 +1,79 @@
+"""A tournament's index.html and its recorded games' pages (match events with
+``record: true``)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from soccer_sim.cli import main
+from soccer_sim.replay import load, verify
+from soccer_sim.tournament import load_tournament
+
+SPEC = """\
+entrants:
+  chaser: pure_pursuit
+  idle: idle
+events:
+  matches:
+    - field: vss
+      team_size: 1
+      duration: 3.0
+      pairs: 1{record}
+"""
+
+
+def _spec(tmp_path: Path, record: bool) -> Path:
+    path = tmp_path / ("rec.yaml" if record else "plain.yaml")
+    path.write_text(SPEC.format(record="\n      record: true" if record else ""))
+    return path
+
+
+def test_recording_changes_no_seed(tmp_path: Path) -> None:
+    # the record flag is left out of the digest, which every game's seed comes from
+    assert load_tournament(_spec(tmp_path, True)).digest == \
+        load_tournament(_spec(tmp_path, False)).digest
+
+
+def test_index_links_each_recorded_game_and_sums_the_entrants(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "out"
+    assert main(["tournament", str(_spec(tmp_path, True)), "--out", str(out),
+                 "--no-progress"]) == 0
+    capsys.readouterr()
+    results = [json.loads(line) for line in (out / "results.jsonl").read_text().splitlines()]
+    index = (out / "index.html").read_text()
+    assert "Matches" in index and "The recorded games" in index
+    goals = {"chaser": 0, "idle": 0}
+    for r in results:
+        page = out / "games" / f"{r['game']}.html"
+        assert f"games/{page.name}" in index and page.stat().st_size > 10_000
+        rec = load(out / "games" / f"{r['game']}.npz")
+        assert [rec.meta["score"]["blue"], rec.meta["score"]["yellow"]] == r["score"]
+        assert rec.spec.seed == r["seed"]
+        assert verify(rec).ok
+        goals[r["blue"]] += r["score"][0]
+        goals[r["yellow"]] += r["score"][1]
+    entrants = json.loads((out / "games" / "entrants.json").read_text())
+    assert {k: v["goals"] for k, v in entrants.items()} == goals
+    assert entrants["chaser"]["possession"] + entrants["idle"]["possession"] == \
+        pytest.approx(1.0)
+    assert entrants["chaser"]["games"] == 2
+    # a second run reuses the recordings (nothing is played again)
+    before = {p.name: p.stat().st_mtime_ns for p in (out / "games").glob("*.npz")}
+    assert main(["tournament", str(_spec(tmp_path, True)), "--out", str(out),
+                 "--no-progress"]) == 0
+    assert before == {p.name: p.stat().st_mtime_ns for p in (out / "games").glob("*.npz")}
+
+
+def test_without_record_the_index_has_the_standings_only(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "out"
+    assert main(["tournament", str(_spec(tmp_path, False)), "--out", str(out),
+                 "--no-progress"]) == 0
+    assert "index.html" in capsys.readouterr().out
+    index = (out / "index.html").read_text()
+    assert "Matches" in index and "recorded games" not in index
+    assert not (out / "games").exists()
