@@ -23,9 +23,8 @@ from typing import Any
 import numpy as np
 
 from ..files import write_file
-from ..render.style import NAMED_TEAM_COLOURS
 from .plots import PLOTS, png_bytes
-from .stats import RESTARTS, TEAMS, MatchAnalysis
+from .stats import RESTARTS, TEAM_COLOURS, TEAMS, MatchAnalysis
 from .trace import Trace
 
 PLOT_DPI = 72  # the pictures beside the replay: small, the page stays small
@@ -45,7 +44,7 @@ def _state(trace: Trace, t: float) -> int:
 
 
 def _colour(team: str) -> str:
-    r, g, b = NAMED_TEAM_COLOURS.get(team, (128, 128, 128))
+    r, g, b = TEAM_COLOURS.get(team, (128, 128, 128))
     return f"#{r:02x}{g:02x}{b:02x}"
 
 

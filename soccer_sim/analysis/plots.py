@@ -20,9 +20,8 @@ from typing import Any, BinaryIO
 import numpy as np
 
 from ..files import write_file
-from ..render.style import NAMED_TEAM_COLOURS
 from ..sim.field import FieldSpec
-from .stats import TEAMS, MatchAnalysis
+from .stats import TEAM_COLOURS, TEAMS, MatchAnalysis
 from .trace import Trace
 
 PLOTS = ("heatmaps", "shots", "timeline", "speeds")
@@ -30,7 +29,7 @@ HEAT_CELL = 0.025  # m, side of a heat map's cell (a third of a VSS robot)
 
 
 def _colour(team: str) -> tuple[float, float, float]:
-    r, g, b = NAMED_TEAM_COLOURS.get(team, (128, 128, 128))
+    r, g, b = TEAM_COLOURS.get(team, (128, 128, 128))
     return (r / 255, g / 255, b / 255)
 
 

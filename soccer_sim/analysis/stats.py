@@ -38,6 +38,9 @@ from ..sim.field import GRAVITY, TURN_GRIP_SHARE
 from .trace import Trace
 
 TEAMS = ("blue", "yellow")
+# RGB: the renderer's team colours (render/style.py), which the pictures and the report
+# use too (analysis and render are sibling packages: neither imports the other)
+TEAM_COLOURS = {"blue": (40, 110, 235), "yellow": (250, 208, 30)}
 RESTARTS = ("kickoff", "free_ball", "free_kick", "goal_kick", "penalty_kick")
 SHOT_SPEED = 0.5  # m/s: a released ball slower than this is no shot
 TOUCH_GAP = 0.005  # m: the referee's allowance beyond the two radii

@@ -254,13 +254,12 @@ def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
     recorder = Recorder(match) if args.record else None
     if spec.duration > LONG_RUN and not args.json and not (args.gif or args.mp4):
         _say_how_long(match)
-    if args.gif or args.mp4:
-        from ..render.match_window import record_gif_of_match
+    if (args.gif or args.mp4) and not args.json:  # a video takes a while: say how far
         from .progress import MatchProgress
 
-        if not args.json:
-            match.tick_hooks.append(MatchProgress("GIF" if args.gif else "MP4",
-                                                  spec.duration))
+        match.tick_hooks.append(MatchProgress("GIF" if args.gif else "MP4", spec.duration))
+    if args.gif or args.mp4:
+        from ..render.match_window import record_gif_of_match
         result, _ = record_gif_of_match(match, args.gif, fps=args.gif_fps,
                                         size=args.video_size, mp4=args.mp4)
         if not args.json:
