@@ -240,7 +240,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _collect(match: Match, args: argparse.Namespace) -> Match:
     """Attach the analysis' trace collector (a listener: the match plays the same)."""
-    if args.want_trace:
+    # (callers that build their own args, without run()'s additions, collect nothing)
+    if getattr(args, "want_trace", False):
         from ..analysis import TraceCollector
 
         args.collectors[:] = [TraceCollector(match)]
@@ -324,7 +325,7 @@ def _run_window(spec: MatchSpec, args: argparse.Namespace,
 
     window = MatchWindow(lambda: _collect(Match(spec, strict=args.strict, **args.act_limits),
                                           args),
-                         human=human, speed=args.speed, size=args.window,
+                         human=human, speed=args.speed, size=getattr(args, "window", WINDOW_SIZE),
                          record=record if args.record else None,
                          gif_factory=gif_factory if args.gif or args.mp4 else None)
     try:
