@@ -6,7 +6,7 @@ your own given as a dict (the same keys as a drill YAML file).
 
 from __future__ import annotations
 
-from soccer_sim.drill.run import build_drill, load_drill, run_drill
+from soccer_sim.drill import build_drill, load_drill, run_drill
 
 line = load_drill("paper_line")  # the paper's example A
 for controller in ("pure_pursuit", "pure_pursuit[gain=3]"):
@@ -16,7 +16,7 @@ for controller in ("pure_pursuit", "pure_pursuit[gain=3]"):
 
 # A rolling ball on the VSS field, chased by pure pursuit with a softer gain.
 mine = build_drill({
-    "field": "vss", "duration": 5.0, "control_rate": 60, "physics_rate": 240,
+    "field": "vss", "duration": 5.0, "control_dt": 1 / 60, "physics_dt": 1 / 240,
     "robot": {"pose": [-0.5, -0.4, 0.0]},
     "target": {"kind": "ball", "position": [0.2, 0.3], "velocity": [-0.6, -0.2]},
     "controller": {"name": "pure_pursuit", "params": {"gain": 8}},

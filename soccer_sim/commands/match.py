@@ -9,6 +9,7 @@ from typing import Any
 
 from ..errors import ConfigError
 from ..match.game import DEFAULT_DURATION, MAX_DURATION, Match, MatchSpec, parse_robot_ref
+from . import COMMANDS
 from .common import (
     act_limits,
     add_act_timeout,
@@ -35,7 +36,7 @@ _FLAGS = {"seed": "--seed", "duration": "--duration", "team_size": "--team-size"
 
 def register(sub: Any) -> None:
     """Add the ``match`` subcommand."""
-    p = sub.add_parser("match", help="play a match (window, keyboard, or headless)",
+    p = sub.add_parser("match", help=COMMANDS["match"],
                        description="Play a match. With a display it opens a window; "
                        "without one (or with --headless) it runs as fast as it can and "
                        "prints the result.")
@@ -161,7 +162,8 @@ def check_video(args: argparse.Namespace) -> tuple[int, int]:
     if args.gif or args.mp4:
         check_number("gif-fps", args.gif_fps, high=MAX_GIF_FPS)
     if args.mp4:
-        from ..render.video import VideoExtraMissing, _imageio_ffmpeg
+        from ..errors import VideoExtraMissing
+        from ..render.video import _imageio_ffmpeg
 
         try:
             _imageio_ffmpeg()
@@ -173,7 +175,7 @@ def check_video(args: argparse.Namespace) -> tuple[int, int]:
 def print_videos(args: argparse.Namespace, control_dt: float) -> None:
     """``wrote FILE (N fps)`` for each video written: the real rate, frames being
     taken on whole control ticks (a GIF's at least 20 ms apart)."""
-    from ..render.match_window import frame_ticks
+    from ..render.video import frame_ticks
 
     for out, gif in ((args.gif, True), (args.mp4, False)):
         if out:
@@ -260,7 +262,7 @@ def _run_headless(spec: MatchSpec, args: argparse.Namespace) -> Any:
 
         match.tick_hooks.append(MatchProgress("GIF" if args.gif else "MP4", spec.duration))
     if args.gif or args.mp4:
-        from ..render.match_window import record_gif_of_match
+        from ..render.video import record_gif_of_match
         result, _ = record_gif_of_match(match, args.gif, fps=args.gif_fps,
                                         size=args.video_size, mp4=args.mp4)
         if not args.json:
@@ -302,7 +304,8 @@ def _say_how_long(match: Match) -> None:
 
 def _run_window(spec: MatchSpec, args: argparse.Namespace,
                 human: tuple[str, int] | None) -> Any:
-    from ..render.match_window import GifWriter, MatchWindow
+    from ..render.match_window import MatchWindow
+    from ..render.video import GifWriter
     from ..replay.recording import Recorder
 
     recorders: list[Recorder] = []

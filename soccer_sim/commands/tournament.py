@@ -8,13 +8,14 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ConfigError
+from . import COMMANDS
 from .common import check_output_dir
 
 
 def register(sub: Any) -> None:
     """Add the ``tournament`` subcommand."""
     p = sub.add_parser(
-        "tournament", help="play a tournament between controllers, headless and resumable",
+        "tournament", help=COMMANDS["tournament"],
         description="Play every game of a tournament spec (entrants, format, drill and match "
         "events; see docs/tournaments.md) on all cores or a dask cluster. Results go to "
         "DIR/results.jsonl as games finish; the same command again resumes. Standings go "
@@ -35,15 +36,22 @@ def register(sub: Any) -> None:
                    help="stop at the first controller failure, with its traceback (exit 1)")
     p.add_argument("--sprt", nargs=2, type=float, metavar=("ELO0", "ELO1"),
                    help="two entrants, matches only: stop when the SPRT of H0 Elo=ELO0 "
-                        "against H1 Elo=ELO1 decides (alpha = beta = 0.05)")
+                        "against H1 Elo=ELO1 (logistic Elo of the first entrant over the "
+                        "second, on game pairs) decides")
+    p.add_argument("--alpha", type=float, metavar="A",
+                   help="with --sprt: the chance of accepting H1 when H0 holds "
+                        "(default 0.05)")
+    p.add_argument("--beta", type=float, metavar="B",
+                   help="with --sprt: the chance of accepting H0 when H1 holds "
+                        "(default 0.05)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status."""
+    from ..errors import ClusterLost, StrictStop
     from ..tournament import RunOptions, load_tournament, run_tournament
-    from ..tournament.executors import StrictStop
     from ..tournament.report import terminal, write_all
     from ..tournament.runner import MAX_WORKERS, check_sprt
 
@@ -52,6 +60,21 @@ def run(args: argparse.Namespace) -> int:
                           key_path="--workers")
     if args.sprt is not None and not args.sprt[0] < args.sprt[1]:
         raise ConfigError("ELO0 must be below ELO1", key_path="--sprt")
+    # (beyond, an expected score rounds to 0 or 1 and the hypotheses say nothing)
+    if args.sprt is not None and not all(abs(e) <= 1000 for e in args.sprt):
+        raise ConfigError("ELO0 and ELO1 must be between -1000 and 1000", key_path="--sprt")
+    for name in ("alpha", "beta"):
+        value = getattr(args, name)
+        if value is None:
+            continue
+        if args.sprt is None:
+            raise ConfigError("needs --sprt", key_path=f"--{name}")
+        if not 0 < value < 1:
+            raise ConfigError(f"must be between 0 and 1, got {value:g}", key_path=f"--{name}")
+    alpha = 0.05 if args.alpha is None else args.alpha
+    beta = 0.05 if args.beta is None else args.beta
+    if alpha + beta >= 1:
+        raise ConfigError("alpha + beta must be below 1", key_path="--beta")
     tournament = load_tournament(args.spec)
     out = Path(args.out) if args.out else Path(f"tournament-{tournament.name}")
     if args.sprt is not None:
@@ -59,7 +82,8 @@ def run(args: argparse.Namespace) -> int:
     check_output_dir("out", out)
     options = RunOptions(out=out, workers=args.workers, dask=args.dask, strict=args.strict,
                          restart=args.restart,
-                         sprt=tuple(args.sprt) if args.sprt else None,  # type: ignore[arg-type]
+                         sprt=tuple(args.sprt) if args.sprt else None,
+                         sprt_alpha=alpha, sprt_beta=beta,
                          progress=False if args.no_progress else None)
     try:
         report = run_tournament(tournament, options)
@@ -67,6 +91,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"soccer-sim tournament: interrupted; the games played so far are in "
               f"{out / 'results.jsonl'}, and the same command again resumes", file=sys.stderr)
         return 130
+    except ClusterLost as lost:
+        print(f"soccer-sim tournament: error: {lost}; the games played so far are in "
+              f"{out / 'results.jsonl'}, and the same command again (with a running "
+              "scheduler) resumes", file=sys.stderr)
+        return 1
     except StrictStop as stop:
         print(stop.text, file=sys.stderr, end="")
         print("soccer-sim tournament: stopped at the first controller failure (--strict)",

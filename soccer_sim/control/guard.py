@@ -1,7 +1,7 @@
 """Calling into controllers: their failures become values, their answers are checked.
 
 A controller is user code. Whatever it does (raise, return garbage, ``sys.exit``)
-is turned into a :class:`~soccer_sim.control.failure.Failure` the match or
+is turned into a :class:`~soccer_sim.errors.Failure` the match or
 drill can report, except the user's own Ctrl-C; with ``strict`` the original
 exception propagates instead, with its traceback, for debugging.
 """
@@ -13,17 +13,13 @@ import numbers
 from collections.abc import Callable, Container, Iterable, Mapping, MutableSequence, Sequence
 from typing import Any, TypeVar
 
+from ..errors import BadCommand, Failure, short_repr
 from ..sim.observation import Command
 from .budget import CallBudget
-from .failure import Failure, failure_of, is_users_interrupt
-from .params import short_repr
+from .failure import failure_of, is_users_interrupt
 
 T = TypeVar("T")
 R = TypeVar("R")
-
-
-class BadCommand(ValueError):
-    """A controller's answer that is not a valid command."""
 
 
 def _plain(value: Any, isfinite: Callable[[float], bool] = math.isfinite) -> bool:
@@ -58,14 +54,16 @@ def checked_command(value: Any) -> Command:
         except Exception:
             raise BadCommand(f"act returned {short_repr(value)}: v, omega and kick "
                              "must be numbers a float can hold") from None
-        value = Command(v, omega, kick)
+        command = Command(v, omega, kick)
     elif type(value) is not Command:
-        value = Command(v, omega, kick)
+        command = Command(v, omega, kick)
+    else:
+        command = value
     if not (math.isfinite(v) and math.isfinite(omega) and math.isfinite(kick)):
-        raise BadCommand(f"act returned a non-finite command {short_repr(value)}")
+        raise BadCommand(f"act returned a non-finite command {short_repr(command)}")
     if kick < 0:
-        raise BadCommand(f"act returned a negative kick {short_repr(value)}")
-    return value
+        raise BadCommand(f"act returned a negative kick {short_repr(command)}")
+    return command
 
 
 def checked_team_commands(value: Any, team_ids: Sequence[int]) -> dict[int, Command]:

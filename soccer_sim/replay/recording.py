@@ -42,12 +42,13 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 from pydantic import Field as PField
 
 from .. import __version__
-from ..errors import one_line
+from ..errors import ReplayFormatError, one_line
 from ..files import open_partial
 from ..match.game import Match, MatchSpec
 from ..sim.field import FieldSpec
 from ..sim.observation import Command
-from ..sim.world import World, WorldState, record_columns, turn_back_velocities
+from ..sim.state import WorldState, record_columns, turn_back_velocities
+from ..sim.world import World
 from .memory import fault_in
 from .record_stage import RecordStage, rows_for
 
@@ -350,10 +351,6 @@ class Recording:
                              f"({str(recorded_hash)[:12]} recorded, "
                              f"{spec.config_hash(field_here)[:12]} here)")
         return notes
-
-
-class ReplayFormatError(ValueError):
-    """A file that is not a soccer_sim recording."""
 
 
 # --------------------------------------------------------------------------- reading

@@ -10,12 +10,14 @@ from __future__ import annotations
 import math
 from functools import cached_property
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, SerializerFunctionWrapHandler, model_serializer, model_validator
 
+from ..errors import SpecValueError
 from ..resources import resolve
-from .config import Spec, SpecValueError, load_spec
+from .config import Spec, load_spec
+from .constants import GRAVITY as GRAVITY  # m/s², also found here
 from .rules import RulesSpec
 
 Vec2 = tuple[float, float]
@@ -23,13 +25,14 @@ Vec2 = tuple[float, float]
 Coordinate = Annotated[float, Field(ge=-10_000.0, le=10_000.0)]  # m
 Point = tuple[Coordinate, Coordinate]
 
-GRAVITY = 9.81  # m/s², for Coulomb rolling resistance and wheel grip
 # Share of the wheels' grip a turn may use (v·ω ≤ share·F/m); the rest is kept for
 # speeding up and slowing down, and for the sampled arc's slightly larger demand.
 TURN_GRIP_SHARE = 0.9
 # Obstacles are static circles the world, the renderer and the avoidance grid visit
 # one by one: a field holds at most this many.
 MAX_OBSTACLES = 256
+# m, a robot's wheel radius when its spec gives none: FIRASim's VSS robot's
+DEFAULT_WHEEL_RADIUS = 0.02
 
 
 class WallSpec(Spec):
@@ -84,6 +87,27 @@ class RobotSpec(Spec):
     restitution: float = Field(0.3, ge=0.0, le=1.0)  # [-]
     friction: float = Field(0.5, ge=0.0, le=10.0)  # [-], body surface friction
     kicker: KickerSpec | None = None
+    # The wheels, for wire protocols that command wheel speeds (soccer_sim.net): unset,
+    # FIRASim's VSS wheel (0.02 m) and wheels on the robot's sides (axle = size).
+    wheel_radius: float | None = Field(None, gt=0.0, le=10.0)  # m
+    axle_length: float | None = Field(None, gt=0.0, le=10.0)  # m, between the wheels
+
+    @model_serializer(mode="wrap")
+    def _without_unset_wheels(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        # The wheel geometry moves nothing in the simulation: left unset it is not
+        # written, so every spec hash (recordings, tournaments) stays what it was.
+        data: dict[str, Any] = handler(self)
+        for key in ("wheel_radius", "axle_length"):
+            if data.get(key, 0.0) is None:
+                del data[key]
+        return data
+
+    @property
+    def wheel(self) -> tuple[float, float]:
+        """(wheel radius, axle length) in metres: the spec's, or the defaults
+        (:data:`DEFAULT_WHEEL_RADIUS`, the robot's size)."""
+        return (self.wheel_radius if self.wheel_radius is not None else DEFAULT_WHEEL_RADIUS,
+                self.axle_length if self.axle_length is not None else self.size)
 
     @property
     def radius(self) -> float:
@@ -222,16 +246,6 @@ class FieldSpec(Spec):
             return ("has obstacles, which the referee does not place the ball and robots "
                     "around; matches need a field without obstacles")
         return None
-
-    def goal_mouth(self, side: Literal["left", "right"]) -> tuple[Vec2, Vec2]:
-        """The two posts of one goal, (x, y_low) and (x, y_high), in metres."""
-        if self.goal is None:
-            raise ValueError(f"field {self.name!r} has no goals")
-        x0, _, x1, _ = self.bounds
-        cy = self.center[1]
-        x = x0 if side == "left" else x1
-        half = self.goal.width / 2
-        return (x, cy - half), (x, cy + half)
 
 
 def rules_problem(field: FieldSpec, rules: RulesSpec) -> tuple[tuple[str, ...], str] | None:

@@ -30,12 +30,19 @@ from typing import Any, Literal
 from pydantic import Field, model_validator
 
 from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
-from ..drill.families import DrillFamily, SensingRanges, check_family, load_family
-from ..drill.run import Drill
-from ..errors import ConfigError
+from ..drill.families import (
+    DrillFamily,
+    SensingRanges,
+    check_family,
+    load_family,
+    seeded_drill,
+)
+from ..drill.spec import Drill
+from ..drill.steps import RATES
+from ..errors import ConfigError, SpecValueError
 from ..resources import data_dir
 from ..resources import resolve as resolve_file
-from ..sim.config import Spec, SpecValueError, load_yaml, validate
+from ..sim.config import Spec, load_yaml, validate
 from ..sim.field import FieldSpec
 
 DEFAULT_ACT_TIMEOUT = 0.05  # s of CPU time per act call
@@ -161,6 +168,17 @@ def _resolve_ref(kind: str, ref: str, base: Path) -> Path:
     return resolve_file(kind, ref)
 
 
+def _as_rates(data: dict[str, Any]) -> dict[str, Any]:
+    """A dumped drill or family as the digest has always held it: its time steps as
+    rates (Hz, ``control_rate`` = 1 / ``control_dt``), the spelling drills and families
+    had before they took the steps in seconds, so that tournaments kept their seeds
+    through that rename."""
+    for rate_key, (step_key, _, _) in RATES.items():
+        if step_key in data:
+            data[rate_key] = 1.0 / data.pop(step_key)
+    return data
+
+
 def _digest(spec: TournamentSpec, drills: Mapping[str, Drill],
             fields: Mapping[str, FieldSpec]) -> str:
     """SHA-256 of the spec and of the full definition of every drill (with its field) and
@@ -168,9 +186,12 @@ def _digest(spec: TournamentSpec, drills: Mapping[str, Drill],
     dumped = spec.model_dump(mode="json")
     for event in dumped["events"]["matches"]:
         event.pop("record", None)  # recording a game changes nothing in it
+    for event in dumped["events"]["drills"]:
+        if event["family"] is not None:
+            _as_rates(event["family"])
     blob = json.dumps({
         "spec": dumped,
-        "drills": {ref: {"drill": d.spec.model_dump(mode="json"),
+        "drills": {ref: {"drill": _as_rates(d.spec.model_dump(mode="json")),
                          "field": d.field.model_dump(mode="json"),
                          "robot": d.robot.model_dump(mode="json")}
                    for ref, d in drills.items()},
@@ -182,12 +203,28 @@ def _digest(spec: TournamentSpec, drills: Mapping[str, Drill],
 def code_fingerprint(ref: ControllerSpec) -> str:
     """SHA-256 of the source file that defines the controller ``ref`` names (its class's
     module: a user's ``file.py``, a plug-in's or a built-in's module); "" when there is
-    none to read. A parameter naming another controller (a ``law``) is not followed."""
+    none to read. A bundled controller in rooms (a subpackage of
+    ``soccer_sim.controllers``, as the default AI is) is all its package's sources: the
+    SHA-256 of each one's name and SHA-256. A parameter naming another controller (a
+    ``law``) is not followed."""
     import inspect
+    import sys
 
     try:
-        source = inspect.getsourcefile(resolve(ref.name).factory)
-        return hashlib.sha256(Path(source).read_bytes()).hexdigest() if source else ""
+        factory = resolve(ref.name).factory
+        source = inspect.getsourcefile(factory)
+        if not source:
+            return ""
+        module = sys.modules.get(getattr(factory, "__module__", ""))
+        package = getattr(module, "__package__", None) or ""
+        if not package.startswith("soccer_sim.controllers."):
+            return hashlib.sha256(Path(source).read_bytes()).hexdigest()
+        folder = Path(source).parent
+        rooms = hashlib.sha256()
+        for path in sorted(folder.rglob("*.py")):
+            rooms.update(f"{path.relative_to(folder).as_posix()}\0".encode())
+            rooms.update(hashlib.sha256(path.read_bytes()).digest())
+        return rooms.hexdigest()
     except (TypeError, OSError, ConfigError):
         return ""
 
@@ -264,7 +301,7 @@ def load_tournament(path: str | Path) -> Tournament:
     drills: dict[str, Drill] = {}
     fields: dict[str, FieldSpec] = {}
     family_fields: dict[str, str] = {}
-    from ..drill.run import load_drill
+    from ..drill.spec import load_drill
     from ..sim.field import load_field
 
     for k, event in enumerate(spec.events.drills):
@@ -304,10 +341,34 @@ def load_tournament(path: str | Path) -> Tournament:
                             _digest(spec, drills, fields), drill_files, field_files,
                             drills, fields, family_fields,
                             {name: code_fingerprint(ref) for name, ref in spec.entrants.items()})
-    from .families import check_families
-
     check_families(tournament, error)
     return tournament
+
+
+def family_drill(tournament: Tournament, event: int, seed: int, *,
+                 checked: bool = False) -> Drill:
+    """The drill event ``event`` (a family) draws for ``seed``
+    (:func:`soccer_sim.drill.families.seeded_drill`, on the family's field already loaded
+    with the tournament); ``checked``: through every check of a drill file (the field
+    loaded from its file), as a first draw."""
+    family = tournament.spec.events.drills[event].family
+    assert family is not None
+    field = None if checked else tournament.fields[family.field]
+    return seeded_drill(family, seed, field, field_ref=tournament.family_fields[family.field],
+                        name=f"family{event}", file=f"<family {event}>")
+
+
+def check_families(tournament: Tournament, error: Callable[..., ConfigError]) -> None:
+    """Draw each family once (seed 0, every check of a drill file): a family that cannot
+    give a drill is a located error before anything runs."""
+    for k, event in enumerate(tournament.spec.events.drills):
+        if event.family is None:
+            continue
+        try:
+            family_drill(tournament, k, 0, checked=True)
+        except ConfigError as exc:
+            inner = () if exc.key_path in ("", "family") else (exc.key_path,)
+            raise error(exc.message, "events", "drills", k, "family", *inner) from None
 
 
 def entrant_kind(spec: ControllerSpec) -> str:
@@ -316,5 +377,6 @@ def entrant_kind(spec: ControllerSpec) -> str:
 
 
 __all__ = ["DEFAULT_ACT_TIMEOUT", "DrillEvent", "DrillFamily", "Events", "MatchEvent",
-           "SensingRanges", "Tournament", "TournamentSpec", "entrant_kind", "load_tournament"]
+           "SensingRanges", "Tournament", "TournamentSpec", "check_families", "entrant_kind",
+           "family_drill", "load_tournament"]
 

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from soccer_sim.controllers.avoidance import PursuitAvoid
-from soccer_sim.drill.run import build_drill, run_drill
+from soccer_sim.drill.run import run_drill
+from soccer_sim.drill.spec import build_drill
 from soccer_sim.sim.field import load_field
 from soccer_sim.sim.observation import PointTarget
 from soccer_sim.sim.world import World
@@ -61,7 +62,7 @@ def test_never_enters_a_grown_obstacle_and_intercepts(seed: int) -> None:
     assert circles, "the scene must have obstacles"
     # The tick samples, and the exact arc the robot drives between them (constant
     # v = 6 m/s and the driven ω of each tick).
-    trace, dt, v = result.trace, 1.0 / drill.spec.control_rate, 6.0
+    trace, dt, v = result.trace, drill.spec.control_dt, 6.0
     s = np.linspace(0.0, 1.0, 9)
     for k in range(len(trace.time) - 1):
         x, y, theta = trace.robot[k]
@@ -157,7 +158,7 @@ class SteerOnly:
 def test_a_law_with_steer_only_tracks_as_pure_pursuit(tmp_path: Any) -> None:
     # accepted as a law (is_law: it has steer), it failed at the first tick with
     # AttributeError: no attribute 'note_target' (avoidance.py in act)
-    from soccer_sim.drill.run import load_drill
+    from soccer_sim.drill.spec import load_drill
 
     path = tmp_path / "duck_law.py"
     path.write_text(DUCK_LAW)

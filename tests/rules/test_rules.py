@@ -8,8 +8,9 @@ from typing import Any
 
 import pytest
 
+from soccer_sim.match.events import MatchEvent
 from soccer_sim.match.game import Match, MatchSpec
-from soccer_sim.match.referee import MatchEvent, placement_problems
+from soccer_sim.match.placement import placement_problems
 from soccer_sim.sim.observation import Command
 from soccer_sim.sim.rules import RulesSpec
 
@@ -252,6 +253,18 @@ def test_an_opponent_too_close_to_an_ssl_restart_has_it_retaken() -> None:
 
 def test_an_opponent_at_the_distance_is_no_foul() -> None:
     assert not calls(_ssl_free_kick(0.52)[1])
+
+
+@pytest.mark.parametrize("gap", [0.499, 0.495, 0.491])
+def test_an_opponent_within_a_centimetre_short_of_the_distance_is_no_foul(gap: float) -> None:
+    # the referee allows 1 cm (what placing a robot by hand, or the placement's own
+    # rounding, may miss by): only nearer than distance - 0.01 m is too near
+    assert not calls(_ssl_free_kick(gap)[1])
+
+
+def test_an_opponent_more_than_a_centimetre_short_of_the_distance_is_a_foul() -> None:
+    foul, = calls(_ssl_free_kick(0.485)[1])
+    assert (foul.reason, foul.robot) == ("restart_distance", 2)
 
 
 @pytest.mark.parametrize("distance", [2.9, 2.99])
