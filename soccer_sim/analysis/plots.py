@@ -21,7 +21,7 @@ import numpy as np
 
 from ..files import write_file
 from ..sim.field import FieldSpec
-from .stats import TEAM_COLOURS, TEAMS, MatchAnalysis
+from .stats import TEAM_COLOURS, TEAMS, MatchAnalysis, Shot
 from .trace import Trace
 
 PLOTS = ("heatmaps", "shots", "timeline", "speeds")
@@ -130,10 +130,11 @@ def _shots(plt: Any, a: MatchAnalysis, trace: Trace) -> Any:
                         arrowprops={"arrowstyle": "->", "color": colour,
                                     "lw": 1.6 if s.on_target else 0.8,
                                     "ls": "-" if s.on_target else "--"})
-        for marker, size, pick, label in (
-                ("o", 40, lambda s: not s.on_target, "off target"),
-                ("o", 60, lambda s: s.on_target and not s.goal, "on target"),
-                ("*", 260, lambda s: s.goal, "goal")):
+        kinds: tuple[tuple[str, int, Callable[[Shot], bool], str], ...] = (
+            ("o", 40, lambda s: not s.on_target, "off target"),
+            ("o", 60, lambda s: s.on_target and not s.goal, "on target"),
+            ("*", 260, lambda s: s.goal, "goal"))
+        for marker, size, pick, label in kinds:
             chosen = [s for s in mine if pick(s)]
             if not chosen:
                 continue

@@ -75,7 +75,7 @@ def write_outputs(analysis: Any, trace: Any, png: str | None, html: str | None,
 def run(args: argparse.Namespace) -> int:
     """Analyse; print the summary (or JSON), write what was asked for."""
     from ..analysis import SHOT_SPEED, Trace, analyze
-    from ..replay.recording import ReplayFormatError, load
+    from ..replay import ReplayFormatError, load
 
     if not args.file.strip():
         raise ConfigError("the recording file name is empty", key_path="file")

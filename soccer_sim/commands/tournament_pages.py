@@ -128,7 +128,7 @@ def write_index(tournament: Any, standings: Any, out: Path,
                 for kind, count in analysis.fouls[team].items():
                     t.fouls_by_kind[kind] = t.fouls_by_kind.get(kind, 0) + count
     parts = [f"<h1>{html.escape(tournament.name)}: {standings.games} games</h1>"]
-    for title, header, rows in tables(standings):
+    for title, header, rows, *_ in tables(standings):  # (and a note, in some versions)
         parts.append(f"<h2>{html.escape(title)}</h2>" + _table(header, rows))
     png = out / "standings.png"
     if png.is_file():
