@@ -13,6 +13,7 @@ COMMANDS: dict[str, str] = {
     "paper": "reproduce Belkhouche & Belkhouche (2004): figures, table",
     "match": "play a match (window, keyboard, or headless)",
     "replay": "verify, watch or export a recorded match",
+    "analyze": "statistics, pictures and an HTML report of a recorded match",
     "tournament": "play a tournament between controllers, headless and resumable",
     "serve": "serve a match to network clients (FIRASim-compatible)",
     "drive": "drive a remote FIRASim-compatible server with soccer_sim controllers",

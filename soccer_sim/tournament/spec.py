@@ -72,6 +72,9 @@ class MatchEvent(Spec):
     team_size: int = Field(3, ge=1, le=11)  # robots per team
     duration: float = Field(10.0, gt=0.0, le=86_400.0)  # s of match time
     pairs: int = Field(1, ge=1, le=100_000)  # game pairs per pairing
+    # write each game's recording and report page into the --out folder's games/
+    # (recording changes no result: it is left out of the digest, so of the seeds)
+    record: bool = False
 
 
 class Events(Spec):
@@ -181,6 +184,8 @@ def _digest(spec: TournamentSpec, drills: Mapping[str, Drill],
     """SHA-256 of the spec and of the full definition of every drill (with its field) and
     field it names: editing one of those files changes every game's seed."""
     dumped = spec.model_dump(mode="json")
+    for event in dumped["events"]["matches"]:
+        event.pop("record", None)  # recording a game changes nothing in it
     for event in dumped["events"]["drills"]:
         if event["family"] is not None:
             _as_rates(event["family"])
