@@ -35,7 +35,7 @@ class SoccerSimError(Exception):
     """Base class for every exception soccer_sim raises on purpose."""
 
 
-class ConfigError(SoccerSimError):
+class ConfigError(SoccerSimError, ValueError):
     """Bad user input, located as ``file:line:col: key.path: message``.
 
     The CLI prints ``str(error)`` alone on stderr and exits with status 2. Without

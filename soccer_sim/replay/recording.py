@@ -42,7 +42,7 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 from pydantic import Field as PField
 
 from .. import __version__
-from ..errors import ReplayFormatError, one_line
+from ..errors import ConfigError, ReplayFormatError, one_line
 from ..files import open_partial
 from ..match.game import Match, MatchSpec
 from ..sim.field import FieldSpec
@@ -489,8 +489,8 @@ def load(path: str | Path) -> Recording:
             rec.digest_ok = arrays_digest(arrays) == meta["arrays_crc32"]
             # stored as pymunk holds it (see Recorder): made the unicycle's, as states are
             turn_back_velocities(rec.robots, spec.physics_dt)
-    except ReplayFormatError:
-        raise
+    except (ReplayFormatError, ConfigError):
+        raise  # already says what is wrong, and where
     except (ValueError, KeyError, TypeError) as exc:
         raise bad(f"bad metadata ({_first_problem(exc)})") from None
     return rec

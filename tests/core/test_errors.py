@@ -19,9 +19,9 @@ SOURCES = [*sorted((REPO / "soccer_sim").rglob("*.py")),
 
 # class -> the built-in type it is besides SoccerSimError (Exception: none)
 EXPECTED: dict[str, type[BaseException]] = {
-    "ConfigError": Exception,
-    "ControllerNameError": Exception,
-    "SpecChanged": Exception,
+    "ConfigError": ValueError,
+    "ControllerNameError": ValueError,
+    "SpecChanged": ValueError,
     "SimulationError": Exception,
     "SpecValueError": ValueError,
     "ParamError": ValueError,
