@@ -287,11 +287,16 @@ class Match:
         self._own: dict[int, Controller] = {}  # each robot's controller from the spec
         self._overridden: dict[int, str] = {}  # robot id -> label of what drives it instead
         self.external: set[int] = set(world.robot_ids) if scripted else set(external)
+        self.built: dict[int, AnyController] = {}  # see _build_controllers
         self.commands: list[Command] = [Command() for _ in world.robot_ids]
         self.listeners: list[Callable[[Match, TickRecord], None]] = []
         # Called after each tick, after the listeners, with the match alone (no
         # TickRecord is built for them: a recorder reads the world and :attr:`commands`).
         self.tick_hooks: list[Callable[[Match], None]] = []
+        # Called once a tick, before any controller is asked, with the observations
+        # they are about to be handed (by robot id): a recorder digests them and checks
+        # that the controllers asked are the ones the match started with.
+        self.sense_hooks: list[Callable[[Match, list[Observation]], None]] = []
         self.wall_time = 0.0
         # Imperfect sensing changes only what controllers are handed (see sensing.py).
         self.sensors = Sensors(spec.sensing, spec.seed, list(world.robot_ids))
@@ -329,6 +334,9 @@ class Match:
                                       key_path="controllers")
                 self.robot_controllers[key] = ctrl
                 self._overridden[key] = _label_of(ctrl)
+        # What drives each robot as built or handed in, before any reset runs (a
+        # recorder checks that the controllers asked later are these).
+        self.built = {i: c for i in self.team_of if (c := self.controller_of(i)) is not None}
         # reset: robot controllers one by one, team controllers with their robots
         for robot_id in sorted(self.robot_controllers):
             if robot_id not in self.benched:
@@ -529,6 +537,9 @@ class Match:
         """Every controller's commands for this tick, into :attr:`commands`; a failure
         benches the robots of the controller that failed (see the module docstring)."""
         observations = self.sensors.sense(self.observations())
+        if self.sense_hooks:
+            for hook in self.sense_hooks:
+                hook(self, observations)
         guard = self.guard
         if self.robot_controllers:
             # (benched after everyone was asked: asking the next robot reads nothing a

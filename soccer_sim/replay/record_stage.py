@@ -10,7 +10,9 @@ a tick here is one compiled call, no interpreted bytecode.
 
 from __future__ import annotations
 
+import array
 import struct
+import zlib
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, cast
 
@@ -24,6 +26,10 @@ if TYPE_CHECKING:
 # a whole block's floats (hundreds of ticks) made the match pay for freeing them
 # later, out of cache. 16 ticks' floats stay in cache.
 GATHERED = 16
+
+# The digest of a team's observations that could not be read as a match builds them
+# (no CRC-32 is this large; -1 means no controller was asked on the tick).
+UNREADABLE = 1 << 32
 
 
 class RecordStage:
@@ -126,3 +132,107 @@ def rows_for(size: int) -> int:
     """Ticks of numbers a block of ``size`` ticks needs room for (a whole number of
     packs of :data:`GATHERED` ticks)."""
     return -(-size // GATHERED) * GATHERED
+
+
+class ObservationDigest:
+    """CRC-32s of the observations a team's controllers are handed on a tick.
+
+    Each observation of the team's robots (by robot id) adds to its team's CRC the
+    numbers that matter: the time, its own robot's pose and velocity, the ball, every
+    robot, a target, and a CRC of its match information. The ball, the robots and the
+    match information are taken in once for as long as one observation shares them
+    with the one before (a flag says which): with exact sensing a tick's observations
+    share them, so the usual tick costs a few numbers a robot. Which objects are shared
+    follows from how the observations were built, so a re-simulation that builds them
+    the same way gives the same digest, and one that differs in any number, another.
+    """
+
+    def __init__(self, robots: int) -> None:
+        self._infos: list[object] = [None] * robots  # the match information last seen
+        self._info_crcs: list[float] = [0.0] * robots  # and its CRC
+
+    def __call__(self, observations: list[Any], ids: list[int]) -> int:
+        values: list[Any] = []  # (floats, from any honest observation)
+        ball: object = None
+        robots: object = None
+        for robot_id in ids:
+            obs = observations[robot_id]
+            values.append(obs[0])
+            values.extend(obs[1][2:8])
+            if obs[2] is ball:
+                values.append(0.0)
+            else:
+                ball = obs[2]
+                values.append(1.0)
+                values.extend(obs[2])
+            if obs[3] is robots:
+                values.append(0.0)
+            else:
+                robots = obs[3]
+                values.append(1.0)
+                for robot in obs[3]:
+                    values.extend(robot[2:8])
+            target = obs[7]
+            if target is None:
+                values.append(0.0)
+            else:
+                values.append(1.0)
+                values.extend(target)
+            info = obs[8]
+            if info is not self._infos[robot_id]:
+                self._infos[robot_id] = info
+                self._info_crcs[robot_id] = float(zlib.crc32(repr(info).encode()))
+            values.append(self._info_crcs[robot_id])
+        return zlib.crc32(array.array("d", values))
+
+
+class SenseStage:
+    """Called with the observations of each tick before the controllers are asked (a
+    sense hook of the match): keeps each team's :class:`ObservationDigest`, two numbers
+    a tick in :attr:`digests` (blue's, yellow's; -1 on a tick no controller was asked),
+    and checks that what drives each robot is the object, of the class, the match built
+    for it. A change is kept in :attr:`changes` as (tick, robot id, whether it came
+    through the match's own hand-over, :meth:`Match.set_controller`), once."""
+
+    def __init__(self, match: Match) -> None:
+        n = len(match.world.robot_ids)
+        self.robots = n
+        self.teams: list[list[int]] = [list(match.teams["blue"]), list(match.teams["yellow"])]
+        self.digest = ObservationDigest(n)
+        built = cast(Any, match).built
+        self.own: list[object] = [built.get(i) for i in range(n)]
+        self.own_types: list[object] = [type(c) if c is not None else None for c in self.own]
+        self.expected: list[object] = list(self.own)
+        self.types: list[object] = list(self.own_types)
+        self.digests = array.array("q")
+        self.changes: list[tuple[int, int, bool]] = []
+
+    def __call__(self, match: Match, observations: list[Any]) -> None:
+        tick = cast(int, match.world.tick)
+        digests = self.digests
+        if len(digests) > 2 * tick:  # (asked twice in a tick: the last is what counts)
+            del digests[2 * tick:]
+        while len(digests) < 2 * tick:
+            digests.append(-1)
+        digest = self.digest
+        for ids in self.teams:
+            try:
+                value = digest(observations, ids)
+            except Exception:  # observations that are not what a match builds
+                value = UNREADABLE
+            digests.append(value)
+        self.check(match, tick)
+
+    def check(self, match: Match, tick: int) -> None:
+        """Note every robot whose controller is not the one it had (see the class)."""
+        m = cast(Any, match)
+        expected, types = self.expected, self.types
+        for robot_id in range(self.robots):
+            ctrl = m.controller_of(robot_id)
+            if ctrl is None or (ctrl is expected[robot_id] and type(ctrl) is types[robot_id]):
+                continue  # (None: benched, or driven from outside the match)
+            handed = (ctrl is self.own[robot_id] and type(ctrl) is self.own_types[robot_id]) \
+                or (robot_id in m._overridden and m.robot_controllers.get(robot_id) is ctrl)
+            self.changes.append((tick, robot_id, bool(handed)))
+            expected[robot_id] = ctrl
+            types[robot_id] = type(ctrl)

@@ -50,12 +50,14 @@ from ..sim.observation import Command
 from ..sim.state import WorldState, record_columns, turn_back_velocities
 from ..sim.world import World
 from .memory import fault_in
-from .record_stage import RecordStage, rows_for
+from .record_stage import UNREADABLE, ObservationDigest, RecordStage, SenseStage, rows_for
 
-FORMAT = "soccer_sim.replay/2"
+FORMAT = "soccer_sim.replay/3"
+FORMAT_2 = "soccer_sim.replay/2"  # no observation digests (read and verified, no longer written)
 FORMAT_1 = "soccer_sim.replay/1"  # per-state hashes (read and verified, no longer written)
-_ARRAYS = {"commands": 3, "robots": 3, "ball": 2, "times": 1}  # name -> ndim
-_ARRAYS_1 = {**_ARRAYS, "hashes": 2}
+_ARRAYS_2 = {"commands": 3, "robots": 3, "ball": 2, "times": 1}  # name -> ndim
+_ARRAYS = {**_ARRAYS_2, "observed": 2}
+_ARRAYS_1 = {**_ARRAYS_2, "hashes": 2}
 
 
 def arrays_digest(arrays: Mapping[str, np.ndarray]) -> int:
@@ -157,6 +159,11 @@ class Recorder:
         self._stage.start()  # row 0: the state before the first tick
         self._take_out()
         match.tick_hooks.append(self._stage)  # a hook: no TickRecord built per tick
+        # The observations each team is handed, digested, and what drives each robot,
+        # checked, every tick before the controllers are asked (see verify).
+        self._sense = SenseStage(match)
+        self._fingerprints = [None if c is None else _fingerprint(c) for c in self._sense.own]
+        match.sense_hooks.append(self._sense)
 
     def _attach(self) -> None:
         """Stage from the world's native buffer as it is now (at the start, and after a
@@ -204,10 +211,23 @@ class Recorder:
         match = self.match
         spec = match.spec
         world = match.world
+        sense = self._sense
+        sense.check(match, world.tick)  # (a change during the last tick's asking)
+        changes = [{"tick": tick, "robot": robot_id,
+                    "kind": "handed" if handed else "replaced",
+                    "to": match.driver_label(robot_id) if handed else
+                    _class_name(match.controller_of(robot_id))}
+                   for tick, robot_id, handed in sense.changes]
+        for robot_id, (ctrl, before) in enumerate(zip(sense.own, self._fingerprints,
+                                                      strict=True)):
+            if ctrl is not None and _fingerprint(ctrl) != before:
+                changes.append({"tick": world.tick, "robot": robot_id, "kind": "changed",
+                                "to": _class_name(ctrl)})
         robots: list[dict[str, Any]] = []
         for robot_id in world.robot_ids:
             entry: dict[str, Any] = {"id": robot_id, "team": world.robot_team(robot_id),
-                                     "controller": match.driver_label(robot_id)}
+                                     "controller": match.driver_label(robot_id),
+                                     "class": _class_name(sense.own[robot_id])}
             if robot_id in match.benched:
                 entry["benched_at"] = match.benched[robot_id]
             robots.append(entry)
@@ -224,6 +244,7 @@ class Recorder:
             "events": [e.to_dict() for e in match.events],
             "ticks": self.ticks,
             "arrays_crc32": self.digest(),
+            "controller_changes": changes,
         }
 
     def digest(self) -> int:
@@ -237,9 +258,13 @@ class Recorder:
         rows, which later ticks do not change (do not write to them)."""
         self._take_out(keep=True)
         n, t, rows = self._n, self.ticks, self._rows
+        observed = np.full((t, 2), -1, dtype=np.int64)
+        digests = np.frombuffer(self._sense.digests, dtype=np.int64)[:2 * t]
+        observed.reshape(-1)[:len(digests)] = digests
         return {"commands": rows[1:t + 1, 5 + 6 * n:].reshape(t, n, 3),
                 "robots": rows[:t + 1, 1:1 + 6 * n].reshape(t + 1, n, 6),
-                "ball": rows[:t + 1, 1 + 6 * n:5 + 6 * n], "times": rows[:t + 1, 0]}
+                "ball": rows[:t + 1, 1 + 6 * n:5 + 6 * n], "times": rows[:t + 1, 0],
+                "observed": observed}
 
     def save(self, path: str | Path) -> Path:
         """Write the recording (compressed ``.npz``); returns the path written."""
@@ -260,6 +285,27 @@ class Recorder:
         return path
 
 
+def _class_name(ctrl: object) -> str | None:
+    """``module.qualname`` of a controller's class (None: no controller)."""
+    if ctrl is None:
+        return None
+    cls = type(ctrl)
+    return f"{cls.__module__}.{cls.__qualname__}"
+
+
+def _fingerprint(ctrl: object) -> tuple[object, ...]:
+    """What a controller's calls run: its class, the class's ``act`` and ``reset`` and
+    their code, and any the instance holds of its own (compared within one process,
+    at the start and at the end of a recording)."""
+    cls = type(ctrl)
+    parts: list[object] = [cls]
+    own = getattr(ctrl, "__dict__", None) or {}
+    for name in ("act", "reset"):
+        method = getattr(cls, name, None)
+        parts += [method, getattr(method, "__code__", None), own.get(name)]
+    return tuple(parts)
+
+
 @dataclass
 class Recording:
     """A recording read back from disk."""
@@ -270,6 +316,9 @@ class Recording:
     ball: np.ndarray  # (T+1, 4)
     times: np.ndarray  # (T+1,)
     hashes: np.ndarray | None = None  # (T+1, 32) uint8: format 1 only
+    # (T, 2) int64: each team's observation digest (blue, yellow) a tick, -1 where no
+    # controller was asked; format 3 on (None before)
+    observed: np.ndarray | None = None
     path: Path | None = None
     # format 2: whether the arrays, as stored, match the metadata's arrays_crc32
     digest_ok: bool | None = None
@@ -371,7 +420,10 @@ MIN_ALLOWANCE = 64 * 1024**2  # bytes any recording may expand to, whatever its 
 MAX_META_BYTES = 64 * 1024**2  # the JSON metadata, uncompressed
 MAX_STATE_VALUE = 1e6  # m, m/s, rad: anything larger is not a state of any valid field
 _MEMBERS = {"meta.npy", *(f"{k}.npy" for k in _ARRAYS)}
+_MEMBERS_2 = {"meta.npy", *(f"{k}.npy" for k in _ARRAYS_2)}
 _MEMBERS_1 = {"meta.npy", *(f"{k}.npy" for k in _ARRAYS_1)}
+# each format's members: the names of its arrays
+_LAYOUTS = {FORMAT: _ARRAYS, FORMAT_2: _ARRAYS_2, FORMAT_1: _ARRAYS_1}
 _NPY_HEADER_MAX = 4096
 
 
@@ -383,6 +435,14 @@ class _EventMeta(BaseModel):
     score: dict[Literal["blue", "yellow"], int] | None = None
     robot: int | None = PField(None, ge=0)
     detail: str | None = None
+
+
+class _ChangeMeta(BaseModel):
+    model_config = ConfigDict(extra="allow", allow_inf_nan=False)
+    tick: int = PField(ge=0)
+    robot: int = PField(ge=0)
+    kind: Literal["handed", "replaced", "changed"]
+    to: str | None = None
 
 
 class _RobotMeta(BaseModel):
@@ -407,7 +467,8 @@ class _Meta(BaseModel):
     score: dict[Literal["blue", "yellow"], int] | None = None
     events: list[_EventMeta] = []
     ticks: int | None = PField(None, ge=0)
-    arrays_crc32: int | None = PField(None, ge=0, lt=2**32)  # format 2: required
+    arrays_crc32: int | None = PField(None, ge=0, lt=2**32)  # formats 2 and 3: required
+    controller_changes: list[_ChangeMeta] | None = None  # format 3: required
 
 
 def _npy_header(zf: zipfile.ZipFile, info: zipfile.ZipInfo) -> tuple[tuple[int, ...], np.dtype]:
@@ -450,7 +511,8 @@ def load(path: str | Path) -> Recording:
             infos = {info.filename: info for info in zf.infolist()}
             # the members say which format's layout to check (the metadata, read
             # after the sizes are, must then name that format)
-            members = _MEMBERS_1 if "hashes.npy" in infos else _MEMBERS
+            members = _MEMBERS_1 if "hashes.npy" in infos \
+                else _MEMBERS if "observed.npy" in infos else _MEMBERS_2
             if set(infos) != members:
                 extra = sorted(set(infos) - members)
                 missing = sorted(m.removesuffix(".npy") for m in members - set(infos))
@@ -462,7 +524,8 @@ def load(path: str | Path) -> Recording:
             with zf.open(infos["meta.npy"]) as member:
                 meta_arr = np.lib.format.read_array(member, allow_pickle=False)
             arrays = {}
-            for k in (_ARRAYS_1 if members is _MEMBERS_1 else _ARRAYS):
+            for k in (_ARRAYS_1 if members is _MEMBERS_1
+                      else _ARRAYS if members is _MEMBERS else _ARRAYS_2):
                 with zf.open(infos[f"{k}.npy"]) as member:
                     arrays[k] = np.lib.format.read_array(member, allow_pickle=False)
     except ReplayFormatError:
@@ -472,15 +535,21 @@ def load(path: str | Path) -> Recording:
     except Exception as exc:  # zlib.error, BadZipFile, a bad npy header, EOF, ...
         raise bad(f"unreadable ({type(exc).__name__}: {exc})") from None
     meta = _parse_meta(meta_arr, path, bad)
-    if meta["format"] == FORMAT and meta.get("arrays_crc32") is None:
+    if meta["format"] != FORMAT_1 and meta.get("arrays_crc32") is None:
         raise bad("bad metadata (arrays_crc32: missing)")
+    if meta["format"] == FORMAT and meta.get("controller_changes") is None:
+        raise bad("bad metadata (controller_changes: missing)")
     if (meta["format"] == FORMAT_1) != ("hashes" in arrays):
         raise bad(f"a {meta['format']!r} recording " + ("without" if meta["format"] == FORMAT_1
                                                          else "with") + " per-state hashes")
+    if (meta["format"] == FORMAT) != ("observed" in arrays):
+        raise bad(f"a {meta['format']!r} recording " + ("without" if meta["format"] == FORMAT
+                                                         else "with") + " observation digests")
     _check_arrays(arrays, meta, bad)
     try:
         rec = Recording(meta, arrays["commands"], arrays["robots"], arrays["ball"],
-                        arrays["times"], arrays.get("hashes"), path=path)
+                        arrays["times"], arrays.get("hashes"), arrays.get("observed"),
+                        path=path)
         spec = rec.spec
         if len(meta["robots"]) != 2 * spec.team_size \
                 or [r["id"] for r in meta["robots"]] != list(range(2 * spec.team_size)):
@@ -489,7 +558,7 @@ def load(path: str | Path) -> Recording:
             raise bad(f"the arrays hold {arrays['commands'].shape[1]} robots, the spec "
                       f"{2 * spec.team_size}")
         rec.field_spec  # noqa: B018 - validates the stored field definition
-        if meta["format"] == FORMAT:
+        if meta["format"] != FORMAT_1:
             rec.digest_ok = arrays_digest(arrays) == meta["arrays_crc32"]
             # stored as pymunk holds it (see Recorder): made the unicycle's, as states are
             turn_back_velocities(rec.robots, spec.physics_dt)
@@ -517,18 +586,22 @@ def _check_sizes(headers: dict[str, tuple[tuple[int, ...], np.dtype]],
     if total > MAX_RECORDING_BYTES:
         raise bad(f"its arrays declare {total} bytes, more than the {MAX_RECORDING_BYTES} "
                   "a recording may hold")
-    for k, ndim in (_ARRAYS_1 if "hashes" in headers else _ARRAYS).items():
+    layout = _ARRAYS_1 if "hashes" in headers else _ARRAYS if "observed" in headers \
+        else _ARRAYS_2
+    for k, ndim in layout.items():
         shape, dtype = headers[k]
-        want = np.dtype(np.uint8 if k == "hashes" else np.float64)
+        want = np.dtype(np.uint8 if k == "hashes" else np.int64 if k == "observed"
+                        else np.float64)
         if len(shape) != ndim or dtype != want:
             raise bad(f"{k} is {dtype} with {len(shape)} dimensions, expected {want} "
                       f"with {ndim}")
     ticks = headers["commands"][0][0]
     robots = headers["commands"][0][1]
     expected = {"commands": (ticks, robots, 3), "robots": (ticks + 1, robots, 6),
-                "ball": (ticks + 1, 4), "times": (ticks + 1,), "hashes": (ticks + 1, 32)}
+                "ball": (ticks + 1, 4), "times": (ticks + 1,), "hashes": (ticks + 1, 32),
+                "observed": (ticks, 2)}
     for k, shape in expected.items():
-        if k not in headers:  # format 2: no hashes
+        if k not in headers:  # format 1: no observed; formats 2 and 3: no hashes
             continue
         if headers[k][0] != shape:
             raise bad(f"{k} has shape {headers[k][0]}, expected {shape} for {ticks} ticks "
@@ -545,10 +618,10 @@ def _parse_meta(meta_arr: np.ndarray, path: Path, bad: Callable[[str], Exception
         raise bad(f"meta is not valid JSON ({exc})") from None
     if not isinstance(meta, dict):
         raise bad("meta is not a JSON object")
-    if meta.get("format") not in (FORMAT, FORMAT_1):
+    if meta.get("format") not in _LAYOUTS:
         raise ReplayFormatError(one_line(
             f"{path}: unknown recording format {str(meta.get('format'))[:80]!r} "
-            f"(this soccer_sim reads {FORMAT!r} and {FORMAT_1!r})"))
+            f"(this soccer_sim reads {FORMAT!r}, {FORMAT_2!r} and {FORMAT_1!r})"))
     try:
         _Meta.model_validate(meta)
     except ValidationError as exc:
@@ -569,6 +642,10 @@ def _check_arrays(arrays: dict[str, np.ndarray], meta: dict[str, Any],
             raise bad(f"{k} holds states that are not finite or out of any field's range")
     if np.any(np.diff(arrays["times"]) <= 0.0):
         raise bad("times do not increase")
+    observed = arrays.get("observed")
+    if observed is not None and (observed.min(initial=0) < -1
+                                 or observed.max(initial=0) > UNREADABLE):
+        raise bad("observed holds numbers that are not observation digests")
 
 
 def _first_problem(exc: Exception) -> str:
@@ -612,7 +689,11 @@ def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> Ver
             if bytes.fromhex(rec.state(k).digest()) != bytes(rec.hashes[k]):
                 return VerifyResult(False, k, k, f"recorded state {k} does not match its "
                                     "hash", notes)
-    elif rec.digest_ok is False:
+    if rec.observed is None:
+        notes.append(f"a {rec.meta['format']!r} recording holds no observation digests: "
+                     "what the controllers were handed, and which controllers ran, are not "
+                     "checked")
+    if rec.digest_ok is False:
         edited = " (and the arrays do not match their recorded CRC-32: the file was " \
             "changed after it was recorded)"
     if not np.isfinite(rec.commands).all():
@@ -642,8 +723,52 @@ def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> Ver
     world = match.world
     if pack(world.time, *world.state_values()) != states[0].tobytes():
         return VerifyResult(False, 0, 0, "initial state differs" + edited, notes)
+    # Format 3: the controllers asked must be the ones the match built (a hand-over
+    # through the match's own API, as the viewer's keyboard, is told in the notes), and
+    # each team must have been handed the observations the re-simulation shows it.
+    replaced: tuple[int, str] | None = None  # (tick, why) of the first change
+    teams = rec.teams
+    for change in rec.meta.get("controller_changes") or []:
+        robot, tick = int(change["robot"]), int(change["tick"])
+        team = teams[robot] if 0 <= robot < len(teams) else "?"
+        if change["kind"] == "handed":
+            notes.append(f"robot {robot} ({team}) was handed to {change.get('to')} at tick "
+                         f"{tick + 1} (t={tick * dt:.4f} s)")
+            continue
+        why = (f"{team}'s controller of robot {robot} was replaced during the match (at "
+               f"tick {tick + 1}, t={tick * dt:.4f} s, by {change.get('to')}), not through "
+               "the match's own hand-over") if change["kind"] == "replaced" else \
+            (f"the code of {team}'s controller of robot {robot} ({change.get('to')}) was "
+             "changed during the match (its class, its act or its reset is not what it "
+             "started with)")
+        if replaced is None or tick < replaced[0]:
+            replaced = (tick, why)
+    observed = rec.observed
+    digest = ObservationDigest(n)
+    team_ids = [[i for i, t in enumerate(teams) if t == team] for team in ("blue", "yellow")]
+    # the ticks from which robots driven by a controller were benched (none: never)
+    benched = rec.benched()
+    driven = [round(benched[int(r["id"])] / dt) if int(r["id"]) in benched else n_ticks
+              for r in rec.meta["robots"] if r.get("class") is not None]
     commands = rec.commands.tolist()
     for k in range(n_ticks):
+        if replaced is not None and replaced[0] <= k:
+            return VerifyResult(False, k + 1, k + 1, replaced[1], notes)
+        if observed is not None:
+            if observed[k, 0] != -1:
+                seen = match.sensors.sense(match.observations())
+                for side, ids in enumerate(team_ids):
+                    if digest(seen, ids) != observed[k, side]:
+                        team = teams[ids[0]]
+                        return VerifyResult(
+                            False, k + 1, k + 1, f"the observations handed to {team}'s "
+                            f"controllers on tick {k + 1} (t={k * dt:.4f} s) are not the "
+                            "ones the re-simulation shows them: they were rewritten during "
+                            "the match", notes)
+            elif any(k < until for until in driven):
+                return VerifyResult(False, k + 1, k + 1, f"no observations were recorded on "
+                                    f"tick {k + 1} (t={k * dt:.4f} s), though controllers "
+                                    "were driving robots: the recorder was bypassed", notes)
         match.step({i: Command(v, w, kick) for i, (v, w, kick) in enumerate(commands[k])})
         if pack(world.time, *world.state_values()) != states[k + 1].tobytes():
             return VerifyResult(False, k + 1, k + 1,
@@ -652,6 +777,8 @@ def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> Ver
                                 f"{_first_difference(world, states[k + 1])}" + edited, notes)
         if progress is not None:
             progress(k + 1)
+    if replaced is not None:
+        return VerifyResult(False, n_ticks, n_ticks, replaced[1], notes)
     if edited:
         return VerifyResult(False, n_ticks + 1, None, "every state re-simulates, but the arrays "
                             "do not match their recorded CRC-32: the file was changed after "
