@@ -131,7 +131,9 @@ def test_a_recording_made_before_the_preallocated_recorder_still_verifies() -> N
     for k in range(rec.ticks):
         match.step({i: Command(*map(float, c)) for i, c in enumerate(rec.commands[k])})
     arrays = recorder.arrays()
-    assert arrays.keys() == {"commands", "robots", "ball", "times"}  # format 2: no hashes
+    # format 3: no hashes; observation digests (none here: no controller was asked)
+    assert arrays.keys() == {"commands", "robots", "ball", "times", "observed"}
+    assert arrays["observed"].shape == (rec.ticks, 2) and (arrays["observed"] == -1).all()
     assert rec.hashes is not None
     assert _digests(arrays) == [bytes(h).hex() for h in rec.hashes]
     for key in ("commands", "ball", "times"):

@@ -37,7 +37,8 @@ def test_recording_holds_what_resimulation_needs(recording: Path) -> None:
     assert rec.robots.shape == (721, n, 6) and rec.ball.shape == (721, 4)
     assert rec.times.shape == (721,) and rec.hashes is None  # format 2: no per-state hash
     meta = rec.meta
-    assert meta["format"] == "soccer_sim.replay/2"
+    assert meta["format"] == "soccer_sim.replay/3"
+    assert rec.observed is not None and rec.observed.shape == (720, 2)
     assert rec.digest_ok is True
     assert meta["spec"]["seed"] == 3 and meta["versions"]["pymunk"]
     assert meta["config_hash"] == rec.spec.config_hash()

@@ -190,3 +190,24 @@ def test_an_edited_digest_fails_and_a_format_3_file_needs_them(tmp_path: Path) -
     np.savez_compressed(edited, **arrays)
     with pytest.raises(ValueError, match="without observation digests"):
         load(edited)
+
+
+def test_a_format_2_recording_still_loads_and_verifies(tmp_path: Path) -> None:
+    import json
+
+    path = _recorded(tmp_path, "idle")
+    with np.load(path) as data:
+        arrays = {k: data[k] for k in data.files if k != "observed"}
+    meta = json.loads(str(arrays["meta"]))
+    meta["format"] = "soccer_sim.replay/2"  # as the recorder wrote it before the digests
+    del meta["controller_changes"]
+    for robot in meta["robots"]:
+        del robot["class"]
+    arrays["meta"] = np.array(json.dumps(meta, sort_keys=True))
+    old = tmp_path / "format2.npz"
+    np.savez_compressed(old, **arrays)
+    rec = load(old)
+    assert rec.observed is None and rec.digest_ok is True
+    result = verify(rec)
+    assert result.ok, result.reason
+    assert any("holds no observation digests" in n for n in result.notes)
