@@ -11,6 +11,7 @@ a tick here is one compiled call, no interpreted bytecode.
 from __future__ import annotations
 
 import array
+import operator
 import struct
 import zlib
 from collections.abc import Callable
@@ -137,53 +138,74 @@ def rows_for(size: int) -> int:
 class ObservationDigest:
     """CRC-32s of the observations a team's controllers are handed on a tick.
 
-    Each observation of the team's robots (by robot id) adds to its team's CRC the
-    numbers that matter: the time, its own robot's pose and velocity, the ball, every
-    robot, a target, and a CRC of its match information. The ball, the robots and the
-    match information are taken in once for as long as one observation shares them
-    with the one before (a flag says which): with exact sensing a tick's observations
-    share them, so the usual tick costs a few numbers a robot. Which objects are shared
-    follows from how the observations were built, so a re-simulation that builds them
-    the same way gives the same digest, and one that differs in any number, another.
+    Called once per team, in a fixed order, for each tick (:meth:`start` first): each
+    observation of the team's robots (by robot id) adds to its team's CRC the numbers
+    that matter: the time, its own robot's pose and velocity, the ball, every robot, a
+    target, and a CRC of its match information. The time, the ball and the robots are
+    taken in once for as long as an observation shares them with the one before it on
+    the tick, and its own robot not at all when it is its robots' entry for it (flags
+    say which): with exact sensing all of a tick's observations share them, so the
+    usual tick costs two numbers a robot. Which objects are shared follows from
+    how the observations were built, so a re-simulation that builds them the same way
+    gives the same digests, and one that differs in any number, others (a rewritten
+    observation that shares its robots with an earlier one changes that one's digest).
     """
 
     def __init__(self, robots: int) -> None:
         self._infos: list[object] = [None] * robots  # the match information last seen
         self._info_crcs: list[float] = [0.0] * robots  # and its CRC
+        self._time: object = None  # the last time, ball and robots taken in this tick
+        self._ball: object = None
+        self._robots: object = None
+        self._packs: dict[int, Callable[..., bytes]] = {}  # struct packs, by count
+
+    def start(self) -> None:
+        """A new tick: nothing taken in yet."""
+        self._time = self._ball = self._robots = None
 
     def __call__(self, observations: list[Any], ids: list[int]) -> int:
         values: list[Any] = []  # (floats, from any honest observation)
-        ball: object = None
-        robots: object = None
+        infos, crcs = self._infos, self._info_crcs
         for robot_id in ids:
             obs = observations[robot_id]
-            values.append(obs[0])
-            values.extend(obs[1][2:8])
-            if obs[2] is ball:
-                values.append(0.0)
-            else:
-                ball = obs[2]
-                values.append(1.0)
-                values.extend(obs[2])
-            if obs[3] is robots:
-                values.append(0.0)
-            else:
-                robots = obs[3]
-                values.append(1.0)
-                for robot in obs[3]:
-                    values.extend(robot[2:8])
+            # flags: which parts are new here (taken in) rather than shared with the
+            # observation before, or (its own robot) the entry of its robots for it
+            flags = 0.0
+            t = obs[0]
+            if t is not self._time:
+                self._time = t
+                values.append(t)
+                flags = 1.0
+            ball = obs[2]
+            if ball is not self._ball:
+                self._ball = ball
+                values += ball
+                flags += 2.0
+            robots = obs[3]
+            if robots is not self._robots:
+                self._robots = robots
+                for robot in robots:
+                    values += robot[2:8]
+                flags += 4.0
+            me = obs[1]
+            if me is not robots[robot_id]:
+                values += me[2:8]
+                flags += 8.0
             target = obs[7]
-            if target is None:
-                values.append(0.0)
-            else:
-                values.append(1.0)
-                values.extend(target)
+            if target is not None:
+                values += target
+                flags += 16.0
             info = obs[8]
-            if info is not self._infos[robot_id]:
-                self._infos[robot_id] = info
-                self._info_crcs[robot_id] = float(zlib.crc32(repr(info).encode()))
-            values.append(self._info_crcs[robot_id])
-        return zlib.crc32(array.array("d", values))
+            if info is not infos[robot_id]:
+                infos[robot_id] = info
+                crcs[robot_id] = float(zlib.crc32(repr(info).encode()))
+            values.append(flags)
+            values.append(crcs[robot_id])
+        count = len(values)
+        pack = self._packs.get(count)
+        if pack is None:
+            pack = self._packs[count] = struct.Struct(f"={count}d").pack
+        return zlib.crc32(pack(*values))
 
 
 class SenseStage:
@@ -206,6 +228,10 @@ class SenseStage:
         self.types: list[object] = list(self.own_types)
         self.digests = array.array("q")
         self.changes: list[tuple[int, int, bool]] = []
+        # what the match's controller tables held when every robot last checked out
+        # (the usual tick compares them, object by object, and looks no further)
+        self._held: tuple[object, ...] = ()
+        self._held_types: tuple[object, ...] = ()
 
     def __call__(self, match: Match, observations: list[Any]) -> None:
         tick = cast(int, match.world.tick)
@@ -215,6 +241,7 @@ class SenseStage:
         while len(digests) < 2 * tick:
             digests.append(-1)
         digest = self.digest
+        digest.start()
         for ids in self.teams:
             try:
                 value = digest(observations, ids)
@@ -223,9 +250,24 @@ class SenseStage:
             digests.append(value)
         self.check(match, tick)
 
+    def _tables(self, match: Any) -> tuple[object, ...]:
+        """The match's controller tables as (key, controller, ...), robots then teams."""
+        held: list[object] = []
+        for key, ctrl in match.robot_controllers.items():
+            held += (key, ctrl)
+        for key, ctrl in match.team_controllers.items():
+            held += (key, ctrl)
+        held.append(len(match.benched))
+        held.append(len(match.external))
+        return tuple(held)
+
     def check(self, match: Match, tick: int) -> None:
         """Note every robot whose controller is not the one it had (see the class)."""
         m = cast(Any, match)
+        held = self._tables(m)
+        if len(held) == len(self._held) and all(map(operator.is_, held, self._held)) \
+                and all(map(operator.is_, map(type, held), self._held_types)):
+            return  # (the same objects, of the same classes, as last time)
         expected, types = self.expected, self.types
         for robot_id in range(self.robots):
             ctrl = m.controller_of(robot_id)
@@ -236,3 +278,5 @@ class SenseStage:
             self.changes.append((tick, robot_id, bool(handed)))
             expected[robot_id] = ctrl
             types[robot_id] = type(ctrl)
+        self._held = held
+        self._held_types = tuple(map(type, held))

@@ -757,6 +757,7 @@ def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> Ver
         if observed is not None:
             if observed[k, 0] != -1:
                 seen = match.sensors.sense(match.observations())
+                digest.start()
                 for side, ids in enumerate(team_ids):
                     if digest(seen, ids) != observed[k, side]:
                         team = teams[ids[0]]
