@@ -13,19 +13,23 @@ ball:
   restitution: 0.8
   friction: 0.3
   max_speed: 8.0
+# Omnidirectional robots, as every SSL team's (limits and sources: fields/README.md).
 robot:
+  drive: omni
   shape: circle
   size: 0.18
   mass: 2.5
-  max_speed: 3.5
-  max_turn_rate: 10.0
-  max_accel: 3.0
-  max_angular_accel: 40.0
-  wheel_grip: 0.8
+  max_speed: 3.5             # m/s, |(v, vy)|: typical SSL robots drive 3-4 m/s
+  max_turn_rate: 10.0        # rad/s (grSim caps at 20)
+  max_accel: 4.0             # m/s², grSim's default robot (AccSpeedupAbsoluteMax)
+  max_angular_accel: 50.0    # rad/s², grSim's default robot (AccSpeedupAngularMax)
+  wheel_grip: 0.8            # grSim's default wheel tangent friction
   kicker: {max_speed: 6.5, reach: 0.02}
+  dribbler: {max_force: 1.5} # N, the most the dribbler holds the ball with
 # The RoboCup SSL rules, simplified (see docs/rules.md): the ball out of play gives
 # goal kicks, corner and touch-line free kicks; robots keep 0.5 m from a restart.
 rules:
+  max_kick_speed: 6.5        # m/s, the league's limit on the ball's speed from a kick
   halves: {count: 1, swap_sides: true}
   restarts:
     free_ball: {enabled: true}

@@ -29,7 +29,7 @@ class BadCommand(ValueError):
 def _plain(value: Any, isfinite: Callable[[float], bool] = math.isfinite) -> bool:
     """Is ``value`` a plain :class:`Command` of finite floats with a kick >= 0, the
     common answer, taken as it is (checked in one go: it runs for every robot and tick)?"""
-    if type(value) is not Command:
+    if type(value) is not Command or len(value) != 3:  # (vy or dribble set: checked fully)
         return False
     v, omega, kick = value
     # the sum of floats is finite only when each one is (a NaN or an infinity carries
@@ -38,16 +38,22 @@ def _plain(value: Any, isfinite: Callable[[float], bool] = math.isfinite) -> boo
         and kick >= 0 and isfinite(v + omega + kick)
 
 
-def checked_command(value: Any) -> Command:
-    """``value`` as a finite :class:`Command` of floats with a kick >= 0, else BadCommand."""
+def checked_command(value: Any, *, lateral: bool = True) -> Command:
+    """``value`` as a finite :class:`Command` of floats with a kick >= 0, else BadCommand.
+    With ``lateral`` False (a unicycle robot's answer) a command with ``vy`` != 0 is one
+    too: a unicycle cannot move sideways, and ignoring it would hide the mistake."""
     if _plain(value):
         return value  # type: ignore[no-any-return]
     if not isinstance(value, Command):
         raise BadCommand(f"act returned {short_repr(value)}, not a Command")
     # Read the tuple's own slots: a subclass cannot answer one thing here and
     # another to the world.
+    size = tuple.__len__(value)
+    if size not in (3, 5):
+        raise BadCommand(f"act returned {short_repr(value)}: a Command holds 3 or 5 numbers")
     v, omega, kick = (tuple.__getitem__(value, 0), tuple.__getitem__(value, 1),
                       tuple.__getitem__(value, 2))
+    extra = (tuple.__getitem__(value, 3), tuple.__getitem__(value, 4)) if size == 5 else ()
     if type(v) is not float or type(omega) is not float or type(kick) is not float:
         for part in (v, omega, kick):
             if isinstance(part, bool) or not isinstance(part, numbers.Real):
@@ -58,18 +64,53 @@ def checked_command(value: Any) -> Command:
         except Exception:
             raise BadCommand(f"act returned {short_repr(value)}: v, omega and kick "
                              "must be numbers a float can hold") from None
-        value = Command(v, omega, kick)
+        value = Command(v, omega, kick, *extra)
     elif type(value) is not Command:
-        value = Command(v, omega, kick)
+        value = Command(v, omega, kick, *extra)
     if not (math.isfinite(v) and math.isfinite(omega) and math.isfinite(kick)):
         raise BadCommand(f"act returned a non-finite command {short_repr(value)}")
     if kick < 0:
         raise BadCommand(f"act returned a negative kick {short_repr(value)}")
+    if extra:
+        value = _checked_extra(value, v, omega, kick, extra, lateral)
     return value
 
 
-def checked_team_commands(value: Any, team_ids: Sequence[int]) -> dict[int, Command]:
-    """A team controller's answer as robot id -> Command, for its own robots only."""
+def _checked_extra(value: Command, v: float, omega: float, kick: float,
+                   extra: tuple[Any, ...], lateral: bool) -> Command:
+    """A 5-number command's ``vy`` and ``dribble`` checked (``dribble``: a bool or a
+    number >= 0, kept as a float)."""
+    vy, dribble = extra
+    if isinstance(vy, bool) or not isinstance(vy, numbers.Real) \
+            or not isinstance(dribble, numbers.Real):
+        raise BadCommand(f"act returned {short_repr(value)}: vy must be a number and "
+                         "dribble a number or a bool")
+    try:
+        vy, dribble = float(vy), float(dribble)
+    except Exception:
+        raise BadCommand(f"act returned {short_repr(value)}: vy and dribble must be "
+                         "numbers a float can hold") from None
+    if not (math.isfinite(vy) and math.isfinite(dribble)):
+        raise BadCommand(f"act returned a non-finite command {short_repr(value)}")
+    if dribble < 0:
+        raise BadCommand(f"act returned a negative dribble {short_repr(value)}")
+    if vy != 0.0 and not lateral:
+        raise BadCommand(f"act returned a lateral velocity vy={vy!r} for a unicycle robot "
+                         "(drive: unicycle), which cannot move sideways: only omni robots "
+                         "take vy")
+    return Command(v, omega, kick, vy, dribble)
+
+
+def takes_lateral(observation: Any) -> bool:
+    """Whether the robot an observation is for may be sent ``vy`` (its spec's drive is
+    omni)."""
+    return getattr(getattr(observation, "robot_spec", None), "drive", None) == "omni"
+
+
+def checked_team_commands(value: Any, team_ids: Sequence[int],
+                          unicycles: Container[int] = ()) -> dict[int, Command]:
+    """A team controller's answer as robot id -> Command, for its own robots only;
+    a lateral command for one of ``unicycles`` is a BadCommand."""
     if type(value) is dict or isinstance(value, Mapping):
         out: dict[int, Command] = {}
         # Only an integer is a robot id (numpy's too, kept as an int): 3.0 == 3, and an
@@ -80,13 +121,13 @@ def checked_team_commands(value: Any, team_ids: Sequence[int]) -> dict[int, Comm
             if robot_id is None or robot_id not in team_ids:
                 raise BadCommand(f"act returned a command for robot {short_repr(key)}, "
                                  f"which is not one of its robots {tuple(team_ids)}")
-            out[robot_id] = checked_command(command)
+            out[robot_id] = checked_command(command, lateral=robot_id not in unicycles)
         return out
     if isinstance(value, Sequence) and not isinstance(value, str | bytes | Command):
         if len(value) != len(team_ids):
             raise BadCommand(f"act returned {len(value)} commands for {len(team_ids)} robots")
-        return {robot_id: checked_command(c) for robot_id, c in zip(team_ids, value,
-                                                                     strict=True)}
+        return {robot_id: checked_command(c, lateral=robot_id not in unicycles)
+                for robot_id, c in zip(team_ids, value, strict=True)}
     raise BadCommand(f"act returned {short_repr(value)}, not a mapping of robot id to Command")
 
 
@@ -184,7 +225,8 @@ class Guard:
             for robot_id, ctrl in controllers:
                 if robot_id in skip:
                     continue
-                command, failure = self.ask(ctrl.act, observations[robot_id], checked_command)
+                command, failure = self.ask(ctrl.act, observations[robot_id],
+                                            _checker(observations[robot_id]))
                 if failure is not None:
                     failures.append((robot_id, failure))
                 elif command is not None:
@@ -204,7 +246,7 @@ class Guard:
             if _plain(answer):
                 out[robot_id] = answer
                 continue
-            command, failure = self._checked(answer, checked_command)
+            command, failure = self._checked(answer, _checker(observations[robot_id]))
             if failure is not None:
                 failures.append((robot_id, failure))
             elif command is not None:
@@ -215,9 +257,11 @@ class Guard:
                  team_ids: Sequence[int]) -> tuple[dict[int, Command] | None, Failure | None]:
         """``ask(act, observations, checked_team_commands(team_ids=team_ids))``, with a
         plain dict of plain commands checked inline (a team controller's every tick)."""
+        def check(value: Any) -> dict[int, Command]:  # (which robots are unicycles: only here)
+            return checked_team_commands(value, team_ids, _unicycles(observations, team_ids))
+
         if self.budget is not None:
-            return self.ask(act, observations,
-                            lambda value: checked_team_commands(value, team_ids))
+            return self.ask(act, observations, check)
         answer, failure = self.call(act, observations)
         if failure is not None:
             return None, failure
@@ -228,4 +272,24 @@ class Guard:
                     break
             else:  # every key one of its robots, every value plain: a copy, as ask gives
                 return dict(answer), None
-        return self._checked(answer, lambda value: checked_team_commands(value, team_ids))
+        return self._checked(answer, check)
+
+
+def _checker(observation: Any) -> Callable[[Any], Command]:
+    """:func:`checked_command` for the robot ``observation`` is for."""
+    if takes_lateral(observation):
+        return checked_command
+    return _unicycle_command
+
+
+def _unicycle_command(value: Any) -> Command:
+    return checked_command(value, lateral=False)
+
+
+def _unicycles(observations: Any, team_ids: Sequence[int]) -> frozenset[int]:
+    """The robots of ``team_ids`` (observed in that order) that are not omni."""
+    try:
+        pairs = list(zip(team_ids, observations, strict=True))
+    except (TypeError, ValueError):
+        return frozenset(team_ids)
+    return frozenset(robot_id for robot_id, obs in pairs if not takes_lateral(obs))

@@ -256,6 +256,7 @@ class Match:
                 world.place_robot(robot_id, (-1.0 + 0.2 * k, 5.0 + robot_id, 0.0))
         self.events: list[MatchEvent] = []  # the one log: referee calls and controller errors
         rules = spec.rules_for(self.field)
+        world.max_kick_speed = rules.max_kick_speed  # the match's rules, not the field's
         if spec.rules is not None:
             problem = rules_problem(self.field, rules)
             if problem is not None:

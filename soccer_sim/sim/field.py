@@ -68,9 +68,21 @@ class KickerSpec(Spec):
     reach: float = Field(0.02, ge=0.0, le=1.0)  # m, gap between robot front and ball allowed
 
 
-class RobotSpec(Spec):
-    """A unicycle (differential-drive) robot and its limits."""
+class DribblerSpec(Spec):
+    """A dribbler at a robot's front: while the robot's command has ``dribble`` on, a
+    ball that touches the front is held at the mouth by a joint whose force is capped
+    at ``max_force``; a push above it takes the ball away (see fields/README.md)."""
 
+    max_force: float = Field(1.0, gt=0.0, le=1000.0)  # N, the most the dribbler holds with
+
+
+class RobotSpec(Spec):
+    """A robot and its limits: a unicycle (differential drive: forward speed and turn
+    rate) or, with ``drive: omni``, an omnidirectional robot that also moves sideways."""
+
+    # "unicycle": v forward and ω; "omni": v forward, vy to the left and ω, with
+    # max_speed and max_accel bounding the robot-frame velocity (v, vy) as a vector
+    drive: Literal["unicycle", "omni"] = "unicycle"
     shape: Literal["box", "circle"] = "box"
     # Idealised robots (the paper's, the closed-form tests') turn at hundreds of rad/s
     # with a near-instant ramp; the bounds keep every product of them finite.
@@ -86,6 +98,7 @@ class RobotSpec(Spec):
     restitution: float = Field(0.3, ge=0.0, le=1.0)  # [-]
     friction: float = Field(0.5, ge=0.0, le=10.0)  # [-], body surface friction
     kicker: KickerSpec | None = None
+    dribbler: DribblerSpec | None = None
     # The wheels, for wire protocols that command wheel speeds (soccer_sim.net): unset,
     # FIRASim's VSS wheel (0.02 m) and wheels on the robot's sides (axle = size).
     wheel_radius: float | None = Field(None, gt=0.0, le=10.0)  # m
@@ -94,11 +107,15 @@ class RobotSpec(Spec):
     @model_serializer(mode="wrap")
     def _without_unset_wheels(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
         # The wheel geometry moves nothing in the simulation: left unset it is not
-        # written, so every spec hash (recordings, tournaments) stays what it was.
+        # written, so every spec hash (recordings, tournaments) stays what it was. The
+        # drive and the dribbler came later: their defaults are left out for the same
+        # reason (a unicycle without a dribbler is written as before they existed).
         data: dict[str, Any] = handler(self)
-        for key in ("wheel_radius", "axle_length"):
+        for key in ("wheel_radius", "axle_length", "dribbler"):
             if data.get(key, 0.0) is None:
                 del data[key]
+        if data.get("drive") == "unicycle":
+            del data["drive"]
         return data
 
     @property

@@ -10,6 +10,7 @@ controller's own copies (see :class:`~soccer_sim.match.Match`).
 from __future__ import annotations
 
 import math
+from operator import itemgetter
 from typing import TYPE_CHECKING, Literal, NamedTuple
 
 if TYPE_CHECKING:
@@ -18,16 +19,79 @@ if TYPE_CHECKING:
 Side = Literal["left", "right"]
 
 
-class Command(NamedTuple):
-    """A unicycle command for one robot, held until the next control tick."""
+class Command(tuple[float, ...]):
+    """A command for one robot, held until the next control tick.
 
-    v: float = 0.0  # m/s, forward speed (negative drives backwards)
-    omega: float = 0.0  # rad/s, turn rate, counter-clockwise positive
-    kick: float = 0.0  # m/s, requested kick speed (0: no kick); needs a kicker
+    ``Command(v, omega, kick)`` is a unicycle's command (and any robot's that does not
+    move sideways or dribble): a 3-tuple ``(v, omega, kick)``, as it always was, equal
+    to and hashing as that tuple. ``vy`` (an omni robot's lateral velocity) and
+    ``dribble`` are keyword fields: when either is set the command is the 5-tuple
+    ``(v, omega, kick, vy, dribble)``. A lateral command to a unicycle robot is an
+    error (the guard names it), not ignored; ``dribble`` on a robot without a dribbler
+    does nothing, as ``kick`` without a kicker.
+
+    Fields (robot frame, SI): ``v`` m/s forward (negative: backwards); ``omega`` rad/s,
+    counter-clockwise positive; ``kick`` m/s, requested kick speed (0: no kick; needs a
+    kicker); ``vy`` m/s to the robot's left (omni robots only); ``dribble``: the
+    dribbler on (``True`` or a speed > 0, which the simulation does not distinguish)
+    or off (``False``, 0).
+    """
+
+    __slots__ = ()
+    _fields = ("v", "omega", "kick", "vy", "dribble")
+    __match_args__ = ("v", "omega", "kick", "vy", "dribble")
+
+    def __new__(cls, v: float = 0.0, omega: float = 0.0, kick: float = 0.0,
+                vy: float = 0.0, dribble: float = 0.0) -> Command:
+        # (a NaN vy is kept, for the checks to find: it is not == 0)
+        if vy or dribble or vy != vy:
+            return tuple.__new__(cls, (v, omega, kick, vy, dribble))
+        return tuple.__new__(cls, (v, omega, kick))
+
+    if TYPE_CHECKING:
+        @property
+        def v(self) -> float: ...
+        @property
+        def omega(self) -> float: ...
+        @property
+        def kick(self) -> float: ...
+    else:  # read as fast as a NamedTuple's fields
+        v = property(itemgetter(0), doc="m/s, forward speed (negative drives backwards)")
+        omega = property(itemgetter(1), doc="rad/s, turn rate, counter-clockwise positive")
+        kick = property(itemgetter(2), doc="m/s, requested kick speed (0: no kick)")
+
+    @property
+    def vy(self) -> float:
+        """m/s, lateral velocity to the robot's left (omni robots only; 0 if unset)."""
+        return self[3] if len(self) > 3 else 0.0
+
+    @property
+    def dribble(self) -> float:
+        """The dribbler's setting: > 0 (or ``True``) on, 0 (``False``) off."""
+        return self[4] if len(self) > 4 else 0.0
+
+    @property
+    def lateral(self) -> bool:
+        """True when the command moves the robot sideways (``vy`` != 0)."""
+        return len(self) > 3 and self[3] != 0.0
+
+    def __getnewargs__(self) -> tuple[float, ...]:  # pickles as Command(*self)
+        return tuple(self)
+
+    def __repr__(self) -> str:
+        pairs = zip(self._fields, self, strict=False)
+        parts = ", ".join(f"{name}={value!r}" for name, value in pairs)
+        return f"Command({parts})"
+
+    def _asdict(self) -> dict[str, float]:
+        return dict(zip(self._fields, (*self, 0.0, 0.0), strict=False))
+
+    def _replace(self, **changes: float) -> Command:
+        return Command(**{**self._asdict(), **changes})
 
     def is_finite(self) -> bool:
         """True when every component is a finite number."""
-        return math.isfinite(self.v) and math.isfinite(self.omega) and math.isfinite(self.kick)
+        return all(math.isfinite(part) for part in self)
 
 
 class RobotState(NamedTuple):

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
-from pydantic import Field
+from pydantic import Field, SerializerFunctionWrapHandler, model_serializer
 
 from .config import Spec, load_spec
 
@@ -121,6 +121,18 @@ class RulesSpec(Spec):
     restarts: RestartsSpec = RestartsSpec()
     fouls: FoulsSpec = FoulsSpec()
     goalkeeper: int = Field(1, ge=0, le=10)  # team index of the goalkeeper (0 in a 1-robot team)
+    # m/s, the league's limit on the ball's speed from a kick (SSL: 6.5): a kick that
+    # would send the ball faster is clamped to it; None: no limit but the kicker's
+    max_kick_speed: float | None = Field(None, gt=0.0, le=50.0)
+
+    @model_serializer(mode="wrap")
+    def _without_unset_limit(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        # left unset it is not written: the spec hashes of fields and matches without
+        # the limit stay what they were before it existed
+        data: dict[str, Any] = handler(self)
+        if data.get("max_kick_speed", 0.0) is None:
+            del data["max_kick_speed"]
+        return data
 
 
 def load_rules(path: str | Path) -> RulesSpec:

@@ -63,6 +63,9 @@ from .state import (
 _STRAIGHT_OMEGA = 1e-6  # rad/s; below this an arc is driven as a straight line
 _FREE_TOLERANCE = 1e-6  # m/s and rad/s; a robot this close to its command moves freely
 _FREE_TOLERANCE_SQ = _FREE_TOLERANCE**2
+_GRAB = 0.005  # m, gap between a robot's front and the ball a dribbler catches across
+_MOUTH_GAP = 0.002  # m, the held ball's surface ahead of the front (clear of the contact)
+_DRIBBLE_PULL = 1.0  # m/s, the fastest a dribbler pulls a caught ball onto its mouth
 
 # RobotState is id, team, then the six numbers of a row of state_values()
 _STATE_ROW = RobotState._fields == ("id", "team", "x", "y", "theta", "vx", "vy", "omega")
@@ -75,7 +78,7 @@ class _Robot:
     __slots__ = ("id", "team", "spec", "body", "control", "pivot", "gear",
                  "v", "omega", "target", "kick_request", "limits", "rows", "anchored",
                  "set_anchor", "grip_accel", "turn", "settled", "back", "at", "head", "arc",
-                 "anchor")
+                 "anchor", "vy", "hold")
 
     def __init__(self, robot_id: int, team: str, spec: RobotSpec, body: pymunk.Body,
                  control: pymunk.Body, pivot: pymunk.PivotJoint, gear: pymunk.GearJoint,
@@ -90,6 +93,9 @@ class _Robot:
         self.gear = gear
         self.v = 0.0  # m/s, speed being driven (after the acceleration ramp)
         self.omega = 0.0  # rad/s
+        self.vy = 0.0  # m/s, lateral speed being driven (omni robots; robot frame, left)
+        # the dribbler's joint holding the ball (see World._dribble), or None
+        self.hold: pymunk.PivotJoint | None = None
         self.target = Command()
         self.kick_request = 0.0
         # (max speed, max turn rate) and the per-tick ramp steps, set by World
@@ -146,6 +152,12 @@ class World:
         self.tick = 0
         self.events: list[Event] = []
         self._robots: list[_Robot] = []
+        self._unicycles: list[_Robot] = []  # driven by _drive, in id order
+        self._omnis: list[_Robot] = []  # driven by _drive_omni, in id order
+        self._dribblers: list[_Robot] = []  # robots with a dribbler (see _dribble)
+        # m/s, the most speed a kick gives the ball (the rules' max_kick_speed; a Match
+        # sets its own rules'); None: the kicker's limit alone
+        self.max_kick_speed: float | None = field.rules.max_kick_speed
         self._views: dict[int, tuple[FieldSpec, RobotSpec]] = {}  # observe()'s copies
         self._tick_start = 0.0  # s, time at the start of the tick being stepped
         self._substep = 0  # physics step within that tick
@@ -206,6 +218,9 @@ class World:
         robot.v, robot.omega = self._clamp(spec, speed, turn_rate)
         robot.target = Command(robot.v, robot.omega)
         self._robots.append(robot)
+        (self._omnis if spec.drive == "omni" else self._unicycles).append(robot)
+        if spec.dribbler is not None:
+            self._dribblers.append(robot)
         self._index_bodies()
         self._snapshot = self._read_bodies()
         return robot.id
@@ -284,6 +299,15 @@ class World:
         """The (v m/s, ω rad/s) a robot is being driven at after limits and ramps."""
         robot = self._robots[robot_id]
         return robot.v, robot.omega
+
+    def driven_lateral(self, robot_id: int) -> float:
+        """The lateral speed (m/s, robot frame, to the left) an omni robot is being
+        driven at after limits and ramps (0 for a unicycle)."""
+        return self._robots[robot_id].vy
+
+    def dribbling(self, robot_id: int) -> bool:
+        """True while a robot's dribbler holds the ball."""
+        return self._robots[robot_id].hold is not None
 
     def state(self) -> WorldState:
         """A copy of every body's state now."""
@@ -464,7 +488,8 @@ class World:
     def set_command(self, robot_id: int, command: Command) -> None:
         """Hold ``command`` for a robot from the next control tick on."""
         robots = self._robots
-        if type(robot_id) is int and 0 <= robot_id < len(robots) and type(command) is Command:
+        if type(robot_id) is int and 0 <= robot_id < len(robots) and type(command) is Command \
+                and len(command) == 3:
             # the common case, checked in one go (what follows gives the errors)
             v, w, kick = command
             if math.isfinite(v) and math.isfinite(w) and math.isfinite(kick) and kick >= 0:
@@ -480,6 +505,10 @@ class World:
         if not command.is_finite() or command.kick < 0:
             raise SimulationError(f"robot {robot_id}: non-finite command or negative kick "
                                   f"{command} at t={self.time:.6f} s")
+        if command.lateral and robot.spec.drive != "omni":
+            raise SimulationError(f"robot {robot_id}: a lateral velocity vy={command.vy!r} "
+                                  "for a unicycle robot (drive: unicycle), which cannot "
+                                  "move sideways")
         robot.target = command
         if command.kick > 0:
             robot.kick_request = command.kick
@@ -511,7 +540,9 @@ class World:
         straight, free, free_sq = _STRAIGHT_OMEGA, _FREE_TOLERANCE, _FREE_TOLERANCE_SQ
         # anchors written in place (see pymunk_seam.anchor_memory) only while nothing can sleep
         in_place = self.space.sleep_time_threshold == math.inf
-        for robot in self._robots:
+        if self._omnis:
+            self._drive_omni(f)
+        for robot in self._unicycles:
             target = robot.target
             arc = robot.arc
             if arc is not None:
@@ -645,6 +676,97 @@ class World:
             else:
                 robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
 
+    def _drive_omni(self, f: list[float]) -> None:
+        """:meth:`_drive` for omni robots: the same control body and joints, the
+        robot-frame velocity (v, vy) ramped as one vector toward the command.
+
+        With (v, vy, ω) constant over a tick an omni robot's path is again a circle arc
+        (radius |(v, vy)|/ω; a line when ω is 0), so its control body is aimed as a
+        unicycle's is, with the centre found from the whole robot-frame velocity: the
+        pivot's target velocity is (v, vy) turned by the heading plus the half-step
+        lead. Nothing of the unicycle's per-tick caching is used here.
+        """
+        view = self._io.view
+        dt = self.physics_dt
+        ramp_dt = self.control_dt
+        cos, sin, sqrt = math.cos, math.sin, math.sqrt
+        free, free_sq = _FREE_TOLERANCE, _FREE_TOLERANCE_SQ
+        for robot in self._omnis:
+            target = robot.target
+            v_old, vy_old, w_old = robot.v, robot.vy, robot.omega
+            v_max, w_max, dv, dw = robot.limits
+            # the command's (v, vy) within max_speed as a vector, then ramped toward as
+            # one: a straight strafe keeps its direction while it speeds up
+            gv, gw = target[0], target[1]
+            gvy = target[3] if len(target) > 3 else 0.0
+            speed = sqrt(gv * gv + gvy * gvy)
+            if speed > v_max:
+                gv, gvy = gv * v_max / speed, gvy * v_max / speed
+            ev, evy = gv - v_old, gvy - vy_old
+            step = sqrt(ev * ev + evy * evy)
+            if step > dv:
+                v, vy = v_old + ev * dv / step, vy_old + evy * dv / step
+            else:
+                v, vy = gv, gvy
+            gw = w_max if gw > w_max else (-w_max if gw < -w_max else gw)
+            w = gw if -dw <= gw - w_old <= dw else (w_old + dw if gw > w_old else w_old - dw)
+            # the wheels' grip: turning the velocity at ω takes |(v, vy)|·|ω| of it, within
+            # the friction circle left by the ramp (as for the unicycle)
+            grip = robot.grip_accel
+            if step:
+                along = min(step, dv) / ramp_dt
+                grip = sqrt(max(grip * grip - along * along, 0.0))
+            grip *= TURN_GRIP_SHARE
+            speed = sqrt(v * v + vy * vy)
+            if speed * abs(w) > grip:
+                w = grip / speed if w > 0 else -grip / speed
+            robot.v, robot.vy, robot.omega = v, vy, w
+            i_x, i_y, i_theta, i_vx, i_vy, i_w, c_x, c_y, c_theta, c_vx, c_vy, c_w = robot.at
+            theta, vx, wy = f[i_theta], f[i_vx], f[i_vy]
+            spin = f[i_w]
+            if v != v_old or vy != vy_old or w != w_old:
+                # a robot that followed its old command freely gets the new velocity now
+                # (pymunk solves joints after it moves bodies: see _drive)
+                heading = theta + 0.5 * w_old * dt
+                c, s_ = cos(heading), sin(heading)
+                ex = vx - (v_old * c - vy_old * s_)
+                ey = wy - (v_old * s_ + vy_old * c)
+                if ex * ex + ey * ey <= free_sq and -free <= spin - w_old <= free:
+                    heading = theta + 0.5 * w * dt
+                    c, s_ = cos(heading), sin(heading)
+                    vx = f[i_vx] = view[i_vx] = v * c - vy * s_
+                    wy = f[i_vy] = view[i_vy] = v * s_ + vy * c
+                    spin = f[i_w] = view[i_w] = w
+            # the arc from the pose after the first physics step (see _drive)
+            x = f[i_x] + vx * dt
+            y = f[i_y] + wy * dt
+            theta += spin * dt
+            c, s_ = cos(theta), sin(theta)
+            ux, uy = v * c - vy * s_, v * s_ + vy * c  # world-frame velocity on that pose
+            if -_STRAIGHT_OMEGA < w < _STRAIGHT_OMEGA:
+                view[c_x] = x
+                view[c_y] = y
+                view[c_vx] = ux
+                view[c_vy] = uy
+                view[c_theta] = 0.0
+                view[c_w] = 0.0
+                if robot.anchored:
+                    robot.set_anchor((0.0, 0.0))
+                    robot.anchored = False
+                continue
+            # centre -> robot: the velocity is ω × that offset
+            dx, dy = uy / w, -ux / w
+            lead = -0.5 * w * dt
+            cl, sl = cos(lead), sin(lead)
+            view[c_theta] = 0.0
+            view[c_x] = x - dx
+            view[c_y] = y - dy
+            view[c_vx] = 0.0
+            view[c_vy] = 0.0
+            view[c_w] = w
+            robot.anchored = True
+            robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+
     def _clamp_ball(self, f: list[float]) -> None:
         a = self._at_ball + VEL
         vx, vy = f[a], f[a + 1]
@@ -656,6 +778,53 @@ class World:
             view = self._io.view
             f[a] = view[a] = vx * scale
             f[a + 1] = view[a + 1] = vy * scale
+
+    def _dribble(self, f: list[float]) -> None:
+        """Each dribbler takes, keeps or loses the ball (see ``fields/README.md``).
+
+        A robot whose command has ``dribble`` on catches a ball that touches its front
+        (the kicker's window, within :data:`_GRAB` of the front): a pivot joint pins the
+        ball's centre to the robot's mouth, just ahead of its front, with the
+        dribbler's force limit as its ``max_force``. Within that force the ball follows
+        the mouth (turning, strafing, stopping); a push above it drags the ball away,
+        and once the ball is more than its radius from the mouth it is lost. Dribble
+        off, a kick, or a teleport (of the ball or the robot) frees it.
+        """
+        b = self._at_ball
+        bx, by = f[b + POS], f[b + POS + 1]
+        radius = self.field.ball.radius
+        for robot in self._dribblers:
+            target = robot.target
+            on = len(target) > 4 and target[4] > 0
+            r = robot.rows[0]
+            theta = f[r + ANGLE]
+            fx, fy = math.cos(theta), math.sin(theta)
+            mouth = robot.spec.size / 2 + radius + _MOUTH_GAP
+            if robot.hold is not None:
+                mx, my = f[r + POS] + mouth * fx, f[r + POS + 1] + mouth * fy
+                if not on or math.hypot(bx - mx, by - my) > radius:
+                    self._release(robot)
+                continue
+            if not on or any(other.hold is not None for other in self._dribblers):
+                continue  # (one ball: held by one dribbler at a time)
+            dx, dy = bx - f[r + POS], by - f[r + POS + 1]
+            ahead = dx * fx + dy * fy
+            side = -dx * fy + dy * fx
+            half = robot.spec.size / 2
+            if 0 < ahead <= half + radius + _GRAB and abs(side) <= half:
+                joint = pymunk.PivotJoint(robot.body, self.ball_body, (mouth, 0.0), (0.0, 0.0))
+                dribbler = robot.spec.dribbler
+                assert dribbler is not None  # (only robots with one are in _dribblers)
+                joint.max_force = dribbler.max_force
+                joint.max_bias = _DRIBBLE_PULL
+                self.space.add(joint)
+                robot.hold = joint
+
+    def _release(self, robot: _Robot) -> None:
+        """A dribbler lets the ball go."""
+        if robot.hold is not None:
+            self.space.remove(robot.hold)
+            robot.hold = None
 
     def _kick(self, f: list[float]) -> None:
         self._kicks = False
@@ -679,10 +848,19 @@ class World:
                 and abs(side) <= half):
             return False
         speed = min(speed, kicker.max_speed)
+        if robot.hold is not None:  # a kick frees the ball from the dribbler
+            self._release(robot)
         view = self._io.view
         self._ball = self._values = None
-        f[b + VEL] = view[b + VEL] = f[r + VEL] + speed * fx
-        f[b + VEL + 1] = view[b + VEL + 1] = f[r + VEL + 1] + speed * fy
+        bx, by = f[r + VEL] + speed * fx, f[r + VEL + 1] + speed * fy
+        limit = self.max_kick_speed
+        if limit is not None:
+            # the rules' limit is on the ball's speed, the robot's own motion included
+            total = math.sqrt(bx * bx + by * by)
+            if total > limit:
+                bx, by = bx * limit / total, by * limit / total
+        f[b + VEL] = view[b + VEL] = bx
+        f[b + VEL + 1] = view[b + VEL + 1] = by
         self.events.append(Event(self.time, "kick", robot=robot.id))
         return True
 
@@ -704,6 +882,8 @@ class World:
         values = (*position, *velocity)
         if not all(math.isfinite(v) for v in values):
             raise SimulationError(f"ball position/velocity must be finite, got {values}")
+        for robot in self._dribblers:
+            self._release(robot)
         self.ball_body.position = position
         self.ball_body.velocity = velocity
         self.ball_body.angular_velocity = 0.0
@@ -733,12 +913,14 @@ class World:
         if not all(math.isfinite(p) for p in (x, y, theta, speed)):
             raise SimulationError(f"robot {robot_id}: pose/speed must be finite, "
                                   f"got {pose}, {speed}")
+        self._release(robot)
         robot.body.position = (x, y)
         robot.body.angle = theta
         robot.body.velocity = (speed * math.cos(theta), speed * math.sin(theta))
         robot.body.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(robot.body)
         robot.v, robot.omega = self._clamp(robot.spec, speed, 0.0)
+        robot.vy = 0.0
         robot.target = Command(robot.v, 0.0)
         # (v, ω) were set here, not by the ramp: a command equal to the one that had
         # settled before the teleport must ramp again from the new (v, ω)
@@ -766,6 +948,8 @@ class World:
             # set_space_bodies would read past the end of the buffer
             self.sync()
         flat = self._snapshot  # replaced by a fresh read after the step
+        if self._dribblers:
+            self._dribble(flat)
         if self._kicks:
             self._kick(flat)
         self._drive(flat)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import math
 import platform
+from pathlib import Path
 
 import pymunk
 import pytest
@@ -21,6 +22,9 @@ from soccer_sim.sim.rules import RulesSpec
 from soccer_sim.sim.state import WorldState, state_digest
 from soccer_sim.testing import facing_lines
 
+# The ssl field as these goldens were taken on, with unicycle robots: they pin the
+# unicycle engine, which the ssl field's omni robots no longer use.
+SSL_UNICYCLE = str(Path(__file__).parents[1] / "fields" / "ssl_unicycle.yaml")
 PINNED = pymunk.version == "7.4.0" and platform.machine() == "x86_64" \
     and platform.system() == "Linux"
 
@@ -70,7 +74,7 @@ def test_matches_and_worlds_give_the_bits_they_gave_before_the_fast_paths() -> N
                                                          {"blue": 0, "yellow": 0})
     assert match_digest(team_size=1, duration=10, seed=2, **laws) == (
         "422c927b6e8d06d2", {"blue": 0, "yellow": 0})
-    assert match_digest(field="ssl", team_size=4, duration=10, seed=1, **laws) == (
+    assert match_digest(field=SSL_UNICYCLE, team_size=4, duration=10, seed=1, **laws) == (
         "5bdc165f8f3a31b0", {"blue": 0, "yellow": 0})
     # Robot controllers on 2 v 2 with a goal and its kickoff at 2.18 s: the first tick
     # after the teleport must ramp again (a settled command once skipped it; the state
@@ -79,7 +83,7 @@ def test_matches_and_worlds_give_the_bits_they_gave_before_the_fast_paths() -> N
                         yellow="pure_pursuit[gain=3]") == ("e5bc8879735ed867",
                                                            {"blue": 1, "yellow": 1})
     assert world_digest("vss", 3) == "75f557742c6e7b62"
-    assert world_digest("ssl", 6) == "8af542d11d6c61be"
+    assert world_digest(SSL_UNICYCLE, 6) == "8af542d11d6c61be"
 
 
 @pytest.mark.skipif(not PINNED, reason="golden digests were taken with pymunk 7.4 on x86-64")
@@ -92,7 +96,7 @@ def test_held_arc_commands_give_the_bits_they_gave_before_the_short_branch() -> 
     assert match_digest(duration=20, seed=3, blue="constant[v=0.5,omega=1.5]",
                         yellow="constant[v=0.3,omega=-2.0]") == ("807aa2e037f78754",
                                                                  {"blue": 0, "yellow": 0})
-    assert match_digest(field="ssl", team_size=6, duration=10, seed=4,
+    assert match_digest(field=SSL_UNICYCLE, team_size=6, duration=10, seed=4,
                         blue="constant[v=1.0,omega=0.8]",
                         yellow="constant[v=-0.6,omega=1.2]") == ("3921b0188bbf1653",
                                                                  {"blue": 0, "yellow": 0})
@@ -226,7 +230,7 @@ ROUND_2 = [
      ("879fd4e022338b3f", "2c6454de41434f15",
       {"kickoff": 3, "robot_in_goal": 1, "penalty_kick": 1, "goal": 2, "holding": 2,
        "free_kick": 1, "free_ball": 1, "end": 1})),
-    (dict(field="ssl", team_size=6, duration=30, seed=4, blue="pure_pursuit",
+    (dict(field=SSL_UNICYCLE, team_size=6, duration=30, seed=4, blue="pure_pursuit",
           yellow="heading_regulation"),
      ("a864ea387016772c", "06e96a3735522258",
       {"kickoff": 2, "ball_out": 2, "free_kick": 2, "free_ball": 1, "goal": 1, "end": 1})),
