@@ -35,7 +35,8 @@ class RecordStage:
       from the world's native buffer (see :meth:`World.raw_records`);
     - ``width`` float64 numbers, bytes ``8 * k * width`` on in ``numbers`` once
       :meth:`pack` has run (it runs by itself every :data:`GATHERED` ticks): the
-      world's time (s), then every robot's command (v, ω, kick), by robot id.
+      world's time (s), then every robot's command (v, ω, kick), by robot id; with
+      ``per_robot`` 5 (fields with omni robots or dribblers), (v, ω, kick, vy, dribble).
       ``numbers`` has room for :func:`rows_for` ``(size)`` ticks.
 
     ``on_full`` is called when the block is full and ``on_reindex`` before a tick of a
@@ -44,10 +45,14 @@ class RecordStage:
     """
 
     def __init__(self, world: World, robots: int, size: int, numbers: memoryview,
-                 on_full: Callable[[], None], on_reindex: Callable[[], None]) -> None:
+                 on_full: Callable[[], None], on_reindex: Callable[[], None],
+                 per_robot: int = 3) -> None:
+        if per_robot not in (3, 5):
+            raise ValueError(f"a command is 3 or 5 numbers, not {per_robot}")
         self.world = world
         self.size = size  # ticks a block holds
-        self.width = 1 + 3 * robots  # numbers a tick
+        self.per_robot = per_robot  # numbers of a command
+        self.width = 1 + per_robot * robots  # numbers a tick
         if len(numbers) != 8 * rows_for(size) * self.width:
             raise ValueError(f"numbers holds {len(numbers)} bytes, not {rows_for(size)} "
                              f"ticks' {self.width} float64 numbers")
@@ -105,14 +110,25 @@ class RecordStage:
         # (as tuples of objects: a command's numbers are passed on as they are, not
         # unboxed and boxed again)
         commands = cast("list[tuple[object, ...]]", cast(Any, match).commands)
-        if 1 + 3 * len(commands) != self.width:
+        per_robot = self.per_robot
+        if 1 + per_robot * len(commands) != self.width:
             raise ValueError(f"the match holds {len(commands)} commands, not one for "
-                             f"each of the {(self.width - 1) // 3} robots recorded")
-        for command in commands:
-            gathered[at + 1] = command[0]
-            gathered[at + 2] = command[1]
-            gathered[at + 3] = command[2]
-            at += 3
+                             f"each of the {(self.width - 1) // per_robot} robots recorded")
+        if per_robot == 3:
+            for command in commands:
+                gathered[at + 1] = command[0]
+                gathered[at + 2] = command[1]
+                gathered[at + 3] = command[2]
+                at += 3
+        else:  # (v, ω, kick, vy, dribble): a 3-number command's vy and dribble are 0
+            for command in commands:
+                gathered[at + 1] = command[0]
+                gathered[at + 2] = command[1]
+                gathered[at + 3] = command[2]
+                wide = len(command) > 3
+                gathered[at + 4] = command[3] if wide else 0.0
+                gathered[at + 5] = float(command[4]) if wide else 0.0  # type: ignore[arg-type]
+                at += 5
         k += 1
         self.staged = k
         if k - self._first == GATHERED:

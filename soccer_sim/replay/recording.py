@@ -6,7 +6,8 @@ A recording is one ``.npz`` file (no pickle) holding:
   match spec (seed included), its config hash (spec + full field definition),
   per-robot team and controller names, the score and the referee's events, and
   ``arrays_crc32``, a CRC-32 of the arrays' raw bytes (:func:`arrays_digest`);
-- ``commands``: (T, N, 3) float64, every robot's (v, ω, kick) on each tick;
+- ``commands``: (T, N, 3) float64, every robot's (v, ω, kick) on each tick; on a
+  field with omni robots or dribblers (format 3), (T, N, 5): (v, ω, kick, vy, dribble);
 - ``robots``: (T+1, N, 6) and ``ball``: (T+1, 4) float64, the state before the
   first tick and after each tick; ``times``: (T+1,) float64.
 
@@ -54,6 +55,9 @@ from .record_stage import RecordStage, rows_for
 
 FORMAT = "soccer_sim.replay/2"
 FORMAT_1 = "soccer_sim.replay/1"  # per-state hashes (read and verified, no longer written)
+# format 2 with 5 numbers a command, (v, ω, kick, vy, dribble): written for fields whose
+# robots are omni or have a dribbler (the others' recordings stay format 2)
+FORMAT_3 = "soccer_sim.replay/3"
 _ARRAYS = {"commands": 3, "robots": 3, "ball": 2, "times": 1}  # name -> ndim
 _ARRAYS_1 = {**_ARRAYS, "hashes": 2}
 
@@ -82,6 +86,13 @@ def arrays_digest(arrays: Mapping[str, np.ndarray]) -> int:
                                          ball[at:at + count], moves.reshape(count, -1)],
                                         axis=1).astype(np.float64).data, crc)
     return crc
+
+
+def command_width(field: FieldSpec) -> int:
+    """Numbers a recording keeps of each command on ``field``: 3, (v, ω, kick), or 5,
+    (v, ω, kick, vy, dribble), where robots are omni or have a dribbler."""
+    robot = field.robot
+    return 5 if robot.drive == "omni" or robot.dribbler is not None else 3
 
 
 def _umask() -> int:
@@ -143,16 +154,17 @@ class Recorder:
         # cache. Robots' velocities stay as pymunk holds them, so no cos or sin is taken
         # here (see load).
         capacity = round(match.spec.duration / match.spec.control_dt) + 2
-        self._rows = np.zeros((capacity, 1 + 6 * n + 4 + 3 * n), dtype=np.float64)
+        self._k = k = command_width(match.field)
+        self._rows = np.zeros((capacity, 1 + 6 * n + 4 + k * n), dtype=np.float64)
         fault_in(self._rows)  # (its pages mapped in one call, not a fault at a time)
         self._taken = -1  # the last row taken out of the stage
         self._crc = 0  # of the rows taken out
         self._kept = (-1, 0)  # (_taken, ticks staged) when staged rows were last written
         # (a short match's block is no longer than it: memory stays in proportion)
         size = min(_STAGED, capacity)
-        self._numbers = np.zeros((rows_for(size), 1 + 3 * n), dtype=np.float64)
+        self._numbers = np.zeros((rows_for(size), 1 + k * n), dtype=np.float64)
         self._stage = RecordStage(world, n, size, self._numbers.data.cast("B"),
-                                  self._take_out, self._attach)
+                                  self._take_out, self._attach, per_robot=k)
         self._attach()
         self._stage.start()  # row 0: the state before the first tick
         self._take_out()
@@ -212,7 +224,7 @@ class Recorder:
                 entry["benched_at"] = match.benched[robot_id]
             robots.append(entry)
         return {
-            "format": FORMAT,
+            "format": FORMAT if self._k == 3 else FORMAT_3,
             "versions": versions(),
             "spec": spec.model_dump(mode="json"),
             # The field's full definition, so a recording verifies and plays back
@@ -237,7 +249,7 @@ class Recorder:
         rows, which later ticks do not change (do not write to them)."""
         self._take_out(keep=True)
         n, t, rows = self._n, self.ticks, self._rows
-        return {"commands": rows[1:t + 1, 5 + 6 * n:].reshape(t, n, 3),
+        return {"commands": rows[1:t + 1, 5 + 6 * n:].reshape(t, n, self._k),
                 "robots": rows[:t + 1, 1:1 + 6 * n].reshape(t + 1, n, 6),
                 "ball": rows[:t + 1, 1 + 6 * n:5 + 6 * n], "times": rows[:t + 1, 0]}
 
@@ -472,11 +484,15 @@ def load(path: str | Path) -> Recording:
     except Exception as exc:  # zlib.error, BadZipFile, a bad npy header, EOF, ...
         raise bad(f"unreadable ({type(exc).__name__}: {exc})") from None
     meta = _parse_meta(meta_arr, path, bad)
-    if meta["format"] == FORMAT and meta.get("arrays_crc32") is None:
+    if meta["format"] in (FORMAT, FORMAT_3) and meta.get("arrays_crc32") is None:
         raise bad("bad metadata (arrays_crc32: missing)")
     if (meta["format"] == FORMAT_1) != ("hashes" in arrays):
         raise bad(f"a {meta['format']!r} recording " + ("without" if meta["format"] == FORMAT_1
                                                          else "with") + " per-state hashes")
+    width = 5 if meta["format"] == FORMAT_3 else 3
+    if arrays["commands"].shape[2] != width:
+        raise bad(f"a {meta['format']!r} recording holds {width} numbers a command, "
+                  f"not {arrays['commands'].shape[2]}")
     _check_arrays(arrays, meta, bad)
     try:
         rec = Recording(meta, arrays["commands"], arrays["robots"], arrays["ball"],
@@ -489,7 +505,7 @@ def load(path: str | Path) -> Recording:
             raise bad(f"the arrays hold {arrays['commands'].shape[1]} robots, the spec "
                       f"{2 * spec.team_size}")
         rec.field_spec  # noqa: B018 - validates the stored field definition
-        if meta["format"] == FORMAT:
+        if meta["format"] in (FORMAT, FORMAT_3):
             rec.digest_ok = arrays_digest(arrays) == meta["arrays_crc32"]
             # stored as pymunk holds it (see Recorder): made the unicycle's, as states are
             turn_back_velocities(rec.robots, spec.physics_dt)
@@ -525,7 +541,9 @@ def _check_sizes(headers: dict[str, tuple[tuple[int, ...], np.dtype]],
                       f"with {ndim}")
     ticks = headers["commands"][0][0]
     robots = headers["commands"][0][1]
-    expected = {"commands": (ticks, robots, 3), "robots": (ticks + 1, robots, 6),
+    # 3 numbers a command, or 5 (format 3: checked against the metadata once it is read)
+    width = headers["commands"][0][2] if headers["commands"][0][2] == 5 else 3
+    expected = {"commands": (ticks, robots, width), "robots": (ticks + 1, robots, 6),
                 "ball": (ticks + 1, 4), "times": (ticks + 1,), "hashes": (ticks + 1, 32)}
     for k, shape in expected.items():
         if k not in headers:  # format 2: no hashes
@@ -545,10 +563,10 @@ def _parse_meta(meta_arr: np.ndarray, path: Path, bad: Callable[[str], Exception
         raise bad(f"meta is not valid JSON ({exc})") from None
     if not isinstance(meta, dict):
         raise bad("meta is not a JSON object")
-    if meta.get("format") not in (FORMAT, FORMAT_1):
+    if meta.get("format") not in (FORMAT, FORMAT_1, FORMAT_3):
         raise ReplayFormatError(one_line(
             f"{path}: unknown recording format {str(meta.get('format'))[:80]!r} "
-            f"(this soccer_sim reads {FORMAT!r} and {FORMAT_1!r})"))
+            f"(this soccer_sim reads {FORMAT_3!r}, {FORMAT!r} and {FORMAT_1!r})"))
     try:
         _Meta.model_validate(meta)
     except ValidationError as exc:
@@ -644,7 +662,7 @@ def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> Ver
         return VerifyResult(False, 0, 0, "initial state differs" + edited, notes)
     commands = rec.commands.tolist()
     for k in range(n_ticks):
-        match.step({i: Command(v, w, kick) for i, (v, w, kick) in enumerate(commands[k])})
+        match.step({i: Command(*row) for i, row in enumerate(commands[k])})
         if pack(world.time, *world.state_values()) != states[k + 1].tobytes():
             return VerifyResult(False, k + 1, k + 1,
                                 f"re-simulated state after tick {k + 1} "
