@@ -387,12 +387,12 @@ def _rebuild(field_spec: FieldSpec, state: Any, template: World) -> World:
     return world
 
 
-def facing_lines(field_name: str, per_team: int, *, seed: int = 0) -> World:
-    """A World on bundled field ``field_name`` with two lines of ``per_team`` robots
-    facing each other across the centre (blue on the left, facing +x) and the ball
-    sent from the centre at 60 % and 20 % of its top speed along x and y: a
-    repeatable busy scene for speed benchmarks and bit-for-bit engine tests."""
-    field = load_field(field_name)
+def facing_lines(field_name: str | FieldSpec, per_team: int, *, seed: int = 0) -> World:
+    """A World on bundled field ``field_name`` (or that field spec) with two lines of
+    ``per_team`` robots facing each other across the centre (blue on the left, facing
+    +x) and the ball sent from the centre at 60 % and 20 % of its top speed along x
+    and y: a repeatable busy scene for speed benchmarks and bit-for-bit engine tests."""
+    field = field_name if isinstance(field_name, FieldSpec) else load_field(field_name)
     world = World(field, seed=seed)
     x0, y0, x1, y1 = field.bounds
     for team, sign in (("blue", -1.0), ("yellow", 1.0)):

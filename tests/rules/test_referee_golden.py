@@ -11,10 +11,15 @@ from __future__ import annotations
 
 import hashlib
 from collections import Counter
+from pathlib import Path
 
 import pytest
 
 from soccer_sim.match.game import MatchSpec, play
+
+# The ssl field as the ssl digests were taken on, with unicycle robots: the referee's
+# calls are pinned on it (the bundled ssl's robots are omni since).
+SSL_UNICYCLE = str(Path(__file__).parents[1] / "fields" / "ssl_unicycle.yaml")
 
 # (field, team size, blue, yellow, seed, duration s) -> (event-log digest, final state hash
 # prefix, the calls and restarts the log holds)
@@ -24,7 +29,7 @@ GOLDEN = [
     (("vss", 3, "predictive_intercept", "deviated_pursuit", 2, 60.0),
      ("6e6bef5e706e41c0", "0f8f965e0e39ba47",
       {"defenders_in_area": 2, "holding": 8, "robot_in_goal": 2})),
-    (("ssl", 6, "pure_pursuit", "constant_bearing", 3, 30.0),
+    ((SSL_UNICYCLE, 6, "pure_pursuit", "constant_bearing", 3, 30.0),
      ("4d756851040a6db8", "5e04d76733f56c7f",
       {"touch_line": 3, "goal_line": 3, "ball_out": 6, "pushing_goalkeeper": 2})),
     (("vss", 5, "pure_pursuit", "proportional_navigation", 4, 40.0),
@@ -32,7 +37,7 @@ GOLDEN = [
 ]
 
 
-@pytest.mark.parametrize(("case", "expected"), GOLDEN, ids=lambda c: "-".join(map(str, c))
+@pytest.mark.parametrize(("case", "expected"), GOLDEN, ids=lambda c: "-".join(Path(str(p)).stem for p in c)
                          if isinstance(c, tuple) and len(c) == 6 else "")
 def test_the_referee_makes_the_same_calls_as_the_full_judge(
         case: tuple[str, int, str, str, int, float],
