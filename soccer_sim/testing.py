@@ -43,7 +43,7 @@ from .control import (
     kind_of,
 )
 from .control.budget import BudgetExceeded
-from .control.guard import Guard
+from .control.guard import Guard, takes_lateral
 from .sim.field import FieldSpec, load_field
 from .sim.observation import Command, MatchInfo, Observation, PointTarget, Restart, Side
 from .sim.world import World
@@ -209,7 +209,12 @@ class _Harness:
 
     def _check(self, command: Command, obs: Observation, where: str) -> None:
         spec = obs.robot_spec
-        if abs(command.v) > spec.max_speed * (1 + _TOLERANCE):
+        if command.lateral:  # (an omni robot's: the checks refused it for a unicycle)
+            speed = math.hypot(command.v, command.vy)
+            if speed > spec.max_speed * (1 + _TOLERANCE):
+                self.problem(f"{where}: |(v, vy)| = {speed:.4g} m/s exceeds max_speed "
+                             f"{spec.max_speed:g} m/s", "v")
+        elif abs(command.v) > spec.max_speed * (1 + _TOLERANCE):
             self.problem(f"{where}: |v| = {abs(command.v):.4g} m/s exceeds max_speed "
                          f"{spec.max_speed:g} m/s", "v")
         if abs(command.omega) > spec.max_turn_rate * (1 + _TOLERANCE):
@@ -269,9 +274,12 @@ class _Harness:
             self.problem(f"{where}: act changed its observation", "mutation")
         try:
             if self.kind == "team":
-                commands = checked_team_commands(answer, [o.me.id for o in observations])
+                commands = checked_team_commands(
+                    answer, [o.me.id for o in observations],
+                    {o.me.id for o in observations if not takes_lateral(o)})
             else:
-                commands = {observations[0].me.id: checked_command(answer)}
+                commands = {observations[0].me.id: checked_command(
+                    answer, lateral=takes_lateral(observations[0]))}
         except BadCommand as exc:
             self.problem(f"{where}: {exc}", "bad command")
             return None

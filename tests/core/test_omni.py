@@ -265,3 +265,29 @@ def test_the_rules_kick_speed_limit_clamps_the_ball_speed() -> None:
     free.place_ball((s.x + SSL.robot.size / 2 + SSL.ball.radius + 0.005, s.y))
     assert free.kick(me, 6.5)
     assert free.ball_state().vx == pytest.approx(8.0, abs=1e-9)  # 8.5 clamped to max_speed
+
+
+# ------------------------------------------------------------ conformance check
+class _Strafe:
+    """Strafes at ``vy`` m/s."""
+
+    def __init__(self, vy: float = 1.0) -> None:
+        self.vy = vy
+
+    def reset(self, observation: object, seed: int = 0) -> None:
+        pass
+
+    def act(self, observation: object) -> Command:
+        return Command(v=0.2, vy=self.vy)
+
+
+def test_check_controller_takes_strafes_on_ssl_and_flags_them_on_vss() -> None:
+    from soccer_sim.testing import check_controller
+
+    assert check_controller(_Strafe, field="ssl", episodes=1, ticks=30).ok
+    report = check_controller(_Strafe, field="vss", episodes=1, ticks=30,
+                              raise_on_problem=False)
+    assert not report.ok and any("unicycle" in p for p in report.problems)
+    report = check_controller(_Strafe, field="ssl", params={"vy": 4.0}, episodes=1,
+                              ticks=30, raise_on_problem=False)
+    assert any("|(v, vy)|" in p for p in report.problems)
