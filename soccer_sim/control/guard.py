@@ -226,7 +226,7 @@ class Guard:
                 if robot_id in skip:
                     continue
                 command, failure = self.ask(ctrl.act, observations[robot_id],
-                                            _checker(observations[robot_id]))
+                                            command_check(observations[robot_id]))
                 if failure is not None:
                     failures.append((robot_id, failure))
                 elif command is not None:
@@ -246,7 +246,7 @@ class Guard:
             if _plain(answer):
                 out[robot_id] = answer
                 continue
-            command, failure = self._checked(answer, _checker(observations[robot_id]))
+            command, failure = self._checked(answer, command_check(observations[robot_id]))
             if failure is not None:
                 failures.append((robot_id, failure))
             elif command is not None:
@@ -275,8 +275,9 @@ class Guard:
         return self._checked(answer, check)
 
 
-def _checker(observation: Any) -> Callable[[Any], Command]:
-    """:func:`checked_command` for the robot ``observation`` is for."""
+def command_check(observation: Any) -> Callable[[Any], Command]:
+    """:func:`checked_command` for the robot ``observation`` is for: a lateral command
+    is refused unless the robot is omni."""
     if takes_lateral(observation):
         return checked_command
     return _unicycle_command

@@ -25,10 +25,10 @@ from ..control import (
     Failure,
     Guard,
     build,
-    checked_command,
     parse_spec,
     telemetry,
 )
+from ..control.guard import command_check
 from ..sim.observation import PointTarget
 from ..sim.sensing import SensingSpec, Sensor
 from ..sim.world import World
@@ -140,8 +140,8 @@ def run_drill(drill: Drill, *, seed: int | None = None,
             break
         if failure is not None:
             break
-        command, failure = guard.ask(ctrl.act, sensor.sense(world.observe(me, target=point)),
-                                     checked_command)
+        seen = sensor.sense(world.observe(me, target=point))
+        command, failure = guard.ask(ctrl.act, seen, command_check(seen))
         if command is None:
             break
         info = telemetry(ctrl)

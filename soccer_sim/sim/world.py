@@ -691,6 +691,7 @@ class World:
         ramp_dt = self.control_dt
         cos, sin, sqrt = math.cos, math.sin, math.sqrt
         free, free_sq = _FREE_TOLERANCE, _FREE_TOLERANCE_SQ
+        in_place = self.space.sleep_time_threshold == math.inf
         for robot in self._omnis:
             target = robot.target
             v_old, vy_old, w_old = robot.v, robot.vy, robot.omega
@@ -765,7 +766,13 @@ class World:
             view[c_vy] = 0.0
             view[c_w] = w
             robot.anchored = True
-            robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
+            anchor = robot.anchor
+            if in_place and anchor is not None:  # (as in _drive)
+                memory, k = anchor
+                memory[k] = dx * cl - dy * sl
+                memory[k + 1] = dx * sl + dy * cl
+            else:
+                robot.set_anchor((dx * cl - dy * sl, dx * sl + dy * cl))
 
     def _clamp_ball(self, f: list[float]) -> None:
         a = self._at_ball + VEL
