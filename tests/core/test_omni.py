@@ -5,10 +5,11 @@ Tolerances (measured with pymunk 7.4, 240 Hz physics, 60 Hz control):
 - a straight strafe moves at the commanded speed within 1e-9 m/s (measured ~1e-14),
   in the commanded direction within 1e-9 rad, its heading unchanged within 1e-12 rad;
 - a circle while facing a point keeps its radius within 1e-4 m and faces the centre
-  within 1e-4 rad over 10 s (measured below 1e-6);
+  within 1e-4 rad over 10 s (measured 3e-6 m and 3e-6 rad);
 - the acceleration ramp gives the speed k·a·dt after k ticks within 1e-9 m/s;
 - against a wall a robot stops within the collision slop (1 mm) plus one physics
-  step's travel of the wall, and never passes it.
+  step's travel of the wall, and never passes it (measured: 1.3 mm into the contact
+  at most, 0.7 mm once at rest).
 """
 
 from __future__ import annotations
