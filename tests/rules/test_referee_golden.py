@@ -37,7 +37,8 @@ GOLDEN = [
 ]
 
 
-@pytest.mark.parametrize(("case", "expected"), GOLDEN, ids=lambda c: "-".join(Path(str(p)).stem for p in c)
+@pytest.mark.parametrize(("case", "expected"), GOLDEN,
+                         ids=lambda c: "-".join(Path(str(p)).stem for p in c)
                          if isinstance(c, tuple) and len(c) == 6 else "")
 def test_the_referee_makes_the_same_calls_as_the_full_judge(
         case: tuple[str, int, str, str, int, float],
