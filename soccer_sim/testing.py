@@ -41,7 +41,7 @@ from .control import (
     controller_spec,
     kind_of,
 )
-from .control.guard import Guard
+from .control.guard import Guard, takes_lateral
 from .errors import BadCommand, BudgetExceeded
 from .sim.field import FieldSpec, load_field
 from .sim.observation import Command, MatchInfo, Observation, PointTarget, Restart, Side
@@ -208,7 +208,12 @@ class _Harness:
 
     def _check(self, command: Command, obs: Observation, where: str) -> None:
         spec = obs.robot_spec
-        if abs(command.v) > spec.max_speed * (1 + _TOLERANCE):
+        if command.lateral:  # (an omni robot's: the checks refused it for a unicycle)
+            speed = math.hypot(command.v, command.vy)
+            if speed > spec.max_speed * (1 + _TOLERANCE):
+                self.problem(f"{where}: |(v, vy)| = {speed:.4g} m/s exceeds max_speed "
+                             f"{spec.max_speed:g} m/s", "v")
+        elif abs(command.v) > spec.max_speed * (1 + _TOLERANCE):
             self.problem(f"{where}: |v| = {abs(command.v):.4g} m/s exceeds max_speed "
                          f"{spec.max_speed:g} m/s", "v")
         if abs(command.omega) > spec.max_turn_rate * (1 + _TOLERANCE):
@@ -268,9 +273,12 @@ class _Harness:
             self.problem(f"{where}: act changed its observation", "mutation")
         try:
             if self.kind == "team":
-                commands = checked_team_commands(answer, [o.me.id for o in observations])
+                commands = checked_team_commands(
+                    answer, [o.me.id for o in observations],
+                    {o.me.id for o in observations if not takes_lateral(o)})
             else:
-                commands = {observations[0].me.id: checked_command(answer)}
+                commands = {observations[0].me.id: checked_command(
+                    answer, lateral=takes_lateral(observations[0]))}
         except BadCommand as exc:
             self.problem(f"{where}: {exc}", "bad command")
             return None
@@ -386,12 +394,12 @@ def _rebuild(field_spec: FieldSpec, state: Any, template: World) -> World:
     return world
 
 
-def facing_lines(field_name: str, per_team: int, *, seed: int = 0) -> World:
-    """A World on bundled field ``field_name`` with two lines of ``per_team`` robots
-    facing each other across the centre (blue on the left, facing +x) and the ball
-    sent from the centre at 60 % and 20 % of its top speed along x and y: a
-    repeatable busy scene for speed benchmarks and bit-for-bit engine tests."""
-    field = load_field(field_name)
+def facing_lines(field_name: str | FieldSpec, per_team: int, *, seed: int = 0) -> World:
+    """A World on bundled field ``field_name`` (or that field spec) with two lines of
+    ``per_team`` robots facing each other across the centre (blue on the left, facing
+    +x) and the ball sent from the centre at 60 % and 20 % of its top speed along x
+    and y: a repeatable busy scene for speed benchmarks and bit-for-bit engine tests."""
+    field = field_name if isinstance(field_name, FieldSpec) else load_field(field_name)
     world = World(field, seed=seed)
     x0, y0, x1, y1 = field.bounds
     for team, sign in (("blue", -1.0), ("yellow", 1.0)):

@@ -6,7 +6,8 @@ A recording is one ``.npz`` file (no pickle) holding:
   match spec (seed included), its config hash (spec + full field definition),
   per-robot team and controller names, the score and the referee's events, and
   ``arrays_crc32``, a CRC-32 of the arrays' raw bytes (:func:`arrays_digest`);
-- ``commands``: (T, N, 3) float64, every robot's (v, ω, kick) on each tick;
+- ``commands``: (T, N, 3) float64, every robot's (v, ω, kick) on each tick; on a
+  field with omni robots or dribblers, (T, N, 5): (v, ω, kick, vy, dribble);
 - ``robots``: (T+1, N, 6) and ``ball``: (T+1, 4) float64, the state before the
   first tick and after each tick; ``times``: (T+1,) float64.
 
@@ -86,6 +87,13 @@ def arrays_digest(arrays: Mapping[str, np.ndarray]) -> int:
     return crc
 
 
+def command_width(field: FieldSpec) -> int:
+    """Numbers a recording keeps of each command on ``field``: 3, (v, ω, kick), or 5,
+    (v, ω, kick, vy, dribble), where robots are omni or have a dribbler."""
+    robot = field.robot
+    return 5 if robot.drive == "omni" or robot.dribbler is not None else 3
+
+
 def _umask() -> int:
     """The process umask (mkstemp makes 0600 files; a recording is an ordinary file)."""
     mask = os.umask(0)
@@ -145,16 +153,17 @@ class Recorder:
         # cache. Robots' velocities stay as pymunk holds them, so no cos or sin is taken
         # here (see load).
         capacity = round(match.spec.duration / match.spec.control_dt) + 2
-        self._rows = np.zeros((capacity, 1 + 6 * n + 4 + 3 * n), dtype=np.float64)
+        self._k = k = command_width(match.field)
+        self._rows = np.zeros((capacity, 1 + 6 * n + 4 + k * n), dtype=np.float64)
         fault_in(self._rows)  # (its pages mapped in one call, not a fault at a time)
         self._taken = -1  # the last row taken out of the stage
         self._crc = 0  # of the rows taken out
         self._kept = (-1, 0)  # (_taken, ticks staged) when staged rows were last written
         # (a short match's block is no longer than it: memory stays in proportion)
         size = min(_STAGED, capacity)
-        self._numbers = np.zeros((rows_for(size), 1 + 3 * n), dtype=np.float64)
+        self._numbers = np.zeros((rows_for(size), 1 + k * n), dtype=np.float64)
         self._stage = RecordStage(world, n, size, self._numbers.data.cast("B"),
-                                  self._take_out, self._attach)
+                                  self._take_out, self._attach, per_robot=k)
         self._attach()
         self._stage.start()  # row 0: the state before the first tick
         self._take_out()
@@ -261,7 +270,7 @@ class Recorder:
         observed = np.full((t, 2), -1, dtype=np.int64)
         digests = np.frombuffer(self._sense.digests, dtype=np.int64)[:2 * t]
         observed.reshape(-1)[:len(digests)] = digests
-        return {"commands": rows[1:t + 1, 5 + 6 * n:].reshape(t, n, 3),
+        return {"commands": rows[1:t + 1, 5 + 6 * n:].reshape(t, n, self._k),
                 "robots": rows[:t + 1, 1:1 + 6 * n].reshape(t + 1, n, 6),
                 "ball": rows[:t + 1, 1 + 6 * n:5 + 6 * n], "times": rows[:t + 1, 0],
                 "observed": observed}
@@ -541,6 +550,11 @@ def load(path: str | Path) -> Recording:
     if (meta["format"] == FORMAT) != ("observed" in arrays):
         raise bad(f"a {meta['format']!r} recording " + ("without" if meta["format"] == FORMAT
                                                          else "with") + " observation digests")
+    if arrays["commands"].shape[2] not in ((3, 5) if meta["format"] == FORMAT else (3,)):
+        raise bad(f"a {meta['format']!r} recording holds 3 numbers a command"
+                  + (" (5 on a field with omni robots or dribblers)"
+                     if meta["format"] == FORMAT else "")
+                  + f", not {arrays['commands'].shape[2]}")
     _check_arrays(arrays, meta, bad)
     try:
         rec = Recording(meta, arrays["commands"], arrays["robots"], arrays["ball"],
@@ -553,7 +567,10 @@ def load(path: str | Path) -> Recording:
         if arrays["commands"].shape[1] != 2 * spec.team_size:
             raise bad(f"the arrays hold {arrays['commands'].shape[1]} robots, the spec "
                       f"{2 * spec.team_size}")
-        rec.field_spec  # noqa: B018 - validates the stored field definition
+        width = command_width(rec.field_spec)  # (validates the stored field definition)
+        if arrays["commands"].shape[2] != width:
+            raise bad(f"the arrays hold {arrays['commands'].shape[2]} numbers a command, "
+                      f"the field's robots {width}")
         if meta["format"] != FORMAT_1:
             rec.digest_ok = arrays_digest(arrays) == meta["arrays_crc32"]
             # stored as pymunk holds it (see Recorder): made the unicycle's, as states are
@@ -593,7 +610,10 @@ def _check_sizes(headers: dict[str, tuple[tuple[int, ...], np.dtype]],
                       f"with {ndim}")
     ticks = headers["commands"][0][0]
     robots = headers["commands"][0][1]
-    expected = {"commands": (ticks, robots, 3), "robots": (ticks + 1, robots, 6),
+    # 3 numbers a command, or 5 (omni robots or dribblers: checked against the field once
+    # the metadata is read)
+    width = headers["commands"][0][2] if headers["commands"][0][2] == 5 else 3
+    expected = {"commands": (ticks, robots, width), "robots": (ticks + 1, robots, 6),
                 "ball": (ticks + 1, 4), "times": (ticks + 1,), "hashes": (ticks + 1, 32),
                 "observed": (ticks, 2)}
     for k, shape in expected.items():
@@ -766,7 +786,7 @@ def verify(rec: Recording, progress: Callable[[int], None] | None = None) -> Ver
                 return VerifyResult(False, k + 1, k + 1, f"no observations were recorded on "
                                     f"tick {k + 1} (t={k * dt:.4f} s), though controllers "
                                     "were driving robots: the recorder was bypassed", notes)
-        match.step({i: Command(v, w, kick) for i, (v, w, kick) in enumerate(commands[k])})
+        match.step({i: Command(*row) for i, row in enumerate(commands[k])})
         if pack(world.time, *world.state_values()) != states[k + 1].tobytes():
             return VerifyResult(False, k + 1, k + 1,
                                 f"re-simulated state after tick {k + 1} "
