@@ -18,10 +18,13 @@ ROOT = HERE.parents[2]  # the repository: imports are rooted there (soccer_sim/n
 
 def main() -> int:
     """Run protoc on every ``.proto`` file here; returns its exit status."""
+    import grpc_tools
     from grpc_tools import protoc
 
+    # the well-known types (google/protobuf/any.proto) ship inside grpc_tools
+    well_known = Path(grpc_tools.__file__).resolve().parent / "_proto"
     sources = sorted(str(p.relative_to(ROOT)) for p in HERE.glob("*.proto"))
-    status = protoc.main(["grpc_tools.protoc", f"-I{ROOT}", f"--python_out={ROOT}",
+    status = protoc.main(["grpc_tools.protoc", f"-I{ROOT}", f"-I{well_known}", f"--python_out={ROOT}",
                           f"--pyi_out={ROOT}", *sources])
     if status == 0:
         print(f"generated {len(sources)} modules in {HERE}")
