@@ -96,6 +96,21 @@ def drain(sock: socket.socket, limit: int = 10_000) -> list[bytes]:
     return out
 
 
+def drain_from(sock: socket.socket, limit: int = 10_000) -> list[tuple[bytes, Address]]:
+    """Every datagram waiting on a non-blocking socket (at most ``limit``), each with
+    its sender's address (to answer it)."""
+    out: list[tuple[bytes, Address]] = []
+    while len(out) < limit:
+        try:
+            data, sender = sock.recvfrom(_RECV)
+        except (BlockingIOError, InterruptedError):
+            break
+        except OSError:  # e.g. ICMP port unreachable reported on a connected socket
+            continue
+        out.append((data, (sender[0], sender[1])))
+    return out
+
+
 class Problems:
     """Bad input, counted by kind; the first of each kind is logged (one line)."""
 

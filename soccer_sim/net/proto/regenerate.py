@@ -24,7 +24,8 @@ def main() -> int:
     # the well-known types (google/protobuf/any.proto) ship inside grpc_tools
     well_known = Path(grpc_tools.__file__).resolve().parent / "_proto"
     sources = sorted(str(p.relative_to(ROOT)) for p in HERE.glob("*.proto"))
-    status = protoc.main(["grpc_tools.protoc", f"-I{ROOT}", f"-I{well_known}", f"--python_out={ROOT}",
+    status = protoc.main(["grpc_tools.protoc", f"-I{ROOT}", f"-I{well_known}",
+                          f"--python_out={ROOT}",
                           f"--pyi_out={ROOT}", *sources])
     if status == 0:
         print(f"generated {len(sources)} modules in {HERE}")
