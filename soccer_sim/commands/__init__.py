@@ -14,6 +14,6 @@ COMMANDS: dict[str, str] = {
     "match": "play a match (window, keyboard, or headless)",
     "replay": "verify, watch or export a recorded match",
     "tournament": "play a tournament between controllers, headless and resumable",
-    "serve": "serve a match to network clients (FIRASim-compatible)",
-    "drive": "drive a remote FIRASim-compatible server with soccer_sim controllers",
+    "serve": "serve a match to network clients (FIRASim- or SSL-compatible)",
+    "drive": "drive a remote FIRASim or SSL simulator with soccer_sim controllers",
 }

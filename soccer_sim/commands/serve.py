@@ -1,4 +1,6 @@
-"""``soccer-sim serve --protocol firasim``: a match served on FIRASim's wire protocol."""
+"""``soccer-sim serve --protocol firasim|ssl``: a match served on FIRASim's wire protocol
+or on the RoboCup SSL's (SSL-Vision, the simulation protocol, grSim's legacy commands,
+the game controller's referee)."""
 
 from __future__ import annotations
 
@@ -11,6 +13,13 @@ from ..errors import ConfigError
 from . import COMMANDS
 
 DEFAULT_SERVE_DURATION = 300.0  # s: a VSS half, FIRASim's game clock
+# the address flags' defaults by protocol
+DEFAULTS = {
+    "firasim": {"vision": "224.0.0.1:10002", "commands": "0.0.0.0:20011",
+                "referee": "224.5.23.2:10003", "field": "vss"},
+    "ssl": {"vision": "224.5.23.2:10020", "commands": "0.0.0.0:20011",
+            "referee": "224.5.23.1:10003", "field": "ssl"},
+}
 
 
 def register(sub: Any) -> None:
@@ -19,12 +28,16 @@ def register(sub: Any) -> None:
         "serve", help=COMMANDS["serve"],
         description="Run a match as a FIRASim-compatible simulator: publish Environment "
         "frames on --vision, take Packet commands and placements on --commands, publish "
-        "the referee's calls as VSSReferee commands on --referee. A team not given a "
-        "soccer_sim controller (--blue / --yellow) is driven over the network. See "
-        "docs/protocols.md.")
-    p.add_argument("--protocol", choices=["firasim"], default="firasim",
+        "the referee's calls as VSSReferee commands on --referee. With --protocol ssl: "
+        "publish SSL-Vision packets on --vision, take the simulation protocol's robot "
+        "control on --control-blue / --control-yellow and teleports on --sim-control, "
+        "grSim's legacy packets on --commands, and publish game-controller Referee "
+        "messages on --referee. A team not given a soccer_sim controller (--blue / "
+        "--yellow) is driven over the network. See docs/protocols.md.")
+    p.add_argument("--protocol", choices=["firasim", "ssl"], default="firasim",
                    help="the wire protocol (default firasim)")
-    p.add_argument("--field", default="vss", help="field name or YAML path (default vss)")
+    p.add_argument("--field", default=None,
+                   help="field name or YAML path (default vss; ssl with --protocol ssl)")
     p.add_argument("--team-size", type=int, default=3, metavar="N",
                    help="robots per team (default 3)")
     p.add_argument("--blue", default=None, metavar="CTRL",
@@ -34,13 +47,22 @@ def register(sub: Any) -> None:
     p.add_argument("--duration", type=float, default=DEFAULT_SERVE_DURATION, metavar="S",
                    help=f"match length in s of match time (default {DEFAULT_SERVE_DURATION:g})")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--vision", default="224.0.0.1:10002", metavar="ADDR:PORT",
+    p.add_argument("--vision", default=None, metavar="ADDR:PORT",
                    help="where frames are sent, multicast group or unicast address "
-                        "(default 224.0.0.1:10002)")
-    p.add_argument("--commands", default="0.0.0.0:20011", metavar="ADDR:PORT",
-                   help="where Packet datagrams are received (default 0.0.0.0:20011)")
-    p.add_argument("--referee", default="224.5.23.2:10003", metavar="ADDR:PORT",
-                   help="where VSSReferee commands are sent (default 224.5.23.2:10003)")
+                        "(default 224.0.0.1:10002; ssl: 224.5.23.2:10020)")
+    p.add_argument("--commands", default=None, metavar="ADDR:PORT",
+                   help="where Packet datagrams (ssl: grSim's legacy grSim_Packet) are "
+                        "received (default 0.0.0.0:20011)")
+    p.add_argument("--referee", default=None, metavar="ADDR:PORT",
+                   help="where VSSReferee commands (ssl: game-controller Referee "
+                        "messages) are sent (default 224.5.23.2:10003; ssl: "
+                        "224.5.23.1:10003)")
+    p.add_argument("--control-blue", type=int, default=10301, metavar="PORT",
+                   help="ssl: the blue team's RobotControl port (default 10301)")
+    p.add_argument("--control-yellow", type=int, default=10302, metavar="PORT",
+                   help="ssl: the yellow team's RobotControl port (default 10302)")
+    p.add_argument("--sim-control", type=int, default=10300, metavar="PORT",
+                   help="ssl: the SimulatorCommand (teleport) port (default 10300)")
     p.add_argument("--replacer", default="224.5.23.2:10004", metavar="ADDR:PORT",
                    help="where the teams' VSSReferee placement replies are received "
                         "(default 224.5.23.2:10004; they are counted and ignored)")
@@ -72,9 +94,14 @@ def run(args: argparse.Namespace) -> int:
 
     from ..control import ControllerSpec, check_buildable
     from ..match.game import MAX_DURATION, MatchSpec
-    from ..net.server import REMOTE, FirasimServer
+    from ..net.serving import REMOTE, MatchServer
     from ..net.udp import parse_address
     from .common import check_number, check_output, check_seed
+
+    defaults = DEFAULTS[args.protocol]
+    for name in ("vision", "commands", "referee", "field"):
+        if getattr(args, name) is None:
+            setattr(args, name, defaults[name])
 
     refs: dict[str, ControllerSpec] = {}
     remote = []
@@ -99,6 +126,12 @@ def run(args: argparse.Namespace) -> int:
                                                           "0.0.0.0")
     if args.interface is not None:
         parse_address("interface", f"{args.interface}:1", "")
+    if args.protocol == "ssl":
+        for flag in ("control_blue", "control_yellow", "sim_control"):
+            port = getattr(args, flag)
+            if not 0 < port < 65536:
+                raise ConfigError(f"--{flag.replace('_', '-')} {port}: the port must be "
+                                  "1..65535")
     try:
         spec = MatchSpec(field=args.field, team_size=args.team_size, blue=refs["blue"],
                          yellow=refs["yellow"], duration=args.duration, seed=args.seed)
@@ -106,9 +139,25 @@ def run(args: argparse.Namespace) -> int:
         from .common import flag_error
         raise flag_error(exc, {"team_size": "--team-size", "duration": "--duration",
                                "seed": "--seed"}) from None
-    server = FirasimServer(spec, remote, vision=vision, commands=commands, referee=referee,
-                           replacer=replacer, interface=args.interface, pace=args.pace,
-                           watchdog=args.watchdog, resend=args.resend, record=args.record)
+    server: MatchServer
+    if args.protocol == "ssl":
+        from ..net.ssl_server import SslServer
+        server = SslServer(spec, remote, vision=vision, commands=commands, referee=referee,
+                           control_blue=args.control_blue,
+                           control_yellow=args.control_yellow, sim_control=args.sim_control,
+                           control_host=commands[0], interface=args.interface,
+                           pace=args.pace, watchdog=args.watchdog, resend=args.resend,
+                           record=args.record)
+        ports = (f", robot control on {commands[0]}:{args.control_blue} (blue) and "
+                 f":{args.control_yellow} (yellow), simulator control on "
+                 f":{args.sim_control}")
+    else:
+        from ..net.server import FirasimServer
+        server = FirasimServer(spec, remote, vision=vision, commands=commands,
+                               referee=referee, replacer=replacer, interface=args.interface,
+                               pace=args.pace, watchdog=args.watchdog, resend=args.resend,
+                               record=args.record)
+        ports = ""
     server.open()
 
     def stop(signum: int, frame: Any) -> None:
@@ -117,9 +166,9 @@ def run(args: argparse.Namespace) -> int:
     previous = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         teams = ", ".join(remote) or "none"
-        print(f"soccer-sim serve: firasim on {spec.field}, {spec.team_size} v "
+        print(f"soccer-sim serve: {args.protocol} on {spec.field}, {spec.team_size} v "
               f"{spec.team_size}, {args.pace} pace; frames to {vision[0]}:{vision[1]}, "
-              f"commands on {commands[0]}:{commands[1]}"
+              f"commands on {commands[0]}:{commands[1]}" + ports
               + (f", referee to {referee[0]}:{referee[1]}" if referee else "")
               + f"; remote teams: {teams}", file=sys.stderr, flush=True)
         result = server.serve(max_ticks=args.max_ticks)
