@@ -6,7 +6,8 @@ RoboCup Small Size League's wire:
 
 - SSL-Vision ``SSL_WrapperPacket`` detection frames (and the geometry once a second)
   after every tick, to ``vision`` (default the simulators' 224.5.23.2:10020);
-- the simulation protocol's ``RobotControl`` on the blue and yellow control ports
+- the simulation protocol's ``RobotControl`` (in ``fast`` pace a tick once every remote
+  team sent one) on the blue and yellow control ports
   (10301, 10302), each answered with a ``RobotControlResponse`` (errors for what is
   not supported: lateral velocity on a unicycle, wheel velocities, chip kicks, the
   dribbler), and ``SimulatorCommand`` teleports on the simulator control port (10300)
@@ -112,6 +113,9 @@ class SslServer(MatchServer):
         self._referee_at = -math.inf
         self._last_frame = b""
         self._team_of_socket: dict[socket.socket, bool] = {}  # control socket -> yellow
+        # fast pace: a tick once every remote team sent its commands (one datagram a
+        # team a frame, as an SSL team's software sends)
+        self._answered: set[str] = set()
 
     @property
     def stats_ssl(self) -> SslServeStats:
@@ -144,6 +148,15 @@ class SslServer(MatchServer):
         self.vision_socket = self.keep(sender(vision, self.interface))
         referee = a["referee"]
         self.referee_socket = self.keep(sender(referee, self.interface)) if referee else None
+
+    def tick(self) -> None:
+        """One control tick (see :meth:`MatchServer.tick`)."""
+        self._answered.clear()
+        super().tick()
+
+    def _all_answered(self, team: str) -> bool:
+        self._answered.add(team)
+        return self._answered.issuperset(self.remote_teams)
 
     # ------------------------------------------------------------------- input
     def receive(self, sock: socket.socket, data: bytes, sender: Address) -> bool:
@@ -199,7 +212,7 @@ class SslServer(MatchServer):
             for problem in self._take_control(rid, cmd):
                 self._error(response, problem)
         self._answer(sock, response, to)
-        return carried
+        return carried and self._all_answered(team)
 
     def _take_control(self, rid: int, cmd: Any) -> list[Problem]:
         problems: list[Problem] = []
@@ -328,7 +341,8 @@ class SslServer(MatchServer):
                                   problem.message)
         if packet.HasField("replacement"):
             self._grsim_replace(packet.replacement)
-        return carried
+        return carried and self._all_answered(
+            "yellow" if packet.commands.isteamyellow else "blue")
 
     def _take_grsim(self, rid: int, cmd: Any) -> list[Problem]:
         problems: list[Problem] = []

@@ -156,19 +156,14 @@ def public_messages() -> dict[str, Any]:
     names: list[str] = []
     for name, (deps, messages, enums, oneofs) in PUBLIC.items():
         f = descriptor_pb2.FileDescriptorProto(name=name, syntax="proto2", dependency=deps)
-        holders: dict[str, Any] = {}
-
-        def holder(dotted: str) -> Any:
-            parent, _, _ = dotted.rpartition(".")
-            return holders[parent] if parent else f
+        holders: dict[str, Any] = {}  # dotted message name -> its DescriptorProto
         for msg_name in messages:
-            owner = holder(msg_name)
-            holders[msg_name] = owner.message_type.add(name=msg_name.rpartition(".")[2]) \
-                if owner is f else owner.nested_type.add(name=msg_name.rpartition(".")[2])
+            parent, _, short = msg_name.rpartition(".")
+            holders[msg_name] = (holders[parent].nested_type if parent
+                                 else f.message_type).add(name=short)
         for enum_name, values in enums.items():
-            owner = holder(enum_name)
-            e = (owner.enum_type if owner is f else owner.enum_type).add(
-                name=enum_name.rpartition(".")[2])
+            parent, _, short = enum_name.rpartition(".")
+            e = (holders[parent] if parent else f).enum_type.add(name=short)
             for value, number in values:
                 e.value.add(name=value, number=number)
         for msg_name, fields in messages.items():

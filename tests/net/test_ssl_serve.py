@@ -15,7 +15,7 @@ from typing import Any
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from ssl_public import SPOTS, SslServed, detection, local, public_messages  # noqa: E402
+from ssl_public import SPOTS, SslServed, detection, local, public_messages
 
 PI32 = struct.unpack("<f", struct.pack("<f", math.pi))[0]
 
