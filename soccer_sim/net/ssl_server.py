@@ -4,8 +4,8 @@ The match is played as by :class:`~soccer_sim.net.server.FirasimServer` (the sha
 layer, :mod:`soccer_sim.net.serving`: pacing, watchdog, recording, shutdown), on the
 RoboCup Small Size League's wire:
 
-- SSL-Vision ``SSL_WrapperPacket`` detection frames (and the geometry once a second)
-  after every tick, to ``vision`` (default the simulators' 224.5.23.2:10020);
+- SSL-Vision ``SSL_WrapperPacket`` detection frames after every tick (and a geometry
+  packet once a second), to ``vision`` (default the simulators' 224.5.23.2:10020);
 - the simulation protocol's ``RobotControl`` (in ``fast`` pace a tick once every remote
   team sent one) on the blue and yellow control ports
   (10301, 10302), each answered with a ``RobotControlResponse`` (errors for what is
@@ -413,10 +413,13 @@ class SslServer(MatchServer):
                 self._send_referee(now_us)
                 self._referee_at = clock
         hidden = [not on for on in self.on] if not all(self.on) else ()
-        data = self.vision_frames.packet(hidden).SerializeToString()
-        self._last_frame = data
         vision = self.addresses["vision"]
         assert vision is not None
+        if self.vision_frames.geometry_due():
+            self.send(self.vision_socket,
+                      self.vision_frames.geometry_packet().SerializeToString(), vision)
+        data = self.vision_frames.packet(hidden).SerializeToString()
+        self._last_frame = data
         if self.send(self.vision_socket, data, vision):
             self.stats.frames += 1
 

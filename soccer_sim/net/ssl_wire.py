@@ -165,8 +165,9 @@ def geometry(field: FieldSpec) -> GeometryData:
 
 class VisionFrames:
     """Builds the ``SSL_WrapperPacket`` detection frames of a match (the field's centre
-    at the origin), numbered from 0; the geometry goes with every ``geometry_every``-th
-    frame (the first included)."""
+    at the origin), numbered from 0, and the geometry packet that goes before every
+    ``geometry_every``-th frame (the first included). As SSL-Vision, the geometry is a
+    packet of its own: a detection packet stays small (under 1 kB for 11 v 11)."""
 
     def __init__(self, match: Match, geometry_every: int = 60) -> None:
         self.match = match
@@ -177,6 +178,17 @@ class VisionFrames:
         # robot id -> (is yellow, index in its team)
         self.slots = {rid: (team == "yellow", k) for team, ids in match.teams.items()
                       for k, rid in enumerate(ids)}
+
+    def geometry_due(self) -> bool:
+        """True when the geometry packet goes before the next frame."""
+        return self.number % self.geometry_every == 0
+
+    def geometry_packet(self) -> WrapperPacket:
+        """The geometry alone."""
+        packet = WrapperPacket()
+        packet.source = Source.SSL_SOURCE_OTHER
+        packet.geometry.CopyFrom(self.geometry)
+        return packet
 
     def packet(self, hidden: list[bool] | tuple[()] = ()) -> WrapperPacket:
         """The next frame; robots whose ``hidden`` flag is set (not present) are left out."""
@@ -202,8 +214,6 @@ class VisionFrames:
             robot.x, robot.y = (state.x - cx) * MM, (state.y - cy) * MM
             robot.orientation = wrap(state.theta)
             robot.pixel_x, robot.pixel_y = robot.x, robot.y
-        if self.number % self.geometry_every == 0:
-            packet.geometry.CopyFrom(self.geometry)
         self.number += 1
         return packet
 

@@ -235,8 +235,10 @@ def f64(raw: bytes) -> float:
 def detection(data: bytes) -> dict[str, Any]:
     """An SSL_WrapperPacket's detection frame, by the public field numbers:
     {frame_number, t_capture, camera_id, balls [(x, y)], blue/yellow {id: (x, y, θ)}},
-    and the geometry's field size when present."""
+    and the geometry's field size when present (a geometry packet: that alone)."""
     wrapper = decode(data)
+    if 1 not in wrapper:
+        return {"field": _field(wrapper[2][0])}
     frame = decode(wrapper[1][0])
     out: dict[str, Any] = {
         "frame_number": frame[1][0], "t_capture": f64(frame[2][0]),
@@ -248,12 +250,16 @@ def detection(data: bytes) -> dict[str, Any]:
             robots[r.get(2, [0])[0]] = (f32(r[3][0]), f32(r[4][0]), f32(r[5][0]))
         out[key] = robots
     if 2 in wrapper:
-        size = decode(decode(wrapper[2][0])[1][0])
-        out["field"] = {"length": size[1][0], "width": size[2][0], "goal_width": size[3][0],
-                        "goal_depth": size[4][0],
-                        "lines": [decode(line)[1][0].decode() for line in size.get(6, [])],
-                        "arcs": [decode(arc)[1][0].decode() for arc in size.get(7, [])]}
+        out["field"] = _field(wrapper[2][0])
     return out
+
+
+def _field(geometry: bytes) -> dict[str, Any]:
+    size = decode(decode(geometry)[1][0])
+    return {"length": size[1][0], "width": size[2][0], "goal_width": size[3][0],
+            "goal_depth": size[4][0],
+            "lines": [decode(line)[1][0].decode() for line in size.get(6, [])],
+            "arcs": [decode(arc)[1][0].decode() for arc in size.get(7, [])]}
 
 
 # ------------------------------------------------------------- the process
@@ -300,8 +306,8 @@ class SslServed:
              "--sim-control", str(self.sim_port), *extra],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=REPO)
 
-    def raw_frame(self, timeout: float = 5.0) -> bytes:
-        """The next vision datagram within ``timeout`` s."""
+    def raw_packet(self, timeout: float = 5.0) -> bytes:
+        """The next vision datagram (detection or geometry) within ``timeout`` s."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             try:
@@ -310,6 +316,15 @@ class SslServed:
                 assert self.proc.poll() is None, self.proc.communicate()[1]
         raise AssertionError("no vision packet within the timeout")
 
+    def raw_frame(self, timeout: float = 5.0) -> bytes:
+        """The next detection datagram within ``timeout`` s."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            data = self.raw_packet(timeout)
+            if 1 in decode(data):
+                return data
+        raise AssertionError("no detection packet within the timeout")
+
     def latest(self, timeout: float = 5.0) -> dict[str, Any]:
         """The newest detection frame waiting (at least one), decoded plainly."""
         data = self.raw_frame(timeout)
@@ -317,9 +332,11 @@ class SslServed:
         try:
             while True:
                 try:
-                    data = self.vision.recv(65536)
+                    newer = self.vision.recv(65536)
                 except (BlockingIOError, TimeoutError):
                     return detection(data)
+                if 1 in decode(newer):
+                    data = newer
         finally:
             self.vision.settimeout(0.05)
 

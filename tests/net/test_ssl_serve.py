@@ -63,8 +63,8 @@ def test_vision_frames_decode_plainly_in_mm_with_the_geometry(ssl_serve: Any) ->
         assert abs(x) < 4500 and abs(y) < 3000 and abs(theta) <= PI32  # π as a float
     # a kickoff: the ball on the centre spot, in mm
     assert frame["balls"] == [(0.0, 0.0)]
-    # the geometry comes once a second
-    decoded = (detection(served.raw_frame()) for _ in range(200))
+    # the geometry comes once a second, a packet of its own
+    decoded = (detection(served.raw_packet()) for _ in range(200))
     field = next(f["field"] for f in decoded if "field" in f)
     assert (field["length"], field["width"], field["goal_width"]) == (9000, 6000, 1000)
     assert {"TopTouchLine", "LeftGoalLine", "HalfwayLine", "LeftPenaltyStretch",
