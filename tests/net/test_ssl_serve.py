@@ -255,3 +255,29 @@ def test_wire_fuzz_never_stops_the_server(ssl_serve: Any, msg: Any) -> None:
     status, _, err = served.stop()
     assert status == 0, err
     assert sent > 100 and "malformed datagram" in err and "oversized datagram" in err
+
+
+def test_the_watchdog_stops_a_robot_whose_commands_stop(ssl_serve: Any, msg: Any) -> None:
+    served = ssl_serve(["--duration", "60", "--watchdog", "0.2"])
+    _placed(served, (0.0, 2.0, 0.0, 0.0))
+    end = time.monotonic() + 0.4
+    while time.monotonic() < end:
+        served.control([local(msg, 0, 1.0)])
+        time.sleep(1 / 60)
+    time.sleep(0.6)  # the watchdog's 0.2 s and the braking
+    a = served.latest()["blue"][0]
+    time.sleep(0.3)
+    b = served.latest()["blue"][0]
+    assert a[0] > -1000.0 + 50.0  # it drove
+    assert b[0] == pytest.approx(a[0], abs=2.0)  # and stopped
+    status, _, err = served.stop()
+    assert status == 0 and "1 watchdog stops" in err
+
+
+def test_teleports_are_refused_while_recording(ssl_serve: Any, tmp_path: Path) -> None:
+    served = ssl_serve(["--duration", "60", "--record", str(tmp_path / "r.npz")])
+    response = served.teleport(ball=(1.0, 1.0, 0.0, 0.0))
+    assert [e.code for e in response.errors] == ["SOCCER_SIM_UNSUPPORTED_TELEPORT"]
+    assert served.latest()["balls"][0] == pytest.approx((0.0, 0.0), abs=1.0)
+    status, _, err = served.stop()
+    assert status == 0 and (tmp_path / "r.npz").exists(), err
