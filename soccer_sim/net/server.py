@@ -112,7 +112,7 @@ class FirasimServer(MatchServer):
         except (DecodeError, ValueError, RuntimeError) as exc:
             self.problems("malformed_datagram", f"{len(data)} bytes: {exc}")
             return False
-        carried = packet.HasField("cmd")
+        carried = bool(packet.HasField("cmd"))
         if carried:
             self._take_commands(packet)
         if packet.HasField("replace"):

@@ -13,6 +13,7 @@ import struct
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -207,6 +208,7 @@ def decode(data: bytes) -> dict[int, list[Any]]:
     while i < len(data):
         key, i = _varint(data, i)
         number, wire = key >> 3, key & 7
+        value: Any
         if wire == 0:
             value, i = _varint(data, i)
         elif wire == 1:
@@ -363,7 +365,7 @@ class SslServed:
                         "RobotControlResponse")
 
     def teleport(self, ball: tuple[float, float, float, float] | None = None,
-                 robots: list[tuple[int, bool, float, float, float]] = ()) -> Any:
+                 robots: Sequence[tuple[int, bool, float, float, float]] = ()) -> Any:
         """Teleport the ball (x, y, vx, vy in m, m/s) and robots (id, yellow, x, y, θ);
         the SimulatorResponse."""
         command = self.msg["SimulatorCommand"]()
