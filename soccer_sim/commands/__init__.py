@@ -15,6 +15,6 @@ COMMANDS: dict[str, str] = {
     "replay": "verify, watch or export a recorded match",
     "analyze": "statistics, pictures and an HTML report of a recorded match",
     "tournament": "play a tournament between controllers, headless and resumable",
-    "serve": "serve a match to network clients (FIRASim-compatible)",
-    "drive": "drive a remote FIRASim-compatible server with soccer_sim controllers",
+    "serve": "serve a match to network clients (FIRASim- or SSL-compatible)",
+    "drive": "drive a remote FIRASim or SSL simulator with soccer_sim controllers",
 }

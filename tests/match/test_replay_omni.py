@@ -25,7 +25,8 @@ class Strafer:
                        kick=2.0 if int(t * 10) % 37 == 0 else 0.0, dribble=math.sin(t) > 0)
 
 
-def test_an_omni_recording_is_format_3_and_re_simulates(tmp_path: Path) -> None:
+def test_an_omni_recording_keeps_five_numbers_a_command_and_re_simulates(
+        tmp_path: Path) -> None:
     spec = MatchSpec(field="ssl", team_size=2, duration=4.0, seed=7, yellow="idle")
     match = Match(spec, controllers={0: Strafer(0.0), 1: Strafer(1.0)})
     recorder = Recorder(match)
@@ -44,9 +45,9 @@ def test_an_omni_recording_is_format_3_and_re_simulates(tmp_path: Path) -> None:
     assert not verify(rec).ok
 
 
-def test_unicycle_recordings_stay_format_2(tmp_path: Path) -> None:
+def test_unicycle_recordings_keep_three_numbers_a_command(tmp_path: Path) -> None:
     match = Match(MatchSpec(field="vss", team_size=1, duration=1.0, seed=1))
     recorder = Recorder(match)
     match.run()
     rec = load(recorder.save(tmp_path / "vss.npz"))
-    assert rec.meta["format"] == "soccer_sim.replay/2" and rec.commands.shape[2] == 3
+    assert rec.meta["format"] == "soccer_sim.replay/3" and rec.commands.shape[2] == 3
