@@ -37,6 +37,21 @@ def resolve(kind: str, name_or_path: str | Path) -> Path:
     text = str(name_or_path)
     if not text.strip():
         raise ConfigError(f"the {kind[:-1]} name is empty", key_path=kind[:-1])
+    if "\0" in text:
+        raise ConfigError(f"the {kind[:-1]} name holds a NUL character", key_path=kind[:-1])
+    if len(text) > MAX_PATH:
+        raise ConfigError(f"the {kind[:-1]} name is {len(text)} characters long (at most "
+                          f"{MAX_PATH})", key_path=kind[:-1])
+    try:
+        return _resolve(kind, text)
+    except OSError as exc:  # a name part longer than the file system takes, a loop
+        raise ConfigError(f"cannot read: {exc.strerror or exc}", file=text) from None
+
+
+MAX_PATH = 4096  # characters (Linux's PATH_MAX): a longer reference is refused unread
+
+
+def _resolve(kind: str, text: str) -> Path:
     path = Path(text)
     if path.suffix == "" and "/" not in text and os.sep not in text and text not in ("", "."):
         bundled = data_dir(kind) / f"{text}.yaml"

@@ -11,6 +11,7 @@ import math
 import os
 import stat
 import sys
+import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, TypedDict
@@ -49,6 +50,13 @@ def check_output(flag: str, path: str | None, suffix: str | None = None) -> Path
         raise ConfigError(f"{name} {path}: directory {str(parent)!r} does not exist")
     if not os.access(parent, os.W_OK):
         raise ConfigError(f"{name} {path}: directory {str(parent)!r} is not writable")
+    try:  # os.access says yes for root under /proc or /sys, where no file can be made
+        fd, probe = tempfile.mkstemp(prefix=".soccer-sim-probe.", dir=parent)
+    except OSError as exc:
+        raise ConfigError(f"{name} {path}: cannot write in {str(parent)!r}: "
+                          f"{exc.strerror or exc}") from None
+    os.close(fd)
+    os.unlink(probe)
     return target
 
 

@@ -148,6 +148,11 @@ def check_video(args: argparse.Namespace) -> tuple[int, int]:
     check_output("mp4", args.mp4)
     if args.gif or args.mp4:
         check_number("gif-fps", args.gif_fps, high=MAX_GIF_FPS)
+        from ..render.video import frame_size_problem
+
+        problem = frame_size_problem(size)
+        if problem is not None:
+            raise ConfigError(f"--gif-size {args.gif_size!r}: {problem}", key_path="gif_size")
     if args.mp4:
         from ..render.video import VideoExtraMissing, _imageio_ffmpeg
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import re
 import types
 import typing
 from collections.abc import Callable, Mapping
@@ -102,6 +103,8 @@ def format_value(value: Any) -> str:
         return "true" if value else "false"
     if isinstance(value, float) and value.is_integer() and abs(value) < 1e15:
         return str(int(value)) if value != 0 or math.copysign(1, value) > 0 else "-0"
+    if isinstance(value, int) and value.bit_length() > 256:
+        return short_repr(value)  # repr of a huge int is slow, or refused past 4300 digits
     if isinstance(value, (int, float)):
         return repr(value)
     if isinstance(value, str):
@@ -120,15 +123,19 @@ def _scalar(text: str) -> Any:
         return lowered == "true"
     if lowered in ("null", "none", "~"):
         return None
-    try:
-        return int(text, 10)
-    except ValueError:
-        pass
-    try:
-        value = float(text)
-    except ValueError:
-        return text
-    return value if lowered not in ("nan", "inf", "-inf", "+inf", "infinity") else text
+    # ASCII digits only: int() and float() also read "١٢", "３" and "1_0" as numbers
+    if _INT.fullmatch(text):
+        try:
+            return int(text, 10)
+        except ValueError:  # more digits than Python converts: not a number we take
+            return text
+    if _FLOAT.fullmatch(text):
+        return float(text)  # too large a decimal is inf, refused as not finite
+    return text
+
+
+_INT = re.compile(r"[+-]?[0-9]+", re.ASCII)
+_FLOAT = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", re.ASCII)
 
 
 def parse_scalar(text: str) -> Any:
@@ -233,9 +240,13 @@ def _conform(value: Any, tp: Any) -> Any:
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise TypeError("expected a number")
-        if not math.isfinite(value):
+        try:
+            number = float(value)  # an int beyond the float range overflows
+        except OverflowError:
+            raise TypeError("expected a finite number (too large for a float)") from None
+        if not math.isfinite(number):
             raise TypeError("expected a finite number")
-        return float(value)
+        return number
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise TypeError("expected an integer")

@@ -307,6 +307,24 @@ class Mp4Stream:
             self._tmp.unlink(missing_ok=True)
 
 
+def frame_size_problem(size: tuple[int, int]) -> str | None:
+    """Why a video of ``size`` px cannot be drawn (the score band and the margins
+    leave no room for the field), or None when it can."""
+    from .renderer import score_band_height  # pygame: only when drawing
+
+    def fits(width: int, height: int) -> bool:
+        hud = max(10, round(16 * height / 400))  # as GifWriter sizes its HUD
+        top = max(0, score_band_height(GIF_BAND_ROWS, hud) + 4 - 16)  # band_view's
+        return width > 2 * 16 and height - 2 * 16 - top > 0
+
+    width, height = size
+    if fits(width, height):
+        return None
+    low_h = next((h for h in range(height, 4097) if fits(max(width, 33), h)), 4096)
+    return (f"size {width}x{height} leaves no room for the field under the score band "
+            f"(at least {max(width, 33)}x{low_h})")
+
+
 def frame_ticks(fps: float, control_dt: float, gif: bool = True) -> int:
     """Whole control ticks between two video frames for a wanted ``fps``: frames are
     taken on ticks, so the video's real rate is ``1 / (ticks * control_dt)``. A GIF's

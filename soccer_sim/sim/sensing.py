@@ -124,7 +124,7 @@ def parse_sensing(text: str, key_path: str = "sensing") -> SensingSpec:
     """``"pos=0.005,heading=0.02,latency=3,drop=0.1"`` -> a :class:`SensingSpec`.
 
     Keys are the spec's field names or their short aliases (pos, heading, vel,
-    latency, drop); an empty text is perfect sensing. A bad key or value is a
+    latency, drop), each at most once; an empty text or item is refused. A bad key or value is a
     one-line :class:`~soccer_sim.errors.ConfigError` naming ``key_path``.
     """
     from pydantic import ValidationError
@@ -132,9 +132,12 @@ def parse_sensing(text: str, key_path: str = "sensing") -> SensingSpec:
     from ..errors import ConfigError
 
     values: dict[str, str] = {}
+    if not text.strip():  # "" and "," are mistakes, not perfect sensing: say it
+        raise ConfigError("empty: give key=value,... (e.g. pos=0.005,heading=0.02)",
+                          key_path=key_path)
     for item in (p.strip() for p in text.split(",")):
         if not item:
-            continue
+            raise ConfigError(f"{text!r}: an empty item (a stray comma)", key_path=key_path)
         key, eq, value = item.partition("=")
         key = key.strip()
         name = SENSING_ALIASES.get(key, key)
@@ -142,6 +145,8 @@ def parse_sensing(text: str, key_path: str = "sensing") -> SensingSpec:
             known = ", ".join([*SensingSpec.model_fields, *SENSING_ALIASES])
             raise ConfigError(f"{item!r}: expected key=value with a key among {known}",
                               key_path=key_path)
+        if name in values:
+            raise ConfigError(f"{key!r} given twice (or with its alias)", key_path=key_path)
         values[name] = value.strip()
     try:
         return SensingSpec.model_validate(values)

@@ -100,7 +100,7 @@ def test_parse_sensing_reads_aliases_and_refuses_bad_values() -> None:
     spec = parse_sensing("pos=0.005, heading=0.02,latency=3,drop=0.1,vel=0.1")
     assert spec == SensingSpec(position_noise=0.005, heading_noise=0.02, latency_ticks=3,
                                drop_probability=0.1, velocity_noise=0.1)
-    assert parse_sensing("").perfect
+    assert parse_sensing("pos=0").perfect
 
 
 @pytest.mark.parametrize("command,value,needle", [
