@@ -32,6 +32,9 @@ def register(sub: Any) -> None:
                    help="results and standings directory (default: tournament-NAME)")
     p.add_argument("--restart", action="store_true",
                    help="discard the results in DIR and start over")
+    p.add_argument("--repair", action="store_true",
+                   help="drop the lines of DIR/results.jsonl that are not valid results of "
+                        "the spec (their games are played again) instead of stopping")
     p.add_argument("--strict", action="store_true",
                    help="stop at the first controller failure, with its traceback (exit 1)")
     p.add_argument("--sprt", nargs=2, type=float, metavar=("ELO0", "ELO1"),
@@ -54,6 +57,7 @@ def run(args: argparse.Namespace) -> int:
     from ..tournament.executors import ClusterLost, StrictStop
     from ..tournament.report import terminal, write_all
     from ..tournament.runner import MAX_WORKERS, check_sprt
+    from ..tournament.store import default_out
 
     if not 0 <= args.workers <= MAX_WORKERS:
         raise ConfigError(f"must be between 0 (every core) and {MAX_WORKERS}",
@@ -73,15 +77,17 @@ def run(args: argparse.Namespace) -> int:
             raise ConfigError(f"must be between 0 and 1, got {value:g}", key_path=f"--{name}")
     alpha = 0.05 if args.alpha is None else args.alpha
     beta = 0.05 if args.beta is None else args.beta
+    if args.out is not None and not args.out.strip():
+        raise ConfigError("the folder name is empty", key_path="--out")
     if alpha + beta >= 1:
         raise ConfigError("alpha + beta must be below 1", key_path="--beta")
     tournament = load_tournament(args.spec)
-    out = Path(args.out) if args.out else Path(f"tournament-{tournament.name}")
+    out = Path(args.out) if args.out is not None else default_out(tournament.name)
     if args.sprt is not None:
         check_sprt(tournament)  # before the folder is made
     check_output_dir("out", out)
     options = RunOptions(out=out, workers=args.workers, dask=args.dask, strict=args.strict,
-                         restart=args.restart,
+                         restart=args.restart, repair=args.repair,
                          sprt=tuple(args.sprt) if args.sprt else None,  # type: ignore[arg-type]
                          sprt_alpha=alpha, sprt_beta=beta,
                          progress=False if args.no_progress else None)
@@ -106,6 +112,8 @@ def run(args: argparse.Namespace) -> int:
     note = f"{report.played} games played, {report.skipped} already done"
     if report.torn:
         note += ", a torn last line was replayed"
+    if report.dropped:
+        note += f", {report.dropped} bad lines of results.jsonl dropped (--repair)"
     if report.replaced_workers:
         note += f", {report.replaced_workers} dead workers replaced"
     print(f"\n{note}; wrote {', '.join(str(p) for p in written)}")

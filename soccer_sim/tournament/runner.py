@@ -26,8 +26,8 @@ from . import stats
 from .executors import DaskExecutor, ProcessPool
 from .schedule import game_count, games
 from .spec import Tournament
-from .standings import Standings, compute, game_points, leader
-from .store import ResultStore, read_results
+from .standings import Standings, compute, game_points, leader, time_limit
+from .store import ExpectedGame, ResultStore, read_results
 
 # Local worker processes a run starts at most: each is a whole Python process with the game
 # code, so thousands of them only thrash a machine (and fork until it stalls).
@@ -43,6 +43,7 @@ class RunOptions:
     dask: str | None = None  # "local" or a scheduler address
     strict: bool = False
     restart: bool = False
+    repair: bool = False  # drop the lines of results.jsonl that fail the check (they replay)
     sprt: tuple[float, float] | None = None  # (elo0, elo1), logistic Elo
     sprt_alpha: float = 0.05  # the chance of accepting H1 (elo1) when H0 (elo0) holds
     sprt_beta: float = 0.05  # the chance of accepting H0 when H1 holds
@@ -58,6 +59,7 @@ class RunReport:
     skipped: int  # games found finished on disk
     torn: bool  # a torn last line was found and replayed
     replaced_workers: int
+    dropped: int = 0  # bad lines --repair dropped from results.jsonl (their games replayed)
 
 
 def check_sprt(tournament: Tournament) -> None:
@@ -136,13 +138,23 @@ def _bar(total: int, initial: int, enabled: bool) -> Any:
                 dynamic_ncols=True, file=sys.stderr, smoothing=0.1)
 
 
+def expected_games(tournament: Tournament) -> dict[str, ExpectedGame]:
+    """Every game of the schedule as a line of results.jsonl must match it."""
+    matches = tournament.spec.events.matches
+    return {g.id: ExpectedGame(g.kind, g.event, g.round, g.seed, g.entrants, g.leg,
+                               time_limit(tournament, g.event) if g.kind == "drill"
+                               else float(matches[g.event].duration))
+            for g in games(tournament)}
+
+
 def run_tournament(tournament: Tournament, options: RunOptions,
                    on_record: Callable[[dict[str, Any]], None] | None = None) -> RunReport:
     """Play what is left of ``tournament`` into ``options.out``; the standings."""
     sprt = None if options.sprt is None else _Sprt(tournament, *options.sprt,
                                                    options.sprt_alpha, options.sprt_beta)
     store = ResultStore(options.out, tournament.digest, restart=options.restart,
-                        name=tournament.name, code=tournament.code)
+                        name=tournament.name, code=tournament.code,
+                        games=expected_games(tournament), repair=options.repair)
     scheduled = {g.id for g in games(tournament)}
     drill_tally: dict[str, list[int]] = {n: [0, 0] for n in tournament.entrant_names}
     match_tally: dict[str, list[float]] = {n: [0.0, 0] for n in tournament.entrant_names}
@@ -212,5 +224,5 @@ def run_tournament(tournament: Tournament, options: RunOptions,
         verdict = sprt.verdict()
     standings = compute(tournament, records, verdict)
     return RunReport(standings, played, skipped, store.torn,
-                     getattr(executor, "replaced", 0))
+                     getattr(executor, "replaced", 0), store.dropped)
 

@@ -13,12 +13,16 @@ changed spec is refused (one line, exit status 2) unless the run restarts.
 from __future__ import annotations
 
 import json
+import math
 import os
+import re
+import stat
 from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..errors import ConfigError
+from ..errors import ConfigError, short_repr
 
 try:
     import fcntl
@@ -31,6 +35,18 @@ LOCK = ".lock"  # held (flock) by the run writing DIR; the kernel drops it when 
 # what the report writes beside the results (standings.md, .csv, .png): a restart drops
 # them with the results, so no old standings sit next to new, partial results
 STANDINGS = ("standings.md", "standings.csv", "standings.png")
+
+
+MAX_DIR_NAME = 80  # characters of the default results folder's name (tournament-NAME)
+
+
+def default_out(name: str) -> Path:
+    """``./tournament-NAME``, the default results folder: NAME sanitised (letters, digits,
+    ``_ . + -``; anything else, a path separator or a NUL among them, becomes ``_``),
+    without leading dots and cut, so that a spec's name cannot place it elsewhere."""
+    safe = re.sub(r"[^A-Za-z0-9_.+-]", "_", name, flags=re.ASCII).lstrip(".")
+    safe = safe[:MAX_DIR_NAME - len("tournament-")] or "unnamed"
+    return Path(f"tournament-{safe}")
 
 
 class SpecChanged(ConfigError):
@@ -48,16 +64,151 @@ def _fsync_dir(path: Path) -> None:
         os.close(fd)
 
 
+# Goals per second of match time a record may claim, both teams together: a goal needs
+# the ball carried from the centre spot into a goal, then a kickoff; ten a second is far
+# beyond any real game and far below a forged score.
+MAX_GOAL_RATE = 10.0
+
+
+@dataclass(frozen=True)
+class ExpectedGame:
+    """What the spec says of one game: a record for it must match."""
+
+    kind: str  # "drill" or "match"
+    event: int
+    round: int
+    seed: int
+    entrants: tuple[str, ...]  # drill: (entrant,); match: (blue, yellow)
+    leg: int
+    limit: float  # s: the drill's time limit or the match's duration
+
+
+def _number(value: Any, *, optional: bool = False) -> bool:
+    """A finite number >= 0 (a bool is not one); None too when ``optional``."""
+    if value is None:
+        return optional
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    try:
+        return math.isfinite(value) and value >= 0
+    except OverflowError:  # an int beyond the float range
+        return False
+
+
+def _exact_int(value: Any, expected: int) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value == expected
+
+
+def record_problem(record: Any, games: Mapping[str, ExpectedGame]) -> str | None:
+    """Why ``record`` is not a result the spec's game can have produced, or None.
+
+    Checked: the game id is the spec's, the kind, event, round, leg, seed and entrants
+    are that game's, every number is finite and in range (a drill's times within its
+    limit, a match's goals integers within what a game of that length can produce, its
+    time within its duration), a forfeit names the side that forfeited."""
+    if not isinstance(record, dict):
+        return "not a JSON object"
+    game = record.get("game")
+    expected = games.get(game) if isinstance(game, str) else None
+    if expected is None:
+        return f"game {short_repr(game)} is not a game of the spec"
+    if record.get("kind") != expected.kind:
+        return f"kind {short_repr(record.get('kind'))}: game {game} is a {expected.kind}"
+    for key in ("event", "round", "seed") + (("leg",) if expected.kind == "match" else ()):
+        if not _exact_int(record.get(key), getattr(expected, key)):
+            return f"{key} {short_repr(record.get(key))}: game {game} has {getattr(expected, key)}"
+    if not _number(record.get("wall_time"), optional=True):
+        return f"wall_time {short_repr(record.get('wall_time'))}: not a finite number >= 0"
+    slack = 1e-6 + 1e-9 * expected.limit  # s: a float sum of ticks may pass the limit by ulps
+    if expected.kind == "drill":
+        if record.get("entrant") != expected.entrants[0]:
+            return f"entrant {short_repr(record.get('entrant'))}: game {game} is " \
+                   f"{expected.entrants[0]}'s"
+        if not isinstance(record.get("success"), bool):
+            return f"success {short_repr(record.get('success'))}: not true or false"
+        if not isinstance(record.get("drill"), str):
+            return f"drill {short_repr(record.get('drill'))}: not a name"
+        for key in ("intercept_time", "path_length", "min_distance", "duration"):
+            if not _number(record.get(key), optional=True):
+                return f"{key} {short_repr(record.get(key))}: not a finite number >= 0"
+        time = record.get("intercept_time")
+        if record["success"] and time is None:
+            return "success without an intercept_time"
+        for key in ("intercept_time", "duration"):
+            value = record.get(key)
+            if value is not None and value > expected.limit + slack:
+                return f"{key} {short_repr(value)}: beyond the drill's {expected.limit:g} s"
+        forfeit = record.get("forfeit")
+        if forfeit is not None and not isinstance(forfeit, str):
+            return f"forfeit {short_repr(forfeit)}: not null or a reason"
+        return None
+    blue, yellow = expected.entrants
+    if record.get("blue") != blue or record.get("yellow") != yellow:
+        return f"blue/yellow {short_repr(record.get('blue'))}/" \
+               f"{short_repr(record.get('yellow'))}: game {game} is {blue} v {yellow}"
+    score = record.get("score")
+    if not (isinstance(score, list) and len(score) == 2
+            and all(isinstance(g, int) and not isinstance(g, bool) and g >= 0 for g in score)):
+        return f"score {short_repr(score)}: not two whole numbers of goals >= 0"
+    most = math.ceil(MAX_GOAL_RATE * expected.limit)
+    if sum(score) > most:
+        return f"score {score[0]}-{score[1]}: more goals than a {expected.limit:g} s " \
+               f"match can have (at most {most})"
+    if not _number(record.get("time")) or record["time"] > expected.limit + slack:
+        return f"time {short_repr(record.get('time'))}: not within the match's " \
+               f"{expected.limit:g} s"
+    forfeit = record.get("forfeit")
+    if forfeit is None:
+        return None
+    if not isinstance(forfeit, dict):
+        return f"forfeit {short_repr(forfeit)}: not null or an object"
+    team = forfeit.get("team")
+    owner = {"blue": blue, "yellow": yellow, "both": None}
+    if team not in owner or forfeit.get("entrant") != owner[team]:
+        return f"forfeit team {short_repr(team)} / entrant " \
+               f"{short_repr(forfeit.get('entrant'))}: not a side of {blue} v {yellow}"
+    if not isinstance(forfeit.get("reason"), str):
+        return f"forfeit reason {short_repr(forfeit.get('reason'))}: not text"
+    if not _number(forfeit.get("time")) or forfeit["time"] > expected.limit + slack:
+        return f"forfeit time {short_repr(forfeit.get('time'))}: not within the match"
+    return None
+
+
+def _check_regular(directory: Path, names: tuple[str, ...]) -> None:
+    """ConfigError unless each of ``names`` in ``directory`` is absent or a regular file:
+    a FIFO would block the open for ever, a device would be written to."""
+    for name in names:
+        try:
+            mode = os.stat(directory / name).st_mode  # stat, never open: no FIFO blocks
+        except FileNotFoundError:
+            continue
+        except OSError as exc:
+            raise ConfigError(f"cannot read: {exc.strerror or exc}",
+                              file=str(directory / name)) from None
+        if not stat.S_ISREG(mode):
+            raise ConfigError("is not a regular file (a FIFO, a device or a folder); "
+                              "remove it or use another --out", file=str(directory / name))
+
+
 class ResultStore:
     """Append-only results of one tournament in one directory."""
 
     def __init__(self, directory: str | Path, digest: str, *, restart: bool = False,
-                 name: str = "", code: Mapping[str, str] | None = None) -> None:
+                 name: str = "", code: Mapping[str, str] | None = None,
+                 games: Mapping[str, ExpectedGame] | None = None,
+                 repair: bool = False) -> None:
         self.dir = Path(directory)
         self.path = self.dir / RESULTS
         self.digest = digest
         self.torn = False  # a torn last line was found (and cut off)
+        # with ``games``, each line on disk is checked against its game (record_problem):
+        # a bad one is a ConfigError naming the line, or with ``repair`` dropped (its game
+        # replays) and counted here
+        self.games = games
+        self.repair = repair
+        self.dropped = 0
         self.dir.mkdir(parents=True, exist_ok=True)
+        _check_regular(self.dir, (RESULTS, HEADER, LOCK))
         # One run per directory: two at once both played every game, each line twice,
         # and the standings counted every game double.
         self._lock = os.open(self.dir / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
@@ -119,6 +270,8 @@ class ResultStore:
         if not self.path.is_file():
             return done
         good = 0  # bytes of complete, parsed lines
+        seen = 0  # bytes of the complete lines looked at (kept or dropped)
+        kept: list[bytes] = []  # the good lines (written back when bad ones are dropped)
         with open(self.path, "rb") as f:
             data = f.read()
         lines = data.split(b"\n")
@@ -126,23 +279,47 @@ class ResultStore:
             try:
                 record = json.loads(line)
                 game = record["game"]
-            except (ValueError, KeyError, TypeError):
+                problem = None
+            except (ValueError, KeyError, TypeError, IndexError):
                 if number == len(lines) - 1 and lines[-1] == b"":
                     break  # the last line is complete but garbage: a torn write
-                raise ConfigError(f"line {number} is not a result (corrupt file; "
-                                  "use --restart)", file=str(self.path), line=number) from None
-            if record.get("digest") != self.digest:
+                record, game, problem = None, None, "not a JSON result"
+            if problem is None and record.get("digest") != self.digest:
                 raise SpecChanged(f"line {number} belongs to another spec; use --restart",
                                   file=str(self.path), line=number)
+            if problem is None and self.games is not None:
+                problem = record_problem(record, self.games)
+            seen += len(line) + 1
+            if problem is not None:
+                if not self.repair:
+                    raise ConfigError(f"line {number} is not a valid result: {problem} "
+                                      "(--repair drops such lines and replays their games; "
+                                      "--restart starts over)",
+                                      file=str(self.path), line=number)
+                self.dropped += 1
+                continue
             done.add(game)
+            kept.append(line)
             good += len(line) + 1
-        if good != len(data):
-            self.torn = True
+        self.torn = seen != len(data)
+        if self.dropped:
+            self._rewrite(kept)
+        elif self.torn:
             with open(self.path, "r+b") as f:
                 f.truncate(good)
                 f.flush()
                 os.fsync(f.fileno())
         return done
+
+    def _rewrite(self, lines: list[bytes]) -> None:
+        """Replace the file by ``lines`` (the good ones), atomically and durably."""
+        tmp = self.path.with_name(f".{RESULTS}.repair")
+        with open(tmp, "wb") as f:
+            f.write(b"".join(line + b"\n" for line in lines))
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, self.path)
+        _fsync_dir(self.dir)
 
     @property
     def done(self) -> set[str]:
