@@ -8,17 +8,19 @@ environment is built, before anything runs.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field
 
 from ..control import ControllerSpec, check_buildable, kind_of
-from ..errors import ConfigError
+from ..errors import ConfigError, short_repr
 from ..match.game import MatchSpec
 from ..sim.config import Spec, validate
 from ..sim.field import FieldSpec, load_field
+from .rendering import MAX_RENDER_SIZE, MIN_RENDER_SIZE
 
 Team = Literal["blue", "yellow"]
+RenderPixels = Annotated[int, Field(ge=MIN_RENDER_SIZE, le=MAX_RENDER_SIZE, strict=True)]
 ControllerOption = Any  # "NAME[k=v]", {name, params}, a ControllerSpec, a class or a team instance
 
 
@@ -26,19 +28,21 @@ class MatchOptions(Spec):
     """What every match environment takes (Match-v0, the PettingZoo env, the vector env)."""
 
     field: str = "vss"  # a bundled field name or a field YAML path: geometry, robots, rules
-    team_size: int = Field(3, ge=1, le=11)  # robots per team
-    duration: float = Field(60.0, gt=0.0)  # s of match time per episode
+    # (numbers strict: "3" is text, not 3, as a Python caller meant it)
+    team_size: int = Field(3, ge=1, le=11, strict=True)  # robots per team
+    duration: float = Field(60.0, gt=0.0, strict=True)  # s of match time per episode
     # control ticks (MatchSpec.control_dt, 1/60 s by default) per environment step
-    action_repeat: int = Field(1, ge=1, le=600)
-    end_on_goal: bool = False  # end the episode (terminated) at the first goal
+    action_repeat: int = Field(1, ge=1, le=600, strict=True)
+    end_on_goal: bool = Field(False, strict=True)  # end the episode (terminated) at the first goal
     start: Literal["kickoff", "random"] = "kickoff"  # random: robots and ball anywhere
-    goal_reward: float = 10.0  # reward per goal scored (minus per goal conceded)
+    goal_reward: float = Field(10.0, strict=True)  # per goal scored (minus per goal conceded)
     shaping: bool | dict[str, float] = True  # True, False or {term: weight} (rewards.py)
     match: dict[str, Any] = Field(default_factory=dict)  # more MatchSpec keys (stuck_time, ...)
-    render_size: tuple[int, int] | None = None  # px (width, height); None: about 640 px wide
+    # px (width, height), each MIN_RENDER_SIZE..MAX_RENDER_SIZE; None: about 640 px wide
+    render_size: tuple[RenderPixels, RenderPixels] | None = None
     # s of CPU time (and of wall time) per act of the opponents and team-mates (their
     # reset: 30 s); None, the default, costs nothing but lets one that hangs hang the env
-    act_timeout: float | None = Field(None, ge=0.001, le=3600.0)
+    act_timeout: float | None = Field(None, ge=0.001, le=3600.0, strict=True)
 
 
 def validate_options(model: type[Spec], values: Mapping[str, Any]) -> Any:
@@ -83,6 +87,9 @@ def controller_option(value: ControllerOption, key_path: str) -> tuple[Controlle
     """A controller option as (spec, given): a name or spec is checked by building it
     once (given is None); a class or a team-controller instance is handed to the match
     as it is (its spec is ``idle``, a placeholder the match never builds)."""
+    if isinstance(value, type) and not callable(getattr(value, "act", None)):
+        raise ConfigError(f"{short_repr(value)} is not a controller class (it has no act)",
+                          key_path=key_path)
     if isinstance(value, type) or (kind_of(value) == "team" and hasattr(value, "act")):
         return ControllerSpec(name="idle"), value
     if hasattr(value, "act") and hasattr(value, "reset"):
@@ -91,5 +98,5 @@ def controller_option(value: ControllerOption, key_path: str) -> tuple[Controlle
     return check_buildable(value, key_path=key_path), None
 
 
-__all__ = ["ControllerOption", "MatchOptions", "Team", "controller_option", "load_match_field",
-           "match_spec", "step_seconds", "validate_options"]
+__all__ = ["ControllerOption", "MatchOptions", "Team", "controller_option",
+           "load_match_field", "match_spec", "step_seconds", "validate_options"]

@@ -20,7 +20,7 @@ episode ends together, when the match does.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -29,7 +29,7 @@ from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
-from ..errors import ConfigError
+from ..errors import ConfigError, short_repr
 from ..match.game import Match
 from .actions import ActionDecoder, action_space
 from .observations import as_array, match_obs_size
@@ -136,6 +136,13 @@ class MatchParallelEnv(ParallelEnv[AgentID, np.ndarray, np.ndarray]):
         """One step: every live agent's action (an agent left out keeps its last command)."""
         if not self.agents:
             raise RuntimeError("the episode is over: call reset()")
+        if not isinstance(actions, Mapping):
+            raise TypeError(f"actions must be a dict of agent -> action, got "
+                            f"{short_repr(actions)}")
+        unknown = [a for a in actions if a not in self.robot_of]
+        if unknown:
+            raise ValueError(f"action for an unknown agent {short_repr(unknown[0])} (agents: "
+                             f"{', '.join(self.possible_agents)})")
         decode = self.decoder.command
         commands = {}
         rows_of: list[list[list[float]]] = []

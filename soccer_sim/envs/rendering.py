@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..errors import short_repr
 from ..sim.field import FieldSpec
 
 if TYPE_CHECKING:
@@ -29,17 +30,37 @@ def default_size(field: FieldSpec, width: int = _WIDTH) -> tuple[int, int]:
     return width, max(1, round(width * (y1 - y0) / (x1 - x0)))
 
 
+MIN_RENDER_SIZE = 40  # px: the frame's 16 px margins leave the field room to be drawn
+MAX_RENDER_SIZE = 4096  # px: a larger frame is mostly memory (4096² × 3 bytes = 48 MiB)
+
+
+def check_render_size(size: Any) -> tuple[int, int]:
+    """``render_size`` as (width, height) px, each a whole number in
+    [MIN_RENDER_SIZE, MAX_RENDER_SIZE]; a TypeError or ValueError naming it otherwise."""
+    if not isinstance(size, tuple | list) or len(size) != 2 or not all(
+            isinstance(v, int) and not isinstance(v, bool) for v in size):
+        raise TypeError(f"render_size must be (width, height) in whole pixels, got "
+                        f"{short_repr(size)}")
+    if not all(MIN_RENDER_SIZE <= v <= MAX_RENDER_SIZE for v in size):
+        raise ValueError(f"render_size must be {MIN_RENDER_SIZE}..{MAX_RENDER_SIZE} px each, "
+                         f"got {short_repr(tuple(size))}")
+    return int(size[0]), int(size[1])
+
+
 class EnvRenderer:
     """Draws one environment's world in its fixed render mode."""
 
     def __init__(self, field: FieldSpec, mode: str | None, fps: float,
                  size: tuple[int, int] | None = None, title: str = "soccer_sim") -> None:
+        if mode is not None and not isinstance(mode, str):
+            raise TypeError(f"render_mode must be one of {RENDER_MODES} or None, got "
+                            f"{short_repr(mode)}")
         if mode is not None and mode not in RENDER_MODES:
             raise ValueError(f"render_mode must be one of {RENDER_MODES} or None, got {mode!r}")
         self.field = field
         self.mode = mode
         self.fps = fps
-        self.size = size or default_size(field)
+        self.size = default_size(field) if size is None else check_render_size(size)
         self.title = title
         self._renderer: Any = None
 
@@ -85,4 +106,5 @@ class EnvRenderer:
             self._renderer = None
 
 
-__all__ = ["RENDER_MODES", "EnvRenderer", "default_size"]
+__all__ = ["MAX_RENDER_SIZE", "MIN_RENDER_SIZE", "RENDER_MODES", "EnvRenderer",
+           "check_render_size", "default_size"]

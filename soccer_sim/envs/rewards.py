@@ -10,7 +10,7 @@ PettingZoo env), each step:
 - ``approach`` (weight 0.2): how much nearer the unit's nearest robot came to the
   ball, in field lengths;
 - ``energy`` (weight 0.001): minus the mean of v² + ω² of the unit's normalised
-  actions.
+  actions, clipped to [-1, 1] first (as the robots get them), so it stays finite.
 
 ``ball_progress`` and ``approach`` are differences of a potential, so they add up
 to the change over the episode and cannot be farmed; a step with a restart (the
@@ -28,7 +28,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
-from ..errors import ConfigError
+from ..errors import ConfigError, short_repr
 from ..sim.observation import RobotState
 
 MATCH_SHAPING: dict[str, float] = {"ball_progress": 1.0, "approach": 0.2, "energy": 0.001}
@@ -43,6 +43,10 @@ def shaping_weights(shaping: bool | Mapping[str, float] | None,
         return dict(defaults)
     if shaping is False or shaping is None:
         return dict.fromkeys(defaults, 0.0)
+    if not isinstance(shaping, Mapping):
+        raise ConfigError(f"must be true, false or a mapping of term to weight (terms: "
+                          f"{', '.join(defaults)}), got {short_repr(shaping)}",
+                          key_path=key_path)
     out = dict(defaults)
     for name, weight in shaping.items():
         if name not in defaults:
@@ -106,8 +110,11 @@ class MatchReward:
         energy = 0.0
         if w_energy and action_rows:
             total = 0.0
-            for a in action_rows:
-                total += a[0] * a[0] + a[1] * a[1]
+            for a in action_rows:  # clipped to [-1, 1] as the decoder does: finite
+                v, w = a[0], a[1]
+                v = -1.0 if v < -1.0 else (1.0 if v > 1.0 else v)
+                w = -1.0 if w < -1.0 else (1.0 if w > 1.0 else w)
+                total += v * v + w * w
             energy = -w_energy * total / len(action_rows)
         return {"goal": goal, "ball_progress": progress, "approach": approach,
                 "energy": energy}

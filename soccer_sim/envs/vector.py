@@ -25,10 +25,16 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from ..errors import short_repr
 from .match_env import MatchEnv
 from .observations import as_array
 
 _ZERO = dict.fromkeys(("goal", "ball_progress", "approach", "energy"), 0.0)
+
+
+# episodes one vector env steps at most: each is a whole match (about 1 MB and its
+# controllers); more belong in several processes (gymnasium's AsyncVectorEnv)
+MAX_NUM_ENVS = 4096
 
 
 class MatchVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
@@ -40,8 +46,15 @@ class MatchVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
 
     def __init__(self, num_envs: int = 1, render_mode: str | None = None,
                  max_episode_steps: int | None = None, **options: Any) -> None:
-        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
-            raise ValueError(f"num_envs must be a whole number >= 1, got {num_envs!r}")
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int) \
+                or not 1 <= num_envs <= MAX_NUM_ENVS:
+            raise ValueError(f"num_envs must be a whole number in 1..{MAX_NUM_ENVS}, got "
+                             f"{short_repr(num_envs)}")
+        if max_episode_steps is not None and (isinstance(max_episode_steps, bool) or not
+                                              isinstance(max_episode_steps, int)
+                                              or max_episode_steps < 1):
+            raise ValueError(f"max_episode_steps must be a whole number >= 1 or None, got "
+                             f"{short_repr(max_episode_steps)}")
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"the vector env renders rgb_array frames only, got {render_mode!r}")
         self.num_envs = num_envs
