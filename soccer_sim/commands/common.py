@@ -32,6 +32,8 @@ def check_output(flag: str, path: str | None, suffix: str | None = None) -> Path
     name = f"--{flag}"
     if not path.strip():
         raise ConfigError(f"{name}: the file name is empty")
+    if "\0" in path:
+        raise ConfigError(f"{name}: the file name holds a NUL character")
     target = Path(path)
     if suffix is not None and target.suffix.lower() != suffix:
         raise ConfigError(f"{name} {path}: the file name must end in {suffix}")
@@ -66,6 +68,8 @@ def check_output_dir(flag: str, path: str | Path) -> Path:
     name = f"--{flag}"
     if not str(path).strip():
         raise ConfigError(f"{name}: the folder name is empty")
+    if "\0" in str(path):
+        raise ConfigError(f"{name}: the folder name holds a NUL character")
     folder = Path(path)
     if folder.exists() and not folder.is_dir():
         raise ConfigError(f"{name} {path}: is not a directory")
