@@ -217,3 +217,18 @@ def test_stale_partials_are_removed_by_the_next_run(played: tuple[Path, Path], t
                           "--no-progress"], capsys)
     assert status == 0, err
     assert not [p for p in stale if p.exists()]
+
+
+@pytest.mark.parametrize("entrant,needle", [
+    ("{name: pure_pursuit, params: {gain: 1" + "0" * 400 + "}}", "too large for a float"),
+    ('"pure_pursuit[gain=١٢]"', "expected a number"),
+])
+def test_entrant_params_refused_in_one_line(entrant: str, needle: str, tmp_path: Path,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    spec = tmp_path / "t.yaml"
+    spec.write_text(SPEC.format(name="t").replace("{a: pure_pursuit,", f"{{a: {entrant},"))
+    status, _, err = run(["tournament", str(spec), "--out", str(tmp_path / "o"),
+                          "--no-progress"], capsys)
+    assert status == 2, err
+    assert len(err.strip().splitlines()) == 1 and needle in err, err
+    assert err.startswith(f"{spec}:"), err
