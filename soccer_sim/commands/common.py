@@ -37,6 +37,14 @@ def check_output(flag: str, path: str | None, suffix: str | None = None) -> Path
     target = Path(path)
     if suffix is not None and target.suffix.lower() != suffix:
         raise ConfigError(f"{name} {path}: the file name must end in {suffix}")
+    try:
+        _check_target(name, path, target)
+    except OSError as exc:  # a name longer than the file system takes, a loop of links
+        raise ConfigError(f"{name} {path}: {exc.strerror or exc}") from None
+    return target
+
+
+def _check_target(name: str, path: str, target: Path) -> None:
     if target.is_symlink():
         raise ConfigError(f"{name} {path}: is a symbolic link; name the file itself")
     if target.exists():
@@ -59,7 +67,6 @@ def check_output(flag: str, path: str | None, suffix: str | None = None) -> Path
                           f"{exc.strerror or exc}") from None
     os.close(fd)
     os.unlink(probe)
-    return target
 
 
 def check_output_dir(flag: str, path: str | Path) -> Path:
@@ -71,9 +78,9 @@ def check_output_dir(flag: str, path: str | Path) -> Path:
     if "\0" in str(path):
         raise ConfigError(f"{name}: the folder name holds a NUL character")
     folder = Path(path)
-    if folder.exists() and not folder.is_dir():
-        raise ConfigError(f"{name} {path}: is not a directory")
     try:
+        if folder.exists() and not folder.is_dir():
+            raise ConfigError(f"{name} {path}: is not a directory")
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ConfigError(f"{name} {path}: cannot make the folder: "

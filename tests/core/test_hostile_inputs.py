@@ -61,6 +61,9 @@ MATCH = ["match", "--headless", "--duration", "0.2", "--team-size", "1"]
     (["field", "vss", "--png", "{tmp}/a\0b.png"], "NUL"),
     ([*MATCH, "--gif", "{tmp}/a\0b.gif"], "NUL"),
     (["paper", "--out", "{tmp}/a\0b"], "NUL"),
+    (["field", "vss", "--png", "{tmp}/" + "x" * 300 + ".png"], "File name too long"),
+    ([*MATCH, "--record", "{tmp}/" + "x" * 300 + ".npz"], "File name too long"),
+    (["paper", "--out", "{tmp}/" + "x" * 300], "error: --out"),  # (the message is cut)
     (["drill", "x" * 5000, "--headless"], "characters long"),
     (["drill", "a\0b", "--headless"], "NUL"),
     (["drill", "x" * 3000 + ".yaml", "--headless"], "cannot read"),
