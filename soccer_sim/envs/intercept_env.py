@@ -54,7 +54,7 @@ def _reach(drill: Drill) -> float:
     return drill.robot.radius + drill.field.ball.radius + spec.capture_radius
 
 
-class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):
+class InterceptEnv(gym.Env[np.ndarray, np.ndarray]):  # type: ignore[misc, unused-ignore]
     """Intercept-v0 (see the module docstring).
 
     ``drill``: a bundled drill name, a drill YAML path or a loaded

@@ -60,7 +60,7 @@ class MatchEnvOptions(MatchOptions):
     robot: int = Field(0, ge=0)  # learn="robot": its team index (0 kicks off, 1 keeps goal)
 
 
-class MatchEnv(gym.Env[np.ndarray, np.ndarray]):
+class MatchEnv(gym.Env[np.ndarray, np.ndarray]):  # type: ignore[misc, unused-ignore]
     """Match-v0 (see the module docstring); keyword options as :class:`MatchEnvOptions`
     plus ``opponent``, ``teammates`` and ``render_mode``."""
 

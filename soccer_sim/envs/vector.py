@@ -37,7 +37,7 @@ _ZERO = dict.fromkeys(("goal", "ball_progress", "approach", "energy"), 0.0)
 MAX_NUM_ENVS = 4096
 
 
-class MatchVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
+class MatchVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):  # type: ignore[misc, unused-ignore]
     """``num_envs`` Match-v0 episodes in one process; options as :class:`MatchEnv`."""
 
     # the library declares metadata on instances; each instance sets its own render_fps
@@ -134,7 +134,7 @@ class MatchVectorEnv(VectorEnv[np.ndarray, np.ndarray, np.ndarray]):
         """Every sub-env's frame (``rgb_array``), or None without a render mode."""
         if self.render_mode is None:
             return None
-        return tuple(env.render() for env in self.envs)  # type: ignore[misc]
+        return tuple(env.render() for env in self.envs)  # type: ignore[misc, unused-ignore]
 
     def close_extras(self, **kwargs: Any) -> None:
         """Close every sub-env."""

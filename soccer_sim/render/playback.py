@@ -18,7 +18,7 @@ import bisect
 import itertools
 import os
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, TypeAlias
 
 import numpy as np
 
@@ -33,7 +33,7 @@ from .style import Style
 SPEEDS = (0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)  # playback speed steps
 _MAX_DT = 0.1  # s; a stalled frame (window dragged, machine busy) is not caught up
 
-Frame = pygame.Surface | np.ndarray  # a drawn surface, or an (H, W, 3) uint8 RGB array
+Frame: TypeAlias = "pygame.Surface | np.ndarray"  # a drawn surface, or an (H, W, 3) uint8 RGB array
 
 HELP_PLAYBACK = ("Space pause  Left/Right step", "R again  +/- speed  Esc quit")
 _STATUS_FONT = 16  # px

@@ -101,8 +101,8 @@ def score_band_height(rows: int, size: int = 18) -> int:
     the rows' line heights and a padding above and below, nothing more."""
     pygame.font.init()
     pad = _band_pad(size)
-    return (2 * pad + _font(_score_px(size)).get_linesize()
-            + rows * _font(size).get_linesize())
+    return int(2 * pad + _font(_score_px(size)).get_linesize()
+               + rows * _font(size).get_linesize())
 
 
 _FONTS: dict[int, pygame.font.Font] = {}

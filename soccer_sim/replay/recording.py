@@ -286,7 +286,7 @@ class Recorder:
         try:
             with os.fdopen(fd, "wb") as fh:
                 arrays = {"meta": np.array(meta), **self.arrays()}  # meta first, as before
-                np.savez_compressed(fh, **arrays)  # type: ignore[arg-type]
+                np.savez_compressed(fh, **arrays)  # type: ignore[arg-type, unused-ignore]
             os.chmod(partial, 0o666 & ~_umask())
             os.replace(partial, path)
         finally:
