@@ -251,9 +251,12 @@ def test_wire_fuzz_never_stops_the_server(ssl_serve: Any, msg: Any) -> None:
     valid[2].replacement.ball.x = 0.3
     samples = [v.SerializeToString() for v in valid]
     ports = [served.blue_port, served.yellow_port, served.sim_port, served.grsim_port]
-    end = time.monotonic() + 2.0  # time-boxed
+    end = time.monotonic() + 2.0  # time-boxed, and bounded in count
     sent = 0
-    while time.monotonic() < end:
+    while time.monotonic() < end and sent < 20_000:
+        if sent % 200 == 199:
+            time.sleep(0.002)  # a fast sender fills the server's socket buffer: the kernel
+            # would drop what follows, and the oversized datagram below would never arrive
         base = bytearray(rng.choice(samples) or b"\x08\x01")
         kind = rng.random()
         if kind < 0.3:
@@ -266,8 +269,10 @@ def test_wire_fuzz_never_stops_the_server(ssl_serve: Any, msg: Any) -> None:
             data = bytes(base) + bytes(rng.getrandbits(8) for _ in range(8))
         served.out.sendto(data, ("127.0.0.1", rng.choice(ports)))
         sent += 1
-    served.out.sendto(b"\xff" * 20000, ("127.0.0.1", served.blue_port))  # oversized
-    time.sleep(0.2)
+    time.sleep(0.5)  # (the server drains what it was sent)
+    for _ in range(3):  # oversized; sent thrice, should the kernel drop one
+        served.out.sendto(b"\xff" * 20000, ("127.0.0.1", served.blue_port))
+        time.sleep(0.1)
     assert served.proc.poll() is None
     before = served.latest()["frame_number"]
     time.sleep(0.2)
