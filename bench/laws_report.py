@@ -68,7 +68,7 @@ def main() -> None:
         rows = compare(drill, laws, [drill.spec.seed])
         print(f"\n### {name}\n\n{markdown(rows)}")
         if args.png and name in ("paper_line", "paper_circle", "ball_bounce", "ball_fast"):
-            from soccer_sim.commands.drill import side_by_side_png
+            from soccer_sim.render.drill_pictures import side_by_side_png
             out = Path(args.png) / f"laws_{name}.png"
             side_by_side_png(drill, rows, str(out))
             print(f"\n(wrote {out})")

@@ -13,18 +13,11 @@ import pygame
 import pytest
 from PIL import Image
 
-from soccer_sim.commands.drill import (
-    _LIVE_PX,
-    _PALETTE,
-    _state_at,
-    _View,
-    marker_px,
-    side_by_side_png,
-    watch,
-)
 from soccer_sim.drill.run import compare, run_drill
 from soccer_sim.drill.spec import load_drill
 from soccer_sim.render import Text
+from soccer_sim.render.drill_pictures import PALETTE, DrillView, marker_px, side_by_side_png
+from soccer_sim.render.drill_window import LIVE_PX, state_at, watch
 from soccer_sim.render.style import NAMED_TEAM_COLOURS
 
 TARGET = (230, 140, 20)
@@ -67,7 +60,7 @@ def test_the_window_marks_where_the_target_is_now(name: str) -> None:
     pb = watch(drill, result, max_frames=30, realtime=False, window=False)
     k = pb.index
     assert 0 < k < len(trace.time) - 1
-    view = _View(drill, result, _LIVE_PX)  # the view watch() draws with
+    view = DrillView(drill, result, LIVE_PX)  # the view watch() draws with
     t = view.renderer.transform
     rgb = screen_rgb(pb)
     ring = marker_px(drill, t.scale) - 1.5  # px: the middle of the ring's 3 px
@@ -83,14 +76,14 @@ def test_the_window_marks_where_the_target_is_now(name: str) -> None:
 def test_the_name_is_on_the_path_and_over_the_robot() -> None:
     drill = load_drill("paper_line")
     result = run_drill(drill)
-    view = _View(drill, result, 640)
+    view = DrillView(drill, result, 640)
     k = 150
     items = view.overlays(drill, result.trace, result.controller, upto=k + 1)
     texts = [i for i in items if isinstance(i, Text)]
     assert [i.text for i in texts] == ["pure_pursuit", "pure_pursuit"]
     bare = view.overlays(drill, result.trace, None, upto=k + 1)
     assert not any(isinstance(i, Text) for i in bare)
-    state = _state_at(result.trace, k)
+    state = state_at(result.trace, k)
     with_names = pygame.surfarray.array3d(view.draw(state, items, [])).swapaxes(0, 1).copy()
     without = pygame.surfarray.array3d(view.draw(state, bare, [])).swapaxes(0, 1).copy()
     changed = np.argwhere(np.any(with_names != without, axis=-1))  # (row, col)
@@ -120,7 +113,7 @@ def test_side_by_side_draws_each_end_pose_in_its_colour(tmp_path: Path) -> None:
     side_by_side_png(drill, rows, str(out))
     image = np.asarray(Image.open(out).convert("RGB"))
     firsts = [r.results[0] for r in rows]
-    view = _View(drill, firsts)
+    view = DrillView(drill, firsts)
     t = view.renderer.transform
     left = (image.shape[1] - view.renderer.size[0]) // 2
     scene = image[:view.renderer.size[1], left:left + view.renderer.size[0]]
@@ -132,7 +125,7 @@ def test_side_by_side_draws_each_end_pose_in_its_colour(tmp_path: Path) -> None:
     for k, (x, y, theta) in enumerate(ends):
         # inside the body, off its white front patch: the controller's own colour
         u, v = t.to_pixel(x - r * math.sin(theta), y + r * math.cos(theta))
-        assert near(scene[v, u], _PALETTE[k], 12), (laws[k], scene[v, u])
+        assert near(scene[v, u], PALETTE[k], 12), (laws[k], scene[v, u])
     # no robot is drawn in the default blue any more
     blue = np.all(np.abs(scene.astype(int) - NAMED_TEAM_COLOURS["blue"]) <= 8, axis=-1)
     assert blue.sum() == 0

@@ -10,10 +10,10 @@ from collections.abc import Callable
 import pygame
 import pytest
 
-from soccer_sim.commands.drill import LiveDrill, live
 from soccer_sim.drill.run import run_drill
 from soccer_sim.drill.spec import load_drill
 from soccer_sim.render.drag import TURN_STEP
+from soccer_sim.render.drill_window import LiveDrill, live
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 

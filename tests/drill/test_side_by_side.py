@@ -10,10 +10,10 @@ import pytest
 from PIL import Image
 
 from soccer_sim.cli import main
-from soccer_sim.commands.drill import _PALETTE
 from soccer_sim.drill.metrics import summarize
 from soccer_sim.drill.run import compare, run_drill
 from soccer_sim.drill.spec import load_drill
+from soccer_sim.render.drill_pictures import PALETTE
 
 LAWS = "pure_pursuit,proportional_navigation,constant_bearing"
 
@@ -52,7 +52,7 @@ def test_json_rows_and_a_picture_with_every_path(tmp_path: Path,
         < by["pure_pursuit"]["mean_intercept_time"]
     image = np.asarray(Image.open(png).convert("RGB")).astype(int)
     # every controller's colour is on the picture (its path and its legend line)
-    for colour in _PALETTE[:4]:
+    for colour in PALETTE[:4]:
         hits = np.all(np.abs(image - np.array(colour)) <= 10, axis=-1).sum()
         assert hits > 50, colour
 

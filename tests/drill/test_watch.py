@@ -13,9 +13,10 @@ import pygame
 import pytest
 
 from soccer_sim.cli import main
-from soccer_sim.commands.drill import _LIVE_PX, _View, live_hud, watch
 from soccer_sim.drill.run import run_drill
 from soccer_sim.drill.spec import load_drill
+from soccer_sim.render.drill_pictures import DrillView
+from soccer_sim.render.drill_window import LIVE_PX, live_hud, watch
 from soccer_sim.render.style import NAMED_TEAM_COLOURS
 
 PATH_BLUE = (30, 90, 220)  # the robot's path in pursuit mode
@@ -41,7 +42,7 @@ def test_watch_plays_the_trace_in_real_time() -> None:
     # 30 refreshes at 60 fps = 0.5 s: sample 120 of the 240 Hz run is on screen
     assert pb.index == 120 and trace.time[120] == pytest.approx(0.5)
     assert not pb.finished
-    view = _View(drill, result, _LIVE_PX)  # the view watch() draws with
+    view = DrillView(drill, result, LIVE_PX)  # the view watch() draws with
     size = view.renderer.size
     assert pb.size == size
     mid = picture(pb, size)
