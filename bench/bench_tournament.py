@@ -4,6 +4,7 @@
     python bench/bench_tournament.py --quick    # smaller, for a smoke test
     python bench/bench_tournament.py --isolation    # section 4 only
     python bench/bench_tournament.py --isolation --rounds 15    # best of 15, not 5
+    python bench/bench_tournament.py --analysis     # section 5 only
 
 Prints, each measured in this run (machines are noisy: compare within a run):
 
@@ -13,7 +14,8 @@ Prints, each measured in this run (machines are noisy: compare within a run):
    (each in a fresh process), to show it does not grow with the game count;
 3. the per-game overhead of the pool (scheduling, pickling, the fsync'd result
    line) against the play time of a 10 s vss 3 v 3 match played directly;
-4. the cost per tick of ``isolation: process`` against in-process play.
+4. the cost per tick of ``isolation: process`` against in-process play;
+5. the cost of the play analysis each match game's record carries.
 """
 
 from __future__ import annotations
@@ -60,7 +62,7 @@ entrants:
 isolation: {isolation}
 events:
   matches:
-    - {{field: vss, team_size: 3, duration: 10, pairs: 1}}
+    - {{field: vss, team_size: 3, duration: 10, pairs: 1, analysis: {analysis}}}
 """
 
 
@@ -170,7 +172,9 @@ def isolation(directory: Path, rounds: int = 5) -> None:
     play_game calls (the children's start and end, their teardown, included), the two
     modes in turn for ``rounds`` rounds, the best of each (a loaded machine's noise is
     one-sided)."""
-    tournaments = {mode: _spec(directory, mode, ISOLATED.format(isolation=mode))
+    # (without the play analysis, which costs both modes alike: see section 5)
+    tournaments = {mode: _spec(directory, mode, ISOLATED.format(isolation=mode,
+                                                                analysis="false"))
                    for mode in ("in_process", "process")}
     game = next(g for g in games(tournaments["in_process"]))
     rows: dict[str, tuple[float, dict]] = {}
@@ -198,20 +202,45 @@ def isolation(directory: Path, rounds: int = 5) -> None:
           f"x{b_t / a_t:.2f} (target <= 1.5); same result: {same}")
 
 
+def analysis(directory: Path, rounds: int = 5) -> None:
+    """The same game with and without the play analysis (``analysis: true``, the default,
+    against ``false``), in turn for ``rounds`` rounds, the best of each."""
+    tournaments = {mode: _spec(directory, f"analysis-{mode}",
+                               ISOLATED.format(isolation="in_process", analysis=mode))
+                   for mode in ("false", "true")}
+    game = next(g for g in games(tournaments["false"]))
+    best: dict[str, float] = {}
+    for _ in range(rounds):
+        for mode, t in tournaments.items():
+            a = time.perf_counter()
+            play_game(t, game)
+            took = time.perf_counter() - a
+            best[mode] = min(best.get(mode, took), took)
+    off, on = best["false"], best["true"]
+    print("5. the play analysis (possession, shots, fouls in each match record), "
+          "default_ai 3 v 3, 10 s:")
+    print(f"   analysis: false {off * 1000:.0f} ms, true {on * 1000:.0f} ms: "
+          f"{(on - off) / off * 100:+.1f} % a game")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--memory-child", type=int)
     parser.add_argument("--isolation", action="store_true", help="section 4 only")
+    parser.add_argument("--analysis", action="store_true", help="section 5 only")
     parser.add_argument("--rounds", type=int, default=5,
                         help="rounds of section 4 (best of each mode; more on a busy machine)")
     args = parser.parse_args()
     if args.memory_child is not None:
         memory_child(args.memory_child)
         return
-    if args.isolation:
+    if args.isolation or args.analysis:
         with tempfile.TemporaryDirectory() as tmp:
-            isolation(Path(tmp), args.rounds)
+            if args.isolation:
+                isolation(Path(tmp), args.rounds)
+            if args.analysis:
+                analysis(Path(tmp), args.rounds)
         return
     print("(a shared, loaded 2-core machine: compare figures within one run)")
     with tempfile.TemporaryDirectory() as tmp:
@@ -220,6 +249,7 @@ def main() -> None:
         memory([25, 100] if args.quick else [125, 500])
         overhead(d, 2 if args.quick else 5)
         isolation(d, args.rounds)
+        analysis(d, args.rounds)
 
 
 if __name__ == "__main__":

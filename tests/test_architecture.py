@@ -40,8 +40,11 @@ SIBLINGS = LAYERS[7]
 ALLOWED_UPWARD = {("soccer_sim.control.registry", "soccer_sim.controllers")}
 # Same-layer imports between sibling subpackages found justified: the environments'
 # ``render()`` (Gymnasium's API: rgb_array frames and a human window) draws with the
-# renderer, imported only when the first frame is drawn.
-ALLOWED_ACROSS = {("soccer_sim.envs", "soccer_sim.render")}
+# renderer, imported only when the first frame is drawn; a tournament game's play
+# statistics (possession, shots, fouls in the standings) are the match analysis's, computed
+# by the same code as `soccer-sim analyze` (its numbers, not its plots or pages).
+ALLOWED_ACROSS = {("soccer_sim.envs", "soccer_sim.render"),
+                  ("soccer_sim.tournament.play", "soccer_sim.analysis")}
 
 
 def module_files() -> dict[str, Path]:

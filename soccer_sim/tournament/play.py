@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ..analysis import TraceCollector, analyze
 from ..control import ControllerCrash, ControllerSpec
 from ..control.output import CappedLog, ControllerLogs
 from ..drill.run import run_drill
@@ -21,7 +22,7 @@ from ..errors import ReportedFailure
 from ..match.game import Match, MatchSpec
 from .isolation import ProcessController
 from .schedule import Game
-from .spec import Tournament, entrant_isolated, entrant_kind, family_drill
+from .spec import MAX_ANALYSED, Tournament, entrant_isolated, entrant_kind, family_drill
 
 
 def game_drill(tournament: Tournament, game: Game) -> Drill:
@@ -114,10 +115,16 @@ def play_match(tournament: Tournament, game: Game, *, strict: bool = False,
                       act_timeout=None if len(proxies) == 2 else spec.act_timeout,
                       controllers=proxies or None, setup_timeout=spec.setup_timeout,
                       logs=logs)
+        # the play statistics come from the same analysis `soccer-sim analyze` runs, on
+        # the states a recorder would keep (about 0.5 KB a tick for 3 v 3, 2 KB for 11 v 11:
+        # hence the duration cap)
+        collector = (TraceCollector(match)
+                     if event.analysis and event.duration <= MAX_ANALYSED else None)
         forfeit: dict[str, Any] | None = None
         errors = [e for e in match.events if e.kind == "controller_error"]
         while not match.finished and not errors:
             errors = [e for e in match.step() if e.kind == "controller_error"]
+        play = None if collector is None else play_stats(collector)
     finally:
         for proxy in proxies.values():  # (all killed, then waited for)
             getattr(proxy, "stop", lambda: None)()
@@ -135,7 +142,17 @@ def play_match(tournament: Tournament, game: Game, *, strict: bool = False,
         "seed": game.seed, "blue": blue, "yellow": yellow,
         "score": [match.score["blue"], match.score["yellow"]],
         "time": match.time, "forfeit": forfeit,
+        **({} if play is None else {"play": play}),
     }
+
+
+def play_stats(collector: TraceCollector) -> dict[str, dict[str, float | int]]:
+    """Each team's possession share (last touch, see docs/analysis.md), shots, shots on
+    target and fouls over the match so far: the ``play`` of a match record."""
+    teams = analyze(collector.trace()).teams
+    return {team: {"possession": round(teams[team].possession, 6),
+                   "shots": teams[team].shots, "on_target": teams[team].on_target,
+                   "fouls": teams[team].fouls} for team in ("blue", "yellow")}
 
 
 def play_game(tournament: Tournament, game: Game, *, strict: bool = False,
@@ -152,4 +169,5 @@ def play_game(tournament: Tournament, game: Game, *, strict: bool = False,
     return record
 
 
-__all__ = ["game_drill", "match_spec", "play_drill", "play_game", "play_match"]
+__all__ = ["game_drill", "match_spec", "play_drill", "play_game", "play_match",
+           "play_stats"]

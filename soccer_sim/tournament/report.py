@@ -10,9 +10,13 @@ from __future__ import annotations
 import csv
 import io
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from ..files import write_file
-from .standings import Standings
+from .spec import MAX_ANALYSED
+from .standings import MatchRow, Standings
 from .stats import PENTANOMIAL
 from .store import STANDINGS
 
@@ -31,6 +35,10 @@ def _ci(ci: tuple[float, float] | None, digits: int = 3) -> str:
     return f"[{_r(ci[0], digits):.{digits}f}, {_r(ci[1], digits):.{digits}f}]"
 
 
+def _percent(share: float | None) -> str:
+    return "-" if share is None else f"{_r(100 * share, 1):.1f} %"
+
+
 def _p(value: float | None) -> str:
     return "-" if value is None else f"{value:.3g}"
 
@@ -41,6 +49,14 @@ DRILL_NOTE = ("Δ time and Wilcoxon against the best entrant (the highest succes
               "Holm-adjusted across this table's comparisons.")
 H2H_NOTE = ("Elo and LOS of the first entrant from the pair scores' mean and variance (pairs "
             "are the independent units); '-' where every pair scored alike (no variance).")
+
+PLAY_NOTE = ("From each game's match analysis, the rules of soccer-sim analyze "
+             "(docs/analysis.md): possession by last touch, a team's share of the time "
+             "either team had the ball; a shot is a release toward the other goal fast "
+             "enough to reach its line, on target when its line crosses inside the mouth; "
+             "fouls are the referee's calls against the team. Games longer than "
+             f"{MAX_ANALYSED:g} s of match time, and events with analysis: false, "
+             "are not analysed.")
 
 
 def tables(s: Standings) -> list[tuple[str, list[str], list[list[str]], str]]:
@@ -75,6 +91,14 @@ def tables(s: Standings) -> list[tuple[str, list[str], list[list[str]], str]]:
                  _f(h.los)] for h in s.head_to_head]
         out.append(("Head to head (game pairs, same seed, sides swapped)", header, rows,
                     H2H_NOTE))
+        played = [r for r in s.matches if r.analysed]
+        if played:
+            header = ["entrant", "games analysed", "possession", "shots / game",
+                      "on target / game", "fouls / game"]
+            rows = [[r.entrant, str(r.analysed), _percent(r.per_game(r.possession)),
+                     _f(r.per_game(r.shots), 2), _f(r.per_game(r.on_target), 2),
+                     _f(r.per_game(r.fouls), 2)] for r in played]
+            out.append(("Play (the match analysis, mean per game)", header, rows, PLAY_NOTE))
     return out
 
 
@@ -134,7 +158,8 @@ CSV_COLUMNS = ["section", "entrant", "opponent", "games", "successes", "success_
                "median_time", "median_low", "median_high", "diff_vs_best", "diff_low",
                "diff_high", "paired_n", "wilcoxon_p", "wins", "draws", "losses", "forfeits",
                "goals_for", "goals_against", "elo", "elo_low", "elo_high", "LL", "LD",
-               "DD_WL", "WD", "WW", "los", "wilcoxon_p_holm", "pair_score"]
+               "DD_WL", "WD", "WW", "los", "wilcoxon_p_holm", "pair_score", "analysed",
+               "possession", "shots_per_game", "on_target_per_game", "fouls_per_game"]
 
 
 def _num(value: float | None, digits: int = 6) -> str:
@@ -165,7 +190,11 @@ def csv_text(s: Standings) -> str:
             "draws": m.draws, "losses": m.losses, "forfeits": m.forfeits,
             "goals_for": m.goals_for, "goals_against": m.goals_against,
             "elo": _num(m.elo, 3), "elo_low": _num(m.elo_ci[0], 3),
-            "elo_high": _num(m.elo_ci[1], 3)})
+            "elo_high": _num(m.elo_ci[1], 3), "analysed": m.analysed,
+            "possession": _num(m.per_game(m.possession)),
+            "shots_per_game": _num(m.per_game(m.shots)),
+            "on_target_per_game": _num(m.per_game(m.on_target)),
+            "fouls_per_game": _num(m.per_game(m.fouls))})
     for h in s.head_to_head:
         w.writerow({"section": "head_to_head", "entrant": h.a, "opponent": h.b,
                     "games": h.wins + h.draws + h.losses, "wins": h.wins, "draws": h.draws,
@@ -191,8 +220,13 @@ def plot(s: Standings, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     panels = (1 if s.matches else 0) + (2 if s.drills else 0)
-    fig, axes = plt.subplots(1, max(panels, 1), figsize=(4.8 * max(panels, 1), 3.8),
-                             squeeze=False)
+    played = [r for r in s.matches if r.analysed][::-1]
+    # the play panels beside the ratings, or in a row of their own under the drills'
+    one_row = not played or panels + 2 <= 3
+    cols = panels + 2 if played and one_row else max(panels, 1)
+    n_rows = 1 if one_row else 2
+    fig, axes = plt.subplots(n_rows, cols, figsize=(4.8 * cols, 3.8 * n_rows), squeeze=False)
+    play_axes = list(axes[0][panels:]) if one_row else list(axes[1])
     ax_iter = iter(axes[0])
     if s.matches:
         ax = next(ax_iter)
@@ -205,6 +239,8 @@ def plot(s: Standings, path: Path) -> None:
         ax.set_yticks(list(y), [r.entrant for r in rows])
         ax.axvline(0, color="0.7", lw=0.8)
         ax.set_xlabel("Elo (Bradley–Terry, mean 0), 95 % CI")
+        if played and one_row:  # rows level with the play panels' bars
+            ax.set_ylim(-0.5, len(rows) - 0.5)
         ax.set_title("Matches")
     if s.drills:
         drows = s.drills[::-1]
@@ -235,10 +271,41 @@ def plot(s: Standings, path: Path) -> None:
         ax.set_yticks(list(y), [r.entrant for r in drows])
         ax.set_xlabel("intercept time s (successes), mean with BCa 95 % CI")
         ax.set_title("Drills: intercept time")
+    if played:
+        _plot_play(play_axes, played)
     fig.suptitle(f"{s.tournament.name}: {s.games} games")
     fig.tight_layout()
     write_file(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
     plt.close(fig)
+
+
+def _plot_play(axes: list[Any], rows: list[MatchRow]) -> None:
+    """The play table as two panels: possession, and shots, on target and fouls a game."""
+    for ax in axes[2:]:
+        ax.set_visible(False)
+    names = [r.entrant for r in rows]
+    y = np.arange(len(rows))
+    ax = axes[0]
+    share = [100 * (r.per_game(r.possession) or 0.0) for r in rows]
+    ax.barh(y, share, color="tab:purple")
+    ax.axvline(50, color="0.5", lw=0.8, ls="--")
+    ax.set_xlim(0, 100)
+    ax.set_yticks(y, names)
+    ax.set_xlabel("possession, % of the possessed time (mean per game)")
+    ax.set_title("Play: possession")
+    ax = axes[1]
+    h = 0.27
+    for k, (label, key, colour) in enumerate((("shots", "shots", "tab:blue"),
+                                              ("on target", "on_target", "tab:green"),
+                                              ("fouls", "fouls", "tab:red"))):
+        values = [r.per_game(getattr(r, key)) or 0.0 for r in rows]
+        ax.barh(y + (1 - k) * h, values, height=h, color=colour, label=label)
+    ax.set_yticks(y, names)
+    ax.set_xlabel("per game (mean)")
+    for ax in axes[:2]:
+        ax.set_ylim(-0.5, len(rows) - 0.5)
+    ax.set_title("Play: shots, on target, fouls")
+    ax.legend(loc="lower right", fontsize=8)
 
 
 def write_all(s: Standings, directory: Path) -> list[Path]:

@@ -47,6 +47,9 @@ from ..sim.config import Spec, load_yaml, validate
 from ..sim.field import FieldSpec
 
 DEFAULT_ACT_TIMEOUT = 0.05  # s of CPU time per act call
+# s of match time: a longer game's play is not analysed (the analysis keeps every tick's
+# state in memory, about 2 KB a tick for 11 v 11: 200 MB for 30 minutes)
+MAX_ANALYSED = 1800.0
 _NAME = re.compile(r"^[A-Za-z0-9_.+-]{1,40}$")
 
 
@@ -76,6 +79,9 @@ class MatchEvent(Spec):
     # write each game's recording and report page into the --out folder's games/
     # (recording changes no result: it is left out of the digest, so of the seeds)
     record: bool = False
+    # each game's possession, shots and fouls in its result, for the standings' play
+    # table (games up to MAX_ANALYSED s long; it changes no score: out of the digest)
+    analysis: bool = True
 
 
 class Events(Spec):
@@ -197,6 +203,7 @@ def _digest(spec: TournamentSpec, drills: Mapping[str, Drill],
     dumped = spec.model_dump(mode="json")
     for event in dumped["events"]["matches"]:
         event.pop("record", None)  # recording a game changes nothing in it
+        event.pop("analysis", None)  # nor does analysing it
     for event in dumped["events"]["drills"]:
         if event["family"] is not None:
             _as_rates(event["family"])
@@ -405,8 +412,7 @@ def entrant_kind(spec: ControllerSpec) -> str:
     return resolve(spec.name).kind
 
 
-__all__ = ["DEFAULT_ACT_TIMEOUT", "DrillEvent", "DrillFamily", "Events", "MatchEvent",
-           "SensingRanges", "Tournament", "TournamentSpec", "check_families", "entrant_isolated",
-           "entrant_kind",
-           "family_drill", "load_tournament"]
+__all__ = ["DEFAULT_ACT_TIMEOUT", "MAX_ANALYSED", "DrillEvent", "DrillFamily", "Events",
+           "MatchEvent", "SensingRanges", "Tournament", "TournamentSpec", "check_families",
+           "entrant_isolated", "entrant_kind", "family_drill", "load_tournament"]
 

@@ -60,10 +60,20 @@ class MatchRow:
     goals_against: int = 0
     elo: float = 0.0
     elo_ci: tuple[float, float] = (0.0, 0.0)
+    # over the games whose record has the match analysis's play numbers (the "play" key)
+    analysed: int = 0
+    possession: float = 0.0  # sum of its possession shares (last touch)
+    shots: int = 0
+    on_target: int = 0
+    fouls: int = 0
 
     @property
     def points(self) -> float:
         return self.wins + 0.5 * self.draws
+
+    def per_game(self, total: float) -> float | None:
+        """``total`` over the analysed games, per game (None when none was)."""
+        return total / self.analysed if self.analysed else None
 
 
 @dataclass
@@ -212,6 +222,16 @@ def compute(tournament: Tournament, records: Iterable[dict[str, Any]],
             mrow.losses += pts == 0.0
             mrow.goals_for += gf
             mrow.goals_against += ga
+        for me, team in ((blue, "blue"), (yellow, "yellow")):
+            play = r.get("play")
+            if play is None:
+                continue
+            mrow = mrows[me]
+            mrow.analysed += 1
+            mrow.possession += play[team]["possession"]
+            mrow.shots += play[team]["shots"]
+            mrow.on_target += play[team]["on_target"]
+            mrow.fouls += play[team]["fouls"]
         if r["forfeit"]:
             mrows[r["forfeit"]["entrant"]].forfeits += 1
         pairs[key].append((index[blue], index[yellow], points))

@@ -95,6 +95,44 @@ def _exact_int(value: Any, expected: int) -> bool:
     return isinstance(value, int) and not isinstance(value, bool) and value == expected
 
 
+# A match record's "play": each team's numbers from the match analysis.
+PLAY_KEYS = ("possession", "shots", "on_target", "fouls")
+# Shots and fouls per second of match time a record may claim, for each team: at most one
+# a physics tick of 1 ms (a shot needs a release, a foul a referee's call).
+MAX_EVENT_RATE = 1000.0
+
+
+def _count(value: Any, most: int) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and 0 <= value <= most
+
+
+def _play_problem(play: Any, limit: float) -> str | None:
+    """Why a match record's ``play`` (each team's possession, shots, shots on target and
+    fouls) is not one a game of ``limit`` s can have, or None."""
+    if not isinstance(play, dict) or sorted(play) != ["blue", "yellow"]:
+        return f"play {short_repr(play)}: not an object with blue and yellow"
+    most = math.ceil(MAX_EVENT_RATE * limit)
+    for team in ("blue", "yellow"):
+        stats = play[team]
+        if not isinstance(stats, dict) or sorted(stats) != sorted(PLAY_KEYS):
+            return f"play.{team} {short_repr(stats)}: not an object with " \
+                   f"{', '.join(PLAY_KEYS)}"
+        share = stats["possession"]
+        if not _number(share) or share > 1:
+            return f"play.{team}.possession {short_repr(share)}: not a share in [0, 1]"
+        for key in ("shots", "on_target", "fouls"):
+            if not _count(stats[key], most):
+                return f"play.{team}.{key} {short_repr(stats[key])}: not a whole number " \
+                       f"from 0 to {most} (a {limit:g} s match)"
+        if stats["on_target"] > stats["shots"]:
+            return f"play.{team}.on_target {stats['on_target']}: more than its " \
+                   f"{stats['shots']} shots"
+    total = play["blue"]["possession"] + play["yellow"]["possession"]
+    if total != 0 and abs(total - 1) > 1e-5:
+        return f"play possession {total:g} in all: the two shares sum to 1 (or both are 0)"
+    return None
+
+
 def record_problem(record: Any, games: Mapping[str, ExpectedGame]) -> str | None:
     """Why ``record`` is not a result the spec's game can have produced, or None.
 
@@ -153,6 +191,10 @@ def record_problem(record: Any, games: Mapping[str, ExpectedGame]) -> str | None
     if not _number(record.get("time")) or record["time"] > expected.limit + slack:
         return f"time {short_repr(record.get('time'))}: not within the match's " \
                f"{expected.limit:g} s"
+    if "play" in record:
+        problem = _play_problem(record["play"], expected.limit)
+        if problem is not None:
+            return problem
     forfeit = record.get("forfeit")
     if forfeit is None:
         return None

@@ -65,6 +65,10 @@ def _set(key: str, value: object) -> Callable[[dict], dict]:
     return lambda r: {**r, key: value}
 
 
+def _play(team: str, key: str, value: object) -> Callable[[dict], dict]:
+    return lambda r: {**r, "play": {**r["play"], team: {**r["play"][team], key: value}}}
+
+
 TAMPERS: dict[str, tuple[str, Callable[[dict], dict | str], str]] = {
     "score as text": ("match", _set("score", "1-0"), "score"),
     "score of three": ("match", _set("score", [1, 0, 0]), "score"),
@@ -97,6 +101,25 @@ TAMPERS: dict[str, tuple[str, Callable[[dict], dict | str], str]] = {
     "drill time past its limit": ("drill", _set("intercept_time", 1e6), "beyond"),
     "success as text": ("drill", _set("success", "yes"), "success"),
     "seed changed": ("drill", _set("seed", 1), "seed"),
+    "possession above 1": ("match", _play("blue", "possession", 1.5), "play.blue.possession"),
+    "negative possession": ("match", _play("yellow", "possession", -0.1),
+                            "play.yellow.possession"),
+    "NaN possession": ("match", lambda r: json.dumps(_play("blue", "possession",
+                                                           float("nan"))(r)),
+                       "play.blue.possession"),
+    "shares not summing to 1": ("match", lambda r: _play("yellow", "possession", 0.9)(
+        _play("blue", "possession", 0.9)(r)), "sum to 1"),
+    "negative shots": ("match", _play("blue", "shots", -1), "play.blue.shots"),
+    "forged shots": ("match", _play("blue", "shots", 10**6), "play.blue.shots"),
+    "fractional fouls": ("match", _play("yellow", "fouls", 0.5), "play.yellow.fouls"),
+    "more on target than shots": ("match", lambda r: _play("blue", "on_target", 3)(
+        _play("blue", "shots", 2)(r)), "more than its 2 shots"),
+    "play key missing": ("match", lambda r: {**r, "play": {
+        **r["play"], "blue": {k: v for k, v in r["play"]["blue"].items() if k != "fouls"}}},
+        "play.blue"),
+    "play of one team": ("match", lambda r: {**r, "play": {"blue": r["play"]["blue"]}},
+                         "play "),
+    "play as text": ("match", _set("play", "lots"), "play "),
     "not an object": ("drill", lambda r: "[1, 2]", "not a JSON result"),
     "garbage line": ("drill", lambda r: "{{{", "not a JSON result"),
 }
