@@ -16,7 +16,7 @@ from typing import Any
 
 from .commands import COMMANDS
 from .control.params import ascii_float, ascii_int
-from .errors import ConfigError, SimulationError
+from .errors import ConfigError, ControllerExit, SimulationError
 
 # One module per subcommand, soccer_sim.commands.<name>; each defines
 # ``register(subparsers)`` which adds its parser and sets ``handler`` (a function
@@ -102,6 +102,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 1
         print("soccer-sim: interrupted", file=sys.stderr)
         return 130
+    except ControllerExit as exc:  # (only --strict lets a controller's os._exit out)
+        from .control.failure import print_traceback
+        print_traceback(exc)
+        return 1
     except IsADirectoryError as exc:
         print(f"soccer-sim: error: {exc.filename}: is a directory", file=sys.stderr)
         return 2

@@ -218,6 +218,21 @@ class UserInterrupt(KeyboardInterrupt):
     (nor an ``Exception``): it must pass every ``except Exception``, as Ctrl-C does."""
 
 
+class ControllerExit(SystemExit):
+    """What ``os._exit(status)`` raises when a controller calls it in-process (see
+    :mod:`soccer_sim.control.exits`): the process goes on and the controller fails, as
+    if it had raised ``SystemExit`` itself. A ``SystemExit`` (not a
+    :class:`SoccerSimError`): it passes every ``except Exception``, and should one reach
+    the top of a program, that program still ends with ``status``."""
+
+    def __init__(self, status: int) -> None:
+        super().__init__(status)
+        self.status = status
+
+    def __str__(self) -> str:
+        return f"the controller called os._exit({self.status})"
+
+
 class StrictStop(SoccerSimError):
     """``--strict``: a controller failed; ``text`` is its traceback from the worker."""
 

@@ -39,6 +39,7 @@ from .control import (
     checked_command,
     checked_team_commands,
     controller_spec,
+    exits,
     kind_of,
 )
 from .control.failure import is_users_interrupt
@@ -229,7 +230,10 @@ class _Harness:
 
     def _call(self, which: int, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
         budget = self.budgets[which]
-        return fn(*args, **kwargs) if budget is None else budget.call(fn, *args, **kwargs)
+        # an os._exit in it is a failure to report, as in a match (see control/exits.py)
+        if budget is None:
+            return exits.call(fn, *args, **kwargs)
+        return exits.call(budget.call, fn, *args, **kwargs)
 
     def _overran(self, where: str, exc: BudgetExceeded) -> None:
         self.stalled = True

@@ -268,6 +268,8 @@ def run(args: argparse.Namespace) -> int:
     args.logs.close()
     if result is None:
         return 0
+    for line in exit_lines(result, args):
+        print(line, file=sys.stderr)
     if args.json:
         print(json.dumps(result.to_dict()))
     elif args.events or not args.collectors:
@@ -290,6 +292,35 @@ def run(args: argparse.Namespace) -> int:
         print(f"  ({len(result.events)} events: --events lists them; {more} says more)")
     write_outputs(analysis, trace, None, args.html, quiet=args.json)
     return 0
+
+
+_EXIT = "ControllerExit: the controller called "  # (its failure's text, see errors.py)
+
+
+def exit_lines(result: Any, args: argparse.Namespace) -> list[str]:
+    """One line for each team whose controller called ``os._exit`` in-process (caught:
+    benched, see control/exits.py), naming the controller and saying what became of
+    the match and of its recording: such a controller meant to end the program."""
+    lines = []
+    done: set[str] = set()
+    for event in result.events:
+        detail = event.detail or ""
+        if event.kind != "controller_error" or _EXIT not in detail or event.team in done:
+            continue
+        done.add(event.team)
+        stage, _, what = detail.partition(_EXIT)
+        stage = stage.removesuffix(" failed: ") or "act"
+        if not args.record:
+            recording = "nothing was recorded (no --record)"
+        elif getattr(args, "recorded", None):
+            recording = f"the recording was saved to {args.recorded}"
+        else:
+            recording = f"the recording {args.record} could not be written"
+        lines.append(f"soccer-sim match: {event.team}'s controller "
+                     f"{result.controllers.get(event.team, '?')!r} called {what} in its "
+                     f"{stage} at {event.time:.2f} s: the process was kept, its robots "
+                     f"were benched and the match played on; {recording}")
+    return lines
 
 
 def _isolated(spec: MatchSpec, args: argparse.Namespace) -> dict[int | str, Any]:
@@ -383,6 +414,7 @@ def _save_recording(recorder: Any, args: argparse.Namespace) -> None:
     except OSError as exc:  # disk full, a read-only mount: the result is still printed
         print(write_failed("the recording", args.record, exc), file=sys.stderr)
         return
+    args.recorded = path
     if not args.json:
         print(f"recorded {recorder.ticks} ticks to {path}", file=sys.stderr)
 

@@ -15,6 +15,7 @@ from typing import Any
 from ..errors import (
     MAX_FAILURE_DETAIL,
     ControllerCrash,
+    ControllerExit,
     Failure,
     ReportedFailure,
     UserInterrupt,
@@ -79,7 +80,7 @@ def failure_of(exc: BaseException) -> Failure:
         return exc.failure
     try:
         message = str(exc)
-    except Exception:  # a hostile __str__
+    except (Exception, ControllerExit):  # a hostile __str__ (an os._exit in it, too)
         message = ""
     name = type(exc).__name__
     where = innermost_user_frame(exc.__traceback__)
@@ -90,7 +91,10 @@ def failure_of(exc: BaseException) -> Failure:
     text = _one_line(f"{name}: {message}" if message else name)
     if len(text) > MAX_FAILURE_DETAIL:
         text = text[: MAX_FAILURE_DETAIL - 3] + "..."
-    full = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    try:
+        full = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+    except (Exception, ControllerExit):  # the same __str__ again
+        full = text
     return Failure(text, where, full)
 
 

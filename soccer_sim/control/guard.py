@@ -1,9 +1,9 @@
 """Calling into controllers: their failures become values, their answers are checked.
 
-A controller is user code. Whatever it does (raise, return garbage, ``sys.exit``)
-is turned into a :class:`~soccer_sim.errors.Failure` the match or
-drill can report, except the user's own Ctrl-C; with ``strict`` the original
-exception propagates instead, with its traceback, for debugging.
+A controller is user code. Whatever it does (raise, return garbage, ``sys.exit``,
+``os._exit``: see :mod:`.exits`) is turned into a :class:`~soccer_sim.errors.Failure`
+the match or drill can report, except the user's own Ctrl-C; with ``strict`` the
+original exception propagates instead, with its traceback, for debugging.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ from typing import Any, TypeVar
 from ..errors import BadCommand, Failure, short_repr
 from ..sim.observation import Command
 from . import budget as budget_module
+from . import exits
 from .budget import CallBudget
 from .failure import failure_of, install_interrupt_flag, is_users_interrupt
 
@@ -159,9 +160,14 @@ class Guard:
 
     def call(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> tuple[T | None,
                                                                             Failure | None]:
-        """``fn(*args, **kwargs)``, its failure caught (see the class docstring)."""
+        """``fn(*args, **kwargs)``, its failure caught (see the class docstring); an
+        ``os._exit`` it calls is a failure too (:mod:`.exits`)."""
+        ident = exits.enter()
         try:
-            return fn(*args, **kwargs), None
+            try:
+                return fn(*args, **kwargs), None
+            finally:
+                exits.leave(ident)
         except BaseException as exc:
             if self.strict or is_users_interrupt(exc):
                 raise
@@ -193,8 +199,13 @@ class Guard:
     def construct(self, make: Callable[..., T], *args: Any, **kwargs: Any) -> T:
         """``make(*args, **kwargs)``, a controller's construction (its exceptions raised
         as they are), bounded by ``setup_timeout`` s, so that an ``__init__`` that never
-        returns fails (``build`` reports it as a crash)."""
-        return self.init_budget.call(make, *args, **kwargs)
+        returns fails (``build`` reports it as a crash); an ``os._exit`` in it raises
+        :class:`~soccer_sim.errors.ControllerExit` (:mod:`.exits`)."""
+        ident = exits.enter()
+        try:
+            return self.init_budget.call(make, *args, **kwargs)
+        finally:
+            exits.leave(ident)
 
     def ask(self, act: Callable[[Any], Any], observation: Any,
             check: Callable[[Any], R]) -> tuple[R | None, Failure | None]:
@@ -218,8 +229,12 @@ class Guard:
 
     def _checked(self, answer: Any, check: Callable[[Any], R]) -> tuple[R | None,
                                                                         Failure | None]:
+        ident = exits.enter()  # (the answer's own code may run: a Mapping's items...)
         try:
-            return check(answer), None
+            try:
+                return check(answer), None
+            finally:
+                exits.leave(ident)
         except BadCommand as exc:
             if self.strict:
                 raise
@@ -254,25 +269,30 @@ class Guard:
                 elif command is not None:
                     out[robot_id] = command
             return failures
-        for robot_id, ctrl in controllers:
-            if robot_id in skip:
-                continue
-            act = ctrl.act  # (looked up outside the try, as ``ask(ctrl.act, ...)`` does)
-            try:  # :meth:`call`, inline: this runs for every robot every tick
-                answer = act(observations[robot_id])
-            except BaseException as exc:
-                if self.strict or is_users_interrupt(exc):
-                    raise
-                failures.append((robot_id, failure_of(exc)))
-                continue
-            if _plain(answer):
-                out[robot_id] = answer
-                continue
-            command, failure = self._checked(answer, command_check(observations[robot_id]))
-            if failure is not None:
-                failures.append((robot_id, failure))
-            elif command is not None:
-                out[robot_id] = command
+        ident = exits.enter()  # (once for the whole loop: :meth:`call`'s, inline)
+        try:
+            for robot_id, ctrl in controllers:
+                if robot_id in skip:
+                    continue
+                act = ctrl.act  # (looked up outside the try, as ``ask(ctrl.act, ...)`` does)
+                try:  # :meth:`call`, inline: this runs for every robot every tick
+                    answer = act(observations[robot_id])
+                except BaseException as exc:
+                    if self.strict or is_users_interrupt(exc):
+                        raise
+                    failures.append((robot_id, failure_of(exc)))
+                    continue
+                if _plain(answer):
+                    out[robot_id] = answer
+                    continue
+                command, failure = self._checked(answer,
+                                                 command_check(observations[robot_id]))
+                if failure is not None:
+                    failures.append((robot_id, failure))
+                elif command is not None:
+                    out[robot_id] = command
+        finally:
+            exits.leave(ident)
         return failures
 
     def ask_team(self, act: Callable[[Any], Any], observations: Any,

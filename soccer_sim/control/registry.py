@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING, Any
 from .. import native
 from ..errors import ControllerCrash, ControllerNameError, ParamError
 from . import budget as budget_module
+from . import exits
 from .budget import CallBudget
 from .failure import failure_of, is_users_interrupt
 from .params import ParamInfo, accepts, check_params, parameters_of
@@ -310,9 +311,13 @@ def build(spec: ControllerSpec | str, *, defaults: dict[str, Any] | None = None,
             params[key] = value
     seconds = budget_module.SETUP_TIMEOUT if timeout is None else timeout
     budget = CallBudget(seconds, seconds, what="__init__")
+    ident = exits.enter()  # an os._exit in __init__ fails it (see exits.py)
     try:
-        # checked below: a factory may return anything
-        controller: AnyController = budget.call(resolved.factory, **params)
+        try:
+            # checked below: a factory may return anything
+            controller: AnyController = budget.call(resolved.factory, **params)
+        finally:
+            exits.leave(ident)
     except (ControllerNameError, ParamError) as exc:
         # A parameter that is itself a controller (a law) names a bad one, or the
         # factory refused a value: a mistake in the input, not a crash of the code.

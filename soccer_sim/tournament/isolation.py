@@ -57,7 +57,7 @@ from functools import partial
 from multiprocessing.connection import Connection
 from typing import Any
 
-from ..control import ControllerCrash, ControllerSpec, Failure, build, failure_of, kind_of
+from ..control import ControllerCrash, ControllerSpec, Failure, build, exits, failure_of, kind_of
 from ..control.budget import SETUP_TIMEOUT, CallBudget, default_wall
 from ..control.guard import (
     Guard,
@@ -400,6 +400,9 @@ def _child(request: Connection, answer: Connection, output: Connection, memory: 
         sys.stderr = open(2, "w", buffering=1, closefd=False)
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         signal.signal(signal.SIGALRM, signal.SIG_DFL)
+        # an os._exit of the controller's ends this process for real: the parent
+        # reports the death (the same forfeit as the in-process trap's, exits.py)
+        exits.disable()
         # a batch process (same share of the CPU): woken by the game's byte it does not
         # preempt the game's process at once, which then wakes the other team's child
         # too before either runs (on a busy machine the two otherwise run one after the

@@ -39,8 +39,10 @@ EXPECTED: dict[str, type[BaseException]] = {
 
 
 # on purpose outside the hierarchy: the user's own Ctrl-C, a KeyboardInterrupt that must
-# pass every `except Exception`
-SIGNALS: dict[str, type[BaseException]] = {"UserInterrupt": KeyboardInterrupt}
+# pass every `except Exception`, and a controller's os._exit caught in-process, a
+# SystemExit (that must pass them too)
+SIGNALS: dict[str, type[BaseException]] = {"UserInterrupt": KeyboardInterrupt,
+                                           "ControllerExit": SystemExit}
 
 
 def _exception_classes() -> dict[str, type[BaseException]]:

@@ -42,6 +42,9 @@ class Printer:
 """
 
 
+EXIT_AT = f"bots.py:{BOTS.splitlines().index('        os._exit(3)') + 1} in act"
+
+
 @pytest.fixture
 def here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     monkeypatch.chdir(tmp_path)
@@ -81,7 +84,45 @@ def test_in_process_keeps_an_entrant_in_the_games_process(here: Path) -> None:
     assert entrant_isolated(tournament.spec, "printer")
     run_tournament(tournament, RunOptions(out=here / "o", workers=1, progress=False))
     got = {r["entrant"]: r["forfeit"] for r in results(here / "o").values()}
-    assert got["killer"].startswith("the worker process died")  # in-process: the worker
+    # in-process its os._exit is caught in the worker: its own forfeit, the worker lives
+    assert got["killer"] == f"ControllerExit: the controller called os._exit(3) ({EXIT_AT})"
+    assert got["good"] is None and got["printer"] is None
+
+
+def test_an_os_exit_is_the_same_forfeit_in_process_and_isolated(here: Path) -> None:
+    # the same controller both ways: the same games forfeited by the same team at the
+    # same time, the same scores; only the reason says how it was seen
+    spec = ("entrants: {good: pure_pursuit, killer: bots.py:Exits}\n"
+            "events:\n  drills: [{drill: paper_line, seeds: 1}]\n"
+            "  matches: [{field: vss, team_size: 1, duration: 2, pairs: 1}]\n"
+            "act_timeout: 0.05\nisolation: ")
+    runs = {}
+    for mode in ("in_process", "process"):
+        path = here / f"{mode}.yaml"
+        path.write_text(spec + mode + "\n")
+        run_tournament(load_tournament(str(path)),
+                       RunOptions(out=here / mode, workers=1, progress=False))
+        runs[mode] = results(here / mode)
+    reasons = {"in_process": f"ControllerExit: the controller called os._exit(3) ({EXIT_AT})",
+               "process": "the controller's process died (exit status 3)"}
+    stripped = {}
+    for mode, records in runs.items():
+        assert len(records) == 4  # 2 drill runs, 1 pair x 2 legs
+        for record in records.values():
+            # (the spec's digest, and the seeds drawn from it, hold the isolation mode)
+            record.pop("digest")
+            record.pop("seed")
+            forfeit = record["forfeit"]
+            if record["kind"] == "drill":
+                assert forfeit == (reasons[mode] if record["entrant"] == "killer" else None)
+                record["forfeit"] = forfeit is not None
+            else:  # the killer forfeits every leg, blue or yellow
+                assert forfeit["entrant"] == "killer" and forfeit["reason"] == reasons[mode]
+                forfeit.pop("reason")
+        stripped[mode] = records
+    assert stripped["in_process"] == stripped["process"]
+    legs = [r for r in stripped["process"].values() if r["kind"] == "match"]
+    assert sorted(r["forfeit"]["team"] for r in legs) == ["blue", "yellow"]
 
 
 def test_a_spec_of_bundled_entrants_keeps_its_digest(here: Path) -> None:
