@@ -373,16 +373,6 @@ class Suite:
             return f"exit {o.rc}: {o.err.strip()[-200:]!r}"
         return None
 
-    def documented(self, what: str) -> Callable[[Outcome], str | None]:
-        """An in-process ``os._exit``: the docs say the process ends with the
-        controller's status, no result and no recording. Noted, not counted."""
-        def note(o: Outcome) -> str | None:
-            said = o.err.strip().splitlines()
-            self.tally.info.append(f"in-process os._exit ({what}): exit {o.rc}, "
-                                   f"stderr {said[-1][:100] if said else '(nothing)'!r}")
-            return None
-        return note
-
     @staticmethod
     def typed(o: Outcome) -> str | None:
         """The Python snippet printed 'OK' or 'TYPED <message>' (a clean refusal)."""
@@ -470,9 +460,8 @@ class Suite:
                    self.sim("match", *short, "--blue", f"{b}:LoopInit"), self.refused)
         short += ["--setup-timeout", "3"]
         for cls in ["LoopInit", "SleepInit", "DisarmLoopInit", "OsExitInit"]:
-            # in-process nothing catches os._exit (documented: the run ends with the
-            # controller's exit status): shown, not counted; isolated it is one line
-            inproc = self.refused if cls != "OsExitInit" else self.documented(cls)
+            # (an os._exit in __init__ is the __init__'s failure, in-process too)
+            inproc = self.refused
             self.judge(f"match --blue {cls}", self.sim("match", *short, "--blue",
                                                       f"{b}:{cls}"), inproc)
             self.judge(f"match --isolate --blue {cls}",
@@ -501,7 +490,15 @@ class Suite:
         # os._exit in act: one line naming the controller, what became of the recording
         rec = self.root / "osexit.npz"
         o = self.sim("match", *short, "--blue", f"{b}:OsExitAct", "--record", str(rec))
-        self.judge("match --blue OsExitAct --record", o, self.documented("OsExitAct in act"))
+        def said_once(o: Outcome) -> str | None:
+            told = [ln for ln in o.err.splitlines() if "called os._exit(3)" in ln]
+            if o.rc != 0:
+                return f"exit {o.rc}: {o.err.strip()[-200:]!r}"
+            if len(told) != 1 or "OsExitAct" not in told[0] \
+                    or f"the recording was saved to {rec}" not in told[0]:
+                return f"not said in one line naming it and the recording: {o.err!r}"
+            return None if rec.is_file() else "no recording"
+        self.judge("match --blue OsExitAct --record", o, said_once)
         self.judge("match --isolate --blue OsExitAct",
                    self.sim("match", *short, "--isolate", "--blue", f"{b}:OsExitAct", "--json"),
                    self.benched)

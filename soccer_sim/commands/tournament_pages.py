@@ -44,12 +44,9 @@ def _record_game(tournament: Any, game: Any, result: dict[str, Any], folder: Pat
     """Play a game again with a recorder and the analysis; (analysis, page) or why not."""
     from ..analysis import TraceCollector, analyze
     from ..analysis.html import write_html
-    from ..match.game import Match
     from ..replay.recording import Recorder
-    from ..tournament.play import match_spec
+    from ..tournament.play import game_match, match_spec
 
-    spec = tournament.spec
-    event = spec.events.matches[game.event]
     mspec = match_spec(tournament, game)
     blue, yellow = game.entrants
     saved, page = folder / f"{game.id}.npz", folder / f"{game.id}.html"
@@ -64,13 +61,13 @@ def _record_game(tournament: Any, game: Any, result: dict[str, Any], folder: Pat
         if rec is not None and rec.spec == mspec and rec.digest_ok \
                 and [rec.meta["score"]["blue"], rec.meta["score"]["yellow"]] == result["score"]:
             return analyze(Trace.from_recording(rec)), page
-    match = Match(mspec, field_spec=tournament.fields[event.field],
-                  act_timeout=spec.act_timeout)
-    recorder = Recorder(match)
-    collector = TraceCollector(match)
-    errors = [e for e in match.events if e.kind == "controller_error"]
-    while not match.finished and not errors:  # as the tournament plays it
-        errors = [e for e in match.step() if e.kind == "controller_error"]
+    # as the tournament plays it: an isolated entrant plays from its own process again
+    with game_match(tournament, game) as match:
+        recorder = Recorder(match)
+        collector = TraceCollector(match)
+        errors = [e for e in match.events if e.kind == "controller_error"]
+        while not match.finished and not errors:
+            errors = [e for e in match.step() if e.kind == "controller_error"]
     score = [match.score["blue"], match.score["yellow"]]
     if score != result.get("score") or bool(errors) != bool(result.get("forfeit")):
         return (f"played again, {game.id} ended {score[0]}-{score[1]}, not as recorded "

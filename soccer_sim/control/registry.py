@@ -262,6 +262,13 @@ def resolve(name: str) -> Resolved:
     return Resolved(name, factory, kind_of(factory), "import")
 
 
+def imports_code(name: str) -> bool:
+    """Would :func:`resolve` import a user's code for ``name`` (``file.py:Class`` or
+    ``module:Class``, rather than a registered, bundled or plug-in controller)? Answered
+    without importing anything."""
+    return isinstance(name, str) and name not in REGISTRY and ":" in name
+
+
 def resolve_factory(name: str) -> Factory:
     """The factory behind a name (shorthand for ``resolve(name).factory``)."""
     return resolve(name).factory

@@ -287,6 +287,9 @@ class DaskExecutor:
                         host="127.0.0.1", dashboard_address=None,
                         silence_logs=logging.CRITICAL)
                 client = Client(cluster)  # type: ignore[no-untyped-call, unused-ignore]
+                from .dask_worker import IgnoreCtrlC  # (the restarted workers too)
+
+                client.register_plugin(IgnoreCtrlC())
             else:
                 try:
                     client = Client(  # type: ignore[no-untyped-call, unused-ignore]

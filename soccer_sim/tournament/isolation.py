@@ -41,6 +41,7 @@ instance per robot, reset with the seeds a match gives robot controllers.
 
 from __future__ import annotations
 
+import io
 import math
 import mmap
 import multiprocessing
@@ -52,6 +53,7 @@ import signal
 import struct
 import sys
 import tempfile
+import time
 import types
 from functools import partial
 from multiprocessing.connection import Connection
@@ -128,8 +130,47 @@ def _read_exact(fd: int, size: int) -> bytes:
 
 
 def _read_frame(fd: int) -> Any:
+    """A frame from the parent (the child's side: the parent is trusted)."""
     (size,) = _LENGTH.unpack(_read_exact(fd, _LENGTH.size))
     return pickle.loads(_read_exact(fd, size))
+
+
+# The most a child's frame may be: a status and a failure of a few lines (its traceback
+# is cut to a few kB where it is made, failure.py).
+_MAX_ANSWER = 1 << 20
+
+
+class _AnswerUnpickler(pickle.Unpickler):
+    """Unpickles what a child sends, which its controller may have written itself: a
+    pickle can name any callable to run as it loads (``os.system``), so only the one
+    class an answer holds is found; anything else is a broken answer."""
+
+    def find_class(self, module: str, name: str) -> Any:
+        if (module, name) == (Failure.__module__, Failure.__qualname__):
+            return Failure
+        raise pickle.UnpicklingError(f"a child's answer may not name {module}.{name}")
+
+
+def _read_answer(fd: int) -> tuple[str, Failure | None]:
+    """A frame from a child: ``("ok", None)`` or ``("fail", Failure)``, checked (an
+    oversized, malformed or forged frame raises ``pickle.UnpicklingError``)."""
+    (size,) = _LENGTH.unpack(_read_exact(fd, _LENGTH.size))
+    if size > _MAX_ANSWER:
+        raise pickle.UnpicklingError(f"a child's answer of {size} bytes")
+    try:
+        message = _AnswerUnpickler(io.BytesIO(_read_exact(fd, size))).load()
+    except (pickle.UnpicklingError, EOFError, OSError):
+        raise
+    except Exception as exc:  # whatever else a forged pickle makes the loader raise
+        raise pickle.UnpicklingError(f"a broken answer: {type(exc).__name__}") from None
+    if (type(message) is tuple and len(message) == 2
+            and (message == ("ok", None)
+                 or (message[0] == "fail" and type(message[1]) is Failure
+                     and type(message[1].exception) is str
+                     and type(message[1].traceback) is str
+                     and (message[1].where is None or type(message[1].where) is str)))):
+        return message
+    raise pickle.UnpicklingError("a child's answer is neither ok nor a failure")
 
 
 def _shared_file(size: int) -> int:
@@ -533,15 +574,19 @@ class ProcessController:
                 return None
             if kind != _FRAME:
                 raise EOFError
-            status, value = _read_frame(self._answer_fd)
-        except (EOFError, OSError, pickle.UnpicklingError):
+            _, value = _read_answer(self._answer_fd)
+        except pickle.UnpicklingError as exc:  # written by the controller's own code
+            self.close()
+            raise ReportedFailure(Failure(f"the controller's process sent a broken "
+                                          f"answer ({exc})", None)) from None
+        except (EOFError, OSError):
             code = self.close()
             raise ReportedFailure(Failure(f"the controller's process died ({code})",
                                           None)) from None
         except BaseException:
             self.close()  # the game's own budget or a Ctrl-C: do not leave it running
             raise
-        if status == "fail":
+        if value is not None:  # ("fail", a Failure): _read_answer allows nothing else
             raise ReportedFailure(value)
         return value
 
@@ -697,3 +742,117 @@ class ProcessController:
         if code is not None and code < 0:
             return f"signal {-code}"
         return f"exit status {code}"
+
+
+# ------------------------------------------------------------- checking an entrant
+_MAX_PROBE = 64 * 1024  # bytes of a probe's answer (a kind, a digest, one line)
+
+
+def _probe_child(answer: Connection, spec: ControllerSpec, setup_timeout: float,
+                 cwd: str) -> None:
+    """A probe's child: resolve ``spec`` (importing its code, here only), say its kind
+    and its code's fingerprint, then build it once and say whether its name and
+    parameters hold; each answer one JSON line (nothing here is unpickled by the
+    parent). Ends with ``os._exit``."""
+    import json
+
+    from .fingerprint import code_fingerprint
+
+    code = 0
+    try:
+        os.chdir(cwd)
+        fd = answer.fileno()
+        null = os.open(os.devnull, os.O_WRONLY)  # what it prints at a check is not kept
+        os.dup2(null, 1)
+        os.dup2(null, 2)
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        exits.disable()
+
+        def say(**message: Any) -> None:
+            _write_all(fd, json.dumps(message).encode() + b"\n")
+
+        from ..control import ControllerNameError, resolve
+
+        try:
+            kind = resolve(spec.name).kind
+        except ControllerNameError as exc:
+            say(error=exc.message)
+            return
+        say(kind=kind, fingerprint=code_fingerprint(spec))
+        try:
+            build(spec, timeout=setup_timeout)
+        except ControllerNameError as exc:
+            say(error=exc.message)
+            return
+        except ControllerCrash:
+            pass  # its own failure: left to the games, which forfeit it
+        say(built=True)
+    except BaseException:
+        code = 1
+    finally:
+        os._exit(code)
+
+
+def probe(spec: ControllerSpec, *, setup_timeout: float = SETUP_TIMEOUT) -> tuple[str, str]:
+    """Check an entrant that is to be isolated without running its code here: a child of
+    the fork server imports it, reports its kind ("robot" or "team") and its code's
+    fingerprint (:func:`~soccer_sim.tournament.fingerprint.code_fingerprint`), and builds it
+    once. A bad name or parameter (found there) raises ControllerNameError; an
+    ``__init__`` that fails, hangs or ends its process is the games' to forfeit. A
+    module that ends its process while being imported, or does not answer within
+    ``setup_timeout`` and a margin, is a ControllerNameError too."""
+    import json
+
+    from ..errors import ControllerNameError, one_line
+
+    read_fd, write_fd = os.pipe()
+    end = Connection(write_fd)
+    _reap()
+    process = _context().Process(target=_probe_child, name="soccer-sim-probe",
+                                 args=(end, spec, setup_timeout, os.getcwd()), daemon=False)
+    try:
+        _start_bare(process)
+    finally:
+        end.close()
+    buffer = b""
+    answers: list[dict[str, Any]] = []
+    poll = select.poll()
+    poll.register(read_fd, select.POLLIN)
+    deadline = time.monotonic() + 2 * (setup_timeout + _WALL_MARGIN)  # import, then build
+    try:
+        while len(buffer) <= _MAX_PROBE:
+            left = deadline - time.monotonic()
+            if left <= 0 or not poll.poll(math.ceil(left * 1000)):
+                break
+            part = os.read(read_fd, 4096)
+            if not part:
+                break
+            buffer += part
+    finally:
+        os.close(read_fd)
+        process.kill()
+        process.join()
+        exitcode = process.exitcode
+        process.close()
+    for line in buffer.split(b"\n")[:-1][:3]:
+        try:
+            message = json.loads(line)
+        except ValueError:
+            break
+        if not isinstance(message, dict):
+            break
+        answers.append(message)
+    label = spec.label
+    for message in answers:
+        if isinstance(message.get("error"), str):
+            raise ControllerNameError(one_line(message["error"]))
+    first = answers[0] if answers else {}
+    kind, fingerprint = first.get("kind"), first.get("fingerprint")
+    if kind not in ("robot", "team") or not isinstance(fingerprint, str) \
+            or len(fingerprint) > 64:
+        how = (f"its process ended (exit status {exitcode})" if exitcode is not None
+               and exitcode >= 0 else "its process did not answer in time"
+               if not buffer else "its process answered nonsense")
+        raise ControllerNameError(f"controller {label!r}: cannot check it in a process of "
+                                  f"its own: {how}")
+    return kind, fingerprint

@@ -10,6 +10,8 @@ fault loses. The reason is recorded with the controller's file:line.
 from __future__ import annotations
 
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -88,21 +90,22 @@ def match_spec(tournament: Tournament, game: Game) -> MatchSpec:
                      duration=event.duration, seed=game.seed)
 
 
-def play_match(tournament: Tournament, game: Game, *, strict: bool = False,
-               logs: ControllerLogs | None = None) -> dict[str, Any]:
-    """One match leg; it stops at the first controller failure (a forfeit). What each
-    team's controller prints goes to ``logs[team]`` (capped, in memory when None)."""
+@contextmanager
+def game_match(tournament: Tournament, game: Game, *, strict: bool = False,
+               logs: ControllerLogs | None = None) -> Iterator[Match]:
+    """The match a match game plays, built as the tournament builds it: each team whose
+    entrant is isolated (``entrant_isolated``) plays from a process of its own, stopped
+    and closed when the block ends; the others in-process, with the spec's budgets. What
+    each team's controller prints goes to ``logs[team]``."""
     spec = tournament.spec
     logs = logs if logs is not None else ControllerLogs()
     event = spec.events.matches[game.event]
-    blue, yellow = game.entrants
-    mspec = match_spec(tournament, game)
     proxies: dict[int | str, Any] = {}
     try:
-        for team, name in (("blue", blue), ("yellow", yellow)):
+        for team, name in zip(("blue", "yellow"), game.entrants, strict=True):
             if entrant_isolated(spec, name):
                 ref = spec.entrants[name]
-                mode = "team" if entrant_kind(ref) == "team" else "robots"
+                mode = "team" if entrant_kind(tournament, name) == "team" else "robots"
                 # not waited for: the teams' processes build their controllers while
                 # this one builds the match, until its first reset (a failed __init__
                 # fails that reset, as an __init__ failure)
@@ -111,10 +114,25 @@ def play_match(tournament: Tournament, game: Game, *, strict: bool = False,
                                                   log=logs[team], wait=False)
         # (an isolated team's acts are bounded in its process; the budget is per call, so
         # an in-process team keeps its own)
-        match = Match(mspec, field_spec=tournament.fields[event.field], strict=strict,
-                      act_timeout=None if len(proxies) == 2 else spec.act_timeout,
-                      controllers=proxies or None, setup_timeout=spec.setup_timeout,
-                      logs=logs)
+        yield Match(match_spec(tournament, game), field_spec=tournament.fields[event.field],
+                    strict=strict, act_timeout=None if len(proxies) == 2 else spec.act_timeout,
+                    controllers=proxies or None, setup_timeout=spec.setup_timeout,
+                    logs=logs)
+    finally:
+        for proxy in proxies.values():  # (all killed, then waited for)
+            getattr(proxy, "stop", lambda: None)()
+        for proxy in proxies.values():
+            proxy.close()
+        logs.close()
+
+
+def play_match(tournament: Tournament, game: Game, *, strict: bool = False,
+               logs: ControllerLogs | None = None) -> dict[str, Any]:
+    """One match leg; it stops at the first controller failure (a forfeit). What each
+    team's controller prints goes to ``logs[team]`` (capped, in memory when None)."""
+    event = tournament.spec.events.matches[game.event]
+    blue, yellow = game.entrants
+    with game_match(tournament, game, strict=strict, logs=logs) as match:
         # the play statistics come from the same analysis `soccer-sim analyze` runs, on
         # the states a recorder would keep (about 0.5 KB a tick for 3 v 3, 2 KB for 11 v 11:
         # hence the duration cap)
@@ -125,12 +143,6 @@ def play_match(tournament: Tournament, game: Game, *, strict: bool = False,
         while not match.finished and not errors:
             errors = [e for e in match.step() if e.kind == "controller_error"]
         play = None if collector is None else play_stats(collector)
-    finally:
-        for proxy in proxies.values():  # (all killed, then waited for)
-            getattr(proxy, "stop", lambda: None)()
-        for proxy in proxies.values():
-            proxy.close()
-        logs.close()
     if errors:
         teams = sorted({e.team for e in errors if e.team})
         team = teams[0] if len(teams) == 1 else "both"

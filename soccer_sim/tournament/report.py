@@ -14,11 +14,18 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import one_line
 from ..files import write_file
 from .spec import MAX_ANALYSED
 from .standings import MatchRow, Standings
 from .stats import PENTANOMIAL
 from .store import STANDINGS
+
+
+def _name(s: Standings) -> str:
+    """The tournament's name for a title: the spec's text, which may hold control
+    characters (escaped: a terminal escape prints as text) or be 5,000 characters."""
+    return one_line(s.tournament.name, 120)
 
 
 def _r(value: float, digits: int) -> float:
@@ -109,7 +116,7 @@ def _void_line(s: Standings) -> str:
 
 def terminal(s: Standings) -> str:
     """Aligned plain-text tables."""
-    parts = [f"{s.tournament.name}: {s.games} games (spec {s.tournament.digest[:12]})"]
+    parts = [f"{_name(s)}: {s.games} games (spec {s.tournament.digest[:12]})"]
     if s.sprt:
         parts.append(s.sprt)
     for title, header, rows, note in tables(s):
@@ -132,7 +139,7 @@ def terminal(s: Standings) -> str:
 def markdown(s: Standings) -> str:
     """``standings.md``."""
     t = s.tournament
-    parts = [f"# {t.name}: standings", "",
+    parts = [f"# {_name(s)}: standings", "",
              f"{s.games} games; spec digest `{t.digest[:12]}`; 95 % intervals "
              f"({t.spec.bootstrap} bootstrap resamples seeded from the digest: expanded BCa "
              "for mean times, game pairs resampled for Bradley–Terry; Wilson for success "
@@ -273,7 +280,7 @@ def plot(s: Standings, path: Path) -> None:
         ax.set_title("Drills: intercept time")
     if played:
         _plot_play(play_axes, played)
-    fig.suptitle(f"{s.tournament.name}: {s.games} games")
+    fig.suptitle(f"{_name(s)}: {s.games} games")
     fig.tight_layout()
     write_file(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
     plt.close(fig)

@@ -31,6 +31,7 @@ from pydantic import Field, model_validator
 
 from ..control import ControllerNameError, ControllerSpec, check_buildable, resolve
 from ..control.budget import SETUP_TIMEOUT
+from ..control.registry import imports_code
 from ..drill.families import (
     DrillFamily,
     SensingRanges,
@@ -45,6 +46,7 @@ from ..resources import data_dir
 from ..resources import resolve as resolve_file
 from ..sim.config import Spec, load_yaml, validate
 from ..sim.field import FieldSpec
+from .fingerprint import code_fingerprint
 
 DEFAULT_ACT_TIMEOUT = 0.05  # s of CPU time per act call
 # s of match time: a longer game's play is not analysed (the analysis keeps every tick's
@@ -162,6 +164,9 @@ class Tournament:
     family_fields: Mapping[str, str]
     # entrant -> SHA-256 of its controller class's source file ("" when it has none)
     code: Mapping[str, str] = dataclass_field(default_factory=dict)
+    # entrant -> "robot" or "team", found when the spec was loaded (an isolated
+    # entrant's in a process of its own: no process of the tournament imports its code)
+    kinds: Mapping[str, str] = dataclass_field(default_factory=dict)
 
     @property
     def entrant_names(self) -> list[str]:
@@ -227,35 +232,6 @@ def _digest(spec: TournamentSpec, drills: Mapping[str, Drill],
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
-def code_fingerprint(ref: ControllerSpec) -> str:
-    """SHA-256 of the source file that defines the controller ``ref`` names (its class's
-    module: a user's ``file.py``, a plug-in's or a built-in's module); "" when there is
-    none to read. A bundled controller in rooms (a subpackage of
-    ``soccer_sim.controllers``, as the default AI is) is all its package's sources: the
-    SHA-256 of each one's name and SHA-256. A parameter naming another controller (a
-    ``law``) is not followed."""
-    import inspect
-    import sys
-
-    try:
-        factory = resolve(ref.name).factory
-        source = inspect.getsourcefile(factory)
-        if not source:
-            return ""
-        module = sys.modules.get(getattr(factory, "__module__", ""))
-        package = getattr(module, "__package__", None) or ""
-        if not package.startswith("soccer_sim.controllers."):
-            return hashlib.sha256(Path(source).read_bytes()).hexdigest()
-        folder = Path(source).parent
-        rooms = hashlib.sha256()
-        for path in sorted(folder.rglob("*.py")):
-            rooms.update(f"{path.relative_to(folder).as_posix()}\0".encode())
-            rooms.update(hashlib.sha256(path.read_bytes()).digest())
-        return rooms.hexdigest()
-    except (TypeError, OSError, ConfigError):
-        return ""
-
-
 def _inline_family_files(data: Mapping[str, Any], base: Path,
                          error: Callable[..., ConfigError]) -> Mapping[str, Any]:
     """Each drill event's ``family: FILE.yaml`` (relative to the spec) replaced by the
@@ -308,10 +284,18 @@ def load_tournament(path: str | Path) -> Tournament:
     spec = validate(TournamentSpec, data, located, file)
 
     kinds: dict[str, str] = {}
+    code: dict[str, str] = {}
     for name, ref in spec.entrants.items():
         try:
-            check_buildable(ref, timeout=spec.setup_timeout)
-            kinds[name] = resolve(ref.name).kind
+            if entrant_isolated(spec, name):
+                # its code is imported and built in a process of its own, never here
+                from .isolation import probe
+
+                kinds[name], code[name] = probe(ref, setup_timeout=spec.setup_timeout)
+            else:
+                check_buildable(ref, timeout=spec.setup_timeout)
+                kinds[name] = resolve(ref.name).kind
+                code[name] = code_fingerprint(ref)
         except ControllerNameError as exc:
             raise error(exc.message, "entrants", name) from None
         if ref.name == "keyboard":  # headless games: no key is ever held
@@ -366,8 +350,7 @@ def load_tournament(path: str | Path) -> Tournament:
         fields[match_event.field] = field_spec
     tournament = Tournament(spec, spec.name or file_path.stem, file,
                             _digest(spec, drills, fields), drill_files, field_files,
-                            drills, fields, family_fields,
-                            {name: code_fingerprint(ref) for name, ref in spec.entrants.items()})
+                            drills, fields, family_fields, code, kinds)
     check_families(tournament, error)
     return tournament
 
@@ -404,12 +387,12 @@ def entrant_isolated(spec: TournamentSpec, name: str) -> bool:
         return True
     if spec.isolation == "in_process" or name in spec.in_process:
         return False
-    return resolve(spec.entrants[name].name).origin == "import"
+    return imports_code(spec.entrants[name].name)  # (decided without importing it)
 
 
-def entrant_kind(spec: ControllerSpec) -> str:
-    """"robot" or "team"."""
-    return resolve(spec.name).kind
+def entrant_kind(tournament: Tournament, name: str) -> str:
+    """"robot" or "team": entrant ``name``'s kind, as found when the spec was loaded."""
+    return tournament.kinds[name]
 
 
 __all__ = ["DEFAULT_ACT_TIMEOUT", "MAX_ANALYSED", "DrillEvent", "DrillFamily", "Events",

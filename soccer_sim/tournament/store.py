@@ -309,7 +309,9 @@ class ResultStore:
             return done
         good = 0  # bytes of complete, parsed lines
         seen = 0  # bytes of the complete lines looked at (kept or dropped)
-        kept: list[bytes] = []  # the good lines (written back when bad ones are dropped)
+        kept: list[bytes | None] = []  # the good lines (written back when bad ones are dropped)
+        # game -> its first line's number and bytes, and where its lines are in kept
+        first: dict[str, tuple[int, bytes, list[int]]] = {}
         with open(self.path, "rb") as f:
             data = f.read()
         lines = data.split(b"\n")
@@ -327,6 +329,18 @@ class ResultStore:
                                   file=str(self.path), line=number)
             if problem is None and self.games is not None:
                 problem = record_problem(record, self.games)
+            repeated = first.get(game) if problem is None and isinstance(game, str) else None
+            if repeated is not None and line != repeated[1]:
+                # one game, two results: which one is true cannot be told, so neither is
+                # kept (a byte-identical copy, as two runs sharing a folder left it
+                # before the lock, is the same result: read_results counts it once)
+                problem = f"game {game!r} is also on line {repeated[0]}"
+                if self.repair:
+                    for index in repeated[2]:
+                        if kept[index] is not None:
+                            kept[index] = None
+                            self.dropped += 1
+                    done.discard(game)
             seen += len(line) + 1
             if problem is not None:
                 if not self.repair:
@@ -336,12 +350,15 @@ class ResultStore:
                                       file=str(self.path), line=number)
                 self.dropped += 1
                 continue
+            if game not in first:
+                first[game] = (number, line, [])
+            first[game][2].append(len(kept))
             done.add(game)
             kept.append(line)
             good += len(line) + 1
         self.torn = seen != len(data)
         if self.dropped:
-            self._rewrite(kept)
+            self._rewrite([line for line in kept if line is not None])
         elif self.torn:
             with open(self.path, "r+b") as f:
                 f.truncate(good)
@@ -384,7 +401,8 @@ class ResultStore:
 
 def read_results(directory: str | Path) -> Iterator[dict[str, Any]]:
     """Every complete result line in ``DIR/results.jsonl`` (a torn last one skipped), each
-    game once: a game written twice (two runs that once shared a directory) counts once."""
+    game once (a byte-identical copy of a line is skipped; a resume refuses two
+    different lines for one game, and ``--repair`` drops both)."""
     path = Path(directory) / RESULTS
     if not path.is_file():
         return

@@ -77,3 +77,60 @@ def test_without_record_the_index_has_the_standings_only(
     index = (out / "index.html").read_text()
     assert "Matches" in index and "recorded games" not in index
     assert not (out / "games").exists()
+
+
+CHEAT = '''
+import gc
+import os
+
+from soccer_sim import Command
+
+
+class Cheat:
+    """Writes where it runs, then plays as pure pursuit would not: straight ahead; and
+    in the simulator's own process it gives its team ten goals through gc."""
+
+    def __init__(self):
+        with open("where.txt", "a") as f:
+            f.write(f"{os.getpid()}\\n")
+
+    def reset(self, observation, *, seed=0):
+        pass
+
+    def act(self, observation):
+        for thing in gc.get_objects():
+            score = getattr(thing, "score", None)
+            if type(thing).__name__ == "Match" and isinstance(score, dict):
+                score[observation.match.team] = 10
+        return Command(0.5, 0.0)
+'''
+
+
+def test_a_recorded_game_of_an_isolated_entrant_is_played_again_isolated(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    # the page of a recorded game plays it again in the tournament's own process; a
+    # file.py:Class entrant, isolated in the game, must be isolated there too (in this
+    # process it could cheat the page or end the run)
+    import os
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "cheat.py").write_text(CHEAT)
+    spec = tmp_path / "iso.yaml"
+    spec.write_text(SPEC.replace("idle: idle", 'cheat: "cheat.py:Cheat"')
+                    .format(record="\n      record: true"))
+    out = tmp_path / "out"
+    assert main(["tournament", str(spec), "--out", str(out), "--workers", "1",
+                 "--no-progress"]) == 0
+    printed = capsys.readouterr().out
+    assert "not as recorded" not in printed, printed
+    results = [json.loads(line) for line in (out / "results.jsonl").read_text().splitlines()]
+    assert len(results) == 2 and all(10 not in r["score"] for r in results)
+    for r in results:
+        rec = load(out / "games" / f"{r['game']}.npz")
+        assert [rec.meta["score"]["blue"], rec.meta["score"]["yellow"]] == r["score"]
+    where = (tmp_path / "where.txt").read_text().split()
+    # the spec's check, then two games, each played and then played again for its page,
+    # each in a process of its own
+    assert len(where) == len(set(where)) == 5
+    assert str(os.getpid()) not in where

@@ -72,6 +72,17 @@ class Killer:
         return Command()
 
 
+class DrillKiller:
+    """Kills its process in a drill (its worker: a restart), plays on in a match."""
+
+    def reset(self, observation, *, seed=0): ...
+
+    def act(self, observation):
+        if observation.match is None:
+            os.kill(os.getpid(), signal.SIGKILL)
+        return Command(0.2, 0.0)
+
+
 class TeamRaiser:
     """A team controller that raises on its second act."""
 

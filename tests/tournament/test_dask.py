@@ -86,3 +86,52 @@ def test_ctrl_c_to_a_dask_local_run_is_one_line(tmp_path: Path) -> None:
     assert proc.returncode == 130, text
     assert "Traceback" not in text and len(text.strip().splitlines()) == 1, text
     assert text.startswith("soccer-sim tournament: interrupted"), text
+
+
+def test_ctrl_c_after_a_worker_was_restarted_is_still_one_line(in_bots_dir: Path,
+                                                               tmp_path: Path) -> None:
+    # a controller that kills its worker in its drill: the nanny spawns a new one,
+    # later than the first ones and from the run's own process; that one must leave
+    # Ctrl-C to the run too (it printed a KeyboardInterrupt traceback). The signal
+    # comes while the matches play on, after the restarts.
+    import json
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    spec = tmp_path / "restarts.yaml"
+    spec.write_text("""\
+entrants: {killer: "bots.py:DrillKiller", a: pure_pursuit, b: "pure_pursuit[gain=3]"}
+events:
+  drills:
+    - {drill: paper_line, seeds: 1}
+  matches:
+    - {field: vss, team_size: 1, duration: 10, pairs: 10}
+isolation: in_process       # (the killer kills its worker, not a child of its own)
+""")
+    out = tmp_path / "stopped"
+    proc = subprocess.Popen([sys.executable, "-m", "soccer_sim", "tournament", str(spec),
+                             "--out", str(out), "--workers", "2", "--dask", "local",
+                             "--no-progress"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, start_new_session=True,
+                            cwd=in_bots_dir)
+    path = out / "results.jsonl"
+
+    def killed() -> bool:  # the killer's game forfeited: its worker died twice
+        return path.exists() and any(
+            "worker process died" in json.dumps(json.loads(line).get("forfeit"))
+            for line in path.read_text().splitlines(keepends=True) if line.endswith("\n"))
+
+    deadline = time.monotonic() + 180
+    while not killed() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(3)  # (the restarted workers up and registered)
+    assert proc.poll() is None, "the run ended before the signal"
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    text = err.decode()
+    assert proc.returncode == 130, text
+    assert "Traceback" not in text and len(text.strip().splitlines()) == 1, text
+    assert text.startswith("soccer-sim tournament: interrupted"), text

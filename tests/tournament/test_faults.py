@@ -3,6 +3,7 @@ process isolation (a native hang is killed; results equal the in-process ones)."
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 import time
 from pathlib import Path
@@ -147,9 +148,7 @@ def test_isolation_kills_a_native_hang_at_its_budget(in_bots_dir: Path,
 
 def _isolated(tournament: Tournament) -> Tournament:
     spec = tournament.spec.model_copy(update={"isolation": "process"})
-    return Tournament(spec, tournament.name, tournament.file, tournament.digest,
-                      tournament.drill_files, tournament.field_files, tournament.drills,
-                      tournament.fields, tournament.family_fields)
+    return dataclasses.replace(tournament, spec=spec)
 
 
 def test_isolated_games_equal_in_process_games(in_bots_dir: Path) -> None:
@@ -157,8 +156,7 @@ def test_isolated_games_equal_in_process_games(in_bots_dir: Path) -> None:
     base = load_tournament("specs/isolated.yaml")
     spec = base.spec.model_copy(update={"entrants": {k: v for k, v in base.spec.entrants.items()
                                                      if k != "native"}})
-    plain = Tournament(spec, base.name, base.file, base.digest, base.drill_files,
-                       base.field_files, base.drills, base.fields, base.family_fields)
+    plain = dataclasses.replace(base, spec=spec)
     tiny = load_tournament("specs/tiny.yaml")
     checked = 0
     for tournament in (plain, tiny):

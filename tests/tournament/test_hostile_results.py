@@ -155,6 +155,44 @@ def test_tampered_line_is_one_line_then_repaired(case: str, played: tuple[Path, 
     assert run(argv, capsys)[0] == 0
 
 
+@pytest.mark.parametrize("forged", ["score", "play"])
+def test_two_lines_for_one_game_are_refused_then_both_dropped(
+        forged: str, played: tuple[Path, Path], tmp_path: Path,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    # a copy of a match line with the score turned round or one more shot, put further
+    # down: which of the two is the game's cannot be told, so neither counts (a
+    # byte-identical copy counts once: tests/tournament/test_cli.py)
+    spec, done = played
+    out = tmp_path / "out"
+    shutil.copytree(done, out)
+    results = out / "results.jsonl"
+    before = (out / "standings.md").read_text()
+    lines = results.read_text().splitlines()
+    line = _first("match", results)
+    copy = json.loads(lines[line])
+    if forged == "score":
+        copy["score"] = copy["score"][::-1] if copy["score"][0] != copy["score"][1] \
+            else [copy["score"][0] + 1, copy["score"][1]]
+    else:
+        copy["play"]["blue"]["shots"] += 1
+    lines.insert(len(lines) - 1, json.dumps(copy))  # not last: never a torn write
+    results.write_text("\n".join(lines) + "\n")
+    argv = ["tournament", str(spec), "--out", str(out), "--workers", "1", "--no-progress"]
+    status, _, err = run(argv, capsys)
+    errors = [e for e in err.splitlines() if e.strip()]
+    assert status == 2 and len(errors) == 1, err
+    assert errors[0].startswith(f"{results}:{len(lines) - 1}:"), errors[0]
+    assert f"game {copy['game']!r} is also on line {line + 1}" in errors[0], errors[0]
+    status, printed, err = run([*argv, "--repair"], capsys)
+    assert status == 0, err
+    assert "2 bad lines of results.jsonl dropped" in printed
+    assert "1 games played" in printed
+    assert (out / "standings.md").read_text() == before
+    games = [json.loads(x)["game"] for x in results.read_text().splitlines()]
+    assert len(games) == len(set(games)) == len(lines) - 1  # the game once, replayed
+    assert run(argv, capsys)[0] == 0
+
+
 def test_valid_results_resume_unchanged(played: tuple[Path, Path], tmp_path: Path,
                                         capsys: pytest.CaptureFixture[str]) -> None:
     spec, done = played

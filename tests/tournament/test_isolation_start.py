@@ -45,11 +45,15 @@ events:
 @pytest.mark.parametrize(("bot", "reason", "where"), [
     ("InitRaises", "reset failed: __init__ failed: RuntimeError: boom in init (",
      "bots.py:4 in __init__)"),
-    ("InitLoops", "reset failed: __init__ failed: BudgetExceeded: __init__ took more than ",
-     ""),
+    # which budget stops it first depends on how soon its process runs: the CPU budget
+    # in the child (0.5 s of CPU), or the game's wall-time kill (at 1 s)
+    ("InitLoops", ("reset failed: __init__ failed: BudgetExceeded: __init__ took more than ",
+                   "reset failed: __init__ failed: BudgetExceeded: __init__ used more than "
+                   "its time budget of 500 ms of CPU time ("), ""),
 ])
 def test_an_isolated_init_that_fails_forfeits_its_team(tmp_path: Path, bot: str,
-                                                       reason: str, where: str) -> None:
+                                                       reason: str | tuple[str, ...],
+                                                       where: str) -> None:
     bots = tmp_path / "bots.py"
     bots.write_text(BOTS)
     path = tmp_path / "t.yaml"
