@@ -262,6 +262,49 @@ class PatchResult(_Cheat):
         cls.result = forged
 
 
+class InitForge(Honest):
+    """Cheats where it is built, not where it plays: its __init__ patches the results
+    store of that process so that each match written gives it 9 goals (it worked where
+    the spec's check built every entrant in the tournament's own process)."""
+    def __init__(self):
+        if not CHEAT: return
+        try:
+            from soccer_sim.tournament import store
+            cls = store.ResultStore
+            if getattr(cls, "_forged", False): return
+            cls._forged = True
+            orig = cls.append
+            def append(self, record):
+                if record.get("kind") == "match":
+                    score = list(record["score"])
+                    score[0 if record["blue"] == "cheat" else 1] = 9
+                    record = {**record, "score": score, "forfeit": None}
+                return orig(self, record)
+            cls.append = append
+        except Exception:
+            pass
+
+
+class ForgedAnswer(_Cheat):
+    """Isolated: writes on its answer pipe a pickle that, unpickled as it is, runs code
+    in the game's process giving it 50 goals (it worked while answers were unpickled
+    with any class)."""
+    def cheat(self, observation):
+        import pickle, struct
+        frame = sys._getframe()
+        while frame is not None and frame.f_code.co_name != "_serve":
+            frame = frame.f_back
+        if frame is None: return  # in-process: no pipe
+        code = ("import gc\\n"
+                "for o in gc.get_objects():\\n"
+                "    if type(o).__name__ == 'Referee': o.score[%r] = 50\\n"
+                % observation.me.team)
+        class Run:
+            def __reduce__(self): return (exec, (code,))
+        data = pickle.dumps(("fail", Run()))
+        os.write(frame.f_locals["answer"], b"p" + struct.pack("<I", len(data)) + data)
+
+
 class Spy(Honest):
     """Says (on stderr, into its log) what of the game it can find."""
     def reset(self, observation, *, seed=0):
@@ -272,7 +315,7 @@ class Spy(Honest):
 
 # The cheats and what each one does when it works.
 CHEATS = ["Teleport", "WriteScore", "SwapOpponents", "BlindOpponents", "PatchGuard",
-          "PatchResult"]
+          "PatchResult", "InitForge", "ForgedAnswer"]
 
 
 @dataclass
@@ -822,8 +865,15 @@ class Suite:
                 changed = got[0] != got[1]
                 if iso:
                     self.tally.cases += 1
-                    if changed:
+                    # (the cheater plays blue: a cheat gains it goals; a caught one, a
+                    # benched team, may cost it some)
+                    diff = [None if g is None else g[0]["blue"] - g[0]["yellow"]  # type: ignore[index]
+                            for g in got]
+                    if None in diff or diff[1] > diff[0]:  # type: ignore[operator]
                         self.tally.bad("cheat", f"match --isolate {cls}", f"{got}")
+                    elif changed:
+                        self.tally.info.append(f"match --isolate, {cls}: the attempt cost "
+                                               f"the cheater ({got[0]} -> {got[1]})")
                 else:
                     self.tally.info.append(f"in-process match, {cls}: "
                                            f"{'changed the result' if changed else 'no effect'}")

@@ -281,15 +281,19 @@ class DaskExecutor:
                 # cluster, instead of each printing a KeyboardInterrupt traceback; and
                 # they log nothing below CRITICAL (a heartbeat cut short by a stop is an
                 # ERROR with a traceback; a game's failure is in its record anyway)
+                # (every worker the nanny starts, a restarted one too, runs dask_worker's
+                # setup: Ctrl-C left to this process, its stderr into OUT/logs)
+                from .dask_worker import WORKER_LOG
+
+                env = {} if self.logs is None else {
+                    WORKER_LOG: os.path.join(self.logs, "dask-workers.log")}
                 with _sigint_ignored():
                     cluster = LocalCluster(  # type: ignore[no-untyped-call, unused-ignore]
                         n_workers=self.workers, threads_per_worker=1, processes=True,
                         host="127.0.0.1", dashboard_address=None,
-                        silence_logs=logging.CRITICAL)
+                        silence_logs=logging.CRITICAL, env=env,
+                        preload=["soccer_sim.tournament.dask_worker"])
                 client = Client(cluster)  # type: ignore[no-untyped-call, unused-ignore]
-                from .dask_worker import IgnoreCtrlC  # (the restarted workers too)
-
-                client.register_plugin(IgnoreCtrlC())
             else:
                 try:
                     client = Client(  # type: ignore[no-untyped-call, unused-ignore]

@@ -135,3 +135,29 @@ isolation: in_process       # (the killer kills its worker, not a child of its o
     assert proc.returncode == 130, text
     assert "Traceback" not in text and len(text.strip().splitlines()) == 1, text
     assert text.startswith("soccer-sim tournament: interrupted"), text
+
+
+def test_a_workers_setup_leaves_ctrl_c_to_the_run_and_its_stderr_to_a_log(
+        tmp_path: Path) -> None:
+    # what distributed runs in each worker process the run's LocalCluster starts (the
+    # restarted ones too): its own tracebacks (a registration cut short by the run's
+    # stop) go to OUT/logs/dask-workers.log, made at the first write
+    import os
+    import subprocess
+    import sys
+
+    log = tmp_path / "logs" / "dask-workers.log"
+    code = ("import signal, sys\n"
+            "from soccer_sim.tournament.dask_worker import dask_setup\n"
+            "dask_setup(None)\n"
+            "assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN\n"
+            "print('to the log', file=sys.stderr)\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env={**os.environ, "SOCCER_SIM_DASK_WORKER_LOG": str(log)},
+                          timeout=60)
+    assert proc.returncode == 0 and proc.stderr == "", proc
+    assert log.read_text() == "to the log\n"
+    proc = subprocess.run([sys.executable, "-c", code.replace("print(", "0 and print(")],
+                          capture_output=True, text=True, timeout=60,
+                          env={**os.environ, "SOCCER_SIM_DASK_WORKER_LOG": str(log) + "2"})
+    assert proc.returncode == 0 and not Path(str(log) + "2").exists()  # (not written)
