@@ -125,6 +125,13 @@ TAMPERS: dict[str, tuple[str, Callable[[dict], dict | str], str]] = {
 }
 
 
+# --repair is one path whatever the problem (drop the line, play its game again): it is
+# run on a case of each kind (a match, a drill, the play, a line that is not JSON); the
+# refusal is checked for every case. (Repairing all 53 took about 2 minutes of CI.)
+REPAIRED = {"forged score", "sides swapped", "NaN drill time", "forged shots",
+            "garbage line"}
+
+
 @pytest.mark.parametrize("case", sorted(TAMPERS))
 def test_tampered_line_is_one_line_then_repaired(case: str, played: tuple[Path, Path],
                                                  tmp_path: Path,
@@ -147,6 +154,8 @@ def test_tampered_line_is_one_line_then_repaired(case: str, played: tuple[Path, 
     assert len(errors) == 1, err
     assert errors[0].startswith(f"{results}:{line + 1}:"), errors[0]
     assert needle in errors[0], errors[0]
+    if case not in REPAIRED:
+        return
     status, printed, err = run([*argv, "--repair"], capsys)
     assert status == 0, err
     assert "1 bad lines of results.jsonl dropped" in printed
