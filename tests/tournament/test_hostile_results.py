@@ -127,7 +127,7 @@ TAMPERS: dict[str, tuple[str, Callable[[dict], dict | str], str]] = {
 
 # --repair is one path whatever the problem (drop the line, play its game again): it is
 # run on a case of each kind (a match, a drill, the play, a line that is not JSON); the
-# refusal is checked for every case. (Repairing all 53 took about 2 minutes of CI.)
+# refusal is checked for every case. (Repairing all 36 took about 2 minutes of CI.)
 REPAIRED = {"forged score", "sides swapped", "NaN drill time", "forged shots",
             "garbage line"}
 
