@@ -4,7 +4,7 @@ under ``--dask local``. Each test is time-boxed."""
 from __future__ import annotations
 
 import faulthandler
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
@@ -60,25 +60,27 @@ def test_forfeits_under_dask_local(in_bots_dir: Path, tmp_path: Path) -> None:
     assert got["killer"].startswith("the worker process died (dask: KilledWorker)")
 
 
-def test_ctrl_c_to_a_dask_local_run_is_one_line(tmp_path: Path) -> None:
-    # Ctrl-C at a terminal reaches the whole process group, the cluster's worker
-    # processes too: they leave it to the run, which closes the cluster
+def _ctrl_c_when(argv: list[str], ready: Callable[[Path], bool], out: Path,
+                 cwd: Path | None = None, settle: float = 0.0) -> None:
+    """Start ``soccer-sim tournament ARGV --out OUT --workers 2 --dask local`` in a
+    session of its own, wait until ``ready(OUT/results.jsonl)`` (and ``settle`` s more),
+    send SIGINT to its whole process group (as a terminal's Ctrl-C does), and check it
+    ended with exit 130 and one line, no traceback from any process."""
     import os
     import signal
     import subprocess
     import sys
     import time
 
-    out = tmp_path / "stopped"
-    proc = subprocess.Popen([sys.executable, "-m", "soccer_sim", "tournament", "quick",
+    proc = subprocess.Popen([sys.executable, "-m", "soccer_sim", "tournament", *argv,
                              "--out", str(out), "--workers", "2", "--dask", "local",
                              "--no-progress"], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, start_new_session=True)
+                            stderr=subprocess.PIPE, start_new_session=True, cwd=cwd)
     path = out / "results.jsonl"
-    deadline = time.monotonic() + 120
-    while (not path.exists() or not path.read_bytes().count(b"\n")) \
-            and proc.poll() is None and time.monotonic() < deadline:
+    deadline = time.monotonic() + 180
+    while not ready(path) and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.01)
+    time.sleep(settle)
     assert proc.poll() is None, "the run ended before the signal"
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
@@ -88,6 +90,13 @@ def test_ctrl_c_to_a_dask_local_run_is_one_line(tmp_path: Path) -> None:
     assert text.startswith("soccer-sim tournament: interrupted"), text
 
 
+def test_ctrl_c_to_a_dask_local_run_is_one_line(tmp_path: Path) -> None:
+    # Ctrl-C at a terminal reaches the whole process group, the cluster's worker
+    # processes too: they leave it to the run, which closes the cluster
+    _ctrl_c_when(["quick"], lambda path: path.exists() and b"\n" in path.read_bytes(),
+                 tmp_path / "stopped")
+
+
 def test_ctrl_c_after_a_worker_was_restarted_is_still_one_line(in_bots_dir: Path,
                                                                tmp_path: Path) -> None:
     # a controller that kills its worker in its drill: the nanny spawns a new one,
@@ -95,11 +104,6 @@ def test_ctrl_c_after_a_worker_was_restarted_is_still_one_line(in_bots_dir: Path
     # Ctrl-C to the run too (it printed a KeyboardInterrupt traceback). The signal
     # comes while the matches play on, after the restarts.
     import json
-    import os
-    import signal
-    import subprocess
-    import sys
-    import time
 
     spec = tmp_path / "restarts.yaml"
     spec.write_text("""\
@@ -111,30 +115,14 @@ events:
     - {field: vss, team_size: 1, duration: 10, pairs: 10}
 isolation: in_process       # (the killer kills its worker, not a child of its own)
 """)
-    out = tmp_path / "stopped"
-    proc = subprocess.Popen([sys.executable, "-m", "soccer_sim", "tournament", str(spec),
-                             "--out", str(out), "--workers", "2", "--dask", "local",
-                             "--no-progress"], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, start_new_session=True,
-                            cwd=in_bots_dir)
-    path = out / "results.jsonl"
 
-    def killed() -> bool:  # the killer's game forfeited: its worker died twice
+    def killed(path: Path) -> bool:  # the killer's game forfeited: its worker died twice
         return path.exists() and any(
             "worker process died" in json.dumps(json.loads(line).get("forfeit"))
             for line in path.read_text().splitlines(keepends=True) if line.endswith("\n"))
 
-    deadline = time.monotonic() + 180
-    while not killed() and proc.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(3)  # (the restarted workers up and registered)
-    assert proc.poll() is None, "the run ended before the signal"
-    os.killpg(proc.pid, signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
-    text = err.decode()
-    assert proc.returncode == 130, text
-    assert "Traceback" not in text and len(text.strip().splitlines()) == 1, text
-    assert text.startswith("soccer-sim tournament: interrupted"), text
+    # (3 s: the restarted workers up and registered)
+    _ctrl_c_when([str(spec)], killed, tmp_path / "stopped", cwd=in_bots_dir, settle=3)
 
 
 def test_a_workers_setup_leaves_ctrl_c_to_the_run_and_its_stderr_to_a_log(
