@@ -424,6 +424,23 @@ def _start_bare(process: Any) -> None:
         sys.modules["__main__"] = main
 
 
+def _become_child(cwd: str, output: int) -> None:
+    """What every child of the fork server does first, holding user code: work in the
+    game's directory (``file.py:Class`` names are found from there), print to
+    ``output`` only (line-buffered: a child killed or ended by ``os._exit`` loses
+    nothing it printed), leave Ctrl-C to the game's process, and let an ``os._exit`` of
+    the controller's end this process for real (the parent reports the death: the same
+    forfeit as the in-process trap's, exits.py)."""
+    os.chdir(cwd)
+    os.dup2(output, 1)
+    os.dup2(output, 2)
+    sys.stdout = open(1, "w", buffering=1, closefd=False)
+    sys.stderr = open(2, "w", buffering=1, closefd=False)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGALRM, signal.SIG_DFL)
+    exits.disable()
+
+
 def _child(request: Connection, answer: Connection, output: Connection, memory: Connection,
            spec: ControllerSpec, defaults: dict[str, Any], mode: str, budget: float,
            setup_timeout: float, cwd: str) -> None:
@@ -432,18 +449,8 @@ def _child(request: Connection, answer: Connection, output: Connection, memory: 
     memory's file); it ends with ``os._exit`` (0, or 1 when serving failed)."""
     code = 0
     try:
-        os.chdir(cwd)  # file.py:Class names are found from the game's directory
-        os.dup2(output.fileno(), 1)
-        os.dup2(output.fileno(), 2)
+        _become_child(cwd, output.fileno())
         output.close()
-        # line-buffered: a child killed or ended by os._exit loses nothing it printed
-        sys.stdout = open(1, "w", buffering=1, closefd=False)
-        sys.stderr = open(2, "w", buffering=1, closefd=False)
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        signal.signal(signal.SIGALRM, signal.SIG_DFL)
-        # an os._exit of the controller's ends this process for real: the parent
-        # reports the death (the same forfeit as the in-process trap's, exits.py)
-        exits.disable()
         # a batch process (same share of the CPU): woken by the game's byte it does not
         # preempt the game's process at once, which then wakes the other team's child
         # too before either runs (on a busy machine the two otherwise run one after the
@@ -760,13 +767,8 @@ def _probe_child(answer: Connection, spec: ControllerSpec, setup_timeout: float,
 
     code = 0
     try:
-        os.chdir(cwd)
         fd = answer.fileno()
-        null = os.open(os.devnull, os.O_WRONLY)  # what it prints at a check is not kept
-        os.dup2(null, 1)
-        os.dup2(null, 2)
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        exits.disable()
+        _become_child(cwd, os.open(os.devnull, os.O_WRONLY))  # (its prints not kept)
 
         def say(**message: Any) -> None:
             _write_all(fd, json.dumps(message).encode() + b"\n")

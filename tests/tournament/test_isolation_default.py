@@ -33,6 +33,16 @@ class Exits:
         os._exit(3)
 
 
+class ExitsInInit:
+    def __init__(self):
+        os._exit(5)
+
+    def reset(self, observation, *, seed=0): ...
+
+    def act(self, observation):
+        return Command(0.3, 0.0)
+
+
 class Printer:
     def reset(self, observation, *, seed=0):
         print("hello from reset")
@@ -132,3 +142,15 @@ def test_a_spec_of_bundled_entrants_keeps_its_digest(here: Path) -> None:
     explicit = here / "b.yaml"
     explicit.write_text(plain.read_text() + "isolation: in_process\n")
     assert load_tournament(str(plain)).digest == load_tournament(str(explicit)).digest
+
+
+def test_an_isolated_os_exit_in_init_ends_its_own_process(here: Path) -> None:
+    # in its child the in-process trap is off (exits.disable): the child really ends and
+    # the parent reports the death, the same forfeit as an os._exit in act
+    spec = here / "t.yaml"
+    spec.write_text(SPEC.format(extra="").replace("bots.py:Exits,", "bots.py:ExitsInInit,"))
+    run_tournament(load_tournament(str(spec)), RunOptions(out=here / "o", workers=1,
+                                                          progress=False))
+    got = {r["entrant"]: r["forfeit"] for r in results(here / "o").values()}
+    assert got == {"good": None, "printer": None,
+                   "killer": "__init__ failed: the controller's process died (exit status 5)"}
