@@ -302,17 +302,21 @@ def _plot_play(axes: list[Any], rows: list[MatchRow]) -> None:
     ax.set_title("Play: possession")
     ax = axes[1]
     h = 0.27
+    top = 0.0
     for k, (label, key, colour) in enumerate((("shots", "shots", "tab:blue"),
                                               ("on target", "on_target", "tab:green"),
                                               ("fouls", "fouls", "tab:red"))):
         values = [r.per_game(getattr(r, key)) or 0.0 for r in rows]
         ax.barh(y + (1 - k) * h, values, height=h, color=colour, label=label)
+        top = max(top, *values)
+    # counts: the axis starts at 0 (with none at all matplotlib centred it on 0)
+    ax.set_xlim(0, 1.1 * top if top > 0 else 1)
     ax.set_yticks(y, names)
     ax.set_xlabel("per game (mean)")
-    for ax in axes[:2]:
-        ax.set_ylim(-0.5, len(rows) - 0.5)
     ax.set_title("Play: shots, on target, fouls")
     ax.legend(loc="lower right", fontsize=8)
+    for panel in axes[:2]:
+        panel.set_ylim(-0.5, len(rows) - 0.5)
 
 
 def write_all(s: Standings, directory: Path) -> list[Path]:
