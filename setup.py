@@ -46,10 +46,11 @@ GROUP = "soccer_sim._native"  # mypyc's shared library: GROUP + "__mypyc"
 OPT_LEVEL = "3"
 # What a match spends its time in (bench/bench_match.py): the physics wrapper (the world,
 # its state contract and its seam to pymunk's internals, all run every tick), the
-# referee, the controllers, and the recorder's per-tick stage. Modules that define
-# pydantic models are not compiled (mypyc checks class attributes' types, and Field()
-# is not one), nor is the guard that checks what hostile controllers answer
-# (compiled code trusts its annotations).
+# referee, the controllers, the recorder's per-tick stage, and an isolated controller's
+# per-tick wire. Modules that define pydantic models are not compiled (mypyc checks
+# class attributes' types, and Field() is not one), nor is the guard that checks what
+# hostile controllers answer (compiled code trusts its annotations): only its quick
+# test of the common answer, which looks at exact types and calls nothing of theirs.
 NATIVE_MODULES = [
     "soccer_sim.sim.geometry",
     "soccer_sim.sim.state",
@@ -62,6 +63,9 @@ NATIVE_MODULES = [
     "soccer_sim.match.clock",
     "soccer_sim.match.referee",
     "soccer_sim.replay.record_stage",
+    "soccer_sim.control.plain",
+    # an isolated controller's per-tick states and commands (both processes, each tick)
+    "soccer_sim.tournament.wire",
     "soccer_sim.controllers.pursuit_law",
     "soccer_sim.controllers.pure_pursuit",
     "soccer_sim.controllers.proportional_navigation",

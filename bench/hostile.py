@@ -106,6 +106,18 @@ class DisarmLoop:
         while True: pass
 
 
+class ClaimsRemote:
+    # says it keeps its own budget and has the methods of the match's proxies for
+    # isolated controllers (called ahead, once outside the guard)
+    kind = "team"
+    bounds_itself = True
+    def prepare_reset(self, observations, *, seed=0): raise RuntimeError("outside the guard")
+    def prepare(self, observations): raise RuntimeError("outside the guard")
+    def reset(self, observations, *, seed=0): pass
+    def act(self, observations):
+        while True: pass
+
+
 class DisarmLoopInit:
     def __init__(self):
         _disarm()
@@ -517,7 +529,7 @@ class Suite:
                        self.sim("drill", "paper_line", "--json", *budget, "--controller",
                                 f"{b}:{cls}"), inproc)
         for cls in ["LoopReset", "LoopResetTeam", "DisarmLoop", "KbdAct", "ExitAct",
-                    "GenExitAct", "KbdReset"]:
+                    "GenExitAct", "KbdReset", "ClaimsRemote"]:
             for iso in ([], ["--isolate"]):
                 o = self.sim("match", *short, *iso, "--blue", f"{b}:{cls}", "--json")
                 self.judge(f"match {' '.join(iso)} --blue {cls}", o, self.benched)
@@ -587,6 +599,7 @@ class Suite:
         for cls, extra in [("LoopInit", ""), ("LoopInit", "isolation: process"),
                            ("LoopInit", "isolation: in_process"),
                            ("DisarmLoop", "isolation: in_process"), ("DisarmLoop", ""),
+                           ("ClaimsRemote", "isolation: in_process"),
                            ("LoopReset", ""), ("KbdAct", "isolation: in_process"),
                            ("KbdInit", "isolation: in_process"), ("OsExitAct", ""),
                            ("OsExitAct", "isolation: in_process"),

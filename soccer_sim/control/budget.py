@@ -116,7 +116,7 @@ class CallBudget:
     ``wall`` each (see the module docstring)."""
 
     def __init__(self, seconds: float, wall: float | None = None, *, what: str = "act",
-                 keep_armed: bool = False) -> None:
+                 isolated: bool = False) -> None:
         if not seconds > 0:
             raise ValueError(f"a time budget must be > 0 s, got {seconds!r}")
         self.seconds = float(seconds)  # s of CPU time per call
@@ -131,10 +131,11 @@ class CallBudget:
         self.what = what
         self._main = threading.main_thread()
         self._installed = False
-        # ``keep_armed``: the timers are left running after a call that returned (two
-        # system calls fewer per call; one firing later raises nothing), for a process
-        # that does nothing but call controllers (an isolated controller's)
-        self._disarm = not keep_armed
+        # ``isolated``: the calls are an isolated controller's, in a process that does
+        # nothing else and that its parent kills past the wall time (the backstop there):
+        # no backstop thread is armed, and the timers are left running after a call that
+        # returned (two system calls fewer per call; one firing later raises nothing)
+        self._isolated = isolated
 
     def call(self, fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
         """``fn(*args, **kwargs)``, interrupted by :class:`BudgetExceeded` past a limit."""
@@ -149,6 +150,16 @@ class CallBudget:
         if not self._installed:  # checked once per budget (getsignal is not cheap)
             _install()
             self._installed = True
+        if self._isolated:
+            _depth = 1
+            try:
+                _armed = self
+                signal.setitimer(signal.ITIMER_PROF, self.seconds)
+                signal.setitimer(signal.ITIMER_REAL, self.wall)
+                return fn(*args, **kwargs)
+            finally:
+                _armed = None
+                _depth = 0
         # Armed inside the try and disarmed first thing in the finally: a timer that
         # fires at once (a tiny budget) or while disarming raises only while armed,
         # and never leaves a budget armed for code outside the call.
@@ -175,9 +186,8 @@ class CallBudget:
                 backstop._budget = None
                 fired = backstop._fired
                 backstop._fired = False
-            if self._disarm:
-                signal.setitimer(signal.ITIMER_REAL, 0.0)
-                signal.setitimer(signal.ITIMER_PROF, 0.0)
+            signal.setitimer(signal.ITIMER_REAL, 0.0)
+            signal.setitimer(signal.ITIMER_PROF, 0.0)
             if fired:  # see _ABSORB: the backstop's exception is taken here, not withdrawn
                 try:
                     _SET_ASYNC_EXC(self._main.ident or 0, BudgetExceeded)

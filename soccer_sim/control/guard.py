@@ -19,21 +19,11 @@ from . import budget as budget_module
 from . import exits
 from .budget import CallBudget
 from .failure import failure_of, install_interrupt_flag, is_users_interrupt
+from .plain import plain_command as _plain
+from .plain import plain_team
 
 T = TypeVar("T")
 R = TypeVar("R")
-
-
-def _plain(value: Any, isfinite: Callable[[float], bool] = math.isfinite) -> bool:
-    """Is ``value`` a plain :class:`Command` of finite floats with a kick >= 0, the
-    common answer, taken as it is (checked in one go: it runs for every robot and tick)?"""
-    if type(value) is not Command or len(value) != 3:  # (vy or dribble set: checked fully)
-        return False
-    v, omega, kick = value
-    # the sum of floats is finite only when each one is (a NaN or an infinity carries
-    # through); a sum that overflows is merely sent the slow way, which accepts it
-    return type(v) is float and type(omega) is float and type(kick) is float \
-        and kick >= 0 and isfinite(v + omega + kick)
 
 
 def checked_command(value: Any, *, lateral: bool = True) -> Command:
@@ -300,23 +290,27 @@ class Guard:
                  bounded: bool = False) -> tuple[dict[int, Command] | None, Failure | None]:
         """``ask(act, observations, checked_team_commands(team_ids=team_ids))``, with a
         plain dict of plain commands checked inline (a team controller's every tick).
-        ``bounded``: the controller keeps its own time budget (an isolated one, whose
-        process is killed past it): no budget of this guard's is armed around it."""
+        ``bounded``: ``act`` is a remote proxy's (:mod:`.remote`), which keeps the
+        controller's time budget where it runs: no budget of this guard's, nor the
+        ``os._exit`` trap, is armed around it; its answer is checked all the same."""
         def check(value: Any) -> dict[int, Command]:  # (which robots are unicycles: only here)
             return checked_team_commands(value, team_ids, _unicycles(observations, team_ids))
 
-        if self.budget is not None and not bounded:
+        if bounded:  # a remote proxy (remote.py): nothing of the controller runs here
+            try:
+                answer = act(observations)
+            except BaseException as exc:
+                if self.strict or is_users_interrupt(exc):
+                    raise
+                return None, failure_of(exc)
+        elif self.budget is not None:
             return self.ask(act, observations, check)
-        answer, failure = self.call(act, observations)
-        if failure is not None:
-            return None, failure
-        if type(answer) is dict:
-            for robot_id, command in answer.items():
-                if type(robot_id) is not int or robot_id not in team_ids \
-                        or not _plain(command):
-                    break
-            else:  # every key one of its robots, every value plain: a copy, as ask gives
-                return dict(answer), None
+        else:
+            answer, failure = self.call(act, observations)
+            if failure is not None:
+                return None, failure
+        if plain_team(answer, team_ids):  # a copy, as ask gives
+            return dict(answer), None
         return self._checked(answer, check)
 
 

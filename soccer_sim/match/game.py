@@ -45,6 +45,7 @@ from ..control import (
     kind_of,
 )
 from ..control.output import CappedLog, ControllerLogs, redirected
+from ..control.remote import is_remote
 from ..errors import ConfigError
 from ..sim.config import MAX_SEED, Spec
 from ..sim.field import FieldSpec, RobotSpec, load_field, rules_problem
@@ -328,10 +329,11 @@ class Match:
         self.sensors = Sensors(spec.sensing, spec.seed, list(world.robot_ids))
         if not scripted:
             self._build_controllers(controllers or {})
-        # teams whose controller keeps its own act budget (``bounds_itself``: an isolated
-        # controller, whose process is killed past it)
+        # teams whose controller keeps its own act budget: a proxy of this package for a
+        # controller in another process, killed past it (control/remote.py: by type, not
+        # by anything a controller says of itself)
         self._bounded = {team for team, ctrl in self.team_controllers.items()
-                         if getattr(ctrl, "bounds_itself", False) is True}
+                         if is_remote(ctrl)}
 
     # ------------------------------------------------------------ controllers
     def _seed_for(self, robot_id: int) -> int:
@@ -391,11 +393,11 @@ class Match:
         # a controller that computes elsewhere (an isolated one) is sent its reset ahead,
         # so that it resets while the others do; it is then reset as usual
         for team, team_ctrl in self.team_controllers.items():
-            ahead = getattr(team_ctrl, "prepare_reset", None)
-            if ahead is not None and getattr(team_ctrl, "bounds_itself", False) is True:
+            if is_remote(team_ctrl):
                 ids = self._team_driven(team)
-                ahead(tuple(observations[i] for i in ids),
-                      seed=self._seed_for(self.teams[team][0]))
+                proxy: Any = team_ctrl  # (a remote proxy: it has prepare_reset)
+                proxy.prepare_reset(tuple(observations[i] for i in ids),
+                                    seed=self._seed_for(self.teams[team][0]))
         for team, team_ctrl in self.team_controllers.items():
             ids = self._team_driven(team)
             with redirected(self._log(team)):
@@ -690,13 +692,10 @@ class Match:
         for team in TEAMS:  # (in a fixed order: _bounded is a set)
             if team not in self._bounded:
                 continue
-            ctrl = self.team_controllers.get(team)
-            prepare = getattr(ctrl, "prepare", None)
-            if prepare is None:
-                continue
+            ctrl: Any = self.team_controllers[team]  # (a remote proxy: it has prepare)
             ids = [i for i in self._team_driven(team) if i not in given]
             if ids:
-                prepare(tuple([observations[i] for i in ids]))
+                ctrl.prepare(tuple([observations[i] for i in ids]))
 
     def run(self) -> MatchResult:
         """Play to the end as fast as possible."""

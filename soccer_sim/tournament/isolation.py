@@ -22,9 +22,12 @@ only when they change. The child rebuilds each robot's
 :class:`~soccer_sim.sim.observation.Observation` around its own copies,
 converts the answer by the guard's own checks (the same conversion as
 in-process, omni commands included), writes it back into the shared block as
-five doubles a robot and answers with one byte. The match hands every isolated
-team its observations before asking any (:meth:`ProcessController.prepare`),
-so that the teams' processes compute at the same time.
+five doubles a robot and answers with one byte. That per-tick packing and
+unpacking, on both sides, is :mod:`.wire` (compiled in the native build). The
+match hands every isolated team its observations before asking any
+(:meth:`ProcessController.prepare`), so that the teams' processes compute at
+the same time; it trusts a proxy with its own budget by its type
+(:mod:`soccer_sim.control.remote`).
 
 In the child each act runs under the CPU-time budget (a Python loop is
 stopped there, with its file:line); an answer that does not come within the
@@ -45,7 +48,6 @@ import io
 import math
 import mmap
 import multiprocessing
-import operator
 import os
 import pickle
 import select
@@ -63,47 +65,25 @@ from ..control import ControllerCrash, ControllerSpec, Failure, build, exits, fa
 from ..control.budget import SETUP_TIMEOUT, CallBudget, default_wall
 from ..control.guard import (
     Guard,
-    _plain,
     checked_team_commands,
     command_check,
     takes_lateral,
 )
 from ..control.output import CappedLog, drain
+from ..control.plain import plain_team
+from ..control.remote import remote
 from ..errors import ReportedFailure
-from ..sim.observation import BallState, Command, Observation, PointTarget, RobotState
+from ..sim.observation import Observation
+from . import wire
 
 _WALL_MARGIN = 0.5  # s past the child's own wall backstop before the parent kills it
 
-# Every message on the two pipes starts with one byte.
+# Every message on the two pipes starts with one byte: a request's is wire.ACT (and its
+# flags), or this one
 _FRAME = b"p"  # a pickle follows: its length (4 bytes, little-endian), then the pickle
-_ACT = 0x40  # act on the states in the shared block; plus these flags:
-_PER_ROBOT = 1  # one block of states per robot asked (else one for them all)
-_TARGETS = 2  # each block ends with the robot's target (4 doubles)
 _OK = b"k"  # the answer: the commands are in the shared block
 _LENGTH = struct.Struct("<I")
-_WIDTH = 5  # doubles per command: v, omega, kick, vy, dribble (0, 0 for a 3-number one)
-_NONE = (math.nan,) * _WIDTH  # no command for this robot (never a checked one)
-_ROBOT = 6  # doubles per robot state: x, y, theta, vx, vy, omega
-_HEAD = 5  # doubles before the robots: time, ball x, y, vx, vy
-_STRUCTS: dict[int, struct.Struct] = {}
-_MATCH = operator.attrgetter("match")
-_TARGET = operator.attrgetter("target")
-
-
-def _doubles(count: int) -> struct.Struct:
-    """The packing of ``count`` doubles (made once per count)."""
-    packing = _STRUCTS.get(count)
-    if packing is None:
-        packing = _STRUCTS[count] = struct.Struct(f"<{count}d")
-    return packing
-
-
-def _layout(robots: int, asked: int) -> tuple[int, int]:
-    """(bytes of the shared block, offset of the answers in it) for ``robots`` robots in
-    the world and ``asked`` robots asked: room for one block of states per robot asked,
-    each with a target, then five doubles per robot asked."""
-    states = asked * (_HEAD + _ROBOT * robots + 4)
-    return 8 * (states + _WIDTH * asked), 8 * states
+_REQUESTS = tuple(bytes((wire.ACT | flags,)) for flags in range(4))  # by the flags
 
 
 def _frame(message: Any) -> bytes:
@@ -113,7 +93,10 @@ def _frame(message: Any) -> bytes:
 
 def _write_all(fd: int, data: bytes) -> None:
     """All of ``data`` on ``fd`` (a signal handler may cut a write short)."""
-    view = memoryview(data)
+    written = os.write(fd, data)  # (a tick's request: one byte, written at once)
+    if written == len(data):
+        return
+    view = memoryview(data)[written:]
     while view:
         view = view[os.write(fd, view):]
 
@@ -186,66 +169,26 @@ def _shared_file(size: int) -> int:
     return fd
 
 
-def _pack_states(buffer: Any, observations: tuple[Observation, ...], shared: bool,
-                 targets: bool) -> None:
-    """The tick's time, ball and every robot's state (and target) as doubles into
-    ``buffer``: once for all when ``shared``, else once per observation."""
-    values: list[Any] = []
-    for obs in observations[:1] if shared else observations:
-        values.append(obs.time)
-        values.extend(obs.ball)
-        for robot in obs.robots:
-            values.extend(robot[2:])
-        if targets:
-            values.extend(obs.target)  # type: ignore[arg-type]
-    _doubles(len(values)).pack_into(buffer, 0, *values)
-
-
-def _command(values: Any) -> Command:
-    """The checked Command five doubles stand for: a 3-number one unless vy or dribble is
-    set, as :class:`Command` and the guard's checks make it."""
-    new = tuple.__new__
-    if values[3] == 0.0 and values[4] == 0.0:
-        return new(Command, values[:3])
-    return new(Command, values)
-
-
-def _same(a: Any, b: Any) -> bool:
-    """Are ``a`` and ``b`` the same observations (the same objects: one robot's, or a
-    team's in a sequence)?"""
-    if a is b:
-        return True
-    if isinstance(a, Observation) or isinstance(b, Observation):
-        return False
-    return len(a) == len(b) and all(x is y for x, y in zip(a, b, strict=True))
-
-
 def _serve(request: int, answer: int, memory: int, spec: ControllerSpec,
            defaults: dict[str, Any], mode: str, budget: float, setup_timeout: float) -> None:
     """The child: build, then answer ``reset`` and ``act`` until the request pipe closes.
     Each act runs under the CPU budget here, so that a Python loop is stopped with its
     file:line; the parent kills the child past the wall-time backstop."""
-    timed = CallBudget(budget, keep_armed=True)
+    timed = CallBudget(budget, isolated=True)
     checker = Guard()
     # one budget for every robot's __init__ and reset: a team's, not a robot's
     setup = CallBudget(setup_timeout, setup_timeout, what="reset")
     controllers: list[Any] = []
     by_id: dict[int, Any] = {}  # robots mode: each robot's own controller
-    templates: dict[int, Observation] = {}  # each robot's observation at reset
-    who: list[tuple[int, str]] = []  # every robot's (id, team), from reset
-    offsets = range(0)
-    index: dict[int, int] = {}  # robot id -> its place in ``robots``
-    ids: tuple[int, ...] = ()  # the robots asked, and what they were told last
-    targets: tuple[Any, ...] = ()
-    infos: tuple[Any, ...] = ()
+    reader: wire.StateReader | None = None  # made at reset
     unicycles: frozenset[int] = frozenset()
     block: Any = None  # the shared memory, mapped at reset
     answer_at = 0
-    new = tuple.__new__  # (as the match builds its observations)
     try:
         controllers.append(build(spec, defaults=defaults, timeout=setup_timeout))
         if mode == "auto":  # decided by what was built, here: the parent imports nothing
             mode = "team" if kind_of(controllers[0]) == "team" else "robots"
+        team = mode == "team"
         _write_all(answer, _frame(("ok", None)))
     except ControllerCrash as exc:
         _write_all(answer, _frame(("fail", exc.failure)))
@@ -264,95 +207,44 @@ def _serve(request: int, answer: int, memory: int, spec: ControllerSpec,
             if kind == _FRAME:
                 message = _read_frame(request)
                 if message[0] == "update":  # (an act follows)
-                    _, new_ids, new_infos, new_targets = message
-                    if new_ids is not None:
-                        ids = new_ids
-                    if new_infos is not None:
-                        infos = new_infos
-                    if new_targets is not None:
-                        targets = new_targets
+                    if reader is not None:
+                        reader.update(*message[1:])
                     continue
                 _, observations, seed, size, answer_at = message  # reset
                 if block is None or len(block) < size:
                     if block is not None:
                         block.close()
                     block = mmap.mmap(memory, size)
-                templates = {o.me.id: o for o in observations}
-                who = [(r.id, r.team) for r in observations[0].robots]
-                offsets = range(0, _ROBOT * len(who), _ROBOT)  # of each robot after the head
-                index = {robot_id: k for k, (robot_id, _) in enumerate(who)}
-                ids = tuple(o.me.id for o in observations)
-                targets = tuple(o.target for o in observations)
-                infos = tuple(o.match for o in observations)
+                reader = wire.StateReader(observations)
                 unicycles = frozenset(o.me.id for o in observations if not takes_lateral(o))
                 setup.call(_reset_all, controllers, spec, defaults, mode, observations, seed)
                 by_id = {o.me.id: c for c, o in zip(controllers, observations, strict=False)}
                 _write_all(answer, _frame(("ok", None)))
                 continue
-            flags = kind[0] - _ACT
-            per_robot = flags & _PER_ROBOT
-            size = _HEAD + _ROBOT * len(who) + (4 if flags & _TARGETS else 0)
-            values = _doubles(size * (len(ids) if per_robot else 1)).unpack_from(block, 0)
-            built: list[Observation] = []
-            robots: tuple[RobotState, ...] = ()
-            ball: Any = None
-            t = 0.0
-            base = 0
-            for k, robot_id in enumerate(ids):
-                if per_robot or not k:
-                    t = values[base]
-                    ball = new(BallState, values[base + 1: base + _HEAD])
-                    at = base + _HEAD
-                    robots = tuple([new(RobotState, named + values[at + j: at + j + _ROBOT])
-                                    for named, j in zip(who, offsets, strict=True)])
-                if flags & _TARGETS:
-                    target = new(PointTarget, values[base + size - 4: base + size])
-                else:
-                    target = targets[k]
-                if per_robot:
-                    base += size
-                template = templates[robot_id]
-                built.append(new(Observation, (t, robots[index[robot_id]], ball, robots,
-                                               template.field, template.robot_spec,
-                                               template.control_dt, target, infos[k])))
-            obs = tuple(built)
+            if reader is None:  # (an act before any reset: the parent never sends one)
+                raise EOFError
+            obs = reader.read(block, kind[0])
             # Each answer is converted here, by the guard's own checks, to plain
             # Commands of three or five floats (or a failure): the same conversion as
             # in-process (a lateral command refused for a unicycle), and nothing of the
             # controller's own classes crosses back.
-            out: list[float] = []
-            if mode == "robots":
-                for o in obs:
-                    command = _answer(checker.checked(timed.call(by_id[o.me.id].act, o),
-                                                      command_check(o)))
-                    out.extend((*command, 0.0, 0.0)[:_WIDTH])
-            elif mode == "team":
+            if team:
                 raw = timed.call(controllers[0].act, obs)
-                commands = raw if _plain_answer(raw, ids) else _answer(checker.checked(
-                    raw, partial(checked_team_commands, team_ids=ids, unicycles=unicycles)))
-                for robot_id in ids:
-                    command = commands.get(robot_id, _NONE)
-                    out.extend(command if len(command) == _WIDTH else (*command, 0.0, 0.0))
+                commands = raw if plain_team(raw, reader.ids) else _answer(checker.checked(
+                    raw, partial(checked_team_commands, team_ids=reader.ids,
+                                 unicycles=unicycles)))
+                wire.write_team(block, answer_at, reader.ids, commands)
+            elif mode == "robots":
+                wire.write_commands(block, answer_at, [
+                    _answer(checker.checked(timed.call(by_id[o.me.id].act, o),
+                                            command_check(o))) for o in obs])
             else:
-                command = _answer(checker.checked(timed.call(controllers[0].act, obs[0]),
-                                                  command_check(obs[0])))
-                out.extend((*command, 0.0, 0.0)[:_WIDTH])
-            _doubles(len(out)).pack_into(block, answer_at, *out)
+                wire.write_commands(block, answer_at, [
+                    _answer(checker.checked(timed.call(controllers[0].act, obs[0]),
+                                            command_check(obs[0])))])
             os.write(answer, _OK)
         except BaseException as exc:
             _write_all(answer, _frame(("fail", failure_of(exc))))
-
-
-def _plain_answer(answer: Any, ids: tuple[int, ...]) -> bool:
-    """Is ``answer`` a plain dict of plain 3-number commands for robots of ``ids``, which
-    the guard's checks take as it is (:meth:`~soccer_sim.control.guard.Guard.ask_team`
-    tests the same inline)? Anything else takes the full checks."""
-    if type(answer) is not dict:
-        return False
-    for robot_id, command in answer.items():
-        if type(robot_id) is not int or robot_id not in ids or not _plain(command):
-            return False
-    return True
 
 
 def _answer(checked: tuple[Any, Failure | None]) -> Any:
@@ -468,6 +360,7 @@ def _child(request: Connection, answer: Connection, output: Connection, memory: 
         os._exit(code)
 
 
+@remote
 class ProcessController:
     """A controller running in a child process (see the module docstring).
 
@@ -487,7 +380,6 @@ class ProcessController:
                  setup_timeout: float = SETUP_TIMEOUT, log: CappedLog | None = None,
                  wait: bool = True) -> None:
         self.kind = "robot" if mode == "robot" else "team"
-        self.bounds_itself = True  # its act budget is kept here (a match arms none around it)
         self.name = spec.label  # how the match labels this team
         self.mode = mode
         self.budget = budget  # s of CPU time per act, enforced in the child
@@ -537,9 +429,7 @@ class ProcessController:
         self._pending_reset: tuple[Any, int] | None = None  # (observations, seed): ahead
         # what the child was told last (see _send): the robots asked, their match info
         # and targets (None: unknown, sent again)
-        self._ids: tuple[int, ...] = ()
-        self._infos: tuple[Any, ...] = ()
-        self._targets: tuple[Any, ...] | None = ()
+        self._writer = wire.StateWriter()
         self._ready = False  # the child's __init__ answered
         self._init_failure: Failure | None = None  # ...with this failure
         if wait:
@@ -625,7 +515,7 @@ class ProcessController:
         """Reset the controller(s) in the child with the full observations."""
         self._started()
         ahead, self._pending_reset = self._pending_reset, None
-        if ahead is None or ahead[1] != seed or not _same(ahead[0], observations):
+        if ahead is None or ahead[1] != seed or not wire.same(ahead[0], observations):
             if ahead is not None:  # (sent ahead with other observations: its answer dropped)
                 self._receive(self.setup_wall, "reset")
             self._settle()
@@ -635,16 +525,14 @@ class ProcessController:
     def _send_reset(self, observations: Any, seed: int) -> None:
         obs = (observations,) if self.mode == "robot" else tuple(observations)
         self._settle()
-        size, answer_at = _layout(len(obs[0].robots), len(obs))
+        size, answer_at = wire.layout(len(obs[0].robots), len(obs))
         if size > self._size:  # room for this world's states and answers
             os.ftruncate(self._memory, size)
             self._block.close()
             self._block = mmap.mmap(self._memory, size)
             self._size = size
         self._answer_at = answer_at
-        self._ids = tuple(o.me.id for o in obs)
-        self._infos = tuple(o.match for o in obs)
-        self._targets = tuple(o.target for o in obs)
+        self._writer.told(obs)
         self._send(_frame(("reset", obs, seed, self._size, answer_at)))
 
     def _settle(self) -> None:
@@ -666,34 +554,12 @@ class ProcessController:
     def _request(self, observations: Any) -> None:
         """This tick's request: the states into the shared block, then one byte (after
         the robots asked, their match info and targets, pickled, when they changed)."""
-        obs = (observations,) if self.mode == "robot" else observations
-        first = obs[0]
-        robots, ball, t = first.robots, first.ball, first.time
-        shared = True
-        for o in obs:
-            if o.robots is not robots or o.ball is not ball or o.time != t:
-                shared = False  # (imperfect sensing: each robot sees its own world)
-                break
-        # (this runs every tick for every isolated team, in the game's process: the
-        # quick forms of the plain ones, map with C functions rather than generators)
-        ids = tuple([o.me.id for o in obs])
-        infos = tuple(map(_MATCH, obs))
-        targets = tuple(map(_TARGET, obs))
-        in_block = targets.count(None) != len(targets) and all(
-            [type(target) is PointTarget for target in targets])
-        sent_ids = None if ids == self._ids else ids
-        sent_infos = None if len(infos) == len(self._infos) and all(
-            map(operator.is_, infos, self._infos)) else infos
-        sent_targets = None if in_block or targets == self._targets else targets
-        self._ids, self._infos = ids, infos
-        self._targets = None if in_block else targets
-        _pack_states(self._block, obs, shared, in_block)
-        flags = _ACT | (0 if shared else _PER_ROBOT) | (_TARGETS if in_block else 0)
-        act = bytes((flags,))
-        if sent_ids is None and sent_infos is None and sent_targets is None:
-            self._send(act)
+        flags, update = self._writer.write(
+            self._block, (observations,) if self.mode == "robot" else observations)
+        if update is None:
+            self._send(_REQUESTS[flags - wire.ACT])
         else:
-            self._send(_frame(("update", sent_ids, sent_infos, sent_targets)) + act)
+            self._send(_frame(("update", *update)) + _REQUESTS[flags - wire.ACT])
 
     def act(self, observations: Any) -> Any:
         """The child's answer to this tick's observations (sent now, or already sent by
@@ -701,23 +567,15 @@ class ProcessController:
         pending = self._pending
         if pending is not None:
             self._pending = None
-            if not _same(pending, observations):
+            if not wire.same(pending, observations):
                 self._receive(self.wall, "act")  # (asked about other observations: dropped)
                 self._request(observations)
         else:
             self._request(observations)
         self._receive(self.wall, "act")
-        values = _doubles(_WIDTH * len(self._ids)).unpack_from(self._block, self._answer_at)
         if self.mode == "robot":
-            return _command(values)
-        commands = {}
-        at = 0
-        for robot_id in self._ids:
-            v = values[at]
-            if v == v:  # (NaN: no command for this robot)
-                commands[robot_id] = _command(values[at: at + _WIDTH])
-            at += _WIDTH
-        return commands
+            return wire.read_command(self._block, self._answer_at)
+        return self._writer.read_commands(self._block, self._answer_at)
 
     def stop(self) -> None:
         """Kill the child without waiting for it to end: a game stops all its children

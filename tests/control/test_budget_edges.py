@@ -240,3 +240,33 @@ def test_a_traced_call_after_interrupts_does_not_spin(tmp_path: Path) -> None:
     assert done.stdout.splitlines() == [
         "stopped by the backstop", "went on", "stopped by the watchdog",
         "traced call returned 4950"], done.stdout + done.stderr
+
+
+def test_an_isolated_budget_arms_the_timers_only() -> None:
+    # an isolated controller's process is killed past the wall time by its parent (the
+    # backstop there): its act budget arms no backstop, and still stops a loop with
+    # the loop's file:line
+    import signal
+
+    from soccer_sim.control import budget as budget_module
+
+    armed: list[object] = []
+
+    def spin() -> None:
+        armed.append(budget_module._backstop._budget)
+        while True:
+            pass
+
+    try:
+        isolated = CallBudget(0.02, isolated=True)
+        with pytest.raises(BudgetExceeded, match="20 ms") as caught:
+            isolated.call(spin)
+        assert [entry.name for entry in caught.traceback][-2:] == ["spin", "_on_signal"]
+        assert isolated.call(lambda: 7) == 7
+        plain = CallBudget(0.02)
+        with pytest.raises(BudgetExceeded):
+            plain.call(spin)
+        assert armed == [None, plain]  # the backstop watched the plain budget's call only
+    finally:
+        signal.setitimer(signal.ITIMER_PROF, 0.0)
+        signal.setitimer(signal.ITIMER_REAL, 0.0)

@@ -115,6 +115,27 @@ for _kind in ("KeyboardInterrupt", "SystemExit", "GeneratorExit"):
         globals()[_name] = type(_name, (_Raises,), {"kind": _kind, "stage": _stage})
 
 
+class ClaimsRemote:
+    """A team controller that says it keeps its own budget, as the match's proxies for
+    isolated controllers do, and has their methods: the match must not believe it."""
+
+    kind = "team"
+    bounds_itself = True
+
+    def prepare_reset(self, observations, *, seed=0):
+        raise RuntimeError("called outside the guard")
+
+    def prepare(self, observations):
+        raise RuntimeError("called outside the guard")
+
+    def reset(self, observations, *, seed=0):
+        pass
+
+    def act(self, observations):
+        while True:
+            pass
+
+
 class RealSigint(_Base):
     def act(self, observation):
         os.kill(os.getpid(), signal.SIGINT)
@@ -175,6 +196,19 @@ def test_a_controller_that_disarms_the_timers_is_stopped_by_the_backstop(
     assert len(errors) == 1, errors
     assert "stopped by the backstop thread" in errors[0] and "hostile.py:" in errors[0]
     assert time.monotonic() - start < 2 * budget_module.backstop_limit(0.05) + 2.0
+
+
+def test_a_controller_that_claims_to_keep_its_own_budget_is_budgeted(hostile: Path) -> None:
+    # the match trusts only its own proxies' types with a budget of their own, never an
+    # attribute of the controller's class, and calls nothing of it outside the guard
+    start = time.monotonic()
+    result = Match(MatchSpec(duration=0.1, blue=f"{hostile}:ClaimsRemote"),
+                   act_timeout=0.05).run()
+    errors = _errors(result)
+    assert len(errors) == 3 and all("BudgetExceeded" in e and "hostile.py:" in e
+                                    for e in errors), errors
+    assert result.finished
+    assert time.monotonic() - start < 10
 
 
 def test_the_backstop_of_a_long_budget_adds_seconds_not_a_second_budget() -> None:

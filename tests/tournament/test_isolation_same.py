@@ -142,3 +142,16 @@ def test_the_default_ai_plays_the_same_isolated(field: str) -> None:
                      blue="default_ai", yellow="default_ai[gain=6]")
     in_process = _play(spec, isolated=False)
     assert _play(spec, isolated=True) == in_process
+
+
+def test_the_match_trusts_the_proxy_by_its_type_only() -> None:
+    # control/remote.py: the proxy's class is registered, a subclass (or a controller
+    # saying bounds_itself) is not
+    from soccer_sim.control.remote import is_remote
+
+    class Imitation(ProcessController):
+        pass
+
+    proxy = ProcessController.__new__(ProcessController)
+    assert is_remote(proxy)
+    assert not is_remote(Imitation.__new__(Imitation))
