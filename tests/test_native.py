@@ -28,7 +28,11 @@ spec = MatchSpec.model_validate_json(sys.argv[1])
 match = Match(spec)
 recorder = Recorder(match)
 result = match.run()
-print(json.dumps({"compiled": native.compiled_modules(), "hash": result.final_hash,
+compiled = native.compiled_modules()
+# (what a match does not import: an isolated controller's wire, say)
+import soccer_sim.tournament.isolation
+print(json.dumps({"compiled": compiled, "compiled_all": native.compiled_modules(),
+                  "hash": result.final_hash,
                   "score": result.score, "events": [e.to_dict() for e in result.events],
                   "recording": recorder.digest()}))
 """
@@ -73,7 +77,12 @@ def test_an_install_with_a_native_build_runs_it() -> None:
     elif native.pure_python_requested() or not built:
         pytest.skip("no native build in this install, or pure Python requested")
     answer = _play_in_subprocess(SPECS[0], pure=False)
-    assert answer["compiled"] == sorted(built)
+    # every module the match imported of those built runs compiled, and so does the rest
+    # once imported (the isolated controller's wire, which a match does not import)
+    assert answer["compiled_all"] == sorted(built)
+    during = set(answer["compiled"])  # type: ignore[arg-type]
+    assert during < set(built) and {"soccer_sim.sim.world", "soccer_sim.match.referee",
+                                    "soccer_sim.control.plain"} <= during
 
 
 def _fake_build(folder: Path) -> Path:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import sys
 import threading
@@ -57,6 +58,18 @@ def register(sub: Any) -> None:
     p.set_defaults(handler=run)
 
 
+_RESEND = 0.01  # s: a signal that arrived inside a finalizer is sent again after this
+
+
+def _in_finalizer(frame: Any) -> bool:
+    """Is ``frame`` (where a signal arrived) inside an object's ``__del__``?"""
+    while frame is not None:
+        if frame.f_code.co_name == "__del__":
+            return True
+        frame = frame.f_back
+    return False
+
+
 @contextmanager
 def _stops(received: list[int]) -> Iterator[None]:
     """Ctrl-C (SIGINT) and SIGTERM both raise KeyboardInterrupt in the main thread (the
@@ -66,6 +79,12 @@ def _stops(received: list[int]) -> Iterator[None]:
     clean-up short (it is bounded: the workers are killed). A signal ignored when the
     command started (a background job's SIGINT) stays ignored."""
     def stop(signum: int, frame: Any) -> None:
+        if _in_finalizer(frame):
+            # raised in a finalizer (a dask Future's __del__) the exception is printed
+            # ("Exception ignored in ...") and lost, and the run went on to its end: the
+            # signal is sent again, to arrive outside it
+            threading.Timer(_RESEND, os.kill, (os.getpid(), signum)).start()
+            return
         for ignored in previous:
             signal.signal(ignored, signal.SIG_IGN)
         received.append(signum)

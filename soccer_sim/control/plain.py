@@ -20,7 +20,12 @@ from ..sim.observation import Command
 
 def plain_command(value: Any) -> bool:
     """Is ``value`` a plain :class:`Command` of finite floats with a kick >= 0?"""
-    if type(value) is not Command or len(value) != 3:  # (vy or dribble set: checked fully)
+    # The type is compared through a name, not as ``type(value) is Command``: mypy would
+    # narrow ``value`` to a Command (a tuple of floats) and the compiled code would take
+    # its items for floats without looking (an int item raised TypeError, a float
+    # subclass passed). Each item is then looked at as what it is.
+    kind = type(value)
+    if kind is not Command or len(value) != 3:  # (vy or dribble set: checked fully)
         return False
     v = value[0]
     omega = value[1]
